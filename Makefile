@@ -1,0 +1,40 @@
+# ridelab: the two commands of the README, and a few helpers.
+#   make test       install missing Debian packages, build (warnings as errors), run every test
+#   make build      release build; the executable lands at build/ridelab
+SHELL := /bin/bash
+JOBS ?= $(shell nproc)
+FUZZ_SECONDS ?= 60
+
+.PHONY: deps build test unit-test fuzz golden format clean
+
+deps:
+	@scripts/install-deps
+
+build: deps
+	cmake --preset release
+	cmake --build --preset release -j $(JOBS)
+
+unit-test: deps
+	cmake --preset ci
+	cmake --build --preset ci -j $(JOBS)
+	ctest --preset ci -j $(JOBS)
+
+# libFuzzer on the .fis reader for a bounded time under ASan/UBSan; saved crashers in
+# fuzz/regressions are replayed by the unit tests as well.
+fuzz: deps
+	cmake --preset fuzz
+	cmake --build --preset fuzz -j $(JOBS)
+	scripts/run-fuzz build-fuzz/fuzz_fis_reader $(FUZZ_SECONDS)
+
+test: unit-test fuzz
+
+# Regenerates tests/golden with GNU Octave (not needed to run the tests).
+golden:
+	@scripts/install-deps --golden
+	tests/golden/generate
+
+format:
+	clang-format -i $$(git ls-files '*.cpp' '*.hpp')
+
+clean:
+	rm -rf build build-dev build-asan build-fuzz

@@ -1,0 +1,16 @@
+#pragma once
+// The ridelab command line: each subcommand registers itself on the CLI11 app.
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace ridelab::cli {
+
+/// Exit codes: 0 success, 2 bad input (file, option or data), 1 internal failure.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitBadInput = 2;
+inline constexpr int kExitInternal = 1;
+
+/// Registers `fis eval` and `fis show` (and later `fis plot`); sets `run` to the chosen action.
+void add_fis_commands(CLI::App& app, std::function<int()>& run);
+
+}  // namespace ridelab::cli

@@ -1,0 +1,397 @@
+#include "ridelab/fuzzy/engine.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "ridelab/fuzzy/error.hpp"
+
+namespace ridelab::fuzzy {
+
+std::string_view to_string(DefuzzMode m) noexcept {
+  return m == DefuzzMode::sampled ? "sampled" : "exact";
+}
+std::string_view to_string(InputPolicy p) noexcept {
+  return p == InputPolicy::clamp ? "clamp" : "as-is";
+}
+std::string_view to_string(Status s) noexcept {
+  switch (s) {
+    case Status::ok:
+      return "ok";
+    case Status::no_rule_fired:
+      return "no rule fired";
+    case Status::invalid_input:
+      return "invalid input";
+  }
+  return "?";
+}
+
+std::span<const double> Workspace::aggregated_samples(std::size_t output) const noexcept {
+  if (points_ == 0 || (output + 1) * points_ > samples_.size()) return {};
+  return std::span<const double>(samples_).subspan(output * points_, points_);
+}
+
+namespace {
+
+// hedge, then NOT: Octave's evalmf_private.m
+inline double apply_clause(double mu, bool negated, int hedge_code) noexcept {
+  if (hedge_code != 0) mu = std::pow(mu, hedge_code / 10.0);
+  return negated ? 1.0 - mu : mu;
+}
+
+// MATLAB's linspace: d1 + (i*(d2-d1))/n1, with both ends exact.
+std::vector<double> linspace(double lo, double hi, std::size_t n) {
+  std::vector<double> x(n);
+  const double n1 = static_cast<double>(n - 1);
+  for (std::size_t i = 0; i < n; ++i) x[i] = lo + (static_cast<double>(i) * (hi - lo)) / n1;
+  x.front() = lo;
+  x.back() = hi;
+  return x;
+}
+
+bool smooth_needs_root(Shape s) { return !is_piecewise_linear(s); }
+
+// Points where a smooth term may change curvature sharply: quadrature splits there.
+void smooth_breakpoints(const Term& t, std::vector<double>& out) {
+  const auto& p = t.params;
+  switch (t.shape) {
+    case Shape::gaussmf:
+      out.insert(out.end(), {p[1] - 3 * std::fabs(p[0]), p[1], p[1] + 3 * std::fabs(p[0])});
+      break;
+    case Shape::gauss2mf:
+      out.insert(out.end(), {p[1] - 3 * std::fabs(p[0]), p[1], p[3], p[3] + 3 * std::fabs(p[2])});
+      break;
+    case Shape::gbellmf:
+      out.insert(out.end(), {p[2] - std::fabs(p[0]), p[2], p[2] + std::fabs(p[0])});
+      break;
+    case Shape::sigmf:
+      out.push_back(p[1]);
+      break;
+    case Shape::dsigmf:
+    case Shape::psigmf:
+      out.insert(out.end(), {p[1], p[3]});
+      break;
+    case Shape::smf:
+    case Shape::zmf:
+      out.insert(out.end(), {p[0], (p[0] + p[1]) / 2, p[1]});
+      break;
+    case Shape::pimf:
+      out.insert(out.end(), {p[0], (p[0] + p[1]) / 2, p[1], p[2], (p[2] + p[3]) / 2, p[3]});
+      break;
+    default: {
+      Knot k[4];
+      const std::size_t n = piecewise_linear_knots(t.shape, t.params, k);
+      for (std::size_t i = 0; i < n; ++i) out.push_back(k[i].x);
+    }
+  }
+}
+
+}  // namespace
+
+Engine::Engine(Fis fis, EvalOptions options) : fis_(std::move(fis)), options_(options) {
+  if (options_.points < 2 || options_.points > kMaxPoints)
+    throw FisError("the number of sample points must be between 2 and " +
+                   std::to_string(kMaxPoints) + ", got " + std::to_string(options_.points));
+  const auto& in = fis_.inputs();
+  term_offset_.resize(in.size());
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    term_offset_[i] = total_terms_;
+    total_terms_ += in[i].terms.size();
+  }
+  const auto& rules = fis_.rules();
+  const bool mamdani = fis_.type() == FisType::mamdani;
+  const bool pl_ops = (fis_.implication() == Op::min || fis_.implication() == Op::prod ||
+                       fis_.implication() == Op::algebraic_product) &&
+                      (fis_.aggregation() == Op::max || fis_.aggregation() == Op::sum ||
+                       fis_.aggregation() == Op::bounded_sum);
+  outputs_.resize(fis_.outputs().size());
+  for (std::size_t j = 0; j < outputs_.size(); ++j) {
+    auto& plan = outputs_[j];
+    const auto& var = fis_.outputs()[j];
+    plan.rule_slot.assign(rules.size(), -1);
+    for (std::size_t r = 0; r < rules.size(); ++r) {
+      const Clause& c = rules[r].consequents[j];
+      if (!c.used()) continue;
+      int found = -1;
+      for (std::size_t s = 0; s < plan.slots.size(); ++s) {
+        const Slot& sl = plan.slots[s];
+        if (sl.term == c.term && sl.negated == c.negated && sl.hedge_code == c.hedge_code) {
+          found = static_cast<int>(s);
+          break;
+        }
+      }
+      if (found < 0) {
+        plan.slots.push_back(Slot{c.term, c.negated, c.hedge_code});
+        found = static_cast<int>(plan.slots.size() - 1);
+      }
+      plan.rule_slot[r] = found;
+    }
+    if (!mamdani) continue;
+    if (options_.mode == DefuzzMode::sampled) {
+      const std::size_t n = options_.points;
+      plan.x = linspace(var.min, var.max, n);
+      plan.table.resize(plan.slots.size() * n);
+      for (std::size_t s = 0; s < plan.slots.size(); ++s) {
+        const Slot& sl = plan.slots[s];
+        const Term& t = var.terms[sl.term];
+        for (std::size_t i = 0; i < n; ++i)
+          plan.table[s * n + i] =
+              apply_clause(membership(t, plan.x[i]), sl.negated, sl.hedge_code);
+      }
+    } else {
+      bool analytic = pl_ops;
+      for (const Slot& sl : plan.slots) {
+        const Term& t = var.terms[sl.term];
+        if (smooth_needs_root(t.shape) || (sl.hedge_code != 0 && sl.hedge_code != 10))
+          analytic = false;
+        smooth_breakpoints(t, plan.smooth_breaks);
+      }
+      plan.analytic = analytic;
+      std::sort(plan.smooth_breaks.begin(), plan.smooth_breaks.end());
+      plan.smooth_breaks.erase(std::unique(plan.smooth_breaks.begin(), plan.smooth_breaks.end()),
+                               plan.smooth_breaks.end());
+      const Defuzz d = fis_.defuzz();
+      if (!analytic && (d == Defuzz::mom || d == Defuzz::som || d == Defuzz::lom))
+        throw FisError("output '" + var.name + "': exact " + std::string(to_string(d)) +
+                       " needs piecewise-linear output sets (trimf, trapmf, linsmf, linzmf "
+                       "without hedges; min or prod implication; max, sum or bounded_sum "
+                       "aggregation); use the sampled mode for this FIS");
+    }
+    const std::size_t sets = fis_.aggregation() == Op::max ? plan.slots.size() : rules.size();
+    max_sets_ = std::max(max_sets_, sets);
+  }
+}
+
+Workspace Engine::make_workspace() const {
+  Workspace ws;
+  ws.inputs_.resize(fis_.inputs().size());
+  ws.strengths_.resize(fis_.rules().size());
+  ws.status_.resize(fis_.outputs().size());
+  ws.input_mu_.resize(total_terms_);
+  std::size_t slots = 0;
+  for (const auto& p : outputs_) slots = std::max(slots, p.slots.size());
+  ws.slot_w_.resize(slots);
+  if (fis_.type() == FisType::mamdani && options_.mode == DefuzzMode::sampled) {
+    ws.points_ = options_.points;
+    ws.samples_.resize(options_.points * outputs_.size());
+  }
+  if (options_.mode == DefuzzMode::exact) {
+    // Upper bounds, so that evaluate() never reallocates: 4 knots per set plus the ends;
+    // crossings within an interval: every pair of 2 lines per set, plus clip points.
+    ws.breaks_.reserve(4 * max_sets_ + 2);
+    const std::size_t lines = 2 * max_sets_;
+    ws.cuts_.reserve(lines * lines + lines + 4);
+    ws.pieces_.reserve((4 * max_sets_ + 2) * (lines * lines + lines + 4));
+    ws.sets_.reserve(max_sets_);
+    ws.line_a_.reserve(max_sets_);
+    ws.line_b_.reserve(max_sets_);
+  }
+  return ws;
+}
+
+std::span<const double> Engine::sample_points(std::size_t output) const noexcept {
+  if (output >= outputs_.size()) return {};
+  return outputs_[output].x;
+}
+
+void Engine::firing_strengths(std::span<const double> x, Workspace& ws) const noexcept {
+  const auto& in = fis_.inputs();
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    const auto& terms = in[i].terms;
+    double* mu = ws.input_mu_.data() + term_offset_[i];
+    for (std::size_t t = 0; t < terms.size(); ++t) mu[t] = membership(terms[t], x[i]);
+  }
+  const auto& rules = fis_.rules();
+  for (std::size_t r = 0; r < rules.size(); ++r) {
+    const Rule& rule = rules[r];
+    const Op op = rule.connection == Connection::and_ ? fis_.and_method() : fis_.or_method();
+    Fold f = fold_start(op);
+    for (std::size_t i = 0; i < rule.antecedents.size(); ++i) {
+      const Clause& c = rule.antecedents[i];
+      if (!c.used()) continue;
+      const double mu = ws.input_mu_[term_offset_[i] + static_cast<std::size_t>(c.term)];
+      fold_step(op, f, apply_clause(mu, c.negated, c.hedge_code));
+    }
+    ws.strengths_[r] = rule.weight * fold_finish(op, f);
+  }
+}
+
+Status Engine::evaluate(std::span<const double> inputs, std::span<double> outputs,
+                        Workspace& ws) const {
+  const auto& in = fis_.inputs();
+  if (inputs.size() != in.size() || outputs.size() != fis_.outputs().size())
+    throw std::invalid_argument("Engine::evaluate: expected " + std::to_string(in.size()) +
+                                " inputs and " + std::to_string(fis_.outputs().size()) +
+                                " outputs");
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    double v = inputs[i];
+    if (!std::isfinite(v)) {
+      std::fill(outputs.begin(), outputs.end(), std::numeric_limits<double>::quiet_NaN());
+      std::fill(ws.status_.begin(), ws.status_.end(), Status::invalid_input);
+      std::fill(ws.strengths_.begin(), ws.strengths_.end(),
+                std::numeric_limits<double>::quiet_NaN());
+      return Status::invalid_input;
+    }
+    if (options_.out_of_range == InputPolicy::clamp) v = std::clamp(v, in[i].min, in[i].max);
+    ws.inputs_[i] = v;
+  }
+  firing_strengths(ws.inputs_, ws);
+  Status worst = Status::ok;
+  for (std::size_t j = 0; j < outputs.size(); ++j) {
+    Status st = Status::ok;
+    if (fis_.type() == FisType::sugeno)
+      outputs[j] = sugeno(j, ws.inputs_, ws, st);
+    else if (options_.mode == DefuzzMode::sampled)
+      outputs[j] = mamdani_sampled(j, ws, st);
+    else
+      outputs[j] = mamdani_exact(j, ws, st);
+    ws.status_[j] = st;
+    worst = std::max(worst, st);
+  }
+  return worst;
+}
+
+bool Engine::folds() const noexcept {
+  const Op imp = fis_.implication();
+  return fis_.aggregation() == Op::max &&
+         (imp == Op::min || imp == Op::prod || imp == Op::algebraic_product);
+}
+
+double Engine::slot_membership(const OutputPlan& plan, int slot, std::size_t output,
+                               double y) const noexcept {
+  const Slot& sl = plan.slots[static_cast<std::size_t>(slot)];
+  const Term& t = fis_.outputs()[output].terms[static_cast<std::size_t>(sl.term)];
+  return apply_clause(membership(t, y), sl.negated, sl.hedge_code);
+}
+
+double Engine::aggregated_membership(const Workspace& ws, std::size_t j,
+                                     double y) const noexcept {
+  if (fis_.type() != FisType::mamdani || j >= outputs_.size()) return 0.0;
+  const auto& plan = outputs_[j];
+  const Op agg = fis_.aggregation();
+  const Op imp = fis_.implication();
+  Fold f = fold_start(agg);
+  for (std::size_t r = 0; r < plan.rule_slot.size(); ++r) {
+    const double w = ws.strengths_[r];
+    double v = 0.0;
+    if (w != 0 && plan.rule_slot[r] >= 0)
+      v = apply(imp, w, slot_membership(plan, plan.rule_slot[r], j, y));
+    fold_step(agg, f, v);
+  }
+  return fold_finish(agg, f);
+}
+
+double Engine::mamdani_sampled(std::size_t j, Workspace& ws, Status& st) const noexcept {
+  const auto& plan = outputs_[j];
+  const std::size_t n = options_.points;
+  double* mu = ws.samples_.data() + j * n;
+  const Op imp = fis_.implication();
+  if (folds()) {
+    // max_r T(w_r, mu_s(y)) = T(max_r w_r, mu_s(y)) for the rules sharing a consequent slot,
+    // exactly for min and prod (both monotone in w, also in floating point).
+    std::fill(ws.slot_w_.begin(), ws.slot_w_.begin() + plan.slots.size(), 0.0);
+    for (std::size_t r = 0; r < plan.rule_slot.size(); ++r) {
+      const int s = plan.rule_slot[r];
+      if (s >= 0) ws.slot_w_[s] = std::max(ws.slot_w_[s], ws.strengths_[r]);
+    }
+    std::fill(mu, mu + n, 0.0);
+    for (std::size_t s = 0; s < plan.slots.size(); ++s) {
+      const double w = ws.slot_w_[s];
+      if (w == 0) continue;
+      const double* row = plan.table.data() + s * n;
+      if (imp == Op::min) {
+        for (std::size_t i = 0; i < n; ++i) mu[i] = std::max(mu[i], std::min(w, row[i]));
+      } else {
+        for (std::size_t i = 0; i < n; ++i) mu[i] = std::max(mu[i], w * row[i]);
+      }
+    }
+  } else {
+    // Octave: aggregate every rule's implied set, zero for rules that did not fire.
+    const Op agg = fis_.aggregation();
+    for (std::size_t i = 0; i < n; ++i) {
+      Fold f = fold_start(agg);
+      for (std::size_t r = 0; r < plan.rule_slot.size(); ++r) {
+        const double w = ws.strengths_[r];
+        const int s = plan.rule_slot[r];
+        double v = 0.0;
+        if (w != 0 && s >= 0) v = apply(imp, w, plan.table[static_cast<std::size_t>(s) * n + i]);
+        fold_step(agg, f, v);
+      }
+      mu[i] = fold_finish(agg, f);
+    }
+  }
+  const double* x = plan.x.data();
+  double total = 0.0;
+  for (std::size_t i = 0; i < n; ++i) total += mu[i];
+  const auto& var = fis_.outputs()[j];
+  if (total == 0) {
+    st = Status::no_rule_fired;
+    return (var.min + var.max) / 2;
+  }
+  switch (fis_.defuzz()) {
+    case Defuzz::centroid: {
+      double m = 0.0;
+      for (std::size_t i = 0; i < n; ++i) m += mu[i] * x[i];
+      return m / total;
+    }
+    case Defuzz::bisector: {  // MATLAB defuzz.m: first point where the running sum reaches half
+      double acc = 0.0;
+      for (std::size_t i = 0; i < n; ++i) {
+        acc += mu[i];
+        if (acc >= total / 2) return x[i];
+      }
+      return x[n - 1];
+    }
+    case Defuzz::mom:
+    case Defuzz::som:
+    case Defuzz::lom: {
+      const double top = *std::max_element(mu, mu + n);
+      double sum = 0.0, count = 0.0;
+      double best = 0.0;
+      bool have = false;
+      for (std::size_t i = 0; i < n; ++i) {
+        if (mu[i] != top) continue;
+        sum += x[i];
+        count += 1;
+        // MATLAB: som = the maximiser smallest in absolute value, lom = largest; first wins.
+        const bool better = !have || (fis_.defuzz() == Defuzz::som
+                                          ? std::fabs(x[i]) < std::fabs(best)
+                                          : std::fabs(x[i]) > std::fabs(best));
+        if (better) best = x[i];
+        have = true;
+      }
+      if (fis_.defuzz() == Defuzz::mom) return sum / count;
+      return best;
+    }
+    default:
+      return std::numeric_limits<double>::quiet_NaN();
+  }
+}
+
+double Engine::sugeno(std::size_t j, std::span<const double> x, const Workspace& ws,
+                      Status& st) const noexcept {
+  const auto& plan = outputs_[j];
+  const auto& var = fis_.outputs()[j];
+  double sw = 0.0, swz = 0.0;
+  for (std::size_t r = 0; r < plan.rule_slot.size(); ++r) {
+    const double w = ws.strengths_[r];
+    const int s = plan.rule_slot[r];
+    if (w == 0 || s < 0) continue;
+    const Slot& sl = plan.slots[static_cast<std::size_t>(s)];
+    // Octave's eval_rules_sugeno.m: a hedge raises the height to 1/hedge, NOT takes 1 - height.
+    double h = w;
+    if (sl.hedge_code != 0) h = std::pow(h, 1.0 / (sl.hedge_code / 10.0));
+    if (sl.negated) h = 1.0 - h;
+    const double z = sugeno_value(var.terms[static_cast<std::size_t>(sl.term)], x);
+    sw += h;
+    swz += h * z;
+  }
+  if (sw == 0) {
+    st = Status::no_rule_fired;
+    return (var.min + var.max) / 2;
+  }
+  return fis_.defuzz() == Defuzz::wtsum ? swz : swz / sw;
+}
+
+}  // namespace ridelab::fuzzy

@@ -1,0 +1,163 @@
+#pragma once
+// Fuzzy inference: evaluates a Fis for crisp inputs, as MATLAB's evalfis does ("sampled"), or
+// with the true ratio of integrals ("exact").
+//
+//   Engine engine(read_fis_file("data/paper.fis"));          // default: sampled, 101 points
+//   Workspace ws = engine.make_workspace();                  // one per thread
+//   double in[3] = {0.05, 0.3, 0.02}, out[1];
+//   Status s = engine.evaluate(in, out, ws);                 // no allocation
+//
+// Engine is immutable after construction; evaluate() is const, so one Engine can serve many
+// threads as long as each thread has its own Workspace.
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "ridelab/fuzzy/fis.hpp"
+
+namespace ridelab::fuzzy {
+
+/// How Mamdani defuzzification integrates the aggregated output set.
+enum class DefuzzMode {
+  /// MATLAB's formula over `points` evenly spaced points of the output range, ends included:
+  /// centroid = sum(mu*y)/sum(mu); bisector, mom, som, lom as MATLAB's defuzz.m.
+  sampled,
+  /// The continuous definition: centroid = int(mu*y)/int(mu) over the output range, bisector
+  /// splits the area in two, mom/som/lom use the set where mu is maximal. Analytic for
+  /// piecewise-linear sets (trimf, trapmf, linsmf, linzmf; min or prod implication; max, sum or
+  /// bounded_sum aggregation), adaptive Gauss-Kronrod quadrature (relative error < 1e-9)
+  /// otherwise. mom/som/lom are exact only for piecewise-linear sets.
+  exact,
+};
+
+/// What to do with an input outside its variable's range.
+enum class InputPolicy {
+  clamp,  ///< evaluate with the value at the nearest end of the range (default)
+  as_is,  ///< evaluate the membership functions at the value itself (MATLAB's behaviour)
+};
+
+std::string_view to_string(DefuzzMode m) noexcept;
+std::string_view to_string(InputPolicy p) noexcept;
+
+struct EvalOptions {
+  DefuzzMode mode = DefuzzMode::sampled;
+  std::size_t points = 101;  ///< sample points for DefuzzMode::sampled, >= 2
+  InputPolicy out_of_range = InputPolicy::clamp;
+};
+
+inline constexpr std::size_t kMaxPoints = 10'000'000;
+
+/// Outcome of one output's evaluation; the worst over the outputs is returned by evaluate().
+enum class Status : std::uint8_t {
+  ok = 0,
+  /// No rule fired for this output (or its aggregated set is empty): the output is the
+  /// midpoint of its range, as in MATLAB.
+  no_rule_fired = 1,
+  /// An input was NaN or infinite: the outputs are NaN.
+  invalid_input = 2,
+};
+std::string_view to_string(Status s) noexcept;
+
+/// One linear piece of an aggregated output set: mu goes linearly from ya at a to yb at b.
+struct Piece {
+  double a, b, ya, yb;
+};
+
+/// Caller-owned scratch memory for Engine::evaluate; made by Engine::make_workspace().
+class Workspace {
+ public:
+  /// Firing strength of each rule (weight included) from the last evaluate().
+  std::span<const double> rule_strengths() const noexcept { return strengths_; }
+  /// Status of each output from the last evaluate().
+  std::span<const Status> statuses() const noexcept { return status_; }
+  /// The inputs as evaluated (after the out-of-range policy).
+  std::span<const double> effective_inputs() const noexcept { return inputs_; }
+  /// Sampled mode: the aggregated set of a Mamdani output at Engine::sample_points(output).
+  std::span<const double> aggregated_samples(std::size_t output) const noexcept;
+
+ private:
+  friend class Engine;
+  std::vector<double> inputs_;
+  std::vector<double> strengths_;
+  std::vector<Status> status_;
+  std::vector<double> input_mu_;   // membership of every input term, flattened
+  std::vector<double> slot_w_;     // folded strength per consequent slot (max aggregation)
+  std::vector<double> samples_;    // sampled aggregated sets, `points` per Mamdani output
+  std::size_t points_ = 0;
+  // exact-mode scratch, sized once
+  std::vector<double> breaks_;
+  std::vector<double> cuts_;
+  std::vector<Piece> pieces_;
+  std::vector<std::pair<int, double>> sets_;  // (slot, strength) contributing to one output
+  std::vector<double> line_a_, line_b_;        // per set: line on the current interval
+};
+
+class Engine {
+ public:
+  /// Throws FisError when the options don't suit the FIS (points < 2, exact mom/som/lom on
+  /// smooth output terms, ...).
+  explicit Engine(Fis fis, EvalOptions options = {});
+
+  const Fis& fis() const noexcept { return fis_; }
+  const EvalOptions& options() const noexcept { return options_; }
+
+  Workspace make_workspace() const;
+
+  /// Evaluates the FIS. `inputs.size()` must equal the number of FIS inputs and
+  /// `outputs.size()` the number of outputs (checked; a mismatch throws std::invalid_argument).
+  /// Returns the worst Status over the outputs; Workspace::statuses() has each.
+  Status evaluate(std::span<const double> inputs, std::span<double> outputs, Workspace& ws) const;
+
+  /// The sample points of a Mamdani output in sampled mode (MATLAB's linspace).
+  std::span<const double> sample_points(std::size_t output) const noexcept;
+
+  /// The aggregated membership of a Mamdani output at y, from the rule strengths of the last
+  /// evaluate() with `ws` (Octave's definition: aggregation over every rule's implied set).
+  double aggregated_membership(const Workspace& ws, std::size_t output, double y) const noexcept;
+
+  /// Exact mode, after evaluate(): the aggregated set of a piecewise-linear Mamdani output as
+  /// linear pieces (empty for other outputs).
+  std::span<const Piece> aggregated_pieces(const Workspace& ws) const noexcept {
+    return ws.pieces_;
+  }
+
+  /// True when exact mode integrates this output analytically (piecewise linear).
+  bool exact_is_analytic(std::size_t output) const noexcept { return outputs_[output].analytic; }
+
+ private:
+  struct Slot {  // a distinct consequent clause (term, NOT, hedge) of one output
+    int term;
+    bool negated;
+    int hedge_code;
+  };
+  struct OutputPlan {
+    std::vector<Slot> slots;
+    std::vector<int> rule_slot;  // per rule: slot index, or -1 when the rule skips this output
+    std::vector<double> table;   // sampled mode: slots x points, hedge and NOT applied
+    std::vector<double> x;       // sampled mode: the points
+    bool analytic = false;       // exact mode: piecewise-linear path
+    std::vector<double> smooth_breaks;  // exact quadrature: where the integrand may bend
+  };
+
+  double slot_membership(const OutputPlan& plan, int slot, std::size_t output,
+                         double y) const noexcept;
+  void firing_strengths(std::span<const double> x, Workspace& ws) const noexcept;
+  double mamdani_sampled(std::size_t j, Workspace& ws, Status& st) const noexcept;
+  double mamdani_exact(std::size_t j, Workspace& ws, Status& st) const;
+  double exact_analytic(std::size_t j, Workspace& ws, Status& st) const;
+  double exact_quadrature(std::size_t j, Workspace& ws, Status& st) const;
+  double sugeno(std::size_t j, std::span<const double> x, const Workspace& ws,
+                Status& st) const noexcept;
+  bool folds() const noexcept;  // max aggregation with min/prod implication
+
+  Fis fis_;
+  EvalOptions options_;
+  std::vector<std::size_t> term_offset_;  // per input: offset into Workspace::input_mu_
+  std::size_t total_terms_ = 0;
+  std::vector<OutputPlan> outputs_;
+  std::size_t max_sets_ = 0;
+};
+
+}  // namespace ridelab::fuzzy

@@ -1,0 +1,315 @@
+// Exact (continuous) defuzzification of Mamdani outputs: DefuzzMode::exact.
+#include <algorithm>
+#include <boost/math/quadrature/gauss_kronrod.hpp>
+#include <boost/math/tools/roots.hpp>
+#include <cmath>
+#include <limits>
+
+#include "ridelab/fuzzy/engine.hpp"
+
+namespace ridelab::fuzzy {
+namespace {
+
+// Value at y of the piecewise-linear function through `k[0..n)`, constant outside.
+// Evaluated on the segment that contains `probe`, so that a jump (two knots with the same x)
+// is resolved the way the caller asks: the line valid around `probe`.
+double pl_value(const Knot* k, std::size_t n, double y, double probe) noexcept {
+  if (probe <= k[0].x) return k[0].y;
+  if (probe >= k[n - 1].x) return k[n - 1].y;
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    if (probe >= k[i].x && probe <= k[i + 1].x && k[i + 1].x > k[i].x)
+      return k[i].y + (k[i + 1].y - k[i].y) * (y - k[i].x) / (k[i + 1].x - k[i].x);
+  }
+  return k[n - 1].y;
+}
+
+struct Integrals {
+  double area = 0.0;
+  double moment = 0.0;
+};
+
+void add_piece(const Piece& p, Integrals& in) noexcept {
+  const double len = p.b - p.a;
+  in.area += 0.5 * (p.ya + p.yb) * len;
+  in.moment += len * (p.a * (2 * p.ya + p.yb) + p.b * (p.ya + 2 * p.yb)) / 6.0;
+}
+
+// Within a linear piece, the t in [0, len] where the area from a reaches r.
+double solve_in_piece(const Piece& p, double r) noexcept {
+  const double len = p.b - p.a;
+  const double s = (p.yb - p.ya) / len;
+  const double disc = std::max(0.0, p.ya * p.ya + 2 * s * r);
+  const double denom = p.ya + std::sqrt(disc);
+  if (denom <= 0) return p.a;
+  return p.a + std::clamp(2 * r / denom, 0.0, len);
+}
+
+}  // namespace
+
+double Engine::mamdani_exact(std::size_t j, Workspace& ws, Status& st) const {
+  ws.pieces_.clear();
+  return outputs_[j].analytic ? exact_analytic(j, ws, st) : exact_quadrature(j, ws, st);
+}
+
+double Engine::exact_analytic(std::size_t j, Workspace& ws, Status& st) const {
+  const auto& plan = outputs_[j];
+  const auto& var = fis_.outputs()[j];
+  const double lo = var.min, hi = var.max;
+  const Op agg = fis_.aggregation();
+  const bool clip = fis_.implication() == Op::min;
+
+  auto& sets = ws.sets_;
+  sets.clear();
+  if (agg == Op::max) {  // fold the rules onto their consequent slots (exact for max)
+    std::fill(ws.slot_w_.begin(), ws.slot_w_.begin() + plan.slots.size(), 0.0);
+    for (std::size_t r = 0; r < plan.rule_slot.size(); ++r) {
+      const int s = plan.rule_slot[r];
+      if (s >= 0) ws.slot_w_[s] = std::max(ws.slot_w_[s], ws.strengths_[r]);
+    }
+    for (std::size_t s = 0; s < plan.slots.size(); ++s)
+      if (ws.slot_w_[s] > 0) sets.emplace_back(static_cast<int>(s), ws.slot_w_[s]);
+  } else {
+    for (std::size_t r = 0; r < plan.rule_slot.size(); ++r)
+      if (plan.rule_slot[r] >= 0 && ws.strengths_[r] > 0)
+        sets.emplace_back(plan.rule_slot[r], ws.strengths_[r]);
+  }
+  if (sets.empty()) {
+    st = Status::no_rule_fired;
+    return (lo + hi) / 2;
+  }
+
+  // Knots of every contributing set: between consecutive breaks every set is linear.
+  Knot knots[64][4];
+  std::size_t nk[64];
+  const bool use_stack = sets.size() <= 64;
+  auto knots_of = [&](std::size_t s, Knot* k) {
+    const Slot& sl = plan.slots[static_cast<std::size_t>(sets[s].first)];
+    const Term& t = var.terms[static_cast<std::size_t>(sl.term)];
+    const std::size_t n = piecewise_linear_knots(t.shape, t.params, k);
+    if (sl.negated)
+      for (std::size_t i = 0; i < n; ++i) k[i].y = 1.0 - k[i].y;
+    return n;
+  };
+  auto& br = ws.breaks_;
+  br.clear();
+  br.push_back(lo);
+  br.push_back(hi);
+  for (std::size_t s = 0; s < sets.size(); ++s) {
+    Knot tmp[4];
+    Knot* k = use_stack ? knots[s] : tmp;
+    const std::size_t n = knots_of(s, k);
+    if (use_stack) nk[s] = n;
+    for (std::size_t i = 0; i < n; ++i)
+      if (k[i].x > lo && k[i].x < hi) br.push_back(k[i].x);
+  }
+  std::sort(br.begin(), br.end());
+  br.erase(std::unique(br.begin(), br.end()), br.end());
+
+  auto& la = ws.line_a_;
+  auto& lb = ws.line_b_;
+  auto& cuts = ws.cuts_;
+  Integrals tot;
+  for (std::size_t iv = 0; iv + 1 < br.size(); ++iv) {
+    const double p = br[iv], q = br[iv + 1];
+    if (!(q > p)) continue;
+    const double m = 0.5 * (p + q);
+    la.clear();
+    lb.clear();
+    for (std::size_t s = 0; s < sets.size(); ++s) {
+      Knot tmp[4];
+      const Knot* k = knots[s];
+      std::size_t n = 0;
+      if (use_stack) {
+        n = nk[s];
+      } else {
+        n = knots_of(s, tmp);
+        k = tmp;
+      }
+      double vp = pl_value(k, n, p, m), vq = pl_value(k, n, q, m);
+      const double w = sets[s].second;
+      if (!clip) {
+        vp *= w;
+        vq *= w;
+      }
+      la.push_back(vp);
+      lb.push_back(vq);
+    }
+    // Where the aggregate may change its linear formula: clip points and crossings.
+    cuts.clear();
+    cuts.push_back(p);
+    cuts.push_back(q);
+    const double len = q - p;
+    auto cross = [&](double a0, double b0, double a1, double b1) {
+      const double d0 = a0 - a1, d1 = b0 - b1;
+      if ((d0 < 0 && d1 > 0) || (d0 > 0 && d1 < 0)) cuts.push_back(p + len * d0 / (d0 - d1));
+    };
+    const std::size_t k = sets.size();
+    for (std::size_t s = 0; s < k; ++s) {
+      if (la[s] == 0 && lb[s] == 0) continue;
+      const double ws_ = sets[s].second;
+      if (clip) cross(la[s], lb[s], ws_, ws_);
+      if (agg != Op::max) continue;
+      for (std::size_t t = s + 1; t < k; ++t) {
+        if (la[t] == 0 && lb[t] == 0) continue;
+        const double wt = sets[t].second;
+        cross(la[s], lb[s], la[t], lb[t]);
+        if (clip) {
+          cross(la[s], lb[s], wt, wt);
+          cross(ws_, ws_, la[t], lb[t]);
+        }
+      }
+    }
+    std::sort(cuts.begin(), cuts.end());
+    auto value_at = [&](double y) {
+      const double u = (y - p) / len;
+      double acc = 0.0;
+      for (std::size_t s = 0; s < k; ++s) {
+        double v = la[s] + (lb[s] - la[s]) * u;
+        if (clip) v = std::min(v, sets[s].second);
+        acc = agg == Op::max ? std::max(acc, v) : acc + v;
+      }
+      return acc;
+    };
+    for (std::size_t c = 0; c + 1 < cuts.size(); ++c) {
+      const double a = cuts[c], b = cuts[c + 1];
+      if (!(b > a)) continue;
+      double fa = value_at(a), fb = value_at(b);
+      if (agg == Op::bounded_sum && ((fa - 1) * (fb - 1) < 0)) {
+        const double y1 = a + (b - a) * (1 - fa) / (fb - fa);
+        Piece p1{a, y1, std::min(fa, 1.0), 1.0}, p2{y1, b, 1.0, std::min(fb, 1.0)};
+        add_piece(p1, tot);
+        add_piece(p2, tot);
+        ws.pieces_.push_back(p1);
+        ws.pieces_.push_back(p2);
+        continue;
+      }
+      if (agg == Op::bounded_sum) {
+        fa = std::min(fa, 1.0);
+        fb = std::min(fb, 1.0);
+      }
+      const Piece pc{a, b, fa, fb};
+      add_piece(pc, tot);
+      ws.pieces_.push_back(pc);
+    }
+  }
+
+  if (!(tot.area > 0)) {
+    st = Status::no_rule_fired;
+    return (lo + hi) / 2;
+  }
+  const auto& pieces = ws.pieces_;
+  switch (fis_.defuzz()) {
+    case Defuzz::centroid:
+      return tot.moment / tot.area;
+    case Defuzz::bisector: {
+      const double half = tot.area / 2;
+      double acc = 0.0;
+      for (const Piece& pc : pieces) {
+        const double a = 0.5 * (pc.ya + pc.yb) * (pc.b - pc.a);
+        if (acc + a >= half && a > 0) return solve_in_piece(pc, half - acc);
+        acc += a;
+      }
+      return hi;
+    }
+    case Defuzz::mom:
+    case Defuzz::som:
+    case Defuzz::lom: {
+      double top = 0.0;
+      for (const Piece& pc : pieces) top = std::max({top, pc.ya, pc.yb});
+      const double tol = top * 1e-12;
+      double len_sum = 0.0, mid_sum = 0.0, pt_sum = 0.0, pt_count = 0.0;
+      double last_pt = -std::numeric_limits<double>::infinity();
+      double best = 0.0;
+      bool have = false;
+      const bool som = fis_.defuzz() == Defuzz::som;
+      auto consider = [&](double y) {
+        const bool better = !have || (som ? std::fabs(y) < std::fabs(best)
+                                          : std::fabs(y) > std::fabs(best));
+        if (better) best = y;
+        have = true;
+      };
+      for (const Piece& pc : pieces) {
+        const bool at_a = pc.ya >= top - tol, at_b = pc.yb >= top - tol;
+        if (at_a && at_b) {
+          len_sum += pc.b - pc.a;
+          mid_sum += 0.5 * (pc.a + pc.b) * (pc.b - pc.a);
+          if (pc.a <= 0 && pc.b >= 0) consider(0.0);
+          consider(pc.a);
+          consider(pc.b);
+        } else {
+          for (const double y : {at_a ? pc.a : NAN, at_b ? pc.b : NAN}) {
+            if (std::isnan(y)) continue;
+            consider(y);
+            if (y > last_pt) {
+              pt_sum += y;
+              pt_count += 1;
+              last_pt = y;
+            }
+          }
+        }
+      }
+      if (fis_.defuzz() == Defuzz::mom) return len_sum > 0 ? mid_sum / len_sum : pt_sum / pt_count;
+      return best;
+    }
+    default:
+      return std::numeric_limits<double>::quiet_NaN();
+  }
+}
+
+double Engine::exact_quadrature(std::size_t j, Workspace& ws, Status& st) const {
+  using Quad = boost::math::quadrature::gauss_kronrod<double, 31>;
+  constexpr unsigned kDepth = 40;
+  constexpr double kTol = 1e-13;
+  const auto& plan = outputs_[j];
+  const auto& var = fis_.outputs()[j];
+  const double lo = var.min, hi = var.max;
+  bool any = false;
+  for (std::size_t r = 0; r < plan.rule_slot.size(); ++r)
+    any = any || (plan.rule_slot[r] >= 0 && ws.strengths_[r] != 0);
+  if (!any) {
+    st = Status::no_rule_fired;
+    return (lo + hi) / 2;
+  }
+  auto& br = ws.breaks_;
+  br.clear();
+  br.push_back(lo);
+  for (double b : plan.smooth_breaks)
+    if (b > lo && b < hi) br.push_back(b);
+  br.push_back(hi);
+  auto mu = [&](double y) { return aggregated_membership(ws, j, y); };
+  auto& areas = ws.cuts_;
+  areas.clear();
+  double area = 0.0, moment = 0.0;
+  for (std::size_t i = 0; i + 1 < br.size(); ++i) {
+    const double a = Quad::integrate(mu, br[i], br[i + 1], kDepth, kTol);
+    areas.push_back(a);
+    area += a;
+    if (fis_.defuzz() == Defuzz::centroid)
+      moment += Quad::integrate([&](double y) { return y * mu(y); }, br[i], br[i + 1], kDepth,
+                                kTol);
+  }
+  if (!(area > 0)) {
+    st = Status::no_rule_fired;
+    return (lo + hi) / 2;
+  }
+  if (fis_.defuzz() == Defuzz::centroid) return moment / area;
+  // bisector: locate the interval, then solve int_a^y mu = rest by a bracketing root finder.
+  const double half = area / 2;
+  double acc = 0.0;
+  for (std::size_t i = 0; i + 1 < br.size(); ++i) {
+    if (acc + areas[i] >= half && areas[i] > 0) {
+      const double a = br[i], rest = half - acc;
+      auto g = [&](double y) { return Quad::integrate(mu, a, y, kDepth, kTol) - rest; };
+      std::uintmax_t iters = 200;
+      const auto r = boost::math::tools::toms748_solve(
+          g, a, br[i + 1], -rest, areas[i] - rest,
+          [](double u, double v) { return std::fabs(u - v) <= 1e-15 * std::max(1.0, std::fabs(u)); },
+          iters);
+      return 0.5 * (r.first + r.second);
+    }
+    acc += areas[i];
+  }
+  return hi;
+}
+
+}  // namespace ridelab::fuzzy

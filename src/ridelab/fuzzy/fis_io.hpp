@@ -1,0 +1,32 @@
+#pragma once
+// Reading and writing MATLAB .fis files (the Fuzzy Logic Toolbox text format, version 2.0),
+// tolerant of what real files contain: spaces around '=' and ':', CRLF line ends, comment lines
+// starting with '%' or '#', blank lines, sections and keys in any order, names with spaces,
+// Octave's hedges in rule indices.
+#include <string>
+#include <string_view>
+
+#include "ridelab/fuzzy/fis.hpp"
+
+namespace ridelab::fuzzy {
+
+/// Files larger than this are rejected before parsing.
+inline constexpr std::size_t kMaxFisFileBytes = 64u << 20;
+
+/// Parses .fis text. `source` names it in error messages. Throws FisError with the line.
+Fis parse_fis(std::string_view text, const std::string& source = "<fis>");
+
+/// Reads and parses a .fis file. Throws FisError naming the file and line.
+Fis read_fis_file(const std::string& path);
+
+/// The .fis text of a FIS; parse_fis(write_fis(f)) == f.
+std::string write_fis(const Fis& fis);
+
+/// Writes a .fis file atomically (temporary file in the same folder, then rename).
+/// Throws std::runtime_error on I/O failure.
+void write_fis_file(const Fis& fis, const std::string& path);
+
+/// Shortest decimal text that reads back as the same double ("0.1", "-5000", "1e-07").
+std::string format_number(double v);
+
+}  // namespace ridelab::fuzzy

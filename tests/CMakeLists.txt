@@ -1,0 +1,19 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(ridelab_tests
+  fuzzy/term_test.cpp
+  fuzzy/operators_test.cpp
+  fuzzy/fis_io_test.cpp
+  fuzzy/engine_test.cpp
+  fuzzy/exact_test.cpp
+  fuzzy/golden_test.cpp
+  fuzzy/bad_input_test.cpp
+  cli/cli_test.cpp)
+target_link_libraries(ridelab_tests PRIVATE ridelab::fuzzy GTest::gtest GTest::gtest_main
+                      ridelab_warnings)
+target_compile_definitions(ridelab_tests PRIVATE
+  RIDELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  RIDELAB_BINARY="$<TARGET_FILE:ridelab>")
+add_dependencies(ridelab_tests ridelab)
+gtest_discover_tests(ridelab_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
