@@ -12,6 +12,7 @@ add_executable(ridelab_tests
   cli/cli_test.cpp)
 target_link_libraries(ridelab_tests PRIVATE ridelab::fuzzy GTest::gtest GTest::gtest_main
                       ridelab_warnings)
+target_include_directories(ridelab_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(ridelab_tests PRIVATE
   RIDELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   RIDELAB_BINARY="$<TARGET_FILE:ridelab>")

@@ -139,8 +139,8 @@ void add_fis_commands(CLI::App& app, std::function<int()>& run) {
   eval->callback([&run, eval_args] { run = [eval_args] { return run_eval(*eval_args); }; });
 
   auto show_path = std::make_shared<std::string>();
-  CLI::App* show = fis->add_subcommand(
-      "show", "Print a FIS: variables, terms and the rules in words");
+  CLI::App* show =
+      fis->add_subcommand("show", "Print a FIS: variables, terms and the rules in words");
   show->add_option("fis", *show_path, "The .fis file")->required();
   show->callback([&run, show_path] {
     run = [show_path] {

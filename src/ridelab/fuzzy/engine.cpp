@@ -40,17 +40,27 @@ inline double apply_clause(double mu, bool negated, int hedge_code) noexcept {
   return negated ? 1.0 - mu : mu;
 }
 
+// The same on a sampled output set. Octave's element-wise power computes x.^3 as x*x*x (and
+// x.^2 as x*x, which pow gives too); the last bit matters to mom/som/lom, which test equality.
+inline double apply_clause_sampled(double mu, bool negated, int hedge_code) noexcept {
+  if (hedge_code == 30) return negated ? 1.0 - mu * mu * mu : mu * mu * mu;
+  return apply_clause(mu, negated, hedge_code);
+}
+
 // MATLAB's linspace: d1 + (i*(d2-d1))/n1, with both ends exact.
 std::vector<double> linspace(double lo, double hi, std::size_t n) {
   std::vector<double> x(n);
   const double n1 = static_cast<double>(n - 1);
-  for (std::size_t i = 0; i < n; ++i) x[i] = lo + (static_cast<double>(i) * (hi - lo)) / n1;
+  for (std::size_t i = 0; i < n; ++i)
+    x[i] = lo + (static_cast<double>(i) * (hi - lo)) / n1;
   x.front() = lo;
   x.back() = hi;
   return x;
 }
 
-bool smooth_needs_root(Shape s) { return !is_piecewise_linear(s); }
+bool smooth_needs_root(Shape s) {
+  return !is_piecewise_linear(s);
+}
 
 // Points where a smooth term may change curvature sharply: quadrature splits there.
 void smooth_breakpoints(const Term& t, std::vector<double>& out) {
@@ -82,7 +92,8 @@ void smooth_breakpoints(const Term& t, std::vector<double>& out) {
     default: {
       Knot k[4];
       const std::size_t n = piecewise_linear_knots(t.shape, t.params, k);
-      for (std::size_t i = 0; i < n; ++i) out.push_back(k[i].x);
+      for (std::size_t i = 0; i < n; ++i)
+        out.push_back(k[i].x);
     }
   }
 }
@@ -137,7 +148,7 @@ Engine::Engine(Fis fis, EvalOptions options) : fis_(std::move(fis)), options_(op
         const Term& t = var.terms[sl.term];
         for (std::size_t i = 0; i < n; ++i)
           plan.table[s * n + i] =
-              apply_clause(membership(t, plan.x[i]), sl.negated, sl.hedge_code);
+              apply_clause_sampled(membership(t, plan.x[i]), sl.negated, sl.hedge_code);
       }
     } else {
       bool analytic = pl_ops;
@@ -170,19 +181,19 @@ Workspace Engine::make_workspace() const {
   ws.status_.resize(fis_.outputs().size());
   ws.input_mu_.resize(total_terms_);
   std::size_t slots = 0;
-  for (const auto& p : outputs_) slots = std::max(slots, p.slots.size());
+  for (const auto& p : outputs_)
+    slots = std::max(slots, p.slots.size());
   ws.slot_w_.resize(slots);
   if (fis_.type() == FisType::mamdani && options_.mode == DefuzzMode::sampled) {
     ws.points_ = options_.points;
     ws.samples_.resize(options_.points * outputs_.size());
   }
   if (options_.mode == DefuzzMode::exact) {
-    // Upper bounds, so that evaluate() never reallocates: 4 knots per set plus the ends;
-    // crossings within an interval: every pair of 2 lines per set, plus clip points.
-    ws.breaks_.reserve(4 * max_sets_ + 2);
-    const std::size_t lines = 2 * max_sets_;
-    ws.cuts_.reserve(lines * lines + lines + 4);
-    ws.pieces_.reserve((4 * max_sets_ + 2) * (lines * lines + lines + 4));
+    // Typical sizes, so that evaluate() rarely grows them; vectors keep their capacity, so
+    // after the first evaluations of a run there is no allocation at all.
+    ws.breaks_.reserve(4 * max_sets_ + 2 + 64);
+    ws.cuts_.reserve(16 * max_sets_ + 256);
+    ws.pieces_.reserve(16 * max_sets_ + 256);
     ws.sets_.reserve(max_sets_);
     ws.line_a_.reserve(max_sets_);
     ws.line_b_.reserve(max_sets_);
@@ -200,7 +211,8 @@ void Engine::firing_strengths(std::span<const double> x, Workspace& ws) const no
   for (std::size_t i = 0; i < in.size(); ++i) {
     const auto& terms = in[i].terms;
     double* mu = ws.input_mu_.data() + term_offset_[i];
-    for (std::size_t t = 0; t < terms.size(); ++t) mu[t] = membership(terms[t], x[i]);
+    for (std::size_t t = 0; t < terms.size(); ++t)
+      mu[t] = membership(terms[t], x[i]);
   }
   const auto& rules = fis_.rules();
   for (std::size_t r = 0; r < rules.size(); ++r) {
@@ -265,8 +277,7 @@ double Engine::slot_membership(const OutputPlan& plan, int slot, std::size_t out
   return apply_clause(membership(t, y), sl.negated, sl.hedge_code);
 }
 
-double Engine::aggregated_membership(const Workspace& ws, std::size_t j,
-                                     double y) const noexcept {
+double Engine::aggregated_membership(const Workspace& ws, std::size_t j, double y) const noexcept {
   if (fis_.type() != FisType::mamdani || j >= outputs_.size()) return 0.0;
   const auto& plan = outputs_[j];
   const Op agg = fis_.aggregation();
@@ -301,9 +312,11 @@ double Engine::mamdani_sampled(std::size_t j, Workspace& ws, Status& st) const n
       if (w == 0) continue;
       const double* row = plan.table.data() + s * n;
       if (imp == Op::min) {
-        for (std::size_t i = 0; i < n; ++i) mu[i] = std::max(mu[i], std::min(w, row[i]));
+        for (std::size_t i = 0; i < n; ++i)
+          mu[i] = std::max(mu[i], std::min(w, row[i]));
       } else {
-        for (std::size_t i = 0; i < n; ++i) mu[i] = std::max(mu[i], w * row[i]);
+        for (std::size_t i = 0; i < n; ++i)
+          mu[i] = std::max(mu[i], w * row[i]);
       }
     }
   } else {
@@ -323,7 +336,8 @@ double Engine::mamdani_sampled(std::size_t j, Workspace& ws, Status& st) const n
   }
   const double* x = plan.x.data();
   double total = 0.0;
-  for (std::size_t i = 0; i < n; ++i) total += mu[i];
+  for (std::size_t i = 0; i < n; ++i)
+    total += mu[i];
   const auto& var = fis_.outputs()[j];
   if (total == 0) {
     st = Status::no_rule_fired;
@@ -332,7 +346,8 @@ double Engine::mamdani_sampled(std::size_t j, Workspace& ws, Status& st) const n
   switch (fis_.defuzz()) {
     case Defuzz::centroid: {
       double m = 0.0;
-      for (std::size_t i = 0; i < n; ++i) m += mu[i] * x[i];
+      for (std::size_t i = 0; i < n; ++i)
+        m += mu[i] * x[i];
       return m / total;
     }
     case Defuzz::bisector: {  // MATLAB defuzz.m: first point where the running sum reaches half
@@ -355,9 +370,9 @@ double Engine::mamdani_sampled(std::size_t j, Workspace& ws, Status& st) const n
         sum += x[i];
         count += 1;
         // MATLAB: som = the maximiser smallest in absolute value, lom = largest; first wins.
-        const bool better = !have || (fis_.defuzz() == Defuzz::som
-                                          ? std::fabs(x[i]) < std::fabs(best)
-                                          : std::fabs(x[i]) > std::fabs(best));
+        const bool better =
+            !have || (fis_.defuzz() == Defuzz::som ? std::fabs(x[i]) < std::fabs(best)
+                                                   : std::fabs(x[i]) > std::fabs(best));
         if (better) best = x[i];
         have = true;
       }

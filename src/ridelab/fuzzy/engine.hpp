@@ -82,16 +82,16 @@ class Workspace {
   std::vector<double> inputs_;
   std::vector<double> strengths_;
   std::vector<Status> status_;
-  std::vector<double> input_mu_;   // membership of every input term, flattened
-  std::vector<double> slot_w_;     // folded strength per consequent slot (max aggregation)
-  std::vector<double> samples_;    // sampled aggregated sets, `points` per Mamdani output
+  std::vector<double> input_mu_;  // membership of every input term, flattened
+  std::vector<double> slot_w_;    // folded strength per consequent slot (max aggregation)
+  std::vector<double> samples_;   // sampled aggregated sets, `points` per Mamdani output
   std::size_t points_ = 0;
   // exact-mode scratch, sized once
   std::vector<double> breaks_;
   std::vector<double> cuts_;
   std::vector<Piece> pieces_;
   std::vector<std::pair<int, double>> sets_;  // (slot, strength) contributing to one output
-  std::vector<double> line_a_, line_b_;        // per set: line on the current interval
+  std::vector<double> line_a_, line_b_;       // per set: line on the current interval
 };
 
 class Engine {

@@ -21,8 +21,7 @@ class FisError : public std::runtime_error {
   std::size_t line() const noexcept { return line_; }
 
  private:
-  static std::string format(const std::string& message, const std::string& file,
-                            std::size_t line) {
+  static std::string format(const std::string& message, const std::string& file, std::size_t line) {
     std::string s;
     if (!file.empty()) s += file + ":";
     if (line > 0) s += std::to_string(line) + ":";

@@ -87,7 +87,8 @@ double Engine::exact_analytic(std::size_t j, Workspace& ws, Status& st) const {
     const Term& t = var.terms[static_cast<std::size_t>(sl.term)];
     const std::size_t n = piecewise_linear_knots(t.shape, t.params, k);
     if (sl.negated)
-      for (std::size_t i = 0; i < n; ++i) k[i].y = 1.0 - k[i].y;
+      for (std::size_t i = 0; i < n; ++i)
+        k[i].y = 1.0 - k[i].y;
     return n;
   };
   auto& br = ws.breaks_;
@@ -215,7 +216,8 @@ double Engine::exact_analytic(std::size_t j, Workspace& ws, Status& st) const {
     case Defuzz::som:
     case Defuzz::lom: {
       double top = 0.0;
-      for (const Piece& pc : pieces) top = std::max({top, pc.ya, pc.yb});
+      for (const Piece& pc : pieces)
+        top = std::max({top, pc.ya, pc.yb});
       const double tol = top * 1e-12;
       double len_sum = 0.0, mid_sum = 0.0, pt_sum = 0.0, pt_count = 0.0;
       double last_pt = -std::numeric_limits<double>::infinity();
@@ -223,8 +225,8 @@ double Engine::exact_analytic(std::size_t j, Workspace& ws, Status& st) const {
       bool have = false;
       const bool som = fis_.defuzz() == Defuzz::som;
       auto consider = [&](double y) {
-        const bool better = !have || (som ? std::fabs(y) < std::fabs(best)
-                                          : std::fabs(y) > std::fabs(best));
+        const bool better =
+            !have || (som ? std::fabs(y) < std::fabs(best) : std::fabs(y) > std::fabs(best));
         if (better) best = y;
         have = true;
       };
@@ -256,10 +258,16 @@ double Engine::exact_analytic(std::size_t j, Workspace& ws, Status& st) const {
   }
 }
 
+// Smooth output sets, hedges and Octave's operators: the aggregated set is integrated by adaptive
+// Gauss-Kronrod quadrature (Boost.Math) on pieces where it is smooth. The kinks (where a clip
+// starts or stops, where another rule takes over the maximum) are located first: the "branch
+// signature" of the set is sampled on a grid and each change is bisected to 1e-15 of its cell.
+// Quadrature then meets its tolerance quickly on every piece, and the cost stays bounded.
 double Engine::exact_quadrature(std::size_t j, Workspace& ws, Status& st) const {
   using Quad = boost::math::quadrature::gauss_kronrod<double, 31>;
-  constexpr unsigned kDepth = 40;
-  constexpr double kTol = 1e-13;
+  constexpr unsigned kDepth = 14;
+  constexpr double kTol = 1e-11;
+  constexpr int kGrid = 64;
   const auto& plan = outputs_[j];
   const auto& var = fis_.outputs()[j];
   const double lo = var.min, hi = var.max;
@@ -270,46 +278,108 @@ double Engine::exact_quadrature(std::size_t j, Workspace& ws, Status& st) const 
     st = Status::no_rule_fired;
     return (lo + hi) / 2;
   }
+  const Op imp = fis_.implication();
+  const bool max_agg = fis_.aggregation() == Op::max;
+  const bool drastic = imp == Op::drastic_product || fis_.aggregation() == Op::drastic_sum;
+  // Which branch of its definition the aggregated set follows at y (hashed).
+  auto signature = [&](double y) {
+    std::uint64_t h = 1469598103934665603ull;
+    double best = -1;
+    std::uint64_t arg = 0;
+    for (std::size_t r = 0; r < plan.rule_slot.size(); ++r) {
+      const double w = ws.strengths_[r];
+      const int s = plan.rule_slot[r];
+      if (w == 0 || s < 0) continue;
+      const double mu = slot_membership(plan, s, j, y);
+      std::uint64_t bits = 0;
+      if (imp == Op::min) bits |= mu >= w ? 1u : 0u;
+      if (drastic) bits |= (mu == 1 ? 2u : 0u) | (mu == 0 ? 4u : 0u);
+      if (max_agg) {
+        const double v = apply(imp, w, mu);
+        if (v > best) {
+          best = v;
+          arg = r;
+        }
+      }
+      h = (h ^ bits) * 1099511628211ull;
+    }
+    return (h ^ arg) * 1099511628211ull;
+  };
   auto& br = ws.breaks_;
   br.clear();
   br.push_back(lo);
   for (double b : plan.smooth_breaks)
     if (b > lo && b < hi) br.push_back(b);
   br.push_back(hi);
-  auto mu = [&](double y) { return aggregated_membership(ws, j, y); };
-  auto& areas = ws.cuts_;
-  areas.clear();
-  double area = 0.0, moment = 0.0;
+  auto& edges = ws.cuts_;  // piece edges: breakpoints plus located kinks
+  edges.clear();
+  edges.push_back(lo);
   for (std::size_t i = 0; i + 1 < br.size(); ++i) {
-    const double a = Quad::integrate(mu, br[i], br[i + 1], kDepth, kTol);
-    areas.push_back(a);
-    area += a;
+    const double a = br[i], b = br[i + 1];
+    double y0 = a;
+    std::uint64_t s0 = signature(a + (b - a) * 1e-12);
+    for (int g = 1; g <= kGrid; ++g) {
+      const double y1 = g == kGrid ? b : a + (b - a) * g / kGrid;
+      const std::uint64_t s1 = signature(g == kGrid ? b - (b - a) * 1e-12 : y1);
+      if (s1 != s0) {
+        double l = y0, r = y1;
+        for (int it = 0; it < 60 && r - l > 1e-15 * std::max(1.0, std::fabs(l)); ++it) {
+          const double m = 0.5 * (l + r);
+          (signature(m) == s0 ? l : r) = m;
+        }
+        edges.push_back(0.5 * (l + r));
+      }
+      y0 = y1;
+      s0 = s1;
+    }
+    edges.push_back(b);
+  }
+  auto mu = [&](double y) { return aggregated_membership(ws, j, y); };
+  auto& pieces = ws.pieces_;  // here: (a, b, area, moment) of each smooth piece
+  pieces.clear();
+  double area = 0.0, moment = 0.0;
+  for (std::size_t i = 0; i + 1 < edges.size(); ++i) {
+    const double a = edges[i], b = edges[i + 1];
+    if (!(b > a)) continue;
+    const double pa = Quad::integrate(mu, a, b, kDepth, kTol);
+    double pm = 0.0;
+    // The moment about lo: a non-negative integrand, so that the relative tolerance stays
+    // meaningful where y * mu(y) would integrate to about zero.
     if (fis_.defuzz() == Defuzz::centroid)
-      moment += Quad::integrate([&](double y) { return y * mu(y); }, br[i], br[i + 1], kDepth,
-                                kTol);
+      pm = Quad::integrate([&](double y) { return (y - lo) * mu(y); }, a, b, kDepth, kTol);
+    pieces.push_back(Piece{a, b, pa, pm});
+    area += pa;
+    moment += pm;
   }
   if (!(area > 0)) {
+    pieces.clear();
     st = Status::no_rule_fired;
     return (lo + hi) / 2;
   }
-  if (fis_.defuzz() == Defuzz::centroid) return moment / area;
-  // bisector: locate the interval, then solve int_a^y mu = rest by a bracketing root finder.
-  const double half = area / 2;
-  double acc = 0.0;
-  for (std::size_t i = 0; i + 1 < br.size(); ++i) {
-    if (acc + areas[i] >= half && areas[i] > 0) {
-      const double a = br[i], rest = half - acc;
-      auto g = [&](double y) { return Quad::integrate(mu, a, y, kDepth, kTol) - rest; };
-      std::uintmax_t iters = 200;
-      const auto r = boost::math::tools::toms748_solve(
-          g, a, br[i + 1], -rest, areas[i] - rest,
-          [](double u, double v) { return std::fabs(u - v) <= 1e-15 * std::max(1.0, std::fabs(u)); },
-          iters);
-      return 0.5 * (r.first + r.second);
+  const double result = [&] {
+    if (fis_.defuzz() == Defuzz::centroid) return lo + moment / area;
+    // bisector: locate the piece, then solve int_a^y mu = rest with a bracketing root finder
+    const double half = area / 2;
+    double acc = 0.0;
+    for (const Piece& pc : pieces) {
+      if (acc + pc.ya >= half && pc.ya > 0) {
+        const double a = pc.a, rest = half - acc;
+        auto g = [&](double y) { return Quad::integrate(mu, a, y, kDepth, kTol) - rest; };
+        std::uintmax_t iters = 100;
+        const auto r = boost::math::tools::toms748_solve(
+            g, a, pc.b, -rest, pc.ya - rest,
+            [](double u, double v) {
+              return std::fabs(u - v) <= 1e-14 * std::max(1.0, std::fabs(u));
+            },
+            iters);
+        return 0.5 * (r.first + r.second);
+      }
+      acc += pc.ya;
     }
-    acc += areas[i];
-  }
-  return hi;
+    return hi;
+  }();
+  pieces.clear();  // aggregated_pieces() is for the piecewise-linear path only
+  return result;
 }
 
 }  // namespace ridelab::fuzzy

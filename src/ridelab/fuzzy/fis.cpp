@@ -7,7 +7,7 @@
 namespace ridelab::fuzzy {
 namespace {
 
-constexpr std::string_view kDefuzzNames[] = {"centroid", "bisector", "mom",   "som",
+constexpr std::string_view kDefuzzNames[] = {"centroid", "bisector", "mom",  "som",
                                              "lom",      "wtaver",   "wtsum"};
 
 std::string clause_context(const char* side, std::size_t rule_number, std::size_t column) {
@@ -32,7 +32,9 @@ std::optional<FisType> fis_type_from_string(std::string_view s) noexcept {
   return std::nullopt;
 }
 
-std::string_view to_string(Defuzz d) noexcept { return kDefuzzNames[static_cast<int>(d)]; }
+std::string_view to_string(Defuzz d) noexcept {
+  return kDefuzzNames[static_cast<int>(d)];
+}
 
 std::optional<Defuzz> defuzz_from_string(std::string_view s) noexcept {
   for (int i = 0; i < 7; ++i)
@@ -123,8 +125,8 @@ void validate_rule(const FisSpec& spec, const Rule& rule, std::size_t rule_numbe
     if (c.term >= static_cast<int>(v.terms.size()))
       throw FisError(clause_context(side, rule_number, col) + " ('" + v.name + "'): term " +
                      std::to_string(c.term + 1) + " does not exist (the variable has " +
-                     std::to_string(v.terms.size()) + " term" +
-                     (v.terms.size() == 1 ? "" : "s") + ")");
+                     std::to_string(v.terms.size()) + " term" + (v.terms.size() == 1 ? "" : "s") +
+                     ")");
     if (c.hedge_code < 0 || c.hedge_code > 99)
       throw FisError(clause_context(side, rule_number, col) + ": invalid hedge");
   };
@@ -164,7 +166,8 @@ Fis::Fis(FisSpec spec) : spec_(std::move(spec)) {
   for (std::size_t i = 0; i < s.outputs.size(); ++i)
     validate_variable(s.outputs[i], true, s.type, s.inputs.size(),
                       "output " + std::to_string(i + 1) + " ('" + s.outputs[i].name + "'): ");
-  for (std::size_t r = 0; r < s.rules.size(); ++r) validate_rule(s, s.rules[r], r + 1);
+  for (std::size_t r = 0; r < s.rules.size(); ++r)
+    validate_rule(s, s.rules[r], r + 1);
 }
 
 }  // namespace ridelab::fuzzy

@@ -36,9 +36,9 @@ struct Variable {
 /// and a fractional part is Octave's hedge: k.05 somewhat (mu^0.5), k.2 very (mu^2),
 /// k.3 extremely (mu^3), k.4 very very (mu^4), in general k.dd = mu^(dd/10).
 struct Clause {
-  int term = -1;           // 0-based term index; -1 = variable not used
-  bool negated = false;    // NOT: 1 - mu
-  int hedge_code = 0;      // dd of k.dd: 0 = no hedge; exponent = hedge_code / 10
+  int term = -1;         // 0-based term index; -1 = variable not used
+  bool negated = false;  // NOT: 1 - mu
+  int hedge_code = 0;    // dd of k.dd: 0 = no hedge; exponent = hedge_code / 10
   bool used() const noexcept { return term >= 0; }
   double hedge_exponent() const noexcept { return hedge_code / 10.0; }
 

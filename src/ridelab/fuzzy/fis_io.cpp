@@ -17,20 +17,24 @@ namespace ridelab::fuzzy {
 namespace {
 
 std::string_view trim(std::string_view s) {
-  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
-  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front())))
+    s.remove_prefix(1);
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back())))
+    s.remove_suffix(1);
   return s;
 }
 
 std::string lower(std::string_view s) {
   std::string r(s);
-  for (char& c : r) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  for (char& c : r)
+    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return r;
 }
 
 std::string shown(std::string_view s) {
   std::string r;
-  for (char c : s.substr(0, 40)) r += std::isprint(static_cast<unsigned char>(c)) ? c : '?';
+  for (char c : s.substr(0, 40))
+    r += std::isprint(static_cast<unsigned char>(c)) ? c : '?';
   if (s.size() > 40) r += "...";
   return r;
 }
@@ -87,10 +91,12 @@ class Parser {
     std::vector<double> out;
     std::size_t i = 0;
     while (i < s.size()) {
-      while (i < s.size() && (std::isspace(static_cast<unsigned char>(s[i])) || s[i] == ',')) ++i;
+      while (i < s.size() && (std::isspace(static_cast<unsigned char>(s[i])) || s[i] == ','))
+        ++i;
       if (i >= s.size()) break;
       std::size_t j = i;
-      while (j < s.size() && !std::isspace(static_cast<unsigned char>(s[j])) && s[j] != ',') ++j;
+      while (j < s.size() && !std::isspace(static_cast<unsigned char>(s[j])) && s[j] != ',')
+        ++j;
       const auto v = number(s.substr(i, j - i));
       if (!v) fail(line, what + ": '" + shown(s.substr(i, j - i)) + "' is not a number");
       if (out.size() >= 100000) fail(line, what + ": too many numbers");
@@ -170,14 +176,16 @@ class Parser {
     r.in = numbers(s.substr(0, comma), line, "rule inputs");
     r.out = numbers(s.substr(comma + 1, open - comma - 1), line, "rule outputs");
     const auto w = number(s.substr(open + 1, close - open - 1));
-    if (!w) fail(line, "rule weight: '" + shown(s.substr(open + 1, close - open - 1)) +
-                           "' is not a number");
+    if (!w)
+      fail(line,
+           "rule weight: '" + shown(s.substr(open + 1, close - open - 1)) + "' is not a number");
     r.weight = *w;
     if (!trim(s.substr(close + 1, colon - close - 1)).empty())
       fail(line, "rule: unexpected text between ')' and ':'");
     const auto c = number(s.substr(colon + 1));
-    if (!c) fail(line, "rule connection: expected 1 (AND) or 2 (OR), got '" +
-                           shown(trim(s.substr(colon + 1))) + "'");
+    if (!c)
+      fail(line, "rule connection: expected 1 (AND) or 2 (OR), got '" +
+                     shown(trim(s.substr(colon + 1))) + "'");
     r.connection = *c;
     return r;
   }
@@ -186,8 +194,8 @@ class Parser {
   std::string source_;
 };
 
-constexpr std::string_view kSystemKeys[] = {"name",       "type",      "version",  "numinputs",
-                                            "numoutputs", "numrules",  "andmethod", "ormethod",
+constexpr std::string_view kSystemKeys[] = {"name",       "type",      "version",     "numinputs",
+                                            "numoutputs", "numrules",  "andmethod",   "ormethod",
                                             "impmethod",  "aggmethod", "defuzzmethod"};
 
 Fis Parser::parse() {
@@ -227,8 +235,7 @@ Fis Parser::parse() {
         const auto v = number(std::string_view(name).substr(prefix.size()));
         if (!v || *v < 1 || *v != std::floor(*v) || *v > static_cast<double>(kMaxVariables))
           fail(line_no, "section [" + shown(name) + "]: expected a number from 1 to " +
-                            std::to_string(kMaxVariables) + " after '" + std::string(prefix) +
-                            "'");
+                            std::to_string(kMaxVariables) + " after '" + std::string(prefix) + "'");
         return static_cast<std::size_t>(*v);
       };
       if (name == "system") {
@@ -266,8 +273,7 @@ Fis Parser::parse() {
       const std::string key = lower(trim(line.substr(0, eq)));
       const std::string_view value = trim(line.substr(eq + 1));
       if (kind == Kind::system) {
-        if (std::find(std::begin(kSystemKeys), std::end(kSystemKeys), key) ==
-            std::end(kSystemKeys))
+        if (std::find(std::begin(kSystemKeys), std::end(kSystemKeys), key) == std::end(kSystemKeys))
           fail(line_no, "unknown key '" + shown(trim(line.substr(0, eq))) +
                             "' in [System]; expected Name, Type, Version, NumInputs, "
                             "NumOutputs, NumRules, AndMethod, OrMethod, ImpMethod, AggMethod, "
@@ -392,8 +398,8 @@ Fis Parser::parse() {
     const Located& range = get("range", "Range");
     const auto r = vector_value(range.value, range.line, what + " Range");
     if (r.size() != 2)
-      fail(range.line, what + " Range: expected 2 numbers [min max], got " +
-                           std::to_string(r.size()));
+      fail(range.line,
+           what + " Range: expected 2 numbers [min max], got " + std::to_string(r.size()));
     if (!std::isfinite(r[0]) || !std::isfinite(r[1]))
       fail(range.line, what + " Range: must be finite numbers");
     if (!(r[0] < r[1]))
@@ -466,11 +472,14 @@ Fis Parser::parse() {
                           "' is not a term index (0 = unused, k = term k, -k = NOT term k)");
       return *c;
     };
-    for (std::size_t i = 0; i < rl.in.size(); ++i) r.antecedents.push_back(clause(rl.in[i], "input", i));
-    for (std::size_t i = 0; i < rl.out.size(); ++i) r.consequents.push_back(clause(rl.out[i], "output", i));
+    for (std::size_t i = 0; i < rl.in.size(); ++i)
+      r.antecedents.push_back(clause(rl.in[i], "input", i));
+    for (std::size_t i = 0; i < rl.out.size(); ++i)
+      r.consequents.push_back(clause(rl.out[i], "output", i));
     r.weight = rl.weight;
     if (rl.connection != 1 && rl.connection != 2)
-      fail(rl.line, "rule " + std::to_string(k + 1) + ": connection must be 1 (AND) or 2 (OR), got " +
+      fail(rl.line, "rule " + std::to_string(k + 1) +
+                        ": connection must be 1 (AND) or 2 (OR), got " +
                         format_number(rl.connection));
     r.connection = rl.connection == 1 ? Connection::and_ : Connection::or_;
     try {
@@ -513,7 +522,8 @@ Fis parse_fis(std::string_view text, const std::string& source) {
 
 Fis read_fis_file(const std::string& path) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw FisError("is a directory, not a .fis file", path);
+  if (std::filesystem::is_directory(path, ec))
+    throw FisError("is a directory, not a .fis file", path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw FisError("cannot open the file", path);
   const auto size = std::filesystem::file_size(path, ec);
@@ -553,14 +563,17 @@ std::string write_fis(const Fis& fis) {
       o << "]\n";
     }
   };
-  for (std::size_t i = 0; i < s.inputs.size(); ++i) var(s.inputs[i], "Input", i);
-  for (std::size_t i = 0; i < s.outputs.size(); ++i) var(s.outputs[i], "Output", i);
+  for (std::size_t i = 0; i < s.inputs.size(); ++i)
+    var(s.inputs[i], "Input", i);
+  for (std::size_t i = 0; i < s.outputs.size(); ++i)
+    var(s.outputs[i], "Output", i);
   o << "\n[Rules]\n";
   for (const Rule& r : s.rules) {
     for (std::size_t i = 0; i < r.antecedents.size(); ++i)
       o << (i ? " " : "") << clause_text(r.antecedents[i]);
     o << ",";
-    for (const Clause& c : r.consequents) o << " " << clause_text(c);
+    for (const Clause& c : r.consequents)
+      o << " " << clause_text(c);
     o << " (" << format_number(r.weight) << ") : " << (r.connection == Connection::and_ ? 1 : 2)
       << "\n";
   }

@@ -29,11 +29,15 @@ constexpr OpInfo kOps[] = {
     {Op::drastic_sum, "drastic_sum", false},
 };
 
-const OpInfo& info(Op op) noexcept { return kOps[static_cast<int>(op)]; }
+const OpInfo& info(Op op) noexcept {
+  return kOps[static_cast<int>(op)];
+}
 
 }  // namespace
 
-std::string_view to_string(Op op) noexcept { return info(op).name; }
+std::string_view to_string(Op op) noexcept {
+  return info(op).name;
+}
 
 std::optional<Op> op_from_string(std::string_view name) noexcept {
   for (const auto& i : kOps)
@@ -154,7 +158,8 @@ double fold_finish(Op op, const Fold& f) noexcept {
 
 double reduce(Op op, std::span<const double> values) noexcept {
   Fold f = fold_start(op);
-  for (double v : values) fold_step(op, f, v);
+  for (double v : values)
+    fold_step(op, f, v);
   return fold_finish(op, f);
 }
 

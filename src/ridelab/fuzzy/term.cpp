@@ -15,16 +15,23 @@ struct ShapeInfo {
 };
 
 constexpr ShapeInfo kShapes[] = {
-    {Shape::trimf, "trimf", 3},     {Shape::trapmf, "trapmf", 4}, {Shape::gaussmf, "gaussmf", 2},
-    {Shape::gauss2mf, "gauss2mf", 4}, {Shape::gbellmf, "gbellmf", 3}, {Shape::sigmf, "sigmf", 2},
-    {Shape::dsigmf, "dsigmf", 4},   {Shape::psigmf, "psigmf", 4}, {Shape::pimf, "pimf", 4},
-    {Shape::smf, "smf", 2},         {Shape::zmf, "zmf", 2},       {Shape::linsmf, "linsmf", 2},
-    {Shape::linzmf, "linzmf", 2},   {Shape::constant, "constant", 1}, {Shape::linear, "linear", 0},
+    {Shape::trimf, "trimf", 3},     {Shape::trapmf, "trapmf", 4},
+    {Shape::gaussmf, "gaussmf", 2}, {Shape::gauss2mf, "gauss2mf", 4},
+    {Shape::gbellmf, "gbellmf", 3}, {Shape::sigmf, "sigmf", 2},
+    {Shape::dsigmf, "dsigmf", 4},   {Shape::psigmf, "psigmf", 4},
+    {Shape::pimf, "pimf", 4},       {Shape::smf, "smf", 2},
+    {Shape::zmf, "zmf", 2},         {Shape::linsmf, "linsmf", 2},
+    {Shape::linzmf, "linzmf", 2},   {Shape::constant, "constant", 1},
+    {Shape::linear, "linear", 0},
 };
 
-const ShapeInfo& info(Shape s) noexcept { return kShapes[static_cast<int>(s)]; }
+const ShapeInfo& info(Shape s) noexcept {
+  return kShapes[static_cast<int>(s)];
+}
 
-double sig(double a, double c, double x) noexcept { return 1.0 / (1.0 + std::exp(-a * (x - c))); }
+double sig(double a, double c, double x) noexcept {
+  return 1.0 / (1.0 + std::exp(-a * (x - c)));
+}
 
 // MATLAB smf.m
 double smf(double a, double b, double x) noexcept {
@@ -58,7 +65,9 @@ double zmf(double a, double b, double x) noexcept {
 
 }  // namespace
 
-std::string_view to_string(Shape s) noexcept { return info(s).name; }
+std::string_view to_string(Shape s) noexcept {
+  return info(s).name;
+}
 
 std::optional<Shape> shape_from_string(std::string_view name) noexcept {
   for (const auto& i : kShapes)
@@ -80,7 +89,9 @@ std::size_t parameter_count(Shape s, std::size_t num_inputs) noexcept {
   return s == Shape::linear ? num_inputs + 1 : info(s).params;
 }
 
-bool is_sugeno_shape(Shape s) noexcept { return s == Shape::constant || s == Shape::linear; }
+bool is_sugeno_shape(Shape s) noexcept {
+  return s == Shape::constant || s == Shape::linear;
+}
 
 bool is_piecewise_linear(Shape s) noexcept {
   return s == Shape::trimf || s == Shape::trapmf || s == Shape::linsmf || s == Shape::linzmf;
@@ -201,7 +212,8 @@ double membership(Shape s, std::span<const double> p, double x) noexcept {
 double sugeno_value(const Term& t, std::span<const double> inputs) noexcept {
   if (t.shape == Shape::constant) return t.params[0];
   double s = 0.0;
-  for (std::size_t i = 0; i < inputs.size(); ++i) s += t.params[i] * inputs[i];
+  for (std::size_t i = 0; i < inputs.size(); ++i)
+    s += t.params[i] * inputs[i];
   return s + t.params[inputs.size()];
 }
 
