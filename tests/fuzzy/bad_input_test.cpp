@@ -1,11 +1,13 @@
 // Malformed .fis files: one clear message naming the line and the problem, never a crash.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <sstream>
 
+#include "ridelab/fuzzy/engine.hpp"
 #include "ridelab/fuzzy/error.hpp"
 #include "ridelab/fuzzy/fis_io.hpp"
 #include "support/paths.hpp"
@@ -193,19 +195,32 @@ TEST(BadInput, MutatedFilesNeverCrash) {
   EXPECT_GT(accepted, 10u);
 }
 
-// Inputs that libFuzzer found (fuzz/regressions): replayed here in every build.
+// Inputs that libFuzzer found (fuzz/regressions): replayed here in every build, exactly as the
+// fuzz target does (parse, write back, evaluate in both modes).
 TEST(BadInput, FuzzRegressions) {
   const auto dir = test::source_path("fuzz/regressions");
-  if (!std::filesystem::exists(dir)) GTEST_SKIP() << "no saved crashers";
+  std::size_t replayed = 0;
   for (const auto& e : std::filesystem::directory_iterator(dir)) {
     std::ifstream in(e.path(), std::ios::binary);
     std::stringstream ss;
     ss << in.rdbuf();
     try {
-      parse_fis(ss.str(), e.path().string());
+      const Fis fis = parse_fis(ss.str(), e.path().string());
+      EXPECT_EQ(parse_fis(write_fis(fis)), fis);
+      for (DefuzzMode mode : {DefuzzMode::sampled, DefuzzMode::exact}) {
+        const Engine engine(fis, {mode, 101, InputPolicy::clamp});
+        Workspace ws = engine.make_workspace();
+        std::vector<double> x(fis.inputs().size()), y(fis.outputs().size());
+        for (std::size_t i = 0; i < x.size(); ++i)
+          x[i] = 0.5 * (fis.inputs()[i].min + fis.inputs()[i].max);
+        engine.evaluate(x, y, ws);
+        for (double v : y) EXPECT_TRUE(std::isfinite(v)) << e.path();
+      }
     } catch (const FisError&) {
     }
+    ++replayed;
   }
+  EXPECT_GE(replayed, 1u);
 }
 
 }  // namespace
