@@ -1,6 +1,7 @@
 // The ridelab command as a user runs it.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -18,9 +19,12 @@ struct Result {
 };
 
 Result run(const std::string& args, const std::string& stdin_text = "") {
+  // unique per process and call: ctest runs tests in parallel
+  static int counter = 0;
   const auto dir = std::filesystem::temp_directory_path();
-  const std::string in = (dir / "ridelab_cli_in.txt").string();
-  const std::string err = (dir / "ridelab_cli_err.txt").string();
+  const std::string tag = std::to_string(getpid()) + "_" + std::to_string(counter++);
+  const std::string in = (dir / ("ridelab_cli_in_" + tag + ".txt")).string();
+  const std::string err = (dir / ("ridelab_cli_err_" + tag + ".txt")).string();
   std::ofstream(in) << stdin_text;
   const std::string cmd = "cd " + ridelab::test::source_path("") + " && " +
                           ridelab::test::ridelab_binary() + " " + args + " < " + in + " 2> " + err;
@@ -33,11 +37,14 @@ Result run(const std::string& args, const std::string& stdin_text = "") {
   const int status = pclose(p);
   std::stringstream e;
   e << std::ifstream(err).rdbuf();
+  std::filesystem::remove(in);
+  std::filesystem::remove(err);
   return {WEXITSTATUS(status), out, e.str()};
 }
 
 std::string write_temp(const std::string& name, const std::string& text) {
-  const auto path = std::filesystem::temp_directory_path() / name;
+  const auto path =
+      std::filesystem::temp_directory_path() / (std::to_string(getpid()) + "_" + name);
   std::ofstream(path, std::ios::binary) << text;
   return path.string();
 }

@@ -1,6 +1,7 @@
 // The .fis reader on real-world formatting, and write-then-read round trips.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <cmath>
 #include <filesystem>
 
@@ -113,7 +114,8 @@ TEST(FisIo, WriteThenReadGivesAnIdenticalFis) {
 }
 
 TEST(FisIo, WriteFileIsAtomic) {
-  const auto dir = std::filesystem::temp_directory_path() / "ridelab_fis_io_test";
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("ridelab_fis_io_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const auto path = (dir / "out.fis").string();
   const Fis f = read_fis_file(test::source_path("data/paper.fis"));

@@ -21,6 +21,10 @@ struct Golden {
   std::vector<std::vector<double>> rows;
 };
 
+void PrintTo(const Golden& g, std::ostream* os) {
+  *os << g.name;
+}
+
 std::vector<Golden> load_all() {
   std::vector<Golden> all;
   const auto dir = test::source_path("tests/golden/data");
