@@ -16,6 +16,11 @@ option(RIDELAB_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 add_library(ridelab_warnings INTERFACE)
 target_compile_options(ridelab_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                        -Wconversion -Wno-sign-conversion)
+# GCC 12 reports false -Wrestrict positives inside std::string's operator+ at -O3
+# (GCC bug 105329); the warning says nothing about our code there.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(ridelab_warnings INTERFACE -Wno-restrict)
+endif()
 if(RIDELAB_WERROR)
   target_compile_options(ridelab_warnings INTERFACE -Werror)
 endif()
@@ -26,6 +31,9 @@ endif()
 
 find_package(Boost 1.74 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
 
 configure_file(src/ridelab/version.hpp.in ${PROJECT_BINARY_DIR}/generated/ridelab/version.hpp @ONLY)
 
@@ -41,10 +49,28 @@ add_library(ridelab::fuzzy ALIAS ridelab_fuzzy)
 target_include_directories(ridelab_fuzzy PUBLIC src ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(ridelab_fuzzy PUBLIC Boost::headers PRIVATE ridelab_warnings)
 
+# Everything above the fuzzy layer: plants, roads, controllers, the simulator, metrics,
+# scenario files and reports. Data flows one way: scenario -> sim -> signals -> metrics -> report.
+add_library(ridelab_core
+  src/ridelab/model/quarter_car.cpp
+  src/ridelab/road/profile.cpp
+  src/ridelab/control/controller.cpp
+  src/ridelab/sim/simulate.cpp
+  src/ridelab/metrics/peaks.cpp
+  src/ridelab/scenario/scenario.cpp
+  src/ridelab/report/study.cpp
+  src/ridelab/report/paper.cpp
+  src/ridelab/report/files.cpp)
+add_library(ridelab::core ALIAS ridelab_core)
+target_link_libraries(ridelab_core PUBLIC ridelab::fuzzy Eigen3::Eigen tomlplusplus::tomlplusplus
+                      nlohmann_json::nlohmann_json PRIVATE ridelab_warnings)
+
 add_executable(ridelab
   src/ridelab/cli/main.cpp
-  src/ridelab/cli/fis_commands.cpp)
-target_link_libraries(ridelab PRIVATE ridelab::fuzzy CLI11::CLI11 ridelab_warnings)
+  src/ridelab/cli/fis_commands.cpp
+  src/ridelab/cli/sim_commands.cpp)
+target_link_libraries(ridelab PRIVATE ridelab::core CLI11::CLI11 ridelab_warnings)
+target_compile_definitions(ridelab PRIVATE RIDELAB_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 # The executable lands at build/ridelab whatever the generator's layout.
 set_target_properties(ridelab PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 

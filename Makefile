@@ -1,11 +1,12 @@
 # ridelab: the two commands of the README, and a few helpers.
 #   make test       install missing Debian packages, build (warnings as errors), run every test
 #   make build      release build; the executable lands at build/ridelab
+#   make reproduce  install, build, and reproduce the paper into out/paper
 SHELL := /bin/bash
 JOBS ?= $(shell nproc)
 FUZZ_SECONDS ?= 60
 
-.PHONY: deps build test unit-test fuzz golden format clean
+.PHONY: deps build test unit-test fuzz golden format clean reproduce
 
 deps:
 	@scripts/install-deps
@@ -13,6 +14,9 @@ deps:
 build: deps
 	cmake --preset release
 	cmake --build --preset release -j $(JOBS)
+
+reproduce: build
+	build/ridelab reproduce --out out/paper
 
 unit-test: deps
 	cmake --preset ci

@@ -9,8 +9,11 @@ add_executable(ridelab_tests
   fuzzy/exact_test.cpp
   fuzzy/golden_test.cpp
   fuzzy/bad_input_test.cpp
-  cli/cli_test.cpp)
-target_link_libraries(ridelab_tests PRIVATE ridelab::fuzzy GTest::gtest GTest::gtest_main
+  cli/cli_test.cpp
+  sim/sim_test.cpp
+  sim/scenario_test.cpp
+  cli/reproduce_test.cpp)
+target_link_libraries(ridelab_tests PRIVATE ridelab::core GTest::gtest GTest::gtest_main
                       ridelab_warnings)
 target_include_directories(ridelab_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(ridelab_tests PRIVATE

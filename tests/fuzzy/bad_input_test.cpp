@@ -214,7 +214,8 @@ TEST(BadInput, FuzzRegressions) {
         for (std::size_t i = 0; i < x.size(); ++i)
           x[i] = 0.5 * (fis.inputs()[i].min + fis.inputs()[i].max);
         engine.evaluate(x, y, ws);
-        for (double v : y) EXPECT_TRUE(std::isfinite(v)) << e.path();
+        for (double v : y)
+          EXPECT_TRUE(std::isfinite(v)) << e.path();
       }
     } catch (const FisError&) {
     }

@@ -12,5 +12,7 @@ inline constexpr int kExitInternal = 1;
 
 /// Registers `fis eval` and `fis show` (and later `fis plot`); sets `run` to the chosen action.
 void add_fis_commands(CLI::App& app, std::function<int()>& run);
+/// Registers `reproduce` and `simulate`.
+void add_sim_commands(CLI::App& app, std::function<int()>& run);
 
 }  // namespace ridelab::cli

@@ -5,6 +5,8 @@
 
 #include "ridelab/cli/commands.hpp"
 #include "ridelab/fuzzy/error.hpp"
+#include "ridelab/scenario/scenario.hpp"
+#include "ridelab/sim/simulate.hpp"
 #include "ridelab/version.hpp"
 
 int main(int argc, char** argv) {
@@ -15,6 +17,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   std::function<int()> run;
   add_fis_commands(app, run);
+  add_sim_commands(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -29,6 +32,12 @@ int main(int argc, char** argv) {
   }
   try {
     return run ? run() : kExitBadInput;
+  } catch (const ridelab::scenario::ScenarioError& e) {
+    std::cerr << "ridelab: error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const ridelab::sim::SimulationError& e) {
+    std::cerr << "ridelab: error: " << e.what() << "\n";
+    return kExitBadInput;
   } catch (const ridelab::fuzzy::FisError& e) {
     std::cerr << "ridelab: error: " << e.what() << "\n";
     return kExitBadInput;

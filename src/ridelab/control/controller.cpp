@@ -1,0 +1,136 @@
+#include "ridelab/control/controller.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace ridelab::control {
+
+void PidGains::validate() const {
+  for (auto [v, name] : {std::pair{kp, "kp"}, {ki, "ki"}, {kd, "kd"}})
+    if (!std::isfinite(v)) throw std::invalid_argument(std::string(name) + " must be finite");
+  if (!std::isfinite(derivative_filter_hz) || derivative_filter_hz < 0)
+    throw std::invalid_argument("derivative_filter_hz must be >= 0 (0 = ideal derivative)");
+  if (!(output_limit_N > 0)) throw std::invalid_argument("output_limit_N must be > 0");
+}
+
+Pid::Pid(PidGains g) : g_(g) {
+  g_.validate();
+}
+
+void Pid::reset() {
+  integral_ = previous_error_ = filtered_derivative_ = 0;
+  first_ = true;
+}
+
+double Pid::force_N(const Measurement& m, double dt) {
+  const double e = -m.deflection_m;       // e = 0 - (x1 - x2)
+  const double de = -m.velocity_m_per_s;  // de/dt, measured
+  double derivative = de;
+  if (g_.derivative_filter_hz > 0) {
+    const double a = 1 - std::exp(-2 * 3.141592653589793 * g_.derivative_filter_hz * dt);
+    filtered_derivative_ = first_ ? de : filtered_derivative_ + a * (de - filtered_derivative_);
+    derivative = filtered_derivative_;
+  }
+  double next_integral = integral_;
+  if (!first_) next_integral += 0.5 * (e + previous_error_) * dt;
+  double u = g_.kp * e + g_.ki * next_integral + g_.kd * derivative;
+  const bool saturated = std::fabs(u) > g_.output_limit_N;
+  if (saturated) {
+    const double limited = std::clamp(u, -g_.output_limit_N, g_.output_limit_N);
+    // conditional integration: keep the old integral if it pushes further into the limit
+    if (g_.anti_windup && ((u > 0 && e > 0) || (u < 0 && e < 0))) next_integral = integral_;
+    u = limited;
+  }
+  integral_ = next_integral;
+  previous_error_ = e;
+  first_ = false;
+  return u;
+}
+
+std::string to_string(Signal s) {
+  switch (s) {
+    case Signal::deflection:
+      return "deflection";
+    case Signal::velocity:
+      return "velocity";
+    case Signal::acceleration:
+      return "acceleration";
+    case Signal::body_velocity:
+      return "body_velocity";
+    case Signal::body_acceleration:
+      return "body_acceleration";
+  }
+  return "?";
+}
+
+Signal signal_from_string(const std::string& s) {
+  for (Signal v : {Signal::deflection, Signal::velocity, Signal::acceleration,
+                   Signal::body_velocity, Signal::body_acceleration})
+    if (to_string(v) == s) return v;
+  throw std::invalid_argument("unknown signal '" + s +
+                              "'; expected one of deflection, velocity, acceleration, "
+                              "body_velocity, body_acceleration");
+}
+
+Fuzzy::Fuzzy(std::shared_ptr<const fuzzy::Engine> engine, FuzzyMapping mapping)
+    : engine_(std::move(engine)), map_(std::move(mapping)), ws_(engine_->make_workspace()) {
+  const std::size_t n = engine_->fis().inputs().size();
+  if (map_.inputs.size() != n)
+    throw std::invalid_argument("the FIS has " + std::to_string(n) + " inputs but " +
+                                std::to_string(map_.inputs.size()) + " signals are mapped");
+  if (map_.input_scale.size() != n)
+    throw std::invalid_argument("input_scale needs " + std::to_string(n) + " values");
+  for (double s : map_.input_scale)
+    if (!std::isfinite(s)) throw std::invalid_argument("input_scale values must be finite");
+  if (!std::isfinite(map_.output_scale)) throw std::invalid_argument("output_scale must be finite");
+  in_.resize(n);
+  out_.resize(engine_->fis().outputs().size());
+}
+
+double Fuzzy::force_N(const Measurement& m, double) {
+  for (std::size_t i = 0; i < in_.size(); ++i) {
+    double v = 0;
+    switch (map_.inputs[i]) {
+      case Signal::deflection:
+        v = m.deflection_m;
+        break;
+      case Signal::velocity:
+        v = m.velocity_m_per_s;
+        break;
+      case Signal::acceleration:
+        v = m.acceleration_m_per_s2;
+        break;
+      case Signal::body_velocity:
+        v = m.body_velocity_m_per_s;
+        break;
+      case Signal::body_acceleration:
+        v = m.body_acceleration_m_per_s2;
+        break;
+    }
+    in_[i] = map_.input_scale[i] * v;
+  }
+  if (engine_->evaluate(in_, out_, ws_) == fuzzy::Status::no_rule_fired) ++unfired_;
+  return map_.output_scale * out_[0];
+}
+
+void ActuatorSpec::validate() const {
+  if (!std::isfinite(time_constant_s) || time_constant_s < 0)
+    throw std::invalid_argument("actuator.time_constant_s must be >= 0");
+  if (!(rate_limit_N_per_s > 0))
+    throw std::invalid_argument("actuator.rate_limit_N_per_s must be > 0");
+  if (!(max_force_N > 0)) throw std::invalid_argument("actuator.max_force_N must be > 0");
+}
+
+double Actuator::apply(double demanded, double dt) {
+  double f = demanded;
+  if (s_.time_constant_s > 0) f = force_ + (1 - std::exp(-dt / s_.time_constant_s)) * (f - force_);
+  if (std::isfinite(s_.rate_limit_N_per_s)) {
+    const double step = s_.rate_limit_N_per_s * dt;
+    f = std::clamp(f, force_ - step, force_ + step);
+  }
+  f = std::clamp(f, -s_.max_force_N, s_.max_force_N);
+  force_ = f;
+  return f;
+}
+
+}  // namespace ridelab::control

@@ -1,0 +1,127 @@
+#pragma once
+// Controllers of the active suspension. A controller is sampled at a fixed rate by the
+// simulator; it sees a Measurement and returns the force u it asks of the actuator
+// (Eqs. 1-2: +u on the body, -u on the wheel).
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ridelab/fuzzy/engine.hpp"
+
+namespace ridelab::control {
+
+/// What the controller measures at a sample. Relative quantities are body minus wheel, as in
+/// Table 1 (X1-X2, V1-V2, A1-A2). The accelerations are those measured at this sample with the
+/// force held since the previous sample (an accelerometer cannot see the force being decided).
+struct Measurement {
+  double t_s = 0;
+  double deflection_m = 0;           // X1 - X2
+  double velocity_m_per_s = 0;       // V1 - V2
+  double acceleration_m_per_s2 = 0;  // A1 - A2
+  double body_velocity_m_per_s = 0;
+  double body_acceleration_m_per_s2 = 0;
+};
+
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  /// Back to the initial state (integrators, filters).
+  virtual void reset() = 0;
+  /// The force to apply until the next sample; `dt_s` is the sample period.
+  virtual double force_N(const Measurement& m, double dt_s) = 0;
+};
+
+/// u = 0.
+class Passive final : public Controller {
+ public:
+  void reset() override {}
+  double force_N(const Measurement&, double) override { return 0.0; }
+};
+
+/// PID on e = 0 - (x1 - x2) (Section 2.3, the CTMS bus-suspension structure):
+/// u = Kp e + Ki int(e) + Kd de/dt. With the defaults it is the paper's ideal PID: de/dt is the
+/// measured -(v1 - v2), no filter, no limit. The integral uses the trapezoidal rule.
+struct PidGains {
+  double kp = 1200.0;
+  double ki = 500.0;
+  double kd = 450.0;
+  /// Cut-off of a first-order filter on the derivative term [Hz]; 0 = ideal derivative.
+  double derivative_filter_hz = 0.0;
+  /// |u| limit [N]; infinity = none.
+  double output_limit_N = std::numeric_limits<double>::infinity();
+  /// With a limit: stop integrating while the output is saturated in the direction of e.
+  bool anti_windup = true;
+  void validate() const;  // throws std::invalid_argument naming the field
+};
+
+class Pid final : public Controller {
+ public:
+  explicit Pid(PidGains g);
+  void reset() override;
+  double force_N(const Measurement& m, double dt_s) override;
+  const PidGains& gains() const noexcept { return g_; }
+
+ private:
+  PidGains g_;
+  double integral_ = 0, previous_error_ = 0, filtered_derivative_ = 0;
+  bool first_ = true;
+};
+
+/// Signals a fuzzy controller can take as inputs.
+enum class Signal { deflection, velocity, acceleration, body_velocity, body_acceleration };
+std::string to_string(Signal s);
+/// Throws std::invalid_argument listing the valid names.
+Signal signal_from_string(const std::string& s);
+
+/// A FIS as a controller: input i is scale[i] * signal[i]; the force is output_scale * output 0.
+/// The paper's mapping: deflection, velocity, acceleration with unit scales.
+struct FuzzyMapping {
+  std::vector<Signal> inputs = {Signal::deflection, Signal::velocity, Signal::acceleration};
+  std::vector<double> input_scale = {1.0, 1.0, 1.0};
+  double output_scale = 1.0;
+};
+
+class Fuzzy final : public Controller {
+ public:
+  /// Throws std::invalid_argument when the mapping doesn't fit the FIS.
+  Fuzzy(std::shared_ptr<const fuzzy::Engine> engine, FuzzyMapping mapping);
+  void reset() override {}
+  double force_N(const Measurement& m, double dt_s) override;
+  /// Samples where no rule fired (the FIS answered the midpoint of its output range).
+  std::size_t unfired_samples() const noexcept { return unfired_; }
+
+ private:
+  std::shared_ptr<const fuzzy::Engine> engine_;
+  FuzzyMapping map_;
+  fuzzy::Workspace ws_;
+  std::vector<double> in_, out_;
+  std::size_t unfired_ = 0;
+};
+
+/// Between controller and plant: a force source. Ideal by default; optionally a first-order
+/// lag (exact discretisation at the sample rate), a rate limit and a saturation, in that order.
+struct ActuatorSpec {
+  double time_constant_s = 0.0;
+  double rate_limit_N_per_s = std::numeric_limits<double>::infinity();
+  double max_force_N = std::numeric_limits<double>::infinity();
+  void validate() const;
+  bool ideal() const noexcept {
+    return time_constant_s == 0 && std::isinf(rate_limit_N_per_s) && std::isinf(max_force_N);
+  }
+};
+
+class Actuator {
+ public:
+  explicit Actuator(ActuatorSpec s = {}) : s_(s) {}
+  void reset() { force_ = 0; }
+  /// The force delivered over the next sample for a demanded force.
+  double apply(double demanded_N, double dt_s);
+
+ private:
+  ActuatorSpec s_;
+  double force_ = 0;
+};
+
+}  // namespace ridelab::control

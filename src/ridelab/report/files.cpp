@@ -1,0 +1,187 @@
+#include "ridelab/report/files.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+namespace ridelab::report {
+namespace fs = std::filesystem;
+namespace {
+
+std::string num(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
+void write_file(const fs::path& p, const std::string& text) {
+  std::ofstream out(p, std::ios::binary);
+  out << text;
+  out.flush();
+  if (!out) throw std::runtime_error("cannot write " + p.string());
+}
+
+std::string trace_csv(const sim::Trace& t) {
+  std::string s =
+      "t_s,road_m,road_rate_m_s,body_m,wheel_m,body_velocity_m_s,wheel_velocity_m_s,"
+      "deflection_m,velocity_m_s,acceleration_m_s2,body_accel_m_s2,wheel_accel_m_s2,"
+      "tyre_force_N,force_N\n";
+  s.reserve(t.size() * 200);
+  char buf[512];
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    std::snprintf(buf, sizeof buf,
+                  "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n",
+                  t.t_s[i], t.road_m[i], t.road_rate_m_per_s[i], t.body_m[i], t.wheel_m[i],
+                  t.body_velocity_m_per_s[i], t.wheel_velocity_m_per_s[i], t.deflection_m[i],
+                  t.velocity_m_per_s[i], t.acceleration_m_per_s2[i], t.body_accel_m_per_s2[i],
+                  t.wheel_accel_m_per_s2[i], t.tyre_force_N[i], t.force_N[i]);
+    s += buf;
+  }
+  return s;
+}
+
+}  // namespace
+
+void write_results(const StudyResult& r, const std::vector<ComparisonRow>* paper,
+                   const std::string& dir) {
+  const fs::path target = fs::absolute(dir);
+  fs::create_directories(target.parent_path());
+  std::mt19937_64 rng(
+      static_cast<std::uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count()));
+  std::string tmp_name = ".";
+  tmp_name += target.filename().string();
+  tmp_name += ".tmp-";
+  tmp_name += std::to_string(rng() % 1000000007);
+  const fs::path tmp = target.parent_path() / tmp_name;
+  try {
+    fs::create_directories(tmp / "traces");
+    std::string t2 = "system,signal,max,min,width\n", t3 = "system,signal,reduction_percent\n";
+    nlohmann::json j;
+    j["scenario"] = {{"name", r.scenario.name},
+                     {"file", r.scenario.path},
+                     {"duration_s", r.scenario.sim.duration_s},
+                     {"step_s", r.scenario.sim.step_s},
+                     {"controller_rate_hz", r.scenario.sim.controller_rate_hz},
+                     {"solver", sim::to_string(r.scenario.sim.solver)}};
+    const SystemResult* base = r.baseline >= 0 ? &r.systems[r.baseline] : nullptr;
+    if (base) j["baseline"] = base->name;
+    for (const auto& s : r.systems) {
+      auto& js = j["systems"][s.name];
+      for (int k = 0; k < 3; ++k) {
+        const auto& p = s.peaks[k];
+        t2 += s.name + "," + kSignals[k] + "," + num(p.max) + "," + num(p.min) + "," +
+              num(p.width) + "\n";
+        js[kSignals[k]] = {{"max", p.max}, {"min", p.min}, {"width", p.width}};
+        if (base && &s != base) {
+          const double red = metrics::reduction_percent(base->peaks[k].width, p.width);
+          t3 += s.name + "," + kSignals[k] + "," + num(red) + "\n";
+          js[kSignals[k]]["reduction_percent"] = red;
+        }
+      }
+      js["samples"] = s.trace.size();
+      if (s.unfired) js["no_rule_fired_samples"] = s.unfired;
+      write_file(tmp / "traces" / (s.name + ".csv"), trace_csv(s.trace));
+    }
+    write_file(tmp / "table2.csv", t2);
+    if (base) write_file(tmp / "table3.csv", t3);
+    if (paper) {
+      std::string c = "system,signal,stat,paper,ridelab,difference_percent,note\n";
+      for (const auto& row : *paper) {
+        c += row.system + "," + row.signal + "," + row.stat + "," + num(row.paper) + "," +
+             num(row.ridelab) + "," + num(row.difference_percent) + ",\"" + row.note + "\"\n";
+        j["paper_comparison"].push_back({{"system", row.system},
+                                         {"signal", row.signal},
+                                         {"stat", row.stat},
+                                         {"paper", row.paper},
+                                         {"ridelab", row.ridelab},
+                                         {"difference_percent", row.difference_percent},
+                                         {"note", row.note}});
+      }
+      write_file(tmp / "paper_comparison.csv", c);
+    }
+    write_file(tmp / "metrics.json", j.dump(2) + "\n");
+    // swap into place: the old result is removed only once the new one is complete
+    std::string old_name = ".";
+    old_name += target.filename().string();
+    old_name += ".old";
+    const fs::path old = target.parent_path() / old_name;
+    fs::remove_all(old);
+    if (fs::exists(target)) fs::rename(target, old);
+    fs::rename(tmp, target);
+    fs::remove_all(old);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(tmp, ec);
+    throw;
+  }
+}
+
+std::string summary_text(const StudyResult& r, const std::vector<ComparisonRow>* paper) {
+  std::ostringstream o;
+  char buf[256];
+  o << "Table 2: max / min / width over " << r.scenario.sim.duration_s << " s\n";
+  std::snprintf(buf, sizeof buf, "  %-10s %-13s %12s %12s %12s\n", "system", "signal", "max", "min",
+                "width");
+  o << buf;
+  for (const auto& s : r.systems)
+    for (int k = 0; k < 3; ++k) {
+      std::snprintf(buf, sizeof buf, "  %-10s %-13s %12.5g %12.5g %12.5g\n", s.name.c_str(),
+                    kSignals[k], s.peaks[k].max, s.peaks[k].min, s.peaks[k].width);
+      o << buf;
+    }
+  if (r.baseline >= 0) {
+    o << "\nTable 3: reduction of the peak-to-peak width against " << r.systems[r.baseline].name
+      << " [%]\n";
+    for (const auto& s : r.systems) {
+      if (&s == &r.systems[r.baseline]) continue;
+      std::snprintf(buf, sizeof buf, "  %-10s", s.name.c_str());
+      o << buf;
+      for (int k = 0; k < 3; ++k) {
+        std::snprintf(
+            buf, sizeof buf, "  %s %8.2f", kSignals[k],
+            metrics::reduction_percent(r.systems[r.baseline].peaks[k].width, s.peaks[k].width));
+        o << buf;
+      }
+      o << "\n";
+    }
+  }
+  if (paper) {
+    o << "\nridelab beside the paper (difference in % of the paper's value)\n";
+    std::snprintf(buf, sizeof buf, "  %-8s %-13s %-18s %11s %11s %9s\n", "system", "signal", "stat",
+                  "paper", "ridelab", "diff %");
+    o << buf;
+    for (const auto& row : *paper) {
+      std::snprintf(buf, sizeof buf, "  %-8s %-13s %-18s %11.5g %11.5g %9.1f%s\n",
+                    row.system.c_str(), row.signal.c_str(), row.stat.c_str(), row.paper,
+                    row.ridelab, row.difference_percent, row.note.empty() ? "  matches" : "  *");
+      o << buf;
+    }
+    o << "\nWhy they differ (* above):\n";
+    std::vector<std::pair<std::string, std::string>> notes;  // note -> cells, in order
+    for (const auto& row : *paper) {
+      if (row.note.empty()) continue;
+      const std::string cell = row.system + " " + row.signal + " " + row.stat;
+      bool found = false;
+      for (auto& [note, cells] : notes)
+        if (note == row.note) {
+          cells += ", " + cell;
+          found = true;
+        }
+      if (!found) notes.emplace_back(row.note, cell);
+    }
+    for (const auto& [note, cells] : notes)
+      o << "  - " << cells << ":\n      " << note << "\n";
+  }
+  for (const auto& s : r.systems)
+    if (s.unfired)
+      o << "\nnote: " << s.name << ": no rule fired on " << s.unfired
+        << " samples; the FIS answered the midpoint of its output range there\n";
+  return o.str();
+}
+
+}  // namespace ridelab::report

@@ -1,0 +1,30 @@
+#include "ridelab/report/study.hpp"
+
+namespace ridelab::report {
+
+StudyResult run_study(const scenario::Scenario& s) {
+  StudyResult out;
+  out.scenario = s;
+  for (const auto& spec : s.controllers) {
+    auto controller = scenario::make_controller(spec);
+    SystemResult r;
+    r.name = spec.name;
+    r.trace = sim::simulate(s.vehicle, s.road, *controller, s.actuator, s.sim);
+    r.peaks[0] = metrics::peaks(r.trace.deflection_m);
+    r.peaks[1] = metrics::peaks(r.trace.velocity_m_per_s);
+    r.peaks[2] = metrics::peaks(r.trace.acceleration_m_per_s2);
+    if (auto* f = dynamic_cast<control::Fuzzy*>(controller.get())) r.unfired = f->unfired_samples();
+    out.systems.push_back(std::move(r));
+  }
+  for (std::size_t i = 0; i < s.controllers.size(); ++i)
+    if (s.controllers[i].name == "passive") out.baseline = static_cast<int>(i);
+  if (out.baseline < 0)
+    for (std::size_t i = 0; i < s.controllers.size(); ++i)
+      if (s.controllers[i].kind == scenario::ControllerKind::passive) {
+        out.baseline = static_cast<int>(i);
+        break;
+      }
+  return out;
+}
+
+}  // namespace ridelab::report

@@ -1,0 +1,33 @@
+#pragma once
+// Runs every controller of a scenario and reduces the traces to the paper's numbers.
+#include <string>
+#include <vector>
+
+#include "ridelab/metrics/peaks.hpp"
+#include "ridelab/scenario/scenario.hpp"
+#include "ridelab/sim/simulate.hpp"
+
+namespace ridelab::report {
+
+/// The signals of Table 2: X1-X2 [m], V1-V2 [m/s], A1-A2 [m/s^2].
+inline constexpr const char* kSignals[] = {"deflection", "velocity", "acceleration"};
+
+struct SystemResult {
+  std::string name;
+  sim::Trace trace;
+  metrics::Peaks peaks[3];  // per kSignals
+  std::size_t unfired = 0;  // fuzzy: samples where no rule fired
+};
+
+struct StudyResult {
+  scenario::Scenario scenario;
+  std::vector<SystemResult> systems;
+  /// Index of the baseline for reductions: the controller named "passive", else the first
+  /// passive one, else none (-1).
+  int baseline = -1;
+};
+
+/// Throws sim::SimulationError or fuzzy::FisError.
+StudyResult run_study(const scenario::Scenario& s);
+
+}  // namespace ridelab::report

@@ -1,0 +1,162 @@
+#include "ridelab/road/profile.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+namespace ridelab::road {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+void require(bool ok, const std::string& what) {
+  if (!ok) throw std::invalid_argument(what);
+}
+bool finite(double v) {
+  return std::isfinite(v);
+}
+
+// half-cosine rise from 0 to 1 over [0, 1] and its derivative
+double rise(double u) {
+  return 0.5 * (1 - std::cos(kPi * u));
+}
+double rise_rate(double u) {
+  return 0.5 * kPi * std::sin(kPi * u);
+}
+
+}  // namespace
+
+void validate(const Profile& p) {
+  std::visit(
+      [](const auto& r) {
+        using T = std::decay_t<decltype(r)>;
+        if constexpr (std::is_same_v<T, Step>) {
+          require(finite(r.height_m), "road.height_m must be a finite number");
+          require(finite(r.start_s) && r.start_s >= 0, "road.start_s must be >= 0");
+        } else if constexpr (std::is_same_v<T, Ramp>) {
+          require(finite(r.height_m), "road.height_m must be a finite number");
+          require(finite(r.start_s) && r.start_s >= 0, "road.start_s must be >= 0");
+          require(finite(r.duration_s) && r.duration_s > 0, "road.duration_s must be > 0");
+        } else if constexpr (std::is_same_v<T, Bump>) {
+          require(finite(r.height_m), "road.height_m must be a finite number");
+          require(finite(r.length_m) && r.length_m > 0, "road.length_m must be > 0");
+          require(finite(r.start_m), "road.start_m must be a finite number");
+          require(finite(r.speed_m_per_s) && r.speed_m_per_s > 0, "road.speed_m_per_s must be > 0");
+        } else if constexpr (std::is_same_v<T, Pothole>) {
+          require(finite(r.depth_m) && r.depth_m > 0, "road.depth_m must be > 0");
+          require(finite(r.length_m) && r.length_m > 0, "road.length_m must be > 0");
+          require(finite(r.edge_m) && r.edge_m > 0 && 2 * r.edge_m <= r.length_m,
+                  "road.edge_m must be > 0 and at most half of road.length_m");
+          require(finite(r.start_m), "road.start_m must be a finite number");
+          require(finite(r.speed_m_per_s) && r.speed_m_per_s > 0, "road.speed_m_per_s must be > 0");
+        } else if constexpr (std::is_same_v<T, Sine>) {
+          require(finite(r.amplitude_m), "road.amplitude_m must be a finite number");
+          require(finite(r.frequency_hz) && r.frequency_hz > 0, "road.frequency_hz must be > 0");
+          require(finite(r.phase_rad), "road.phase_rad must be a finite number");
+        } else {
+          require(r.abscissa.size() >= 2 && r.abscissa.size() == r.height_m.size(),
+                  "road table needs at least two rows");
+          require(!r.spatial || (finite(r.speed_m_per_s) && r.speed_m_per_s > 0),
+                  "road.speed_m_per_s must be > 0");
+        }
+      },
+      p);
+}
+
+model::RoadInput evaluate(const Profile& p, double t) noexcept {
+  return std::visit(
+      [t](const auto& r) -> model::RoadInput {
+        using T = std::decay_t<decltype(r)>;
+        if constexpr (std::is_same_v<T, Step>) {
+          return {t >= r.start_s ? r.height_m : 0.0, 0.0};
+        } else if constexpr (std::is_same_v<T, Ramp>) {
+          if (t <= r.start_s) return {0.0, 0.0};
+          if (t >= r.start_s + r.duration_s) return {r.height_m, 0.0};
+          return {r.height_m * (t - r.start_s) / r.duration_s, r.height_m / r.duration_s};
+        } else if constexpr (std::is_same_v<T, Bump>) {
+          const double u = (r.speed_m_per_s * t - r.start_m) / r.length_m;
+          if (u <= 0 || u >= 1) return {0.0, 0.0};
+          // W = h/2 (1 - cos(2 pi u))
+          return {0.5 * r.height_m * (1 - std::cos(2 * kPi * u)),
+                  r.height_m * kPi * std::sin(2 * kPi * u) * r.speed_m_per_s / r.length_m};
+        } else if constexpr (std::is_same_v<T, Pothole>) {
+          const double s = r.speed_m_per_s * t - r.start_m;
+          if (s <= 0 || s >= r.length_m) return {0.0, 0.0};
+          const double v = r.speed_m_per_s;
+          if (s < r.edge_m)
+            return {-r.depth_m * rise(s / r.edge_m),
+                    -r.depth_m * rise_rate(s / r.edge_m) * v / r.edge_m};
+          if (s > r.length_m - r.edge_m) {
+            const double u = (r.length_m - s) / r.edge_m;
+            return {-r.depth_m * rise(u), r.depth_m * rise_rate(u) * v / r.edge_m};
+          }
+          return {-r.depth_m, 0.0};
+        } else if constexpr (std::is_same_v<T, Sine>) {
+          const double w = 2 * kPi * r.frequency_hz;
+          return {r.amplitude_m * std::sin(w * t + r.phase_rad),
+                  r.amplitude_m * w * std::cos(w * t + r.phase_rad)};
+        } else {
+          const double s = r.spatial ? r.speed_m_per_s * t : t;
+          const double scale = r.spatial ? r.speed_m_per_s : 1.0;
+          const auto& a = r.abscissa;
+          if (s <= a.front()) return {r.height_m.front(), 0.0};
+          if (s >= a.back()) return {r.height_m.back(), 0.0};
+          const auto it = std::upper_bound(a.begin(), a.end(), s);
+          const std::size_t i = static_cast<std::size_t>(it - a.begin()) - 1;
+          const double slope = (r.height_m[i + 1] - r.height_m[i]) / (a[i + 1] - a[i]);
+          return {r.height_m[i] + slope * (s - a[i]), slope * scale};
+        }
+      },
+      p);
+}
+
+Table read_table_csv(const std::string& path, double speed_m_per_s) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open the road profile");
+  Table t;
+  t.speed_m_per_s = speed_m_per_s;
+  std::string line;
+  std::size_t n = 0;
+  bool header = false;
+  while (std::getline(in, line)) {
+    ++n;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line[0] == '#') continue;
+    if (!header) {
+      header = true;
+      std::string h = line;
+      h.erase(std::remove(h.begin(), h.end(), ' '), h.end());
+      if (h == "t_s,height_m")
+        t.spatial = false;
+      else if (h == "x_m,height_m")
+        t.spatial = true;
+      else
+        throw std::runtime_error(path + ":" + std::to_string(n) +
+                                 ": expected the header 't_s,height_m' or 'x_m,height_m'");
+      continue;
+    }
+    std::stringstream ss(line);
+    double a = 0, h = 0;
+    char comma = 0;
+    if (!(ss >> a >> comma >> h) || comma != ',' || !std::isfinite(a) || !std::isfinite(h))
+      throw std::runtime_error(path + ":" + std::to_string(n) + ": expected two numbers 'a,h'");
+    if (!t.abscissa.empty() && !(a > t.abscissa.back()))
+      throw std::runtime_error(path + ":" + std::to_string(n) +
+                               ": the first column must be strictly increasing");
+    t.abscissa.push_back(a);
+    t.height_m.push_back(h);
+  }
+  if (t.abscissa.size() < 2)
+    throw std::runtime_error(path + ": a road profile needs at least two rows");
+  return t;
+}
+
+std::string kind_name(const Profile& p) {
+  static const char* names[] = {"step", "ramp", "bump", "pothole", "sine", "csv"};
+  return names[p.index()];
+}
+
+}  // namespace ridelab::road

@@ -1,0 +1,67 @@
+#pragma once
+// Road profiles: the height W under the tyre and its rate dW/dt at time t. Spatial profiles
+// (bump, pothole, CSV in x) are driven at a constant speed: x = v t, dW/dt = v dW/dx.
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "ridelab/model/quarter_car.hpp"
+
+namespace ridelab::road {
+
+/// The paper's input: W jumps to `height_m` at `start_s` and stays. It acts through the tyre
+/// spring only: dW/dt = 0 (a Simulink Step fed through a Derivative block gives the same).
+struct Step {
+  double height_m = -0.1;
+  double start_s = 0.0;
+};
+/// A step smoothed into a ramp of `duration_s` (true dW/dt = height / duration on the ramp).
+struct Ramp {
+  double height_m = -0.1;
+  double start_s = 0.0;
+  double duration_s = 0.01;
+};
+/// One half-cosine bump (negative height: a dip) of `length_m`, starting at `start_m`.
+struct Bump {
+  double height_m = 0.1;
+  double length_m = 1.0;
+  double start_m = 1.0;
+  double speed_m_per_s = 10.0;
+};
+/// A pothole: a flat-bottomed dip of `depth_m` (> 0) and `length_m`, with half-cosine edges of
+/// `edge_m` each.
+struct Pothole {
+  double depth_m = 0.05;
+  double length_m = 0.5;
+  double edge_m = 0.05;
+  double start_m = 1.0;
+  double speed_m_per_s = 10.0;
+};
+struct Sine {
+  double amplitude_m = 0.01;
+  double frequency_hz = 1.0;
+  double phase_rad = 0.0;
+};
+/// A profile from a CSV file: columns (t_s or x_m, height_m), linear interpolation, the ends
+/// held. With x, the profile is driven at `speed_m_per_s`.
+struct Table {
+  bool spatial = false;
+  double speed_m_per_s = 10.0;
+  std::vector<double> abscissa;  // strictly increasing
+  std::vector<double> height_m;
+};
+
+using Profile = std::variant<Step, Ramp, Bump, Pothole, Sine, Table>;
+
+/// Throws std::invalid_argument naming the bad field.
+void validate(const Profile& p);
+
+model::RoadInput evaluate(const Profile& p, double t_s) noexcept;
+
+/// Reads a two-column CSV (header naming t_s or x_m and height_m). Throws std::runtime_error
+/// with file and line on a bad file.
+Table read_table_csv(const std::string& path, double speed_m_per_s);
+
+std::string kind_name(const Profile& p);
+
+}  // namespace ridelab::road

@@ -1,0 +1,322 @@
+#include "ridelab/scenario/scenario.hpp"
+
+#include <toml++/toml.h>
+#include <filesystem>
+#include <set>
+
+#include "ridelab/fuzzy/error.hpp"
+#include "ridelab/fuzzy/fis_io.hpp"
+
+namespace ridelab::scenario {
+namespace {
+
+// Reads one TOML table, remembering the keys it took; finish() rejects the rest.
+class TableReader {
+ public:
+  TableReader(const toml::table& t, std::string path, std::string file)
+      : t_(t), path_(std::move(path)), file_(std::move(file)) {}
+
+  [[noreturn]] void fail(const toml::node* n, const std::string& key,
+                         const std::string& msg) const {
+    std::size_t line = n ? n->source().begin.line : t_.source().begin.line;
+    throw ScenarioError(file_ + ":" + std::to_string(line) + ": " + qualified(key) + ": " + msg);
+  }
+  std::string qualified(const std::string& key) const {
+    return path_.empty() ? key : path_ + "." + key;
+  }
+  const toml::node* node(const std::string& key) {
+    seen_.insert(key);
+    return t_.get(key);
+  }
+  bool has(const std::string& key) const { return t_.contains(key); }
+
+  double number(const std::string& key, double fallback) {
+    const toml::node* n = node(key);
+    if (!n) return fallback;
+    if (auto v = n->value<double>(); v && (n->is_floating_point() || n->is_integer())) return *v;
+    fail(n, key, "expected a number");
+  }
+  double positive(const std::string& key, double fallback) {
+    const double v = number(key, fallback);
+    if (!(v > 0) || !std::isfinite(v))
+      fail(t_.get(key), key, "expected a positive number, got " + std::to_string(v));
+    return v;
+  }
+  std::string string(const std::string& key, const std::string& fallback) {
+    const toml::node* n = node(key);
+    if (!n) return fallback;
+    if (!n->is_string()) fail(n, key, "expected a string");
+    return n->value<std::string>().value();
+  }
+  std::string required_string(const std::string& key) {
+    if (!has(key)) fail(nullptr, key, "is required");
+    return string(key, "");
+  }
+  bool boolean(const std::string& key, bool fallback) {
+    const toml::node* n = node(key);
+    if (!n) return fallback;
+    if (!n->is_boolean()) fail(n, key, "expected true or false");
+    return n->value<bool>().value();
+  }
+  std::vector<double> numbers(const std::string& key, std::vector<double> fallback) {
+    const toml::node* n = node(key);
+    if (!n) return fallback;
+    const toml::array* a = n->as_array();
+    if (!a) fail(n, key, "expected an array of numbers");
+    std::vector<double> out;
+    for (const auto& e : *a) {
+      auto v = e.value<double>();
+      if (!v) fail(&e, key, "expected an array of numbers");
+      out.push_back(*v);
+    }
+    return out;
+  }
+  std::vector<std::string> strings(const std::string& key, std::vector<std::string> fallback) {
+    const toml::node* n = node(key);
+    if (!n) return fallback;
+    const toml::array* a = n->as_array();
+    if (!a) fail(n, key, "expected an array of strings");
+    std::vector<std::string> out;
+    for (const auto& e : *a) {
+      if (!e.is_string()) fail(&e, key, "expected an array of strings");
+      out.push_back(e.value<std::string>().value());
+    }
+    return out;
+  }
+  template <class F>
+  auto guard(const std::string& key, F&& f) {
+    try {
+      return f();
+    } catch (const std::invalid_argument& e) {
+      fail(t_.get(key), key, e.what());
+    }
+  }
+  void finish(const std::vector<std::string>& allowed) const {
+    for (const auto& [k, v] : t_) {
+      const std::string key(k.str());
+      if (!seen_.count(key)) {
+        std::string list;
+        for (const auto& a : allowed)
+          list += (list.empty() ? "" : ", ") + a;
+        fail(&v, key, "unknown key; expected one of " + list);
+      }
+    }
+  }
+
+ private:
+  const toml::table& t_;
+  std::string path_, file_;
+  std::set<std::string> seen_;
+};
+
+const toml::table& sub_table(TableReader& parent, const toml::table& root, const std::string& key,
+                             const toml::table& empty) {
+  const toml::node* n = parent.node(key);
+  if (!n) return empty;
+  if (!n->is_table()) parent.fail(n, key, "expected a table [" + key + "]");
+  (void)root;
+  return *n->as_table();
+}
+
+}  // namespace
+
+Scenario read_scenario(const std::string& path) {
+  toml::table root;
+  try {
+    root = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    throw ScenarioError(path + ":" + std::to_string(e.source().begin.line) + ": " +
+                        std::string(e.description()));
+  } catch (const std::exception& e) {
+    throw ScenarioError(path + ": cannot read the scenario: " + e.what());
+  }
+  const std::filesystem::path base = std::filesystem::path(path).parent_path();
+  Scenario s;
+  s.path = path;
+  const toml::table empty;
+  TableReader top(root, "", path);
+  s.name = top.string("name", std::filesystem::path(path).stem().string());
+  s.description = top.string("description", "");
+
+  {  // [simulation]
+    TableReader r(sub_table(top, root, "simulation", empty), "simulation", path);
+    s.sim.duration_s = r.positive("duration_s", s.sim.duration_s);
+    s.sim.step_s = r.positive("step_s", s.sim.step_s);
+    s.sim.controller_rate_hz = r.positive("controller_rate_hz", s.sim.controller_rate_hz);
+    const std::string solver = r.string("solver", "rk4");
+    if (solver == "rk4")
+      s.sim.solver = sim::Solver::rk4;
+    else if (solver == "dopri5")
+      s.sim.solver = sim::Solver::dopri5;
+    else
+      r.fail(root["simulation"]["solver"].node(), "solver",
+             "'" + solver + "' is not a solver; expected rk4 or dopri5");
+    s.sim.dopri5_tolerance = r.positive("dopri5_tolerance", s.sim.dopri5_tolerance);
+    r.guard("controller_rate_hz", [&] { s.sim.validate(); });
+    r.finish({"duration_s", "step_s", "controller_rate_hz", "solver", "dopri5_tolerance"});
+  }
+  {  // [vehicle]
+    TableReader r(sub_table(top, root, "vehicle", empty), "vehicle", path);
+    auto& v = s.vehicle;
+    const std::pair<const char*, double*> fields[] = {
+        {"body_mass_kg", &v.body_mass_kg},
+        {"wheel_mass_kg", &v.wheel_mass_kg},
+        {"spring_rate_N_per_m", &v.spring_rate_N_per_m},
+        {"tyre_rate_N_per_m", &v.tyre_rate_N_per_m},
+        {"damping_N_s_per_m", &v.damping_N_s_per_m},
+        {"tyre_damping_N_s_per_m", &v.tyre_damping_N_s_per_m}};
+    std::vector<std::string> names;
+    for (auto [key, field] : fields) {
+      *field = r.number(key, *field);
+      names.push_back(key);
+      r.guard(key, [&] {
+        if (!std::isfinite(*field) || *field < 0 ||
+            (*field == 0 && std::string(key).find("mass") != std::string::npos))
+          throw std::invalid_argument(
+              std::string("must be a ") +
+              (std::string(key).find("mass") != std::string::npos ? "positive" : "non-negative") +
+              " number, got " + std::to_string(*field));
+      });
+    }
+    r.guard("tyre_rate_N_per_m", [&] { v.validate(); });
+    r.finish(names);
+  }
+  {  // [road]
+    TableReader r(sub_table(top, root, "road", empty), "road", path);
+    const std::string kind = r.string("kind", "step");
+    std::vector<std::string> keys = {"kind"};
+    auto num = [&](const char* key, double d) {
+      keys.push_back(key);
+      return r.number(key, d);
+    };
+    if (kind == "step") {
+      s.road = road::Step{num("height_m", -0.1), num("start_s", 0)};
+    } else if (kind == "ramp") {
+      s.road = road::Ramp{num("height_m", -0.1), num("start_s", 0), num("duration_s", 0.01)};
+    } else if (kind == "bump") {
+      s.road = road::Bump{num("height_m", 0.1), num("length_m", 1), num("start_m", 1),
+                          num("speed_m_per_s", 10)};
+    } else if (kind == "pothole") {
+      s.road = road::Pothole{num("depth_m", 0.05), num("length_m", 0.5), num("edge_m", 0.05),
+                             num("start_m", 1), num("speed_m_per_s", 10)};
+    } else if (kind == "sine") {
+      s.road = road::Sine{num("amplitude_m", 0.01), num("frequency_hz", 1), num("phase_rad", 0)};
+    } else if (kind == "csv") {
+      keys.push_back("file");
+      const std::string file = r.required_string("file");
+      const double speed = num("speed_m_per_s", 10);
+      s.road = r.guard("file", [&] {
+        try {
+          return road::Profile(road::read_table_csv((base / file).string(), speed));
+        } catch (const std::runtime_error& e) {
+          throw std::invalid_argument(e.what());
+        }
+      });
+    } else {
+      r.fail(root["road"]["kind"].node(), "kind",
+             "'" + kind + "' is not a road kind; expected step, ramp, bump, pothole, sine or csv");
+    }
+    r.guard("kind", [&] { road::validate(s.road); });
+    r.finish(keys);
+  }
+  {  // [actuator]
+    TableReader r(sub_table(top, root, "actuator", empty), "actuator", path);
+    auto& a = s.actuator;
+    a.time_constant_s = r.number("time_constant_s", a.time_constant_s);
+    a.rate_limit_N_per_s = r.number("rate_limit_N_per_s", a.rate_limit_N_per_s);
+    a.max_force_N = r.number("max_force_N", a.max_force_N);
+    r.guard("max_force_N", [&] { a.validate(); });
+    r.finish({"time_constant_s", "rate_limit_N_per_s", "max_force_N"});
+  }
+  {  // [[controllers]]
+    const toml::node* n = top.node("controllers");
+    if (!n) top.fail(nullptr, "controllers", "at least one [[controllers]] entry is required");
+    const toml::array* arr = n->as_array();
+    if (!arr || arr->empty()) top.fail(n, "controllers", "expected [[controllers]] tables");
+    std::set<std::string> names;
+    for (std::size_t i = 0; i < arr->size(); ++i) {
+      const toml::table* t = (*arr)[i].as_table();
+      if (!t) top.fail(&(*arr)[i], "controllers", "expected [[controllers]] tables");
+      TableReader r(*t, "controllers[" + std::to_string(i) + "]", path);
+      ControllerSpec c;
+      c.name = r.required_string("name");
+      if (c.name.empty() || c.name.find_first_of("/\\ ") != std::string::npos)
+        r.fail(t->get("name"), "name", "must be non-empty, without spaces or slashes");
+      if (!names.insert(c.name).second)
+        r.fail(t->get("name"), "name", "duplicate controller name '" + c.name + "'");
+      const std::string kind = r.required_string("kind");
+      if (kind == "passive") {
+        c.kind = ControllerKind::passive;
+        r.finish({"name", "kind"});
+      } else if (kind == "pid") {
+        c.kind = ControllerKind::pid;
+        auto& g = c.pid;
+        g.kp = r.number("kp", g.kp);
+        g.ki = r.number("ki", g.ki);
+        g.kd = r.number("kd", g.kd);
+        g.derivative_filter_hz = r.number("derivative_filter_hz", g.derivative_filter_hz);
+        g.output_limit_N = r.number("output_limit_N", g.output_limit_N);
+        g.anti_windup = r.boolean("anti_windup", g.anti_windup);
+        r.guard("kp", [&] { g.validate(); });
+        r.finish({"name", "kind", "kp", "ki", "kd", "derivative_filter_hz", "output_limit_N",
+                  "anti_windup"});
+      } else if (kind == "fuzzy") {
+        c.kind = ControllerKind::fuzzy;
+        c.fis_path = (base / r.required_string("fis")).string();
+        std::vector<std::string> signals =
+            r.strings("inputs", {"deflection", "velocity", "acceleration"});
+        c.mapping.inputs.clear();
+        for (const auto& sig : signals)
+          c.mapping.inputs.push_back(
+              r.guard("inputs", [&] { return control::signal_from_string(sig); }));
+        c.mapping.input_scale = r.numbers("input_scale", std::vector<double>(signals.size(), 1.0));
+        c.mapping.output_scale = r.number("output_scale", 1.0);
+        const std::string centroid = r.string("centroid", "sampled");
+        if (centroid != "sampled" && centroid != "exact")
+          r.fail(t->get("centroid"), "centroid", "expected sampled or exact");
+        c.eval.mode = centroid == "exact" ? fuzzy::DefuzzMode::exact : fuzzy::DefuzzMode::sampled;
+        const double points = r.number("points", 101);
+        if (points < 2 || points > 1e7 || points != std::floor(points))
+          r.fail(t->get("points"), "points", "expected a whole number from 2 to 10000000");
+        c.eval.points = static_cast<std::size_t>(points);
+        const std::string oor = r.string("out_of_range", "clamp");
+        if (oor != "clamp" && oor != "as-is")
+          r.fail(t->get("out_of_range"), "out_of_range", "expected clamp or as-is");
+        c.eval.out_of_range =
+            oor == "clamp" ? fuzzy::InputPolicy::clamp : fuzzy::InputPolicy::as_is;
+        r.finish({"name", "kind", "fis", "inputs", "input_scale", "output_scale", "centroid",
+                  "points", "out_of_range"});
+        // the .fis must exist and parse, and the mapping must fit it
+        try {
+          (void)make_controller(c);
+        } catch (const fuzzy::FisError& e) {
+          r.fail(t->get("fis"), "fis", e.what());
+        } catch (const std::invalid_argument& e) {
+          r.fail(t->get("inputs"), "inputs", e.what());
+        }
+      } else {
+        r.fail(t->get("kind"), "kind",
+               "'" + kind + "' is not a controller kind; expected passive, pid or fuzzy");
+      }
+      s.controllers.push_back(std::move(c));
+    }
+  }
+  top.finish({"name", "description", "simulation", "vehicle", "road", "actuator", "controllers"});
+  return s;
+}
+
+std::unique_ptr<control::Controller> make_controller(const ControllerSpec& c) {
+  switch (c.kind) {
+    case ControllerKind::passive:
+      return std::make_unique<control::Passive>();
+    case ControllerKind::pid:
+      return std::make_unique<control::Pid>(c.pid);
+    case ControllerKind::fuzzy: {
+      auto engine = std::make_shared<const fuzzy::Engine>(fuzzy::read_fis_file(c.fis_path), c.eval);
+      return std::make_unique<control::Fuzzy>(std::move(engine), c.mapping);
+    }
+  }
+  return nullptr;
+}
+
+}  // namespace ridelab::scenario

@@ -1,0 +1,50 @@
+#pragma once
+// Scenario files (TOML): the vehicle, the road, the controllers to compare, the actuator, the
+// solver, step, duration and controller rate. Read into plain structs; every unknown key or
+// bad value is a ScenarioError naming the file, the line and the key.
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "ridelab/control/controller.hpp"
+#include "ridelab/fuzzy/engine.hpp"
+#include "ridelab/model/quarter_car.hpp"
+#include "ridelab/road/profile.hpp"
+#include "ridelab/sim/simulate.hpp"
+
+namespace ridelab::scenario {
+
+class ScenarioError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+enum class ControllerKind { passive, pid, fuzzy };
+
+struct ControllerSpec {
+  std::string name;
+  ControllerKind kind = ControllerKind::passive;
+  control::PidGains pid;
+  std::string fis_path;  // resolved against the scenario's folder
+  control::FuzzyMapping mapping;
+  fuzzy::EvalOptions eval;
+};
+
+struct Scenario {
+  std::string path;
+  std::string name = "scenario";
+  std::string description;
+  model::QuarterCarParams vehicle;
+  road::Profile road = road::Step{};
+  control::ActuatorSpec actuator;
+  sim::SimConfig sim;
+  std::vector<ControllerSpec> controllers;
+};
+
+/// Reads and validates a scenario file; .fis files are checked to exist and parse.
+Scenario read_scenario(const std::string& path);
+
+/// Builds the controller a spec describes (reads its .fis).
+std::unique_ptr<control::Controller> make_controller(const ControllerSpec& spec);
+
+}  // namespace ridelab::scenario

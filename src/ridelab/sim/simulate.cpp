@@ -1,0 +1,126 @@
+#include "ridelab/sim/simulate.hpp"
+
+#include <boost/numeric/odeint.hpp>
+#include <cmath>
+
+namespace ridelab::sim {
+
+std::string to_string(Solver s) {
+  return s == Solver::rk4 ? "rk4" : "dopri5";
+}
+
+void SimConfig::validate() const {
+  if (!std::isfinite(duration_s) || duration_s <= 0)
+    throw std::invalid_argument("duration_s must be a positive number");
+  if (!std::isfinite(step_s) || step_s <= 0)
+    throw std::invalid_argument("step_s must be a positive number");
+  if (!std::isfinite(controller_rate_hz) || controller_rate_hz <= 0)
+    throw std::invalid_argument("controller_rate_hz must be a positive number");
+  if (!(dopri5_tolerance > 0)) throw std::invalid_argument("dopri5_tolerance must be > 0");
+  const double period = 1.0 / controller_rate_hz;
+  if (step_s > period * (1 + 1e-12))
+    throw std::invalid_argument(
+        "step_s must not exceed the controller period 1/controller_rate_hz");
+  const double ratio = period / step_s;
+  if (std::fabs(ratio - std::round(ratio)) > 1e-9 * ratio)
+    throw std::invalid_argument(
+        "the controller period (1/controller_rate_hz = " + std::to_string(period) +
+        " s) must be a whole multiple of step_s (" + std::to_string(step_s) + " s)");
+  const double n = duration_s * controller_rate_hz;
+  if (n > 1e9) throw std::invalid_argument("duration_s * controller_rate_hz is too large");
+}
+
+std::size_t SimConfig::samples() const {
+  return static_cast<std::size_t>(std::llround(duration_s * controller_rate_hz));
+}
+std::size_t SimConfig::substeps() const {
+  return static_cast<std::size_t>(std::llround(1.0 / (controller_rate_hz * step_s)));
+}
+
+namespace {
+
+void check_state(const model::State& x, double t) {
+  static const char* names[] = {"body displacement x1", "body velocity x1'",
+                                "wheel displacement x2", "wheel velocity x2'"};
+  for (std::size_t i = 0; i < 4; ++i) {
+    if (!std::isfinite(x[i]) || std::fabs(x[i]) > 1e6)
+      throw SimulationError("the simulation diverged at t = " + std::to_string(t) +
+                            " s: " + names[i] + " = " + std::to_string(x[i]) +
+                            (std::isfinite(x[i]) ? " (runaway)" : ""));
+  }
+}
+
+}  // namespace
+
+Trace simulate(const model::QuarterCarParams& p, const road::Profile& road,
+               control::Controller& controller, const control::ActuatorSpec& actuator_spec,
+               const SimConfig& cfg, model::State x) {
+  cfg.validate();
+  p.validate();
+  controller.reset();
+  control::Actuator actuator(actuator_spec);
+  const std::size_t n = cfg.samples();
+  const double dt = 1.0 / cfg.controller_rate_hz;
+  const std::size_t m = cfg.substeps();
+  const double h = dt / static_cast<double>(m);
+  Trace tr;
+  for (auto* v : {&tr.t_s, &tr.road_m, &tr.road_rate_m_per_s, &tr.body_m, &tr.wheel_m,
+                  &tr.body_velocity_m_per_s, &tr.wheel_velocity_m_per_s, &tr.deflection_m,
+                  &tr.velocity_m_per_s, &tr.acceleration_m_per_s2, &tr.body_accel_m_per_s2,
+                  &tr.wheel_accel_m_per_s2, &tr.tyre_force_N, &tr.force_N})
+    v->reserve(n + 1);
+  double u_prev = 0.0;
+  boost::numeric::odeint::runge_kutta4<model::State> rk4;
+  auto dopri = boost::numeric::odeint::make_controlled(
+      cfg.dopri5_tolerance, cfg.dopri5_tolerance,
+      boost::numeric::odeint::runge_kutta_dopri5<model::State>());
+  for (std::size_t k = 0; k <= n; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    check_state(x, t);
+    const model::RoadInput r = road::evaluate(road, t);
+    const model::Accelerations seen = model::accelerations(p, x, u_prev, r);
+    control::Measurement meas;
+    meas.t_s = t;
+    meas.deflection_m = x[model::kBodyPos] - x[model::kWheelPos];
+    meas.velocity_m_per_s = x[model::kBodyVel] - x[model::kWheelVel];
+    meas.acceleration_m_per_s2 = seen.body_m_per_s2 - seen.wheel_m_per_s2;
+    meas.body_velocity_m_per_s = x[model::kBodyVel];
+    meas.body_acceleration_m_per_s2 = seen.body_m_per_s2;
+    const double demanded = controller.force_N(meas, dt);
+    if (!std::isfinite(demanded))
+      throw SimulationError(
+          "the controller returned a non-finite force at t = " + std::to_string(t) + " s");
+    const double u = actuator.apply(demanded, dt);
+    const model::Accelerations a = model::accelerations(p, x, u, r);
+    tr.t_s.push_back(t);
+    tr.road_m.push_back(r.height_m);
+    tr.road_rate_m_per_s.push_back(r.rate_m_per_s);
+    tr.body_m.push_back(x[model::kBodyPos]);
+    tr.wheel_m.push_back(x[model::kWheelPos]);
+    tr.body_velocity_m_per_s.push_back(x[model::kBodyVel]);
+    tr.wheel_velocity_m_per_s.push_back(x[model::kWheelVel]);
+    tr.deflection_m.push_back(meas.deflection_m);
+    tr.velocity_m_per_s.push_back(meas.velocity_m_per_s);
+    tr.acceleration_m_per_s2.push_back(a.body_m_per_s2 - a.wheel_m_per_s2);
+    tr.body_accel_m_per_s2.push_back(a.body_m_per_s2);
+    tr.wheel_accel_m_per_s2.push_back(a.wheel_m_per_s2);
+    tr.tyre_force_N.push_back(model::dynamic_tyre_force_N(p, x, r));
+    tr.force_N.push_back(u);
+    u_prev = u;
+    if (k == n) break;
+    auto rhs = [&](const model::State& s, model::State& ds, double tt) {
+      model::derivatives(p, s, u, road::evaluate(road, tt), ds);
+    };
+    if (cfg.solver == Solver::rk4) {
+      // fixed step; each step's start time computed as t + j h
+      for (std::size_t j = 0; j < m; ++j)
+        rk4.do_step(rhs, x, t + static_cast<double>(j) * h, h);
+    } else {
+      // the force jumps at each sample: the adaptive integration restarts there
+      boost::numeric::odeint::integrate_adaptive(dopri, rhs, x, t, t + dt, h);
+    }
+  }
+  return tr;
+}
+
+}  // namespace ridelab::sim

@@ -1,0 +1,153 @@
+// `ridelab reproduce` and `ridelab simulate` end to end, as a user runs them.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "support/paths.hpp"
+#include "support/run.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using ridelab::test::run;
+
+std::vector<std::vector<std::string>> csv(const fs::path& p) {
+  std::ifstream in(p);
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> r;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ','))
+      r.push_back(cell);
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+TEST(Reproduce, WritesEveryFileAndTheTablesAgree) {
+  const fs::path root = fresh_dir("ridelab_reproduce");
+  const fs::path out = root / "paper";
+  const auto r = run("reproduce --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* f : {"table2.csv", "table3.csv", "paper_comparison.csv", "metrics.json",
+                        "traces/passive.csv", "traces/fuzzy.csv", "traces/pid.csv"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  EXPECT_NE(r.out.find("Table 2"), std::string::npos);
+  EXPECT_NE(r.out.find("Why they differ"), std::string::npos);
+  EXPECT_NE(r.out.find("k2|W|/m2 = 75 m/s^2"), std::string::npos);
+
+  // Table 2 as numbers
+  const auto t2 = csv(out / "table2.csv");
+  ASSERT_EQ(t2[0], (std::vector<std::string>{"system", "signal", "max", "min", "width"}));
+  std::map<std::string, std::array<double, 3>> t2v;  // system/signal -> max, min, width
+  for (std::size_t i = 1; i < t2.size(); ++i)
+    t2v[t2[i][0] + "/" + t2[i][1]] = {std::stod(t2[i][2]), std::stod(t2[i][3]),
+                                      std::stod(t2[i][4])};
+  ASSERT_EQ(t2v.size(), 9u);
+  // the passive row matches the paper where the notes say it must
+  EXPECT_NEAR(t2v["passive/velocity"][0], 1.003, 0.01);
+  EXPECT_NEAR(t2v["passive/velocity"][1], -0.675, 0.007);
+  EXPECT_NEAR(t2v["passive/deflection"][1], -5.03e-2, 5e-4);
+
+  // Table 3 recomputed from Table 2
+  const auto t3 = csv(out / "table3.csv");
+  ASSERT_EQ(t3.size(), 7u);
+  for (std::size_t i = 1; i < t3.size(); ++i) {
+    const double wp = t2v["passive/" + t3[i][1]][2], wc = t2v[t3[i][0] + "/" + t3[i][1]][2];
+    EXPECT_NEAR(std::stod(t3[i][2]), 100 * (wp - wc) / wp, 1e-5) << t3[i][0] << " " << t3[i][1];
+  }
+
+  // Table 2 consistent with the traces
+  const auto tr = csv(out / "traces/fuzzy.csv");
+  ASSERT_EQ(tr.size(), 5002u);  // header + 5 s at 1 kHz, both ends
+  const auto header = tr[0];
+  const auto col = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  for (const char* c : {"t_s", "road_m", "body_m", "wheel_m", "deflection_m", "velocity_m_s",
+                        "acceleration_m_s2", "body_accel_m_s2", "tyre_force_N", "force_N"})
+    ASSERT_LT(col(c), header.size()) << c;
+  double mx = -1e300, mn = 1e300;
+  for (std::size_t i = 1; i < tr.size(); ++i) {
+    const double d = std::stod(tr[i][col("deflection_m")]);
+    mx = std::max(mx, d);
+    mn = std::min(mn, d);
+    EXPECT_NEAR(d, std::stod(tr[i][col("body_m")]) - std::stod(tr[i][col("wheel_m")]), 1e-8);
+  }
+  EXPECT_NEAR(mx, t2v["fuzzy/deflection"][0], 1e-8);
+  EXPECT_NEAR(mn, t2v["fuzzy/deflection"][1], 1e-8);
+
+  // every published cell compared, the typo flagged
+  const auto cmp = csv(out / "paper_comparison.csv");
+  EXPECT_EQ(cmp[0][0], "system");
+  EXPECT_EQ(cmp.size(), 1u + 27 + 6);
+  const std::string text = [&] {
+    std::ifstream in(out / "paper_comparison.csv");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  }();
+  EXPECT_NE(text.find("typo for -0.0498"), std::string::npos);
+
+  const auto j = nlohmann::json::parse(std::ifstream(out / "metrics.json"));
+  EXPECT_NEAR(j["systems"]["pid"]["deflection"]["width"].get<double>(), t2v["pid/deflection"][2],
+              1e-8);
+  EXPECT_EQ(j["baseline"], "passive");
+
+  // nothing else left beside the output
+  std::size_t entries = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(root))
+    ++entries;
+  EXPECT_EQ(entries, 1u);
+  fs::remove_all(root);
+}
+
+TEST(Simulate, BadScenarioExitsTwoAndLeavesNothing) {
+  const fs::path root = fresh_dir("ridelab_simulate_bad");
+  const fs::path bad = root / "bad.toml";
+  std::ofstream(bad)
+      << "[simulation]\nstep_s = -1\n[[controllers]]\nname=\"p\"\nkind=\"passive\"\n";
+  const auto r = run("simulate " + bad.string() + " --out " + (root / "out").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("bad.toml:2: simulation.step_s: expected a positive number"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(root / "out"));
+  std::size_t entries = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(root))
+    ++entries;
+  EXPECT_EQ(entries, 1u);  // only bad.toml
+  fs::remove_all(root);
+}
+
+TEST(Simulate, AnyScenarioWritesItsResults) {
+  const fs::path root = fresh_dir("ridelab_simulate");
+  const fs::path s = root / "bump.toml";
+  std::ofstream(s) << "name = \"bump\"\n[simulation]\nduration_s = 2\n[road]\nkind = \"bump\"\n"
+                      "height_m = 0.1\nlength_m = 2\nspeed_m_per_s = 10\n"
+                      "[[controllers]]\nname = \"passive\"\nkind = \"passive\"\n"
+                      "[[controllers]]\nname = \"pid\"\nkind = \"pid\"\n";
+  const auto r = run("simulate " + s.string() + " --out " + (root / "out").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(root / "out" / "traces" / "pid.csv"));
+  EXPECT_TRUE(fs::exists(root / "out" / "table3.csv"));
+  EXPECT_FALSE(fs::exists(root / "out" / "paper_comparison.csv"));
+  // run again over the old result: replaced whole
+  EXPECT_EQ(run("simulate " + s.string() + " --out " + (root / "out").string()).code, 0);
+  fs::remove_all(root);
+}
+
+}  // namespace

@@ -1,0 +1,105 @@
+// Scenario files: every bad value is an error naming the file, the line and the key.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "ridelab/scenario/scenario.hpp"
+#include "support/paths.hpp"
+
+namespace ridelab::scenario {
+namespace {
+
+const std::string kBase = R"(name = "t"
+[simulation]
+duration_s = 0.5
+step_s = 1e-4
+controller_rate_hz = 1000
+[vehicle]
+body_mass_kg = 500
+[road]
+kind = "step"
+height_m = -0.1
+[[controllers]]
+name = "passive"
+kind = "passive"
+[[controllers]]
+name = "fuzzy"
+kind = "fuzzy"
+fis = "FIS"
+)";
+
+std::string scenario_file(const std::string& text) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("ridelab_scen_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::string t = text;
+  const auto p = t.find("\"FIS\"");
+  if (p != std::string::npos) t.replace(p, 5, "\"" + test::source_path("data/paper.fis") + "\"");
+  const auto path = dir / "s.toml";
+  std::ofstream(path) << t;
+  return path.string();
+}
+
+std::string replace(std::string s, const std::string& a, const std::string& b) {
+  const auto p = s.find(a);
+  EXPECT_NE(p, std::string::npos) << a;
+  if (p != std::string::npos) s.replace(p, a.size(), b);
+  return s;
+}
+
+TEST(Scenario, ReadsThePaperScenario) {
+  const Scenario s = read_scenario(test::source_path("data/paper.toml"));
+  EXPECT_EQ(s.name, "paper");
+  ASSERT_EQ(s.controllers.size(), 3u);
+  EXPECT_EQ(s.controllers[1].kind, ControllerKind::fuzzy);
+  EXPECT_EQ(s.controllers[2].pid.kd, 450);
+  EXPECT_EQ(s.sim.controller_rate_hz, 1000);
+  EXPECT_EQ(std::get<road::Step>(s.road).height_m, -0.1);
+  EXPECT_TRUE(s.actuator.ideal());
+}
+
+TEST(Scenario, BaseCaseIsValid) {
+  EXPECT_NO_THROW(read_scenario(scenario_file(kBase)));
+}
+
+TEST(Scenario, BadInputNamesFileLineAndKey) {
+  struct Case {
+    std::string text;
+    std::string needle;
+  };
+  const Case cases[] = {
+      {replace(kBase, "body_mass_kg = 500", "body_mass_kg = 500\nbody_mass = 3"),
+       ":8: vehicle.body_mass: unknown key; expected one of body_mass_kg"},
+      {replace(kBase, "body_mass_kg = 500", "body_mass_kg = \"heavy\""),
+       ":7: vehicle.body_mass_kg: expected a number"},
+      {replace(kBase, "body_mass_kg = 500", "body_mass_kg = -500"),
+       ":7: vehicle.body_mass_kg: must be a positive number"},
+      {replace(kBase, "step_s = 1e-4", "step_s = 0"),
+       ":4: simulation.step_s: expected a positive number"},
+      {replace(kBase, "step_s = 1e-4", "step_s = 3e-4"), "must be a whole multiple of step_s"},
+      {replace(kBase, "fis = \"FIS\"", "fis = \"/nonexistent/missing.fis\""),
+       "controllers[1].fis: /nonexistent/missing.fis: cannot open the file"},
+      {replace(kBase, "kind = \"step\"", "kind = \"cobbles\""),
+       "road.kind: 'cobbles' is not a road kind"},
+      {replace(kBase, "kind = \"passive\"", "kind = \"lqr\""), "'lqr' is not a controller kind"},
+      {replace(kBase, "duration_s = 0.5", "duration_s = [1]"),
+       ":3: simulation.duration_s: expected a number"},
+      {replace(kBase, "name = \"t\"", "name = \"t\"\nspeed = 3"), ":2: speed: unknown key"},
+      {kBase + "x = = 1\n", "s.toml:18: Error while parsing"},
+      {replace(kBase, "fis = \"FIS\"", "fis = \"FIS\"\ninputs = [\"deflection\"]"),
+       "the FIS has 3 inputs but 1 signals are mapped"},
+  };
+  for (const Case& c : cases) {
+    try {
+      read_scenario(scenario_file(c.text));
+      ADD_FAILURE() << "accepted: " << c.needle;
+    } catch (const ScenarioError& e) {
+      EXPECT_NE(std::string(e.what()).find(c.needle), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("s.toml"), std::string::npos) << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace ridelab::scenario

@@ -1,0 +1,263 @@
+// The quarter car and the simulator against independent solutions: the paper's transfer
+// function G2 (Eq. 11) through its own state-space realisation, and matrix exponentials.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include "ridelab/control/controller.hpp"
+#include "ridelab/metrics/peaks.hpp"
+#include "ridelab/model/quarter_car.hpp"
+#include "ridelab/road/profile.hpp"
+#include "ridelab/sim/simulate.hpp"
+
+namespace ridelab {
+namespace {
+
+using model::QuarterCarParams;
+
+TEST(QuarterCar, StateSpaceMatchesEquations) {
+  const QuarterCarParams p;
+  const auto ss = model::state_space(p);
+  const model::State x = {0.01, -0.3, -0.02, 0.7};
+  const model::RoadInput r{-0.05, 0.4};
+  model::State dx;
+  model::derivatives(p, x, 123.0, r, dx);
+  const Eigen::Vector4d xv(x[0], x[1], x[2], x[3]);
+  const Eigen::Vector4d expect =
+      ss.A * xv + ss.B * Eigen::Vector3d(123.0, r.height_m, r.rate_m_per_s);
+  for (int i = 0; i < 4; ++i)
+    EXPECT_NEAR(dx[i], expect[i], 1e-9 * (1 + std::fabs(expect[i])));
+  // modes of the passive system: body about 1.6 Hz, wheel about 5.2 Hz (paper-analysis.md)
+  const Eigen::VectorXcd ev = ss.A.eigenvalues();
+  std::vector<double> hz;
+  for (int i = 0; i < 4; ++i)
+    hz.push_back(std::abs(ev[i]) / (2 * M_PI));
+  std::sort(hz.begin(), hz.end());
+  EXPECT_NEAR(hz[0], 1.6, 0.15);
+  EXPECT_NEAR(hz[3], 5.2, 0.3);
+}
+
+// Step response of N(s)/D(s) (deg N < deg D) through the controllable canonical form.
+double step_response(const std::vector<double>& num, const std::vector<double>& den, double t) {
+  const int n = static_cast<int>(den.size()) - 1;
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, n);
+  for (int i = 0; i + 1 < n; ++i)
+    A(i, i + 1) = 1;
+  for (int j = 0; j < n; ++j)
+    A(n - 1, j) = -den[n - j] / den[0];
+  Eigen::VectorXd B = Eigen::VectorXd::Zero(n);
+  B(n - 1) = 1 / den[0];
+  Eigen::RowVectorXd C = Eigen::RowVectorXd::Zero(n);
+  const int m = static_cast<int>(num.size()) - 1;  // degree of num
+  for (int j = 0; j <= m; ++j)
+    C(j) = num[m - j];
+  // y = C A^-1 (e^{At} - I) B
+  const Eigen::MatrixXd E = (A * t).exp();
+  return C * A.fullPivLu().solve((E - Eigen::MatrixXd::Identity(n, n)) * B);
+}
+
+TEST(QuarterCar, PassiveDeflectionIsTheStepResponseOfG2) {
+  const QuarterCarParams p;
+  const auto tf = model::transfer_functions(p);
+  const double W = -0.1;
+  // A true step in W drives the tyre damper with the impulse b2 W: the wheel starts at
+  // x2' = b2 W / m2, and the rest of the step acts through the tyre spring.
+  sim::SimConfig cfg;
+  cfg.duration_s = 3;
+  control::Passive passive;
+  const sim::Trace tr = sim::simulate(p, road::Step{W, 0}, passive, {}, cfg,
+                                      {0, 0, 0, p.tyre_damping_N_s_per_m * W / p.wheel_mass_kg});
+  const std::vector<double> num(tf.g2_num.begin(), tf.g2_num.end());
+  const std::vector<double> den(tf.delta.begin(), tf.delta.end());
+  double worst = 0;
+  for (std::size_t i = 1; i < tr.size(); i += 37)
+    worst = std::max(worst, std::fabs(tr.deflection_m[i] - W * step_response(num, den, tr.t_s[i])));
+  EXPECT_LT(worst, 1e-8);
+  // that input gives the ~86 mm peak deflection the notes mention, far from Table 2
+  const auto pk = metrics::peaks(tr.deflection_m);
+  EXPECT_NEAR(std::max(pk.max, -pk.min), 0.086, 0.004);
+}
+
+// x(t) for x' = A x + b (constant b) from x0, by the matrix exponential of the augmented system.
+Eigen::VectorXd affine_solution(const Eigen::MatrixXd& A, const Eigen::VectorXd& b,
+                                const Eigen::VectorXd& x0, double t) {
+  const long n = A.rows();
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n + 1, n + 1);
+  M.topLeftCorner(n, n) = A;
+  M.topRightCorner(n, 1) = b;
+  Eigen::VectorXd z(n + 1);
+  z << x0, 1.0;
+  return ((M * t).exp() * z).head(n);
+}
+
+TEST(Simulator, Rk4IsFourthOrder) {
+  const QuarterCarParams p;
+  const auto ss = model::state_space(p);
+  const Eigen::Vector4d b = ss.B.col(1) * -0.1;
+  const Eigen::Vector4d exact = affine_solution(ss.A, b, Eigen::Vector4d::Zero(), 0.5);
+  double err[2];
+  for (int k = 0; k < 2; ++k) {
+    sim::SimConfig cfg;
+    cfg.duration_s = 0.5;
+    cfg.controller_rate_hz = 100;
+    cfg.step_s = k == 0 ? 2e-3 : 1e-3;
+    control::Passive passive;
+    const sim::Trace tr = sim::simulate(p, road::Step{-0.1, 0}, passive, {}, cfg);
+    err[k] = std::fabs(tr.body_m.back() - exact[0]) + std::fabs(tr.wheel_m.back() - exact[2]);
+  }
+  const double ratio = err[0] / err[1];
+  EXPECT_GT(ratio, 13.0) << err[0] << " " << err[1];
+  EXPECT_LT(ratio, 19.0) << err[0] << " " << err[1];
+}
+
+TEST(Simulator, PassiveTraceMatchesTheAnalyticSolution) {
+  const QuarterCarParams p;
+  const auto ss = model::state_space(p);
+  const Eigen::Vector4d b = ss.B.col(1) * -0.1;
+  for (sim::Solver solver : {sim::Solver::rk4, sim::Solver::dopri5}) {
+    sim::SimConfig cfg;
+    cfg.solver = solver;
+    control::Passive passive;
+    const sim::Trace tr = sim::simulate(p, road::Step{-0.1, 0}, passive, {}, cfg);
+    ASSERT_EQ(tr.size(), 5001u);
+    EXPECT_DOUBLE_EQ(tr.t_s[4321], 4.321);  // t0 + n dt, not accumulated
+    double worst = 0;
+    for (std::size_t i = 0; i < tr.size(); i += 97) {
+      const Eigen::Vector4d x = affine_solution(ss.A, b, Eigen::Vector4d::Zero(), tr.t_s[i]);
+      worst = std::max(worst, std::fabs(tr.deflection_m[i] - (x[0] - x[2])));
+    }
+    EXPECT_LT(worst, 1e-8) << sim::to_string(solver);
+  }
+}
+
+TEST(Simulator, PidClosedLoopMatchesTheAugmentedLinearSystem) {
+  // z = [x1 x1' x2 x2' I], I' = e = -(x1 - x2), u = Kp e + Ki I - Kd (x1' - x2')
+  const QuarterCarParams p;
+  const control::PidGains g;
+  const auto ss = model::state_space(p);
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(5, 5);
+  A.topLeftCorner(4, 4) = ss.A;
+  Eigen::RowVectorXd K(5);
+  K << -g.kp, -g.kd, g.kp, g.kd, g.ki;
+  A.topLeftCorner(4, 5) += ss.B.col(0) * K;
+  A(4, 0) = -1;
+  A(4, 2) = 1;
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(5);
+  b.head(4) = ss.B.col(1) * -0.1;
+  sim::SimConfig cfg;
+  cfg.duration_s = 3;
+  cfg.controller_rate_hz = 20000;  // near-continuous, as the ideal PID of Simulink
+  cfg.step_s = 5e-5;
+  control::Pid pid(g);
+  const sim::Trace tr = sim::simulate(p, road::Step{-0.1, 0}, pid, {}, cfg);
+  double worst = 0, peak = 0;
+  for (std::size_t i = 0; i < tr.size(); i += 211) {
+    const Eigen::VectorXd z = affine_solution(A, b, Eigen::VectorXd::Zero(5), tr.t_s[i]);
+    worst = std::max(worst, std::fabs(tr.deflection_m[i] - (z[0] - z[2])));
+    peak = std::max(peak, std::fabs(z[0] - z[2]));
+  }
+  EXPECT_LT(worst, 2e-3 * peak);
+  // the stated gains barely change the passive response (paper-analysis.md: about 6 %)
+  control::Passive passive;
+  const double wp =
+      metrics::peaks(sim::simulate(p, road::Step{-0.1, 0}, passive, {}, cfg).deflection_m).width;
+  const double wc = metrics::peaks(tr.deflection_m).width;
+  EXPECT_GT(metrics::reduction_percent(wp, wc), 2.0);
+  EXPECT_LT(metrics::reduction_percent(wp, wc), 12.0);
+}
+
+// Records what the controller saw.
+class Recorder final : public control::Controller {
+ public:
+  std::vector<control::Measurement> seen;
+  double force = 1000;
+  void reset() override { seen.clear(); }
+  double force_N(const control::Measurement& m, double) override {
+    seen.push_back(m);
+    return force;
+  }
+};
+
+TEST(Simulator, ControllerSeesTheAccelerationOfThePreviousSample) {
+  const QuarterCarParams p;
+  Recorder rec;
+  sim::SimConfig cfg;
+  cfg.duration_s = 0.01;
+  const sim::Trace tr = sim::simulate(p, road::Step{-0.1, 0}, rec, {}, cfg);
+  ASSERT_EQ(rec.seen.size(), 11u);
+  // t = 0: only the tyre spring acts: A1 - A2 = k2 |W| / m2 = 75 m/s^2, no force yet
+  EXPECT_NEAR(rec.seen[0].acceleration_m_per_s2, 75.0, 1e-12);
+  // the trace records the acceleration with the force decided at that sample
+  EXPECT_NEAR(tr.acceleration_m_per_s2[0], 75.0 + 1000 / p.body_mass_kg + 1000 / p.wheel_mass_kg,
+              1e-9);
+  EXPECT_EQ(tr.force_N[0], 1000);
+  // later samples: the measurement includes the force held since the previous sample
+  EXPECT_NEAR(rec.seen[5].acceleration_m_per_s2, tr.acceleration_m_per_s2[5], 1e-9);
+}
+
+TEST(Simulator, DivergenceIsReportedWithTimeAndSignal) {
+  const QuarterCarParams p;
+  control::PidGains g;
+  g.kp = -5e7;  // positive feedback: runaway
+  g.ki = 0;
+  g.kd = 0;
+  control::Pid pid(g);
+  sim::SimConfig cfg;
+  try {
+    sim::simulate(p, road::Step{-0.1, 0}, pid, {}, cfg);
+    ADD_FAILURE();
+  } catch (const sim::SimulationError& e) {
+    EXPECT_NE(std::string(e.what()).find("diverged at t = "), std::string::npos) << e.what();
+  }
+}
+
+TEST(Simulator, ConfigValidation) {
+  sim::SimConfig c;
+  c.step_s = 3e-4;  // 1 ms is not a whole multiple of 0.3 ms
+  EXPECT_THROW(c.validate(), std::invalid_argument);
+  c.step_s = 0;
+  EXPECT_THROW(c.validate(), std::invalid_argument);
+  c = {};
+  c.duration_s = -1;
+  EXPECT_THROW(c.validate(), std::invalid_argument);
+}
+
+TEST(Road, RatesAreTheDerivativesOfTheHeights) {
+  const road::Profile profiles[] = {road::Ramp{-0.1, 0.1, 0.05}, road::Bump{0.1, 2, 1, 10},
+                                    road::Pothole{0.05, 0.5, 0.1, 1, 10}, road::Sine{0.02, 3, 0.3}};
+  for (const auto& pr : profiles) {
+    road::validate(pr);
+    for (double t = 0.003; t < 0.4; t += 0.0071) {
+      const double h = 1e-7;
+      const double num =
+          (road::evaluate(pr, t + h).height_m - road::evaluate(pr, t - h).height_m) / (2 * h);
+      EXPECT_NEAR(road::evaluate(pr, t).rate_m_per_s, num, 1e-4)
+          << road::kind_name(pr) << " t=" << t;
+    }
+  }
+  const auto s = road::evaluate(road::Step{-0.1, 0}, 0.0);
+  EXPECT_EQ(s.height_m, -0.1);
+  EXPECT_EQ(s.rate_m_per_s, 0.0);
+  EXPECT_NEAR(road::evaluate(road::Bump{0.1, 2, 1, 10}, 0.2).height_m, 0.1, 1e-12);  // crest
+}
+
+TEST(Actuator, LagRateLimitAndSaturation) {
+  control::ActuatorSpec s;
+  s.max_force_N = 100;
+  control::Actuator sat(s);
+  EXPECT_EQ(sat.apply(500, 1e-3), 100);
+  EXPECT_EQ(sat.apply(-500, 1e-3), -100);
+  control::ActuatorSpec r;
+  r.rate_limit_N_per_s = 1000;
+  control::Actuator rate(r);
+  EXPECT_DOUBLE_EQ(rate.apply(500, 1e-3), 1.0);
+  control::ActuatorSpec l;
+  l.time_constant_s = 0.01;
+  control::Actuator lag(l);
+  EXPECT_NEAR(lag.apply(100, 0.01), 100 * (1 - std::exp(-1.0)), 1e-12);
+}
+
+}  // namespace
+}  // namespace ridelab
