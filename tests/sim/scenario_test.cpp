@@ -57,6 +57,7 @@ TEST(Scenario, ReadsThePaperScenario) {
   EXPECT_EQ(s.sim.controller_rate_hz, 1000);
   EXPECT_EQ(std::get<road::Step>(s.road).height_m, -0.1);
   EXPECT_TRUE(s.actuator.ideal());
+  EXPECT_TRUE(s.write_traces);
 }
 
 TEST(Scenario, BaseCaseIsValid) {

@@ -7,10 +7,12 @@
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "ridelab/control/controller.hpp"
+#include "ridelab/fuzzy/fis_io.hpp"
 #include "ridelab/metrics/peaks.hpp"
 #include "ridelab/model/quarter_car.hpp"
 #include "ridelab/road/profile.hpp"
 #include "ridelab/sim/simulate.hpp"
+#include "support/paths.hpp"
 
 namespace ridelab {
 namespace {
@@ -78,6 +80,54 @@ TEST(QuarterCar, PassiveDeflectionIsTheStepResponseOfG2) {
   // that input gives the ~86 mm peak deflection the notes mention, far from Table 2
   const auto pk = metrics::peaks(tr.deflection_m);
   EXPECT_NEAR(std::max(pk.max, -pk.min), 0.086, 0.004);
+}
+
+TEST(QuarterCar, DeflectionUnderAForceStepIsTheStepResponseOfG1) {
+  const QuarterCarParams p;
+  const auto tf = model::transfer_functions(p);
+  class Constant final : public control::Controller {
+   public:
+    void reset() override {}
+    double force_N(const control::Measurement&, double) override { return 1000.0; }
+  } force;
+  sim::SimConfig cfg;
+  cfg.duration_s = 2;
+  const sim::Trace tr = sim::simulate(p, road::Step{0.0, 0}, force, {}, cfg);
+  const std::vector<double> num(tf.g1_num.begin(), tf.g1_num.end());
+  const std::vector<double> den(tf.delta.begin(), tf.delta.end());
+  double worst = 0;
+  for (std::size_t i = 1; i < tr.size(); i += 41)
+    worst =
+        std::max(worst, std::fabs(tr.deflection_m[i] - 1000 * step_response(num, den, tr.t_s[i])));
+  EXPECT_LT(worst, 1e-9);
+  // static deflection under 1 kN: G1(0) = K2 / (K1 K2) = 1 / K1
+  EXPECT_NEAR(1000 * step_response(num, den, 50.0), 1000 / p.spring_rate_N_per_m, 1e-9);
+}
+
+TEST(FuzzyController, PaperSignConvention) {
+  // Table 1 damps V1-V2 (positive relative velocity gives a negative force) and acts as a
+  // negative stiffness on X1-X2 (R11: PM, ZE, ZE -> PS). Kept as published.
+  auto engine = std::make_shared<const fuzzy::Engine>(
+      fuzzy::read_fis_file(test::source_path("data/paper.fis")));
+  control::Fuzzy f(engine, {});
+  control::Measurement m;
+  m.velocity_m_per_s = 0.5;
+  EXPECT_LT(f.force_N(m, 1e-3), -100);
+  m.velocity_m_per_s = -0.5;
+  EXPECT_GT(f.force_N(m, 1e-3), 100);
+  m = {};
+  m.deflection_m = 1.0;
+  EXPECT_GT(f.force_N(m, 1e-3), 100);
+  // the mapping scales inputs and the output
+  control::FuzzyMapping scaled;
+  scaled.input_scale = {1, 2, 1};
+  scaled.output_scale = -2;
+  control::Fuzzy g(engine, scaled);
+  m = {};
+  m.velocity_m_per_s = 0.25;
+  control::Measurement m2;
+  m2.velocity_m_per_s = 0.5;
+  EXPECT_DOUBLE_EQ(g.force_N(m, 1e-3), -2 * f.force_N(m2, 1e-3));
 }
 
 // x(t) for x' = A x + b (constant b) from x0, by the matrix exponential of the augmented system.

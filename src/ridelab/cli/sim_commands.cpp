@@ -12,8 +12,9 @@
 namespace ridelab::cli {
 namespace {
 
-int run_scenario(const std::string& path, const std::string& out, bool paper) {
+int run_scenario(const std::string& path, std::string out, bool paper) {
   const scenario::Scenario s = scenario::read_scenario(path);
+  if (out.empty()) out = s.output_dir.empty() ? "out/" + s.name : s.output_dir;
   const report::StudyResult r = report::run_study(s);
   std::vector<report::ComparisonRow> rows;
   if (paper) rows = report::compare_with_paper(r);
@@ -48,7 +49,9 @@ void add_sim_commands(CLI::App& app, std::function<int()>& run) {
   auto sim_out = std::make_shared<std::string>();
   CLI::App* simc = app.add_subcommand("simulate", "Run any scenario file and write its results");
   simc->add_option("scenario", *scen, "Scenario file (.toml)")->required();
-  simc->add_option("--out", *sim_out, "Output folder (default: out/<scenario name>)");
+  simc->add_option(
+      "--out", *sim_out,
+      "Output folder (default: [output] dir of the scenario, else out/<scenario name>)");
   simc->callback([&run, scen, sim_out] {
     run = [scen, sim_out] {
       const std::string folder =

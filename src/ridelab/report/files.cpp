@@ -85,7 +85,8 @@ void write_results(const StudyResult& r, const std::vector<ComparisonRow>* paper
       }
       js["samples"] = s.trace.size();
       if (s.unfired) js["no_rule_fired_samples"] = s.unfired;
-      write_file(tmp / "traces" / (s.name + ".csv"), trace_csv(s.trace));
+      if (r.scenario.write_traces)
+        write_file(tmp / "traces" / (s.name + ".csv"), trace_csv(s.trace));
     }
     write_file(tmp / "table2.csv", t2);
     if (base) write_file(tmp / "table3.csv", t3);

@@ -228,6 +228,12 @@ Scenario read_scenario(const std::string& path) {
     r.guard("max_force_N", [&] { a.validate(); });
     r.finish({"time_constant_s", "rate_limit_N_per_s", "max_force_N"});
   }
+  {  // [output]
+    TableReader r(sub_table(top, root, "output", empty), "output", path);
+    s.output_dir = r.string("dir", "");
+    s.write_traces = r.boolean("traces", true);
+    r.finish({"dir", "traces"});
+  }
   {  // [[controllers]]
     const toml::node* n = top.node("controllers");
     if (!n) top.fail(nullptr, "controllers", "at least one [[controllers]] entry is required");
@@ -301,7 +307,8 @@ Scenario read_scenario(const std::string& path) {
       s.controllers.push_back(std::move(c));
     }
   }
-  top.finish({"name", "description", "simulation", "vehicle", "road", "actuator", "controllers"});
+  top.finish({"name", "description", "simulation", "vehicle", "road", "actuator", "output",
+              "controllers"});
   return s;
 }
 

@@ -39,6 +39,10 @@ struct Scenario {
   control::ActuatorSpec actuator;
   sim::SimConfig sim;
   std::vector<ControllerSpec> controllers;
+  /// [output]: where `ridelab simulate` writes when --out is not given (relative to the
+  /// working directory), and whether to write the per-sample traces.
+  std::string output_dir;
+  bool write_traces = true;
 };
 
 /// Reads and validates a scenario file; .fis files are checked to exist and parse.
