@@ -27,7 +27,7 @@ unit-test: deps
 # fuzz/regressions are replayed by the unit tests as well.
 fuzz: deps
 	cmake --preset fuzz
-	cmake --build --preset fuzz -j $(JOBS)
+	cmake --build --preset fuzz -j $(JOBS) --target fuzz_fis_reader
 	scripts/run-fuzz build-fuzz/fuzz_fis_reader $(FUZZ_SECONDS)
 
 test: unit-test fuzz

@@ -166,7 +166,9 @@ Scenario read_scenario(const std::string& path) {
         {"damping_N_s_per_m", &v.damping_N_s_per_m},
         {"tyre_damping_N_s_per_m", &v.tyre_damping_N_s_per_m}};
     std::vector<std::string> names;
-    for (auto [key, field] : fields) {
+    for (const auto& entry : fields) {
+      const char* key = entry.first;  // no structured binding: lambdas below capture these
+      double* field = entry.second;
       *field = r.number(key, *field);
       names.push_back(key);
       r.guard(key, [&] {
