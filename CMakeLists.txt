@@ -60,7 +60,9 @@ add_library(ridelab_core
   src/ridelab/scenario/scenario.cpp
   src/ridelab/report/study.cpp
   src/ridelab/report/paper.cpp
-  src/ridelab/report/files.cpp)
+  src/ridelab/report/files.cpp
+  src/ridelab/report/figures.cpp
+  src/ridelab/report/html.cpp)
 add_library(ridelab::core ALIAS ridelab_core)
 target_link_libraries(ridelab_core PUBLIC ridelab::fuzzy Eigen3::Eigen tomlplusplus::tomlplusplus
                       nlohmann_json::nlohmann_json PRIVATE ridelab_warnings)

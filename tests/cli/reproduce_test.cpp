@@ -107,11 +107,70 @@ TEST(Reproduce, WritesEveryFileAndTheTablesAgree) {
               1e-8);
   EXPECT_EQ(j["baseline"], "passive");
 
+  // figures: SVG and PNG with their data and scripts; the report inlines the SVGs
+  for (const char* name :
+       {"fuzzy_deflection", "fuzzy_velocity", "fuzzy_acceleration", "fuzzy_force", "pid_deflection",
+        "pid_force", "body_acceleration", "fuzzy_mf_input1", "fuzzy_mf_output1",
+        "fuzzy_surface_1_2", "fuzzy_surface_2_3"}) {
+    for (const char* ext : {".svg", ".png", ".dat", ".gp"})
+      EXPECT_GT(fs::file_size(out / "figures" / (std::string(name) + ext)), 100u) << name << ext;
+    std::ifstream svg(out / "figures" / (std::string(name) + ".svg"));
+    std::stringstream ss;
+    ss << svg.rdbuf();
+    const std::string text_svg = ss.str();
+    EXPECT_EQ(text_svg.rfind("<?xml", 0), 0u) << name;
+    EXPECT_NE(text_svg.find("</svg>"), std::string::npos) << name;
+  }
+  {
+    std::ifstream in(out / "report.html");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const std::string html = ss.str();
+    std::size_t svgs = 0;
+    for (auto p = html.find("<svg"); p != std::string::npos; p = html.find("<svg", p + 1))
+      ++svgs;
+    EXPECT_GE(svgs, 14u);
+    EXPECT_NE(html.find("typo for -0.0498"), std::string::npos);
+    EXPECT_EQ(html.find("<script"), std::string::npos);
+    EXPECT_EQ(html.find("<link"), std::string::npos);
+    EXPECT_EQ(html.find("src=\"http"), std::string::npos);
+  }
+
   // nothing else left beside the output
   std::size_t entries = 0;
   for ([[maybe_unused]] const auto& e : fs::directory_iterator(root))
     ++entries;
   EXPECT_EQ(entries, 1u);
+  fs::remove_all(root);
+}
+
+TEST(Reproduce, WithoutGnuplotStillWritesDataAndReport) {
+  const fs::path root = fresh_dir("ridelab_reproduce_nognuplot");
+  const auto r = run("reproduce --out " + (root / "p").string(), "", "PATH=/nonexistent");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("figure not drawn: fuzzy_deflection: gnuplot is not installed"),
+            std::string::npos)
+      << r.err;
+  EXPECT_TRUE(fs::exists(root / "p" / "figures" / "fuzzy_deflection.dat"));
+  EXPECT_TRUE(fs::exists(root / "p" / "figures" / "fuzzy_deflection.gp"));
+  EXPECT_FALSE(fs::exists(root / "p" / "figures" / "fuzzy_deflection.svg"));
+  std::ifstream in(root / "p" / "report.html");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  EXPECT_NE(ss.str().find("not drawn: gnuplot is not installed"), std::string::npos);
+  fs::remove_all(root);
+}
+
+TEST(FisPlot, DrawsFigures2And3ForAnyFis) {
+  const fs::path root = fresh_dir("ridelab_fis_plot");
+  const auto r = run("fis plot data/paper.fis --out " + (root / "f").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* name : {"mf_input1", "mf_input2", "mf_input3", "mf_output1", "surface_1_2",
+                           "surface_1_3", "surface_2_3"})
+    EXPECT_GT(fs::file_size(root / "f" / (std::string(name) + ".svg")), 1000u) << name;
+  const auto bad = run("fis plot /nonexistent.fis --out " + (root / "g").string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_FALSE(fs::exists(root / "g"));
   fs::remove_all(root);
 }
 

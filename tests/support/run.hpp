@@ -18,7 +18,8 @@ struct Result {
   std::string out, err;
 };
 
-inline Result run(const std::string& args, const std::string& stdin_text = "") {
+inline Result run(const std::string& args, const std::string& stdin_text = "",
+                  const std::string& env = "") {
   // unique per process and call: ctest runs tests in parallel
   static int counter = 0;
   const auto dir = std::filesystem::temp_directory_path();
@@ -26,8 +27,8 @@ inline Result run(const std::string& args, const std::string& stdin_text = "") {
   const std::string in = (dir / ("ridelab_cli_in_" + tag + ".txt")).string();
   const std::string err = (dir / ("ridelab_cli_err_" + tag + ".txt")).string();
   std::ofstream(in) << stdin_text;
-  const std::string cmd =
-      "cd " + source_path("") + " && " + ridelab_binary() + " " + args + " < " + in + " 2> " + err;
+  const std::string cmd = "cd " + source_path("") + " && " + (env.empty() ? "" : env + " ") +
+                          ridelab_binary() + " " + args + " < " + in + " 2> " + err;
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
   char buf[4096];

@@ -2,6 +2,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -13,6 +14,8 @@
 #include "ridelab/fuzzy/engine.hpp"
 #include "ridelab/fuzzy/error.hpp"
 #include "ridelab/fuzzy/fis_io.hpp"
+#include "ridelab/report/figures.hpp"
+#include "ridelab/report/files.hpp"
 
 namespace ridelab::cli {
 namespace {
@@ -137,6 +140,39 @@ void add_fis_commands(CLI::App& app, std::function<int()>& run) {
       ->check(CLI::IsMember({"clamp", "as-is"}))
       ->capture_default_str();
   eval->callback([&run, eval_args] { run = [eval_args] { return run_eval(*eval_args); }; });
+
+  auto plot_path = std::make_shared<std::string>();
+  auto plot_out = std::make_shared<std::string>("out/fis");
+  CLI::App* plot = fis->add_subcommand(
+      "plot",
+      "Draw the membership functions of every variable (Fig. 2) and the control surfaces over "
+      "each pair of inputs (Fig. 3), as SVG and PNG with their data and gnuplot scripts");
+  plot->add_option("fis", *plot_path, "The .fis file")->required();
+  plot->add_option("--out", *plot_out, "Output folder")->capture_default_str();
+  plot->callback([&run, plot_path, plot_out] {
+    run = [plot_path, plot_out] {
+      const Engine engine(read_fis_file(*plot_path));
+      const std::string tmp = report::temporary_sibling(*plot_out);
+      std::vector<report::Figure> figs;
+      try {
+        figs = report::membership_figures(engine.fis(), tmp, "");
+        for (auto& f : report::surface_figures(engine, tmp, ""))
+          figs.push_back(f);
+        report::replace_directory(tmp, *plot_out);
+      } catch (...) {
+        std::filesystem::remove_all(tmp);
+        throw;
+      }
+      for (const auto& f : figs) {
+        if (f.drawn) {
+          std::cout << *plot_out << "/" << f.name << ".svg\n";
+        } else {
+          std::cerr << "ridelab: figure not drawn: " << f.name << ": " << f.missing_why << "\n";
+        }
+      }
+      return kExitOk;
+    };
+  });
 
   auto show_path = std::make_shared<std::string>();
   CLI::App* show =

@@ -18,9 +18,12 @@ int run_scenario(const std::string& path, std::string out, bool paper) {
   const report::StudyResult r = report::run_study(s);
   std::vector<report::ComparisonRow> rows;
   if (paper) rows = report::compare_with_paper(r);
-  report::write_results(r, paper ? &rows : nullptr, out);
+  const auto missing = report::write_results(r, paper ? &rows : nullptr, out);
   std::cout << "ridelab: " << s.name << " (" << path << ")\n\n"
-            << report::summary_text(r, paper ? &rows : nullptr) << "\nwrote " << out << "/\n";
+            << report::summary_text(r, paper ? &rows : nullptr) << "\nwrote " << out
+            << "/ (report: " << out << "/report.html)\n";
+  for (const auto& m : missing)
+    std::cerr << "ridelab: figure not drawn: " << m << "\n";
   return kExitOk;
 }
 

@@ -1,5 +1,8 @@
 #include "ridelab/report/files.hpp"
 
+#include "ridelab/fuzzy/fis_io.hpp"
+#include "ridelab/report/html.hpp"
+
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -47,17 +50,38 @@ std::string trace_csv(const sim::Trace& t) {
 
 }  // namespace
 
-void write_results(const StudyResult& r, const std::vector<ComparisonRow>* paper,
-                   const std::string& dir) {
+std::string temporary_sibling(const std::string& dir) {
   const fs::path target = fs::absolute(dir);
   fs::create_directories(target.parent_path());
   std::mt19937_64 rng(
       static_cast<std::uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count()));
-  std::string tmp_name = ".";
-  tmp_name += target.filename().string();
-  tmp_name += ".tmp-";
-  tmp_name += std::to_string(rng() % 1000000007);
-  const fs::path tmp = target.parent_path() / tmp_name;
+  std::string name = ".";
+  name += target.filename().string();
+  name += ".tmp-";
+  name += std::to_string(rng() % 1000000007);
+  const fs::path tmp = target.parent_path() / name;
+  fs::create_directories(tmp);
+  return tmp.string();
+}
+
+void replace_directory(const std::string& tmp, const std::string& dir) {
+  const fs::path target = fs::absolute(dir);
+  std::string old_name = ".";
+  old_name += target.filename().string();
+  old_name += ".old";
+  const fs::path old = target.parent_path() / old_name;
+  fs::remove_all(old);
+  if (fs::exists(target)) fs::rename(target, old);
+  fs::rename(tmp, target);
+  fs::remove_all(old);
+}
+
+std::vector<std::string> write_results(const StudyResult& r,
+                                       const std::vector<ComparisonRow>* paper,
+                                       const std::string& dir) {
+  std::vector<std::string> missing;
+  const fs::path target = fs::absolute(dir);
+  const fs::path tmp = temporary_sibling(dir);
   try {
     fs::create_directories(tmp / "traces");
     std::string t2 = "system,signal,max,min,width\n", t3 = "system,signal,reduction_percent\n";
@@ -105,16 +129,26 @@ void write_results(const StudyResult& r, const std::vector<ComparisonRow>* paper
       }
       write_file(tmp / "paper_comparison.csv", c);
     }
+    // figures and the HTML report
+    const fs::path figdir = tmp / "figures";
+    std::vector<Figure> figs = study_figures(r, figdir.string());
+    for (const auto& spec : r.scenario.controllers) {
+      if (spec.kind != scenario::ControllerKind::fuzzy) continue;
+      const fuzzy::Engine engine(fuzzy::read_fis_file(spec.fis_path), spec.eval);
+      for (auto& f : membership_figures(engine.fis(), figdir.string(), spec.name + "_"))
+        figs.push_back(f);
+      for (auto& f : surface_figures(engine, figdir.string(), spec.name + "_"))
+        figs.push_back(f);
+    }
+    for (const auto& f : figs) {
+      if (!f.drawn) missing.push_back(f.name + ": " + f.missing_why);
+      j["figures"].push_back({{"name", f.name}, {"drawn", f.drawn}});
+      if (!f.drawn) j["figures"].back()["missing_why"] = f.missing_why;
+    }
+    write_file(tmp / "report.html", report_html(r, paper, figs, figdir.string()));
     write_file(tmp / "metrics.json", j.dump(2) + "\n");
-    // swap into place: the old result is removed only once the new one is complete
-    std::string old_name = ".";
-    old_name += target.filename().string();
-    old_name += ".old";
-    const fs::path old = target.parent_path() / old_name;
-    fs::remove_all(old);
-    if (fs::exists(target)) fs::rename(target, old);
-    fs::rename(tmp, target);
-    fs::remove_all(old);
+    replace_directory(tmp.string(), target.string());
+    return missing;
   } catch (...) {
     std::error_code ec;
     fs::remove_all(tmp, ec);

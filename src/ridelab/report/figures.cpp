@@ -1,0 +1,250 @@
+#include "ridelab/report/figures.hpp"
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace ridelab::report {
+namespace fs = std::filesystem;
+namespace {
+
+struct Series {
+  std::string label;
+  int column;  // 1-based data column for y
+  bool dashed;
+};
+
+std::string quote(const std::string& s) {
+  std::string r = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') r += '\\';
+    r += c;
+  }
+  return r + "\"";
+}
+
+std::string terminal_block(const std::string& name, const std::string& plot_body) {
+  std::ostringstream gp;
+  gp << "# ridelab figure: gnuplot " << name << ".gp writes " << name << ".svg and " << name
+     << ".png from " << name << ".dat\n"
+     << "set terminal svg size 900,500 dynamic enhanced font 'Helvetica,13' background rgb "
+        "'white'\n"
+     << "set output '" << name << ".svg'\n"
+     << plot_body
+     << "set terminal pngcairo size 900,500 enhanced font 'Helvetica,11' background rgb 'white'\n"
+     << "set output '" << name << ".png'\nreplot\n";
+  return gp.str();
+}
+
+Figure run_gnuplot(const fs::path& dir, Figure f, const std::string& script) {
+  { std::ofstream(dir / (f.name + ".gp")) << script; }
+  if (!gnuplot_available()) {
+    f.missing_why =
+        "gnuplot is not installed (Debian: apt-get install gnuplot-nox); the data and "
+        "the script are in " +
+        f.name + ".dat and " + f.name + ".gp";
+    return f;
+  }
+  const std::string cmd = "cd " + quote(dir.string()) + " && gnuplot " + quote(f.name + ".gp") +
+                          " > " + quote(f.name + ".log") + " 2>&1";
+  const int rc = std::system(cmd.c_str());
+  std::error_code ec;
+  const bool ok = rc == 0 && fs::file_size(dir / (f.name + ".svg"), ec) > 0 && !ec &&
+                  fs::file_size(dir / (f.name + ".png"), ec) > 0 && !ec;
+  if (ok) {
+    f.drawn = true;
+    fs::remove(dir / (f.name + ".log"), ec);
+  } else {
+    f.missing_why = "gnuplot failed on " + f.name + ".gp (see " + f.name + ".log)";
+  }
+  return f;
+}
+
+std::string line_plot(const std::string& title, const std::string& xlabel,
+                      const std::string& ylabel, const std::string& dat,
+                      const std::vector<Series>& series) {
+  std::ostringstream gp;
+  gp << "set title " << quote(title) << "\nset xlabel " << quote(xlabel) << "\nset ylabel "
+     << quote(ylabel) << "\nset grid\nset key top right\nset datafile separator ','\n"
+     << "plot ";
+  for (std::size_t i = 0; i < series.size(); ++i) {
+    const Series& s = series[i];
+    gp << (i ? ", \\\n     " : "") << "'" << dat << "' using 1:" << s.column << " with lines lw 2 "
+       << (s.dashed ? "dt 2 lc rgb '#555555'" : "dt 1") << " title " << quote(s.label);
+  }
+  gp << "\n";
+  return gp.str();
+}
+
+}  // namespace
+
+bool gnuplot_available() {
+  return std::system("command -v gnuplot > /dev/null 2>&1") == 0;
+}
+
+std::vector<Figure> membership_figures(const fuzzy::Fis& fis, const std::string& dir_s,
+                                       const std::string& prefix) {
+  const fs::path dir(dir_s);
+  fs::create_directories(dir);
+  std::vector<Figure> figs;
+  const auto one = [&](const fuzzy::Variable& v, const std::string& kind, std::size_t index) {
+    Figure f;
+    f.name = prefix + "mf_" + kind + std::to_string(index + 1);
+    f.title = "Membership functions of " + v.name;
+    f.caption = "Fig. 2: the terms of " + kind + " " + std::to_string(index + 1) + " (" + v.name +
+                ") over its range [" + std::to_string(v.min) + ", " + std::to_string(v.max) + "]";
+    {  // closed before gnuplot reads it
+      std::ofstream dat(dir / (f.name + ".dat"));
+      dat << "# x";
+      for (const auto& t : v.terms)
+        dat << "," << t.name;
+      dat << "\n";
+      const int n = 401;
+      for (int i = 0; i < n; ++i) {
+        const double x = v.min + (v.max - v.min) * i / (n - 1);
+        dat << x;
+        for (const auto& t : v.terms)
+          dat << "," << (fuzzy::is_sugeno_shape(t.shape) ? 0.0 : fuzzy::membership(t, x));
+        dat << "\n";
+      }
+    }
+    std::vector<Series> s;
+    for (std::size_t k = 0; k < v.terms.size(); ++k)
+      s.push_back({v.terms[k].name, static_cast<int>(k) + 2, false});
+    const std::string body = "set yrange [0:1.1]\n" +
+                             line_plot(f.title, v.name, "degree of membership", f.name + ".dat", s);
+    figs.push_back(run_gnuplot(dir, f, terminal_block(f.name, body)));
+  };
+  for (std::size_t i = 0; i < fis.inputs().size(); ++i)
+    one(fis.inputs()[i], "input", i);
+  if (fis.type() == fuzzy::FisType::mamdani)
+    for (std::size_t j = 0; j < fis.outputs().size(); ++j)
+      one(fis.outputs()[j], "output", j);
+  return figs;
+}
+
+std::vector<Figure> surface_figures(const fuzzy::Engine& engine, const std::string& dir_s,
+                                    const std::string& prefix, int grid) {
+  const fs::path dir(dir_s);
+  fs::create_directories(dir);
+  const auto& fis = engine.fis();
+  const auto& in = fis.inputs();
+  std::vector<Figure> figs;
+  fuzzy::Workspace ws = engine.make_workspace();
+  std::vector<double> x(in.size()), y(fis.outputs().size());
+  for (std::size_t a = 0; a < in.size(); ++a) {
+    for (std::size_t b = a + 1; b < in.size(); ++b) {
+      Figure f;
+      f.name = prefix + "surface_" + std::to_string(a + 1) + "_" + std::to_string(b + 1);
+      f.title = fis.outputs()[0].name + " over " + in[a].name + " and " + in[b].name;
+      std::string held;
+      for (std::size_t k = 0; k < in.size(); ++k) {
+        x[k] = 0.5 * (in[k].min + in[k].max);
+        if (k != a && k != b)
+          held += (held.empty() ? "" : ", ") + in[k].name + " = " + std::to_string(x[k]);
+      }
+      f.caption = "Fig. 3: control surface (" +
+                  std::string(fuzzy::to_string(engine.options().mode)) + " defuzzification)" +
+                  (held.empty() ? "" : "; held: " + held);
+      {  // closed before gnuplot reads it
+        std::ofstream dat(dir / (f.name + ".dat"));
+        for (int i = 0; i < grid; ++i) {
+          for (int j = 0; j < grid; ++j) {
+            x[a] = in[a].min + (in[a].max - in[a].min) * i / (grid - 1);
+            x[b] = in[b].min + (in[b].max - in[b].min) * j / (grid - 1);
+            engine.evaluate(x, y, ws);
+            dat << x[a] << " " << x[b] << " " << y[0] << "\n";
+          }
+          dat << "\n";
+        }
+      }
+      std::ostringstream body;
+      body << "set title " << quote(f.title) << "\nset xlabel " << quote(in[a].name)
+           << "\nset ylabel " << quote(in[b].name) << "\nset cblabel "
+           << quote(fis.outputs()[0].name) << "\nset view map\nset palette rgb 33,13,10\n"
+           << "splot '" << f.name << ".dat' using 1:2:3 with pm3d notitle\n";
+      figs.push_back(run_gnuplot(dir, f, terminal_block(f.name, body.str())));
+    }
+  }
+  return figs;
+}
+
+std::vector<Figure> study_figures(const StudyResult& r, const std::string& dir_s) {
+  const fs::path dir(dir_s);
+  fs::create_directories(dir);
+  std::vector<Figure> figs;
+  const SystemResult* base = r.baseline >= 0 ? &r.systems[r.baseline] : nullptr;
+  struct Sig {
+    const char* key;
+    const char* label;
+    const char* unit;
+    const std::vector<double> sim::Trace::*field;
+  };
+  const Sig sigs[] = {
+      {"deflection", "deflection x1 - x2", "m", &sim::Trace::deflection_m},
+      {"velocity", "velocity v1 - v2", "m/s", &sim::Trace::velocity_m_per_s},
+      {"acceleration", "acceleration a1 - a2", "m/s^2", &sim::Trace::acceleration_m_per_s2},
+  };
+  const auto write_columns = [&](const std::string& name,
+                                 const std::vector<const std::vector<double>*>& cols) {
+    std::ofstream dat(dir / (name + ".dat"));
+    const auto& t = r.systems.front().trace.t_s;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      dat << t[i];
+      for (const auto* c : cols)
+        dat << "," << (i < c->size() ? (*c)[i] : 0.0);
+      dat << "\n";
+    }
+  };
+  for (const auto& s : r.systems) {
+    if (&s == base) continue;
+    for (const Sig& g : sigs) {
+      Figure f;
+      f.name = s.name + "_" + g.key;
+      f.title = std::string(g.label) + " with (-) and without (- -) the " + s.name + " controller";
+      f.caption = "As the paper's Figs. 5-7 (fuzzy) and 9-11 (PID): " + std::string(g.label) +
+                  " [" + g.unit + "]";
+      std::vector<const std::vector<double>*> cols = {&(s.trace.*g.field)};
+      std::vector<Series> series = {{s.name, 2, false}};
+      if (base) {
+        cols.push_back(&(base->trace.*g.field));
+        series.push_back({base->name, 3, true});
+      }
+      write_columns(f.name, cols);
+      figs.push_back(run_gnuplot(
+          dir, f,
+          terminal_block(f.name,
+                         line_plot(f.title, "t [s]", std::string(g.label) + " [" + g.unit + "]",
+                                   f.name + ".dat", series))));
+    }
+    Figure f;
+    f.name = s.name + "_force";
+    f.title = "Actuator force of the " + s.name + " controller";
+    f.caption = "As the paper's Fig. 8: the force u [N] the actuator applies";
+    write_columns(f.name, {&s.trace.force_N});
+    figs.push_back(run_gnuplot(
+        dir, f,
+        terminal_block(
+            f.name, line_plot(f.title, "t [s]", "u [N]", f.name + ".dat", {{s.name, 2, false}}))));
+  }
+  Figure f;
+  f.name = "body_acceleration";
+  f.title = "Body (load floor) acceleration";
+  f.caption = "Beyond the paper: what the cargo feels, every system (baseline dashed)";
+  std::vector<const std::vector<double>*> cols;
+  std::vector<Series> series;
+  for (std::size_t i = 0; i < r.systems.size(); ++i) {
+    cols.push_back(&r.systems[i].trace.body_accel_m_per_s2);
+    series.push_back({r.systems[i].name, static_cast<int>(i) + 2, &r.systems[i] == base});
+  }
+  write_columns(f.name, cols);
+  figs.push_back(
+      run_gnuplot(dir, f,
+                  terminal_block(f.name, line_plot(f.title, "t [s]", "body acceleration [m/s^2]",
+                                                   f.name + ".dat", series))));
+  return figs;
+}
+
+}  // namespace ridelab::report

@@ -1,0 +1,149 @@
+#include "ridelab/report/html.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace ridelab::report {
+namespace {
+
+std::string esc(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    switch (c) {
+      case '<':
+        o += "&lt;";
+        break;
+      case '>':
+        o += "&gt;";
+        break;
+      case '&':
+        o += "&amp;";
+        break;
+      case '"':
+        o += "&quot;";
+        break;
+      default:
+        o += c;
+    }
+  }
+  return o;
+}
+
+std::string num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.5g", v);
+  return b;
+}
+
+std::string read(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// The <svg ...>...</svg> element of a gnuplot SVG file (without the XML prolog and doctype).
+std::string inline_svg(const std::filesystem::path& p) {
+  const std::string s = read(p);
+  const auto start = s.find("<svg");
+  const auto end = s.rfind("</svg>");
+  if (start == std::string::npos || end == std::string::npos) return "";
+  return s.substr(start, end + 6 - start);
+}
+
+const char* kStyle = R"(
+body { font-family: system-ui, sans-serif; max-width: 1000px; margin: 2em auto; color: #222; line-height: 1.45; }
+h1 { font-size: 1.6em; } h2 { margin-top: 2em; border-bottom: 1px solid #ddd; }
+table { border-collapse: collapse; margin: 1em 0; font-size: 0.92em; }
+th, td { border: 1px solid #ccc; padding: 0.25em 0.6em; text-align: right; }
+th { background: #f3f3f3; } td.l { text-align: left; }
+tr.differs td { background: #fff3e0; } tr.matches td { background: #eef8ee; }
+figure { margin: 1.5em 0; } figure svg { width: 100%; height: auto; border: 1px solid #eee; }
+figcaption { font-size: 0.9em; color: #555; }
+pre { background: #f7f7f7; padding: 1em; overflow-x: auto; font-size: 0.85em; }
+.missing { color: #a33; }
+)";
+
+}  // namespace
+
+std::string report_html(const StudyResult& r, const std::vector<ComparisonRow>* paper,
+                        const std::vector<Figure>& figures, const std::string& figure_dir) {
+  std::ostringstream o;
+  o << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>ridelab: "
+    << esc(r.scenario.name) << "</title>\n<style>" << kStyle << "</style></head><body>\n";
+  o << "<h1>ridelab: " << esc(r.scenario.name) << "</h1>\n<p>" << esc(r.scenario.description)
+    << "</p>\n";
+  o << "<p>" << r.scenario.sim.duration_s << " s, " << sim::to_string(r.scenario.sim.solver)
+    << " step " << r.scenario.sim.step_s << " s, controllers sampled at "
+    << r.scenario.sim.controller_rate_hz << " Hz.</p>\n";
+
+  o << "<h2>Table 2: peaks over the run</h2>\n<table><tr><th>system</th><th>signal</th><th>max</th>"
+       "<th>min</th><th>width</th></tr>\n";
+  for (const auto& s : r.systems)
+    for (int k = 0; k < 3; ++k)
+      o << "<tr><td class=l>" << esc(s.name) << "</td><td class=l>" << kSignals[k] << "</td><td>"
+        << num(s.peaks[k].max) << "</td><td>" << num(s.peaks[k].min) << "</td><td>"
+        << num(s.peaks[k].width) << "</td></tr>\n";
+  o << "</table>\n";
+  if (r.baseline >= 0) {
+    const auto& b = r.systems[r.baseline];
+    o << "<h2>Table 3: reduction of the peak-to-peak width against " << esc(b.name)
+      << " [%]</h2>\n<table><tr><th>system</th>";
+    for (const char* s : kSignals)
+      o << "<th>" << s << "</th>";
+    o << "</tr>\n";
+    for (const auto& s : r.systems) {
+      if (&s == &b) continue;
+      o << "<tr><td class=l>" << esc(s.name) << "</td>";
+      for (int k = 0; k < 3; ++k)
+        o << "<td>" << num(metrics::reduction_percent(b.peaks[k].width, s.peaks[k].width))
+          << "</td>";
+      o << "</tr>\n";
+    }
+    o << "</table>\n";
+  }
+  if (paper) {
+    o << "<h2>ridelab beside the paper</h2>\n<p>Rows in orange differ from the paper by more than "
+         "2 %; the reason is given on each.</p>\n<table><tr><th>system</th><th>signal</th>"
+         "<th>stat</th><th>paper</th><th>ridelab</th><th>difference %</th><th>why</th></tr>\n";
+    for (const auto& row : *paper)
+      o << "<tr class=" << (row.note.empty() ? "matches" : "differs") << "><td class=l>"
+        << esc(row.system) << "</td><td class=l>" << esc(row.signal) << "</td><td class=l>"
+        << esc(row.stat) << "</td><td>" << num(row.paper) << "</td><td>" << num(row.ridelab)
+        << "</td><td>" << num(row.difference_percent) << "</td><td class=l>" << esc(row.note)
+        << "</td></tr>\n";
+    o << "</table>\n";
+  }
+
+  o << "<h2>Figures</h2>\n";
+  for (const auto& f : figures) {
+    o << "<figure id=\"" << esc(f.name) << "\">\n";
+    if (f.drawn)
+      o << inline_svg(std::filesystem::path(figure_dir) / (f.name + ".svg")) << "\n";
+    else
+      o << "<p class=missing>" << esc(f.title) << ": not drawn: " << esc(f.missing_why) << "</p>\n";
+    o << "<figcaption>" << esc(f.caption) << "</figcaption></figure>\n";
+  }
+
+  o << "<h2>Assumptions and their effects</h2>\n<ul>\n"
+       "<li>Road: W steps to its height at t = 0 with dW/dt = 0 (through the tyre spring); a true "
+       "step would drive the tyre damper with an impulse and roughly double the passive "
+       "peaks.</li>\n"
+       "<li>Fuzzy memberships: MATLAB's default evenly spaced triangles (the paper's Figure 2 is "
+       "not in its text).</li>\n"
+       "<li>A1-A2 reaches the controller as measured at the previous sample; inputs outside a "
+       "variable's range are clamped.</li>\n"
+       "<li>The exact model's A1-A2 jumps to k2|W|/m2 at t = 0+; the paper's accelerations most "
+       "likely come from numerical differentiation.</li>\n"
+       "<li>The PID gains as stated (Kp = 1200, Ki = 500, Kd = 450) act on e = -(x1 - x2) and "
+       "barely "
+       "change the passive response.</li>\n</ul>\n<p>Details: docs/reproduction.md.</p>\n";
+  o << "<h2>Scenario file</h2>\n<pre>" << esc(read(r.scenario.path)) << "</pre>\n";
+  o << "</body></html>\n";
+  return o.str();
+}
+
+}  // namespace ridelab::report
