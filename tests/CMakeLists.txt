@@ -21,3 +21,19 @@ target_compile_definitions(ridelab_tests PRIVATE
   RIDELAB_BINARY="$<TARGET_FILE:ridelab>")
 add_dependencies(ridelab_tests ridelab)
 gtest_discover_tests(ridelab_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+
+# The report as a reader sees it: headless Chromium (Debian chromium), no console errors, the
+# figures rendered. Needs python3 (standard library only) and chromium, both from install-deps.
+find_program(RIDELAB_CHROMIUM NAMES chromium chromium-browser)
+find_program(RIDELAB_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(RIDELAB_CHROMIUM AND RIDELAB_PYTHON3)
+  add_test(NAME Browser.ReportRendersInChromium
+           COMMAND ${RIDELAB_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/browser/report_in_chromium.py
+                   $<TARGET_FILE:ridelab>
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Browser.ReportRendersInChromium PROPERTIES TIMEOUT 300)
+elseif(DEFINED ENV{CI})
+  message(FATAL_ERROR "chromium and python3 are needed for the browser test (scripts/install-deps)")
+else()
+  message(WARNING "chromium or python3 not found: the browser test of the report is not built")
+endif()
