@@ -11,6 +11,7 @@ import struct
 import subprocess
 import sys
 import tempfile
+import xml.etree.ElementTree
 import zlib
 
 CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
@@ -77,6 +78,18 @@ def main():
         out = os.path.join(work, "paper")
         subprocess.run([binary, "reproduce", "--out", out], check=True, stdout=subprocess.DEVNULL)
         report = os.path.join(out, "report.html")
+        # 0. every figure's SVG is well-formed XML
+        figures = os.path.join(out, "figures")
+        svgs = [f for f in sorted(os.listdir(figures)) if f.endswith(".svg")]
+        if len(svgs) < 16:
+            failures.append("%d SVG figures, expected 16" % len(svgs))
+        for f in svgs:
+            try:
+                root = xml.etree.ElementTree.parse(os.path.join(figures, f)).getroot()
+                if not root.tag.endswith("svg"):
+                    failures.append(f + ": root element is " + root.tag)
+            except xml.etree.ElementTree.ParseError as e:
+                failures.append(f + ": not well-formed SVG: " + str(e))
         profile = os.path.join(work, "profile")
         # 1. console: Chromium logs every console message to stderr with --enable-logging
         log = subprocess.run([browser, *CHROMIUM_FLAGS, "--user-data-dir=" + profile,
@@ -112,7 +125,7 @@ def main():
                   "in the title band" % (w, h, coloured_bands, text_pixels))
             if text_pixels < 50:
                 failures.append("the top of the page is blank")
-            if coloured_bands < 25:  # 18 figures span about 37 bands; a report without them 9
+            if coloured_bands < 25:  # 16 figures span about 37 bands; a report without them 9
                 failures.append("only %d bands of the page show figure colours; the figures did not "
                                 "render" % coloured_bands)
     finally:

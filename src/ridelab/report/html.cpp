@@ -128,19 +128,26 @@ std::string report_html(const StudyResult& r, const std::vector<ComparisonRow>* 
     o << "<figcaption>" << esc(f.caption) << "</figcaption></figure>\n";
   }
 
-  o << "<h2>Assumptions and their effects</h2>\n<ul>\n"
-       "<li>Road: W steps to its height at t = 0 with dW/dt = 0 (through the tyre spring); a true "
-       "step would drive the tyre damper with an impulse and roughly double the passive "
-       "peaks.</li>\n"
-       "<li>Fuzzy memberships: MATLAB's default evenly spaced triangles (the paper's Figure 2 is "
-       "not in its text).</li>\n"
-       "<li>A1-A2 reaches the controller as measured at the previous sample; inputs outside a "
-       "variable's range are clamped.</li>\n"
-       "<li>The exact model's A1-A2 jumps to k2|W|/m2 at t = 0+; the paper's accelerations most "
-       "likely come from numerical differentiation.</li>\n"
-       "<li>The PID gains as stated (Kp = 1200, Ki = 500, Kd = 450) act on e = -(x1 - x2) and "
-       "barely "
-       "change the passive response.</li>\n</ul>\n<p>Details: docs/reproduction.md.</p>\n";
+  o << "<h2>Assumptions and their effects</h2>\n<ul>\n";
+  o << "<li>Road: " << esc(road::kind_name(r.scenario.road))
+    << " profile with its true rate, except "
+       "the step, which acts through the tyre spring only (dW/dt = 0).</li>\n"
+       "<li>Controllers sampled at "
+    << r.scenario.sim.controller_rate_hz
+    << " Hz with a zero-order "
+       "hold; A1-A2 reaches a controller as measured at the previous sample.</li>\n"
+       "<li>Actuator: "
+    << (r.scenario.actuator.ideal() ? "an ideal force source"
+                                    : "lag / rate limit / saturation as in the scenario")
+    << ".</li>\n";
+  if (paper)
+    o << "<li>Fuzzy memberships: MATLAB's default evenly spaced triangles (the paper's Figure 2 is "
+         "not in its text); inputs outside a variable's range are clamped.</li>\n"
+         "<li>The exact model's A1-A2 jumps to k2|W|/m2 at t = 0+; the paper's accelerations most "
+         "likely come from numerical differentiation.</li>\n"
+         "<li>The PID gains as stated (Kp = 1200, Ki = 500, Kd = 450) act on e = -(x1 - x2) and "
+         "barely change the passive response.</li>\n";
+  o << "</ul>\n<p>Details: docs/reproduction.md.</p>\n";
   o << "<h2>Scenario file</h2>\n<pre>" << esc(read(r.scenario.path)) << "</pre>\n";
   o << "</body></html>\n";
   return o.str();
