@@ -5,6 +5,7 @@
 SHELL := /bin/bash
 JOBS ?= $(shell nproc)
 FUZZ_SECONDS ?= 60
+FUZZ_SEED ?= 1
 
 .PHONY: deps build test unit-test fuzz golden format clean reproduce
 
@@ -28,7 +29,7 @@ unit-test: deps
 fuzz: deps
 	cmake --preset fuzz
 	cmake --build --preset fuzz -j $(JOBS) --target fuzz_fis_reader
-	scripts/run-fuzz build-fuzz/fuzz_fis_reader $(FUZZ_SECONDS)
+	scripts/run-fuzz build-fuzz/fuzz_fis_reader $(FUZZ_SECONDS) $(FUZZ_SEED)
 
 test: unit-test fuzz
 

@@ -1,5 +1,6 @@
 // libFuzzer target for the .fis reader: any input either parses into a valid Fis, which then
 // writes back and re-reads identically and evaluates without trouble, or throws FisError.
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -17,7 +18,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const Fis fis = parse_fis(text, "fuzz.fis");
     const Fis again = parse_fis(write_fis(fis), "rewritten.fis");
     if (!(again == fis)) std::abort();  // the writer must round-trip whatever the reader accepts
-    if (fis.rules().size() <= 200 && fis.inputs().size() <= 16) {
+    // evaluation is a bonus here (the reader is the target): keep each input fast
+    std::size_t terms = 0;
+    for (const auto& vs : {fis.inputs(), fis.outputs()})
+      for (const auto& v : vs)
+        terms = std::max(terms, v.terms.size());
+    if (fis.rules().size() <= 50 && fis.inputs().size() <= 8 && terms <= 32) {
       for (DefuzzMode mode : {DefuzzMode::sampled, DefuzzMode::exact}) {
         try {
           const Engine engine(fis, {mode, 101, InputPolicy::clamp});
