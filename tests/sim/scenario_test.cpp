@@ -83,6 +83,8 @@ TEST(Scenario, BadInputNamesFileLineAndKey) {
        "controllers[1].fis: /nonexistent/missing.fis: cannot open the file"},
       {replace(kBase, "kind = \"step\"", "kind = \"cobbles\""),
        "road.kind: 'cobbles' is not a road kind"},
+      {replace(kBase, "height_m = -0.1", "height_m = nan"),
+       ":10: road.height_m must be a finite number"},
       {replace(kBase, "kind = \"passive\"", "kind = \"lqr\""), "'lqr' is not a controller kind"},
       {replace(kBase, "duration_s = 0.5", "duration_s = [1]"),
        ":3: simulation.duration_s: expected a number"},

@@ -1,6 +1,7 @@
 // ridelab: thin front end; parse, call, print.
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <iostream>
 
 #include "ridelab/cli/commands.hpp"
@@ -40,6 +41,9 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   } catch (const ridelab::fuzzy::FisError& e) {
     std::cerr << "ridelab: error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::cerr << "ridelab: error: cannot write the output: " << e.what() << "\n";
     return kExitBadInput;
   } catch (const std::exception& e) {
     std::cerr << "ridelab: internal error: " << e.what() << "\n";

@@ -125,7 +125,8 @@ Scenario read_scenario(const std::string& path) {
   try {
     root = toml::parse_file(path);
   } catch (const toml::parse_error& e) {
-    throw ScenarioError(path + ":" + std::to_string(e.source().begin.line) + ": " +
+    const auto line = e.source().begin.line;
+    throw ScenarioError(path + ":" + (line > 0 ? std::to_string(line) + ": " : " ") +
                         std::string(e.description()));
   } catch (const std::exception& e) {
     throw ScenarioError(path + ": cannot read the scenario: " + e.what());
@@ -218,7 +219,18 @@ Scenario read_scenario(const std::string& path) {
       r.fail(root["road"]["kind"].node(), "kind",
              "'" + kind + "' is not a road kind; expected step, ramp, bump, pothole, sine or csv");
     }
-    r.guard("kind", [&] { road::validate(s.road); });
+    try {
+      road::validate(s.road);
+    } catch (const std::invalid_argument& e) {
+      // the message names the field ("road.height_m must be ..."): point at its line
+      std::string msg = e.what(), key = "kind";
+      if (msg.rfind("road.", 0) == 0) key = msg.substr(5, msg.find(' ') - 5);
+      const toml::node* bad = root["road"][key].node();
+      throw ScenarioError(path + ":" +
+                          std::to_string(bad ? bad->source().begin.line
+                                             : root["road"].node()->source().begin.line) +
+                          ": " + msg);
+    }
     r.finish(keys);
   }
   {  // [actuator]
