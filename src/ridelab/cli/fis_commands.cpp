@@ -30,30 +30,19 @@ struct EvalArgs {
   std::string out_of_range = "clamp";
 };
 
-// Splits a row on whitespace and commas and parses each field as a finite number.
+// A row of finite numbers, whitespace or comma separated.
 std::vector<double> parse_row(const std::string& line, const std::string& source,
                               std::size_t line_no) {
   std::vector<double> v;
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && (std::isspace(static_cast<unsigned char>(line[i])) || line[i] == ','))
-      ++i;
-    if (i >= line.size()) break;
-    std::size_t j = i;
-    while (j < line.size() && !std::isspace(static_cast<unsigned char>(line[j])) && line[j] != ',')
-      ++j;
-    std::string_view field(line.data() + i, j - i);
-    if (!field.empty() && field.front() == '+') field.remove_prefix(1);
-    double x = 0;
-    const auto r = std::from_chars(field.data(), field.data() + field.size(), x);
-    if (field.empty() || r.ec != std::errc() || r.ptr != field.data() + field.size() ||
-        !std::isfinite(x)) {
-      std::string shown(line.substr(i, std::min<std::size_t>(j - i, 40)));
-      throw FisError("'" + shown + "' is not a finite number", source, line_no);
-    }
-    v.push_back(x);
-    i = j;
-  }
+  std::string_view bad;
+  if (!split_numbers(line, v, bad))
+    throw FisError("'" + std::string(bad.substr(0, 40)) + "' is not a finite number", source,
+                   line_no);
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (!std::isfinite(v[i]))
+      throw FisError("value " + std::to_string(i + 1) + " ('" + format_number(v[i]) +
+                         "') is not a finite number",
+                     source, line_no);
   return v;
 }
 

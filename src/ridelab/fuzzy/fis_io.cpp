@@ -89,20 +89,9 @@ class Parser {
 
   std::vector<double> numbers(std::string_view s, std::size_t line, const std::string& what) const {
     std::vector<double> out;
-    std::size_t i = 0;
-    while (i < s.size()) {
-      while (i < s.size() && (std::isspace(static_cast<unsigned char>(s[i])) || s[i] == ','))
-        ++i;
-      if (i >= s.size()) break;
-      std::size_t j = i;
-      while (j < s.size() && !std::isspace(static_cast<unsigned char>(s[j])) && s[j] != ',')
-        ++j;
-      const auto v = number(s.substr(i, j - i));
-      if (!v) fail(line, what + ": '" + shown(s.substr(i, j - i)) + "' is not a number");
-      if (out.size() >= 100000) fail(line, what + ": too many numbers");
-      out.push_back(*v);
-      i = j;
-    }
+    std::string_view bad;
+    if (s.size() > 4 * kMaxFisFileBytes) fail(line, what + ": too long");
+    if (!split_numbers(s, out, bad)) fail(line, what + ": '" + shown(bad) + "' is not a number");
     return out;
   }
 
@@ -509,6 +498,30 @@ std::string clause_text(const Clause& c) {
 }
 
 }  // namespace
+
+bool split_numbers(std::string_view s, std::vector<double>& out, std::string_view& bad) {
+  std::size_t i = 0;
+  while (i < s.size()) {
+    while (i < s.size() && (std::isspace(static_cast<unsigned char>(s[i])) || s[i] == ','))
+      ++i;
+    if (i >= s.size()) break;
+    std::size_t j = i;
+    while (j < s.size() && !std::isspace(static_cast<unsigned char>(s[j])) && s[j] != ',')
+      ++j;
+    std::string_view field = s.substr(i, j - i);
+    const std::string_view token = field;
+    if (field.front() == '+') field.remove_prefix(1);
+    double v = 0;
+    const auto r = std::from_chars(field.data(), field.data() + field.size(), v);
+    if (field.empty() || r.ec != std::errc() || r.ptr != field.data() + field.size()) {
+      bad = token;
+      return false;
+    }
+    out.push_back(v);
+    i = j;
+  }
+  return true;
+}
 
 std::string format_number(double v) {
   char buf[64];

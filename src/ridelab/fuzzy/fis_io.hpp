@@ -5,6 +5,7 @@
 // Octave's hedges in rule indices.
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "ridelab/fuzzy/fis.hpp"
 
@@ -25,6 +26,11 @@ std::string write_fis(const Fis& fis);
 /// Writes a .fis file atomically (temporary file in the same folder, then rename).
 /// Throws std::runtime_error on I/O failure.
 void write_fis_file(const Fis& fis, const std::string& path);
+
+/// Splits `text` on whitespace and commas and parses each field as a number (a leading '+' is
+/// allowed; "nan" and "inf" parse). Returns false at the first field that is not a number and
+/// sets `bad` to it; `out` then holds the numbers before it.
+bool split_numbers(std::string_view text, std::vector<double>& out, std::string_view& bad);
 
 /// Shortest decimal text that reads back as the same double ("0.1", "-5000", "1e-07").
 std::string format_number(double v);
