@@ -11,6 +11,7 @@ option(RIDELAB_WERROR "Treat warnings as errors" OFF)
 option(RIDELAB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(RIDELAB_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
 option(RIDELAB_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+option(RIDELAB_BUILD_BENCH "Build the benchmarks (build/ridelab-bench)" ${PROJECT_IS_TOP_LEVEL})
 
 # Warnings live on an INTERFACE target so that every ridelab target gets the same set.
 add_library(ridelab_warnings INTERFACE)
@@ -79,6 +80,10 @@ set_target_properties(ridelab PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINA
 if(RIDELAB_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(RIDELAB_BUILD_BENCH AND NOT RIDELAB_FUZZ)
+  add_subdirectory(bench)
 endif()
 
 if(RIDELAB_FUZZ)

@@ -1,0 +1,15 @@
+# Benchmarks (Google Benchmark): build/ridelab-bench. The fuzzylite 6.0 peer is built when
+# Debian's libfuzzylite-dev is present.
+find_package(benchmark REQUIRED)
+add_executable(ridelab-bench paper_bench.cpp)
+target_link_libraries(ridelab-bench PRIVATE ridelab::core benchmark::benchmark)
+target_compile_definitions(ridelab-bench PRIVATE RIDELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(ridelab-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+find_path(FUZZYLITE_INCLUDE fl/Headers.h)
+find_library(FUZZYLITE_LIBRARY fuzzylite)
+if(FUZZYLITE_INCLUDE AND FUZZYLITE_LIBRARY)
+  target_sources(ridelab-bench PRIVATE fuzzylite_peer.cpp)
+  target_include_directories(ridelab-bench SYSTEM PRIVATE ${FUZZYLITE_INCLUDE})
+  target_link_libraries(ridelab-bench PRIVATE ${FUZZYLITE_LIBRARY})
+  target_compile_definitions(ridelab-bench PRIVATE RIDELAB_HAVE_FUZZYLITE=1)
+endif()

@@ -1,0 +1,89 @@
+// Benchmarks on the paper's FIS and simulation. Peers are measured in the same run; compare
+// ratios, not absolute times (bench/compare prints them).
+#include <benchmark/benchmark.h>
+
+#include <random>
+
+#include "ridelab/control/controller.hpp"
+#include "ridelab/fuzzy/engine.hpp"
+#include "ridelab/fuzzy/fis_io.hpp"
+#include "ridelab/scenario/scenario.hpp"
+#include "ridelab/sim/simulate.hpp"
+
+namespace {
+
+using namespace ridelab;
+
+// 2500 random in-range inputs of the paper FIS, the same for every benchmark.
+const std::vector<std::array<double, 3>>& inputs() {
+  static const auto v = [] {
+    std::mt19937 rng(2500);
+    std::uniform_real_distribution<double> x(-1, 1), a(-0.1, 0.1);
+    std::vector<std::array<double, 3>> r(2500);
+    for (auto& row : r)
+      row = {x(rng), x(rng), a(rng)};
+    return r;
+  }();
+  return v;
+}
+
+std::string paper_fis() {
+  return std::string(RIDELAB_SOURCE_DIR) + "/data/paper.fis";
+}
+
+void run_engine(benchmark::State& state, fuzzy::DefuzzMode mode) {
+  const fuzzy::Engine engine(fuzzy::read_fis_file(paper_fis()),
+                             {mode, 101, fuzzy::InputPolicy::clamp});
+  fuzzy::Workspace ws = engine.make_workspace();
+  const auto& in = inputs();
+  double out[1];
+  std::size_t i = 0;
+  for (auto _ : state) {
+    engine.evaluate(in[i], out, ws);
+    benchmark::DoNotOptimize(out[0]);
+    if (++i == in.size()) i = 0;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+void BM_PaperFis_Sampled101(benchmark::State& s) {
+  run_engine(s, fuzzy::DefuzzMode::sampled);
+}
+void BM_PaperFis_Exact(benchmark::State& s) {
+  run_engine(s, fuzzy::DefuzzMode::exact);
+}
+BENCHMARK(BM_PaperFis_Sampled101);
+BENCHMARK(BM_PaperFis_Exact);
+
+// One whole 5 s fuzzy simulation of the paper (RK4 0.1 ms, 1 kHz, sampled centroid).
+void BM_PaperFuzzySim5s(benchmark::State& state) {
+  const auto sc = scenario::read_scenario(std::string(RIDELAB_SOURCE_DIR) + "/data/paper.toml");
+  const scenario::ControllerSpec* fuzzy_spec = nullptr;
+  for (const auto& c : sc.controllers)
+    if (c.kind == scenario::ControllerKind::fuzzy) fuzzy_spec = &c;
+  auto controller = scenario::make_controller(*fuzzy_spec);
+  for (auto _ : state) {
+    auto tr = sim::simulate(sc.vehicle, sc.road, *controller, sc.actuator, sc.sim);
+    benchmark::DoNotOptimize(tr.deflection_m.back());
+  }
+}
+BENCHMARK(BM_PaperFuzzySim5s)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+#ifdef RIDELAB_HAVE_FUZZYLITE
+double fuzzylite_paper_eval(const std::string& fis, const std::array<double, 3>& in);
+void BM_PaperFis_Fuzzylite(benchmark::State& state) {
+  const auto& in = inputs();
+  std::size_t i = 0;
+  fuzzylite_paper_eval(paper_fis(), in[0]);  // load once
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(fuzzylite_paper_eval(paper_fis(), in[i]));
+    if (++i == in.size()) i = 0;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_PaperFis_Fuzzylite);
+#endif
+
+BENCHMARK_MAIN();
