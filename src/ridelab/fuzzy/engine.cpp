@@ -58,10 +58,6 @@ std::vector<double> linspace(double lo, double hi, std::size_t n) {
   return x;
 }
 
-bool smooth_needs_root(Shape s) {
-  return !is_piecewise_linear(s);
-}
-
 // Points where a smooth term may change curvature sharply: quadrature splits there.
 void smooth_breakpoints(const Term& t, std::vector<double>& out) {
   const auto& p = t.params;
@@ -154,7 +150,7 @@ Engine::Engine(Fis fis, EvalOptions options) : fis_(std::move(fis)), options_(op
       bool analytic = pl_ops;
       for (const Slot& sl : plan.slots) {
         const Term& t = var.terms[sl.term];
-        if (smooth_needs_root(t.shape) || (sl.hedge_code != 0 && sl.hedge_code != 10))
+        if (!is_piecewise_linear(t.shape) || (sl.hedge_code != 0 && sl.hedge_code != 10))
           analytic = false;
         smooth_breakpoints(t, plan.smooth_breaks);
       }
@@ -264,6 +260,14 @@ Status Engine::evaluate(std::span<const double> inputs, std::span<double> output
   return worst;
 }
 
+void Engine::fold_onto_slots(const OutputPlan& plan, Workspace& ws) const noexcept {
+  std::fill(ws.slot_w_.begin(), ws.slot_w_.begin() + plan.slots.size(), 0.0);
+  for (std::size_t r = 0; r < plan.rule_slot.size(); ++r) {
+    const int s = plan.rule_slot[r];
+    if (s >= 0) ws.slot_w_[s] = std::max(ws.slot_w_[s], ws.strengths_[r]);
+  }
+}
+
 bool Engine::folds() const noexcept {
   const Op imp = fis_.implication();
   return fis_.aggregation() == Op::max &&
@@ -301,11 +305,7 @@ double Engine::mamdani_sampled(std::size_t j, Workspace& ws, Status& st) const n
   if (folds()) {
     // max_r T(w_r, mu_s(y)) = T(max_r w_r, mu_s(y)) for the rules sharing a consequent slot,
     // exactly for min and prod (both monotone in w, also in floating point).
-    std::fill(ws.slot_w_.begin(), ws.slot_w_.begin() + plan.slots.size(), 0.0);
-    for (std::size_t r = 0; r < plan.rule_slot.size(); ++r) {
-      const int s = plan.rule_slot[r];
-      if (s >= 0) ws.slot_w_[s] = std::max(ws.slot_w_[s], ws.strengths_[r]);
-    }
+    fold_onto_slots(plan, ws);
     std::fill(mu, mu + n, 0.0);
     for (std::size_t s = 0; s < plan.slots.size(); ++s) {
       const double w = ws.slot_w_[s];

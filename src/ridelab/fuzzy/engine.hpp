@@ -151,6 +151,8 @@ class Engine {
   double sugeno(std::size_t j, std::span<const double> x, const Workspace& ws,
                 Status& st) const noexcept;
   bool folds() const noexcept;  // max aggregation with min/prod implication
+  /// slot_w_[s] = max strength of the rules whose consequent is slot s (max aggregation).
+  void fold_onto_slots(const OutputPlan& plan, Workspace& ws) const noexcept;
 
   Fis fis_;
   EvalOptions options_;

@@ -61,11 +61,7 @@ double Engine::exact_analytic(std::size_t j, Workspace& ws, Status& st) const {
   auto& sets = ws.sets_;
   sets.clear();
   if (agg == Op::max) {  // fold the rules onto their consequent slots (exact for max)
-    std::fill(ws.slot_w_.begin(), ws.slot_w_.begin() + plan.slots.size(), 0.0);
-    for (std::size_t r = 0; r < plan.rule_slot.size(); ++r) {
-      const int s = plan.rule_slot[r];
-      if (s >= 0) ws.slot_w_[s] = std::max(ws.slot_w_[s], ws.strengths_[r]);
-    }
+    fold_onto_slots(plan, ws);
     for (std::size_t s = 0; s < plan.slots.size(); ++s)
       if (ws.slot_w_[s] > 0) sets.emplace_back(static_cast<int>(s), ws.slot_w_[s]);
   } else {

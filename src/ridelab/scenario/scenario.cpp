@@ -109,12 +109,11 @@ class TableReader {
   std::set<std::string> seen_;
 };
 
-const toml::table& sub_table(TableReader& parent, const toml::table& root, const std::string& key,
+const toml::table& sub_table(TableReader& parent, const std::string& key,
                              const toml::table& empty) {
   const toml::node* n = parent.node(key);
   if (!n) return empty;
   if (!n->is_table()) parent.fail(n, key, "expected a table [" + key + "]");
-  (void)root;
   return *n->as_table();
 }
 
@@ -140,7 +139,7 @@ Scenario read_scenario(const std::string& path) {
   s.description = top.string("description", "");
 
   {  // [simulation]
-    TableReader r(sub_table(top, root, "simulation", empty), "simulation", path);
+    TableReader r(sub_table(top, "simulation", empty), "simulation", path);
     s.sim.duration_s = r.positive("duration_s", s.sim.duration_s);
     s.sim.step_s = r.positive("step_s", s.sim.step_s);
     s.sim.controller_rate_hz = r.positive("controller_rate_hz", s.sim.controller_rate_hz);
@@ -157,7 +156,7 @@ Scenario read_scenario(const std::string& path) {
     r.finish({"duration_s", "step_s", "controller_rate_hz", "solver", "dopri5_tolerance"});
   }
   {  // [vehicle]
-    TableReader r(sub_table(top, root, "vehicle", empty), "vehicle", path);
+    TableReader r(sub_table(top, "vehicle", empty), "vehicle", path);
     auto& v = s.vehicle;
     const std::pair<const char*, double*> fields[] = {
         {"body_mass_kg", &v.body_mass_kg},
@@ -185,7 +184,7 @@ Scenario read_scenario(const std::string& path) {
     r.finish(names);
   }
   {  // [road]
-    TableReader r(sub_table(top, root, "road", empty), "road", path);
+    TableReader r(sub_table(top, "road", empty), "road", path);
     const std::string kind = r.string("kind", "step");
     std::vector<std::string> keys = {"kind"};
     auto num = [&](const char* key, double d) {
@@ -234,7 +233,7 @@ Scenario read_scenario(const std::string& path) {
     r.finish(keys);
   }
   {  // [actuator]
-    TableReader r(sub_table(top, root, "actuator", empty), "actuator", path);
+    TableReader r(sub_table(top, "actuator", empty), "actuator", path);
     auto& a = s.actuator;
     a.time_constant_s = r.number("time_constant_s", a.time_constant_s);
     a.rate_limit_N_per_s = r.number("rate_limit_N_per_s", a.rate_limit_N_per_s);
@@ -243,7 +242,7 @@ Scenario read_scenario(const std::string& path) {
     r.finish({"time_constant_s", "rate_limit_N_per_s", "max_force_N"});
   }
   {  // [output]
-    TableReader r(sub_table(top, root, "output", empty), "output", path);
+    TableReader r(sub_table(top, "output", empty), "output", path);
     s.output_dir = r.string("dir", "");
     s.write_traces = r.boolean("traces", true);
     r.finish({"dir", "traces"});
