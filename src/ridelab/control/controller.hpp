@@ -91,6 +91,7 @@ class Fuzzy final : public Controller {
   double force_N(const Measurement& m, double dt_s) override;
   /// Samples where no rule fired (the FIS answered the midpoint of its output range).
   std::size_t unfired_samples() const noexcept { return unfired_; }
+  const std::shared_ptr<const fuzzy::Engine>& engine() const noexcept { return engine_; }
 
  private:
   std::shared_ptr<const fuzzy::Engine> engine_;

@@ -1,6 +1,5 @@
 #include "ridelab/report/files.hpp"
 
-#include "ridelab/fuzzy/fis_io.hpp"
 #include "ridelab/report/html.hpp"
 
 #include <chrono>
@@ -132,12 +131,11 @@ std::vector<std::string> write_results(const StudyResult& r,
     // figures and the HTML report
     const fs::path figdir = tmp / "figures";
     std::vector<Figure> figs = study_figures(r, figdir.string());
-    for (const auto& spec : r.scenario.controllers) {
-      if (spec.kind != scenario::ControllerKind::fuzzy) continue;
-      const fuzzy::Engine engine(fuzzy::read_fis_file(spec.fis_path), spec.eval);
-      for (auto& f : membership_figures(engine.fis(), figdir.string(), spec.name + "_"))
+    for (const auto& sys : r.systems) {
+      if (!sys.engine) continue;
+      for (auto& f : membership_figures(sys.engine->fis(), figdir.string(), sys.name + "_"))
         figs.push_back(f);
-      for (auto& f : surface_figures(engine, figdir.string(), spec.name + "_"))
+      for (auto& f : surface_figures(*sys.engine, figdir.string(), sys.name + "_"))
         figs.push_back(f);
     }
     for (const auto& f : figs) {

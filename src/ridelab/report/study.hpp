@@ -1,5 +1,6 @@
 #pragma once
 // Runs every controller of a scenario and reduces the traces to the paper's numbers.
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -15,8 +16,9 @@ inline constexpr const char* kSignals[] = {"deflection", "velocity", "accelerati
 struct SystemResult {
   std::string name;
   sim::Trace trace;
-  metrics::Peaks peaks[3];  // per kSignals
-  std::size_t unfired = 0;  // fuzzy: samples where no rule fired
+  metrics::Peaks peaks[3];                      // per kSignals
+  std::size_t unfired = 0;                      // fuzzy: samples where no rule fired
+  std::shared_ptr<const fuzzy::Engine> engine;  // fuzzy: the FIS it evaluated, for figures
 };
 
 struct StudyResult {
