@@ -57,6 +57,7 @@ add_library(ridelab_core
   src/ridelab/road/profile.cpp
   src/ridelab/control/controller.cpp
   src/ridelab/sim/simulate.cpp
+  src/ridelab/sim/linear_rk4.cpp
   src/ridelab/metrics/peaks.cpp
   src/ridelab/scenario/scenario.cpp
   src/ridelab/report/study.cpp

@@ -55,19 +55,29 @@ void BM_PaperFis_Exact(benchmark::State& s) {
 BENCHMARK(BM_PaperFis_Sampled101);
 BENCHMARK(BM_PaperFis_Exact);
 
-// One whole 5 s fuzzy simulation of the paper (RK4 0.1 ms, 1 kHz, sampled centroid).
-void BM_PaperFuzzySim5s(benchmark::State& state) {
+// One whole 5 s simulation of the paper (RK4 0.1 ms, 1 kHz, sampled centroid) with the
+// controller of the given kind.
+void run_paper_sim(benchmark::State& state, scenario::ControllerKind kind) {
   const auto sc = scenario::read_scenario(std::string(RIDELAB_SOURCE_DIR) + "/data/paper.toml");
-  const scenario::ControllerSpec* fuzzy_spec = nullptr;
+  const scenario::ControllerSpec* spec = nullptr;
   for (const auto& c : sc.controllers)
-    if (c.kind == scenario::ControllerKind::fuzzy) fuzzy_spec = &c;
-  auto controller = scenario::make_controller(*fuzzy_spec);
+    if (c.kind == kind) spec = &c;
+  auto controller = scenario::make_controller(*spec);
+  sim::Trace tr;  // reused, as a sweep or a tuner does
   for (auto _ : state) {
-    auto tr = sim::simulate(sc.vehicle, sc.road, *controller, sc.actuator, sc.sim);
+    sim::simulate_into(tr, sc.vehicle, sc.road, *controller, sc.actuator, sc.sim);
     benchmark::DoNotOptimize(tr.deflection_m.back());
   }
 }
+void BM_PaperFuzzySim5s(benchmark::State& s) {
+  run_paper_sim(s, scenario::ControllerKind::fuzzy);
+}
+// The same run without a controller: the cost of the plant, road and recording alone.
+void BM_PaperPassiveSim5s(benchmark::State& s) {
+  run_paper_sim(s, scenario::ControllerKind::passive);
+}
 BENCHMARK(BM_PaperFuzzySim5s)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperPassiveSim5s)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

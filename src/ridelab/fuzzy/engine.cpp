@@ -107,6 +107,32 @@ Engine::Engine(Fis fis, EvalOptions options) : fis_(std::move(fis)), options_(op
     total_terms_ += in[i].terms.size();
   }
   const auto& rules = fis_.rules();
+  // Each distinct antecedent clause becomes a literal evaluated once per call, and only the
+  // input terms some literal needs are evaluated.
+  std::vector<bool> term_used(total_terms_, false);
+  rule_begin_.push_back(0);
+  for (const Rule& rule : rules) {
+    for (std::size_t i = 0; i < rule.antecedents.size(); ++i) {
+      const Clause& c = rule.antecedents[i];
+      if (!c.used()) continue;
+      const auto flat = static_cast<std::uint32_t>(term_offset_[i] + static_cast<std::size_t>(c.term));
+      term_used[flat] = true;
+      std::size_t l = 0;
+      while (l < literals_.size() && !(literals_[l].term == flat &&
+                                       literals_[l].negated == c.negated &&
+                                       literals_[l].hedge_code == c.hedge_code))
+        ++l;
+      if (l == literals_.size()) literals_.push_back(Literal{flat, c.negated, c.hedge_code});
+      rule_literal_.push_back(static_cast<std::uint32_t>(l));
+    }
+    rule_begin_.push_back(static_cast<std::uint32_t>(rule_literal_.size()));
+  }
+  for (std::size_t i = 0; i < in.size(); ++i)
+    for (std::size_t t = 0; t < in[i].terms.size(); ++t)
+      if (term_used[term_offset_[i] + t])
+        used_terms_.push_back(TermRef{static_cast<std::uint32_t>(term_offset_[i] + t),
+                                      static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(t)});
+  min_max_ = fis_.and_method() == Op::min && fis_.or_method() == Op::max;
   const bool mamdani = fis_.type() == FisType::mamdani;
   const bool pl_ops = (fis_.implication() == Op::min || fis_.implication() == Op::prod ||
                        fis_.implication() == Op::algebraic_product) &&
@@ -176,6 +202,7 @@ Workspace Engine::make_workspace() const {
   ws.strengths_.resize(fis_.rules().size());
   ws.status_.resize(fis_.outputs().size());
   ws.input_mu_.resize(total_terms_);
+  ws.literal_.resize(literals_.size());
   std::size_t slots = 0;
   for (const auto& p : outputs_)
     slots = std::max(slots, p.slots.size());
@@ -204,24 +231,38 @@ std::span<const double> Engine::sample_points(std::size_t output) const noexcept
 
 void Engine::firing_strengths(std::span<const double> x, Workspace& ws) const noexcept {
   const auto& in = fis_.inputs();
-  for (std::size_t i = 0; i < in.size(); ++i) {
-    const auto& terms = in[i].terms;
-    double* mu = ws.input_mu_.data() + term_offset_[i];
-    for (std::size_t t = 0; t < terms.size(); ++t)
-      mu[t] = membership(terms[t], x[i]);
+  double* mu = ws.input_mu_.data();
+  for (const TermRef& t : used_terms_)
+    mu[t.flat] = membership(in[t.input].terms[t.term], x[t.input]);
+  double* lit = ws.literal_.data();
+  for (std::size_t l = 0; l < literals_.size(); ++l) {
+    const Literal& c = literals_[l];
+    lit[l] = apply_clause(mu[c.term], c.negated, c.hedge_code);
   }
   const auto& rules = fis_.rules();
+  const std::uint32_t* idx = rule_literal_.data();
   for (std::size_t r = 0; r < rules.size(); ++r) {
     const Rule& rule = rules[r];
-    const Op op = rule.connection == Connection::and_ ? fis_.and_method() : fis_.or_method();
-    Fold f = fold_start(op);
-    for (std::size_t i = 0; i < rule.antecedents.size(); ++i) {
-      const Clause& c = rule.antecedents[i];
-      if (!c.used()) continue;
-      const double mu = ws.input_mu_[term_offset_[i] + static_cast<std::size_t>(c.term)];
-      fold_step(op, f, apply_clause(mu, c.negated, c.hedge_code));
+    const std::uint32_t b = rule_begin_[r], e = rule_begin_[r + 1];
+    double v;
+    if (min_max_) {  // the same operations as the folds of min and max below
+      if (rule.connection == Connection::and_) {
+        v = 1.0;
+        for (std::uint32_t k = b; k < e; ++k)
+          v = std::min(v, lit[idx[k]]);
+      } else {
+        v = 0.0;
+        for (std::uint32_t k = b; k < e; ++k)
+          v = std::max(v, lit[idx[k]]);
+      }
+    } else {
+      const Op op = rule.connection == Connection::and_ ? fis_.and_method() : fis_.or_method();
+      Fold f = fold_start(op);
+      for (std::uint32_t k = b; k < e; ++k)
+        fold_step(op, f, lit[idx[k]]);
+      v = fold_finish(op, f);
     }
-    ws.strengths_[r] = rule.weight * fold_finish(op, f);
+    ws.strengths_[r] = rule.weight * v;
   }
 }
 

@@ -83,6 +83,7 @@ class Workspace {
   std::vector<double> strengths_;
   std::vector<Status> status_;
   std::vector<double> input_mu_;  // membership of every input term, flattened
+  std::vector<double> literal_;   // value of each distinct antecedent clause
   std::vector<double> slot_w_;    // folded strength per consequent slot (max aggregation)
   std::vector<double> samples_;   // sampled aggregated sets, `points` per Mamdani output
   std::size_t points_ = 0;
@@ -154,10 +155,24 @@ class Engine {
   /// slot_w_[s] = max strength of the rules whose consequent is slot s (max aggregation).
   void fold_onto_slots(const OutputPlan& plan, Workspace& ws) const noexcept;
 
+  struct Literal {  // a distinct antecedent clause (input term, NOT, hedge)
+    std::uint32_t term;  // flattened input term
+    bool negated;
+    int hedge_code;
+  };
+  struct TermRef {  // a flattened input term that some rule uses
+    std::uint32_t flat, input, term;
+  };
+
   Fis fis_;
   EvalOptions options_;
   std::vector<std::size_t> term_offset_;  // per input: offset into Workspace::input_mu_
   std::size_t total_terms_ = 0;
+  std::vector<TermRef> used_terms_;
+  std::vector<Literal> literals_;
+  std::vector<std::uint32_t> rule_begin_;  // rule r's literals: rule_literal_[begin[r], begin[r+1])
+  std::vector<std::uint32_t> rule_literal_;
+  bool min_max_ = false;  // AND is min and OR is max: rules fold without the generic operators
   std::vector<OutputPlan> outputs_;
   std::size_t max_sets_ = 0;
 };

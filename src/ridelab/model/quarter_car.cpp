@@ -21,31 +21,6 @@ void QuarterCarParams::validate() const {
   check(tyre_damping_N_s_per_m, "tyre_damping_N_s_per_m", false);
 }
 
-Accelerations accelerations(const QuarterCarParams& p, const State& x, double u,
-                            const RoadInput& road) noexcept {
-  const double defl = x[kBodyPos] - x[kWheelPos];
-  const double rel_v = x[kBodyVel] - x[kWheelVel];
-  const double suspension = -p.spring_rate_N_per_m * defl - p.damping_N_s_per_m * rel_v;  // on body
-  const double tyre = dynamic_tyre_force_N(p, x, road);
-  return {(suspension + u) / p.body_mass_kg,            // Eq. 1
-          (-suspension + tyre - u) / p.wheel_mass_kg};  // Eq. 2
-}
-
-void derivatives(const QuarterCarParams& p, const State& x, double u, const RoadInput& road,
-                 State& dxdt) noexcept {
-  const Accelerations a = accelerations(p, x, u, road);
-  dxdt[kBodyPos] = x[kBodyVel];
-  dxdt[kBodyVel] = a.body_m_per_s2;
-  dxdt[kWheelPos] = x[kWheelVel];
-  dxdt[kWheelVel] = a.wheel_m_per_s2;
-}
-
-double dynamic_tyre_force_N(const QuarterCarParams& p, const State& x,
-                            const RoadInput& road) noexcept {
-  return p.tyre_rate_N_per_m * (road.height_m - x[kWheelPos]) +
-         p.tyre_damping_N_s_per_m * (road.rate_m_per_s - x[kWheelVel]);
-}
-
 StateSpace state_space(const QuarterCarParams& p) {
   const double m1 = p.body_mass_kg, m2 = p.wheel_mass_kg, k1 = p.spring_rate_N_per_m,
                k2 = p.tyre_rate_N_per_m, b1 = p.damping_N_s_per_m, b2 = p.tyre_damping_N_s_per_m;

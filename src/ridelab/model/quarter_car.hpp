@@ -38,18 +38,56 @@ struct Accelerations {
   double wheel_m_per_s2;
 };
 
-/// x1'' and x2'' from Eqs. 1-2.
-Accelerations accelerations(const QuarterCarParams& p, const State& x, double force_N,
-                            const RoadInput& road) noexcept;
+/// The plant's equations with its coefficients precomputed (inverse masses), so that the
+/// integrator's hot loop has no division. Everything else uses the same formulas through it.
+class Plant {
+ public:
+  explicit Plant(const QuarterCarParams& p) noexcept
+      : k1_(p.spring_rate_N_per_m),
+        b1_(p.damping_N_s_per_m),
+        k2_(p.tyre_rate_N_per_m),
+        b2_(p.tyre_damping_N_s_per_m),
+        inv_m1_(1.0 / p.body_mass_kg),
+        inv_m2_(1.0 / p.wheel_mass_kg) {}
 
-/// dx/dt for the state (the plant as an odeint-style system).
-void derivatives(const QuarterCarParams& p, const State& x, double force_N, const RoadInput& road,
-                 State& dxdt) noexcept;
+  /// Dynamic tyre force k2 (W - x2) + b2 (W' - x2') [N]: positive pushes the wheel up; the
+  /// static load (m1 + m2) g comes on top.
+  double tyre_force_N(const State& x, const RoadInput& road) const noexcept {
+    return k2_ * (road.height_m - x[kWheelPos]) + b2_ * (road.rate_m_per_s - x[kWheelVel]);
+  }
+  /// x1'' and x2'' from Eqs. 1-2.
+  Accelerations accelerations(const State& x, double force_N, const RoadInput& road) const noexcept {
+    const double suspension =
+        -k1_ * (x[kBodyPos] - x[kWheelPos]) - b1_ * (x[kBodyVel] - x[kWheelVel]);  // on body
+    return {(suspension + force_N) * inv_m1_,                               // Eq. 1
+            (-suspension + tyre_force_N(x, road) - force_N) * inv_m2_};     // Eq. 2
+  }
+  /// dx/dt for the state (the plant as an odeint-style system).
+  void derivatives(const State& x, double force_N, const RoadInput& road,
+                   State& dxdt) const noexcept {
+    const Accelerations a = accelerations(x, force_N, road);
+    dxdt[kBodyPos] = x[kBodyVel];
+    dxdt[kBodyVel] = a.body_m_per_s2;
+    dxdt[kWheelPos] = x[kWheelVel];
+    dxdt[kWheelVel] = a.wheel_m_per_s2;
+  }
 
-/// Dynamic tyre force k2 (W - x2) + b2 (W' - x2') [N]: positive pushes the wheel up; the static
-/// load (m1 + m2) g comes on top.
-double dynamic_tyre_force_N(const QuarterCarParams& p, const State& x,
-                            const RoadInput& road) noexcept;
+ private:
+  double k1_, b1_, k2_, b2_, inv_m1_, inv_m2_;
+};
+
+inline double dynamic_tyre_force_N(const QuarterCarParams& p, const State& x,
+                                   const RoadInput& road) noexcept {
+  return Plant(p).tyre_force_N(x, road);
+}
+inline Accelerations accelerations(const QuarterCarParams& p, const State& x, double force_N,
+                                   const RoadInput& road) noexcept {
+  return Plant(p).accelerations(x, force_N, road);
+}
+inline void derivatives(const QuarterCarParams& p, const State& x, double force_N,
+                        const RoadInput& road, State& dxdt) noexcept {
+  Plant(p).derivatives(x, force_N, road, dxdt);
+}
 
 /// The linear state-space form x' = A x + B [u W W']^T, for analysis.
 struct StateSpace {

@@ -146,11 +146,13 @@ Scenario read_scenario(const std::string& path) {
     const std::string solver = r.string("solver", "rk4");
     if (solver == "rk4")
       s.sim.solver = sim::Solver::rk4;
+    else if (solver == "rk4-odeint")
+      s.sim.solver = sim::Solver::rk4_odeint;
     else if (solver == "dopri5")
       s.sim.solver = sim::Solver::dopri5;
     else
       r.fail(root["simulation"]["solver"].node(), "solver",
-             "'" + solver + "' is not a solver; expected rk4 or dopri5");
+             "'" + solver + "' is not a solver; expected rk4, rk4-odeint or dopri5");
     s.sim.dopri5_tolerance = r.positive("dopri5_tolerance", s.sim.dopri5_tolerance);
     r.guard("controller_rate_hz", [&] { s.sim.validate(); });
     r.finish({"duration_s", "step_s", "controller_rate_hz", "solver", "dopri5_tolerance"});

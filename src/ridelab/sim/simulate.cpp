@@ -3,10 +3,20 @@
 #include <boost/numeric/odeint.hpp>
 #include <cmath>
 
+#include "ridelab/sim/linear_rk4.hpp"
+
 namespace ridelab::sim {
 
 std::string to_string(Solver s) {
-  return s == Solver::rk4 ? "rk4" : "dopri5";
+  switch (s) {
+    case Solver::rk4:
+      return "rk4";
+    case Solver::rk4_odeint:
+      return "rk4-odeint";
+    case Solver::dopri5:
+      return "dopri5";
+  }
+  return "?";
 }
 
 void SimConfig::validate() const {
@@ -55,20 +65,28 @@ void check_state(const model::State& x, double t) {
 Trace simulate(const model::QuarterCarParams& p, const road::Profile& road,
                control::Controller& controller, const control::ActuatorSpec& actuator_spec,
                const SimConfig& cfg, model::State x) {
+  Trace tr;
+  simulate_into(tr, p, road, controller, actuator_spec, cfg, x);
+  return tr;
+}
+
+void simulate_into(Trace& tr, const model::QuarterCarParams& p, const road::Profile& road,
+                   control::Controller& controller, const control::ActuatorSpec& actuator_spec,
+                   const SimConfig& cfg, model::State x) {
   cfg.validate();
   p.validate();
   controller.reset();
   control::Actuator actuator(actuator_spec);
+  const model::Plant plant(p);
   const std::size_t n = cfg.samples();
   const double dt = 1.0 / cfg.controller_rate_hz;
   const std::size_t m = cfg.substeps();
   const double h = dt / static_cast<double>(m);
-  Trace tr;
-  for (auto* v : {&tr.t_s, &tr.road_m, &tr.road_rate_m_per_s, &tr.body_m, &tr.wheel_m,
-                  &tr.body_velocity_m_per_s, &tr.wheel_velocity_m_per_s, &tr.deflection_m,
-                  &tr.velocity_m_per_s, &tr.acceleration_m_per_s2, &tr.body_accel_m_per_s2,
-                  &tr.wheel_accel_m_per_s2, &tr.tyre_force_N, &tr.force_N})
+  for (auto* v : tr.signals()) {
+    v->clear();
     v->reserve(n + 1);
+  }
+  const LinearRk4 linear_rk4(plant, h);
   double u_prev = 0.0;
   boost::numeric::odeint::runge_kutta4<model::State> rk4;
   auto dopri = boost::numeric::odeint::make_controlled(
@@ -78,7 +96,7 @@ Trace simulate(const model::QuarterCarParams& p, const road::Profile& road,
     const double t = static_cast<double>(k) * dt;
     check_state(x, t);
     const model::RoadInput r = road::evaluate(road, t);
-    const model::Accelerations seen = model::accelerations(p, x, u_prev, r);
+    const model::Accelerations seen = plant.accelerations(x, u_prev, r);
     control::Measurement meas;
     meas.t_s = t;
     meas.deflection_m = x[model::kBodyPos] - x[model::kWheelPos];
@@ -91,7 +109,7 @@ Trace simulate(const model::QuarterCarParams& p, const road::Profile& road,
       throw SimulationError(
           "the controller returned a non-finite force at t = " + std::to_string(t) + " s");
     const double u = actuator.apply(demanded, dt);
-    const model::Accelerations a = model::accelerations(p, x, u, r);
+    const model::Accelerations a = plant.accelerations(x, u, r);
     tr.t_s.push_back(t);
     tr.road_m.push_back(r.height_m);
     tr.road_rate_m_per_s.push_back(r.rate_m_per_s);
@@ -104,14 +122,24 @@ Trace simulate(const model::QuarterCarParams& p, const road::Profile& road,
     tr.acceleration_m_per_s2.push_back(a.body_m_per_s2 - a.wheel_m_per_s2);
     tr.body_accel_m_per_s2.push_back(a.body_m_per_s2);
     tr.wheel_accel_m_per_s2.push_back(a.wheel_m_per_s2);
-    tr.tyre_force_N.push_back(model::dynamic_tyre_force_N(p, x, r));
+    tr.tyre_force_N.push_back(plant.tyre_force_N(x, r));
     tr.force_N.push_back(u);
     u_prev = u;
     if (k == n) break;
     auto rhs = [&](const model::State& s, model::State& ds, double tt) {
-      model::derivatives(p, s, u, road::evaluate(road, tt), ds);
+      plant.derivatives(s, u, road::evaluate(road, tt), ds);
     };
     if (cfg.solver == Solver::rk4) {
+      // the road at each step's start, middle and end; the end is the next step's start
+      std::array<model::RoadInput, 3> rd{r, {}, {}};
+      for (std::size_t j = 0; j < m; ++j) {
+        const double tj = t + static_cast<double>(j) * h;
+        rd[1] = road::evaluate(road, tj + h / 2);
+        rd[2] = road::evaluate(road, tj + h);
+        linear_rk4.step(x, u, rd);
+        rd[0] = rd[2];
+      }
+    } else if (cfg.solver == Solver::rk4_odeint) {
       // fixed step; each step's start time computed as t + j h
       for (std::size_t j = 0; j < m; ++j)
         rk4.do_step(rhs, x, t + static_cast<double>(j) * h, h);
@@ -120,7 +148,6 @@ Trace simulate(const model::QuarterCarParams& p, const road::Profile& road,
       boost::numeric::odeint::integrate_adaptive(dopri, rhs, x, t, t + dt, h);
     }
   }
-  return tr;
 }
 
 }  // namespace ridelab::sim

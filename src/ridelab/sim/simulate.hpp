@@ -1,6 +1,7 @@
 #pragma once
 // The simulation loop: a plant integrated between controller samples with the force held
 // (zero-order hold); signals recorded at every sample. Time is t0 + n dt, never accumulated.
+#include <array>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -11,7 +12,11 @@
 
 namespace ridelab::sim {
 
-enum class Solver { rk4, dopri5 };
+enum class Solver {
+  rk4,         ///< classical RK4, fixed step, as a matrix recurrence (LinearRk4): the default
+  rk4_odeint,  ///< the same RK4 stepped by Boost.Odeint through the equations (slower)
+  dopri5,      ///< Dormand-Prince 5(4), adaptive, restarted at each controller sample
+};
 std::string to_string(Solver s);
 
 struct SimConfig {
@@ -33,6 +38,12 @@ struct Trace {
       wheel_velocity_m_per_s, deflection_m, velocity_m_per_s, acceleration_m_per_s2,
       body_accel_m_per_s2, wheel_accel_m_per_s2, tyre_force_N, force_N;
   std::size_t size() const noexcept { return t_s.size(); }
+  /// Every signal, for loops over all of them.
+  std::array<std::vector<double>*, 14> signals() noexcept {
+    return {&t_s, &road_m, &road_rate_m_per_s, &body_m, &wheel_m, &body_velocity_m_per_s,
+            &wheel_velocity_m_per_s, &deflection_m, &velocity_m_per_s, &acceleration_m_per_s2,
+            &body_accel_m_per_s2, &wheel_accel_m_per_s2, &tyre_force_N, &force_N};
+  }
 };
 
 /// A run that blew up: a NaN, an infinity or a runaway state.
@@ -47,5 +58,12 @@ class SimulationError : public std::runtime_error {
 Trace simulate(const model::QuarterCarParams& vehicle, const road::Profile& road,
                control::Controller& controller, const control::ActuatorSpec& actuator,
                const SimConfig& config, model::State initial = {0, 0, 0, 0});
+
+/// The same into an existing Trace, whose vectors keep their capacity: loops that run many
+/// simulations (sweeps, tuning) reuse one Trace per thread and allocate nothing after the first.
+void simulate_into(Trace& trace, const model::QuarterCarParams& vehicle,
+                   const road::Profile& road, control::Controller& controller,
+                   const control::ActuatorSpec& actuator, const SimConfig& config,
+                   model::State initial = {0, 0, 0, 0});
 
 }  // namespace ridelab::sim
