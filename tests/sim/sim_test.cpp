@@ -166,7 +166,7 @@ TEST(Simulator, PassiveTraceMatchesTheAnalyticSolution) {
   const QuarterCarParams p;
   const auto ss = model::state_space(p);
   const Eigen::Vector4d b = ss.B.col(1) * -0.1;
-  for (sim::Solver solver : {sim::Solver::rk4, sim::Solver::dopri5}) {
+  for (sim::Solver solver : {sim::Solver::rk4, sim::Solver::rk4_odeint, sim::Solver::dopri5}) {
     sim::SimConfig cfg;
     cfg.solver = solver;
     control::Passive passive;
@@ -179,6 +179,37 @@ TEST(Simulator, PassiveTraceMatchesTheAnalyticSolution) {
       worst = std::max(worst, std::fabs(tr.deflection_m[i] - (x[0] - x[2])));
     }
     EXPECT_LT(worst, 1e-8) << sim::to_string(solver);
+  }
+}
+
+// The matrix form of RK4 is the same method as odeint's stepping: on a road whose height and
+// rate change within every step (bump, then sine) and with a PID changing the force each sample,
+// every recorded signal agrees to 1e-12 of its range.
+TEST(Simulator, MatrixRk4AgreesWithOdeintStepping) {
+  const QuarterCarParams p;
+  for (const road::Profile& rd :
+       {road::Profile{road::Bump{0.1, 1.0, 0.5, 8.0}}, road::Profile{road::Sine{0.02, 7.0, 0.3}}}) {
+    sim::SimConfig cfg;
+    cfg.duration_s = 1.5;
+    control::Pid pid(control::PidGains{});
+    cfg.solver = sim::Solver::rk4;
+    const sim::Trace a = sim::simulate(p, rd, pid, {}, cfg);
+    cfg.solver = sim::Solver::rk4_odeint;
+    const sim::Trace b = sim::simulate(p, rd, pid, {}, cfg);
+    ASSERT_EQ(a.size(), b.size());
+    const auto check = [&](const std::vector<double>& u, const std::vector<double>& v,
+                           const char* name) {
+      const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+      const double range = std::max(*hi - *lo, 1e-300);
+      double worst = 0;
+      for (std::size_t i = 0; i < u.size(); ++i)
+        worst = std::max(worst, std::fabs(u[i] - v[i]) / range);
+      EXPECT_LT(worst, 1e-12) << name << " on " << road::kind_name(rd);
+    };
+    check(a.body_m, b.body_m, "body");
+    check(a.wheel_velocity_m_per_s, b.wheel_velocity_m_per_s, "wheel velocity");
+    check(a.body_accel_m_per_s2, b.body_accel_m_per_s2, "body acceleration");
+    check(a.force_N, b.force_N, "force");
   }
 }
 
