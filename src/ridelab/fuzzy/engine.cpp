@@ -115,24 +115,35 @@ Engine::Engine(Fis fis, EvalOptions options) : fis_(std::move(fis)), options_(op
     for (std::size_t i = 0; i < rule.antecedents.size(); ++i) {
       const Clause& c = rule.antecedents[i];
       if (!c.used()) continue;
-      const auto flat = static_cast<std::uint32_t>(term_offset_[i] + static_cast<std::size_t>(c.term));
+      const auto flat =
+          static_cast<std::uint32_t>(term_offset_[i] + static_cast<std::size_t>(c.term));
       term_used[flat] = true;
       std::size_t l = 0;
-      while (l < literals_.size() && !(literals_[l].term == flat &&
-                                       literals_[l].negated == c.negated &&
-                                       literals_[l].hedge_code == c.hedge_code))
+      while (l < literals_.size() &&
+             !(literals_[l].term == flat && literals_[l].negated == c.negated &&
+               literals_[l].hedge_code == c.hedge_code))
         ++l;
       if (l == literals_.size()) literals_.push_back(Literal{flat, c.negated, c.hedge_code});
       rule_literal_.push_back(static_cast<std::uint32_t>(l));
     }
     rule_begin_.push_back(static_cast<std::uint32_t>(rule_literal_.size()));
+    rule_code_.push_back(RuleCode{rule_begin_[rule_begin_.size() - 2], rule_begin_.back(),
+                                  rule.weight, rule.connection == Connection::and_});
   }
   for (std::size_t i = 0; i < in.size(); ++i)
     for (std::size_t t = 0; t < in[i].terms.size(); ++t)
-      if (term_used[term_offset_[i] + t])
-        used_terms_.push_back(TermRef{static_cast<std::uint32_t>(term_offset_[i] + t),
-                                      static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(t)});
+      if (term_used[term_offset_[i] + t]) {
+        TermRef ref{static_cast<std::uint32_t>(term_offset_[i] + t),
+                    static_cast<std::uint32_t>(i),
+                    static_cast<std::uint32_t>(t),
+                    in[i].terms[t].shape,
+                    {0, 0, 0, 0}};
+        if (ref.shape == Shape::trimf || ref.shape == Shape::trapmf)
+          std::copy(in[i].terms[t].params.begin(), in[i].terms[t].params.end(), ref.p);
+        used_terms_.push_back(ref);
+      }
   min_max_ = fis_.and_method() == Op::min && fis_.or_method() == Op::max;
+  plan_rule_guards();
   const bool mamdani = fis_.type() == FisType::mamdani;
   const bool pl_ops = (fis_.implication() == Op::min || fis_.implication() == Op::prod ||
                        fis_.implication() == Op::algebraic_product) &&
@@ -171,6 +182,12 @@ Engine::Engine(Fis fis, EvalOptions options) : fis_(std::move(fis)), options_(op
         for (std::size_t i = 0; i < n; ++i)
           plan.table[s * n + i] =
               apply_clause_sampled(membership(t, plan.x[i]), sl.negated, sl.hedge_code);
+        std::size_t i0 = 0, i1 = n;
+        while (i0 < n && plan.table[s * n + i0] == 0)
+          ++i0;
+        while (i1 > i0 && plan.table[s * n + i1 - 1] == 0)
+          --i1;
+        plan.support.emplace_back(static_cast<std::uint32_t>(i0), static_cast<std::uint32_t>(i1));
       }
     } else {
       bool analytic = pl_ops;
@@ -181,6 +198,7 @@ Engine::Engine(Fis fis, EvalOptions options) : fis_(std::move(fis)), options_(op
         smooth_breakpoints(t, plan.smooth_breaks);
       }
       plan.analytic = analytic;
+      if (analytic) plan_segments(j);
       std::sort(plan.smooth_breaks.begin(), plan.smooth_breaks.end());
       plan.smooth_breaks.erase(std::unique(plan.smooth_breaks.begin(), plan.smooth_breaks.end()),
                                plan.smooth_breaks.end());
@@ -203,6 +221,7 @@ Workspace Engine::make_workspace() const {
   ws.status_.resize(fis_.outputs().size());
   ws.input_mu_.resize(total_terms_);
   ws.literal_.resize(literals_.size());
+  ws.fired_.reserve(fis_.rules().size());
   std::size_t slots = 0;
   for (const auto& p : outputs_)
     slots = std::max(slots, p.slots.size());
@@ -220,6 +239,12 @@ Workspace Engine::make_workspace() const {
     ws.sets_.reserve(max_sets_);
     ws.line_a_.reserve(max_sets_);
     ws.line_b_.reserve(max_sets_);
+    std::size_t segments = 0;
+    for (const auto& p : outputs_)
+      segments = std::max(segments, p.segments.size());
+    ws.implied_.reserve(2 * segments + 8);
+    ws.set_begin_.reserve(max_sets_ + 1);
+    ws.cursor_.reserve(max_sets_);
   }
   return ws;
 }
@@ -229,41 +254,108 @@ std::span<const double> Engine::sample_points(std::size_t output) const noexcept
   return outputs_[output].x;
 }
 
+inline void Engine::rule_strength(std::uint32_t r, const double* lit,
+                                  Workspace& ws) const noexcept {
+  const RuleCode& rc = rule_code_[r];
+  const std::uint32_t* idx = rule_literal_.data();
+  double v;
+  if (min_max_) {  // the same operations as the folds of min and max below
+    if (rc.and_) {
+      v = 1.0;
+      for (std::uint32_t k = rc.begin; k < rc.end; ++k)
+        v = std::min(v, lit[idx[k]]);
+    } else {
+      v = 0.0;
+      for (std::uint32_t k = rc.begin; k < rc.end; ++k)
+        v = std::max(v, lit[idx[k]]);
+    }
+  } else {
+    const Op op = rc.and_ ? fis_.and_method() : fis_.or_method();
+    Fold f = fold_start(op);
+    for (std::uint32_t k = rc.begin; k < rc.end; ++k)
+      fold_step(op, f, lit[idx[k]]);
+    v = fold_finish(op, f);
+  }
+  const double w = rc.weight * v;
+  ws.strengths_[r] = w;
+  if (w != 0) ws.fired_.push_back(r);
+}
+
 void Engine::firing_strengths(std::span<const double> x, Workspace& ws) const noexcept {
   const auto& in = fis_.inputs();
   double* mu = ws.input_mu_.data();
-  for (const TermRef& t : used_terms_)
-    mu[t.flat] = membership(in[t.input].terms[t.term], x[t.input]);
+  for (const TermRef& t : used_terms_) {
+    const double v = x[t.input];
+    if (t.shape == Shape::trimf)
+      mu[t.flat] = trimf_value(t.p[0], t.p[1], t.p[2], v);
+    else if (t.shape == Shape::trapmf)
+      mu[t.flat] = trapmf_value(t.p[0], t.p[1], t.p[2], t.p[3], v);
+    else
+      mu[t.flat] = membership(in[t.input].terms[t.term], v);
+  }
   double* lit = ws.literal_.data();
   for (std::size_t l = 0; l < literals_.size(); ++l) {
     const Literal& c = literals_[l];
     lit[l] = apply_clause(mu[c.term], c.negated, c.hedge_code);
   }
-  const auto& rules = fis_.rules();
-  const std::uint32_t* idx = rule_literal_.data();
-  for (std::size_t r = 0; r < rules.size(); ++r) {
-    const Rule& rule = rules[r];
-    const std::uint32_t b = rule_begin_[r], e = rule_begin_[r + 1];
-    double v;
-    if (min_max_) {  // the same operations as the folds of min and max below
-      if (rule.connection == Connection::and_) {
-        v = 1.0;
-        for (std::uint32_t k = b; k < e; ++k)
-          v = std::min(v, lit[idx[k]]);
-      } else {
-        v = 0.0;
-        for (std::uint32_t k = b; k < e; ++k)
-          v = std::max(v, lit[idx[k]]);
-      }
-    } else {
-      const Op op = rule.connection == Connection::and_ ? fis_.and_method() : fis_.or_method();
-      Fold f = fold_start(op);
-      for (std::uint32_t k = b; k < e; ++k)
-        fold_step(op, f, lit[idx[k]]);
-      v = fold_finish(op, f);
-    }
-    ws.strengths_[r] = rule.weight * v;
+  ws.fired_.clear();
+  if (guard_literal_.empty()) {
+    for (std::uint32_t r = 0; r < rule_code_.size(); ++r)
+      rule_strength(r, lit, ws);
+    return;
   }
+  std::fill(ws.strengths_.begin(), ws.strengths_.end(), 0.0);
+  for (std::size_t g = 0; g < guard_literal_.size(); ++g) {
+    if (lit[guard_literal_[g]] == 0) continue;
+    for (std::uint32_t k = guard_begin_[g]; k < guard_begin_[g + 1]; ++k)
+      rule_strength(guarded_rule_[k], lit, ws);
+  }
+  for (std::uint32_t r : unguarded_rule_)
+    rule_strength(r, lit, ws);
+}
+
+void Engine::plan_rule_guards() {
+  const auto& rules = fis_.rules();
+  const Op and_op = fis_.and_method();
+  if (and_op != Op::min && and_op != Op::prod && and_op != Op::algebraic_product) return;
+  // The guard of rule r on input i: its literal there, when it is a plain (or hedged) clause.
+  auto guard = [&](std::size_t r, std::size_t i) -> int {
+    const Rule& rule = rules[r];
+    if (rule.connection != Connection::and_ || !rule.antecedents[i].used() ||
+        rule.antecedents[i].negated)
+      return -1;
+    std::uint32_t k = rule_begin_[r];
+    for (std::size_t before = 0; before < i; ++before)
+      if (rule.antecedents[before].used()) ++k;
+    return static_cast<int>(rule_literal_[k]);
+  };
+  // Pivot: the input that guards the most rules, spread over the most terms.
+  std::size_t pivot = 0, best = 0;
+  for (std::size_t i = 0; i < fis_.inputs().size(); ++i) {
+    std::size_t covered = 0;
+    for (std::size_t r = 0; r < rules.size(); ++r)
+      covered += guard(r, i) >= 0;
+    const std::size_t score = covered * fis_.inputs()[i].terms.size();
+    if (score > best) {
+      best = score;
+      pivot = i;
+    }
+  }
+  if (best == 0) return;
+  guard_begin_.push_back(0);
+  for (std::uint32_t l = 0; l < literals_.size(); ++l) {
+    bool any = false;
+    for (std::size_t r = 0; r < rules.size(); ++r)
+      if (guard(r, pivot) == static_cast<int>(l)) {
+        guarded_rule_.push_back(static_cast<std::uint32_t>(r));
+        any = true;
+      }
+    if (!any) continue;
+    guard_literal_.push_back(l);
+    guard_begin_.push_back(static_cast<std::uint32_t>(guarded_rule_.size()));
+  }
+  for (std::size_t r = 0; r < rules.size(); ++r)
+    if (guard(r, pivot) < 0) unguarded_rule_.push_back(static_cast<std::uint32_t>(r));
 }
 
 Status Engine::evaluate(std::span<const double> inputs, std::span<double> outputs,
@@ -302,8 +394,9 @@ Status Engine::evaluate(std::span<const double> inputs, std::span<double> output
 }
 
 void Engine::fold_onto_slots(const OutputPlan& plan, Workspace& ws) const noexcept {
+  // max is exact and order-free, so only the fired rules need visiting
   std::fill(ws.slot_w_.begin(), ws.slot_w_.begin() + plan.slots.size(), 0.0);
-  for (std::size_t r = 0; r < plan.rule_slot.size(); ++r) {
+  for (std::uint32_t r : ws.fired_) {
     const int s = plan.rule_slot[r];
     if (s >= 0) ws.slot_w_[s] = std::max(ws.slot_w_[s], ws.strengths_[r]);
   }
@@ -343,24 +436,32 @@ double Engine::mamdani_sampled(std::size_t j, Workspace& ws, Status& st) const n
   const std::size_t n = options_.points;
   double* mu = ws.samples_.data() + j * n;
   const Op imp = fis_.implication();
+  std::size_t lo = n, hi = 0;  // mu is zero outside [lo, hi)
   if (folds()) {
     // max_r T(w_r, mu_s(y)) = T(max_r w_r, mu_s(y)) for the rules sharing a consequent slot,
     // exactly for min and prod (both monotone in w, also in floating point).
+    // Each slot is nonzero only on its support [i0, i1); the sums below need only the union
+    // of the active supports, since adding the zeros outside it changes no bit.
     fold_onto_slots(plan, ws);
     std::fill(mu, mu + n, 0.0);
     for (std::size_t s = 0; s < plan.slots.size(); ++s) {
       const double w = ws.slot_w_[s];
       if (w == 0) continue;
       const double* row = plan.table.data() + s * n;
+      const auto [i0, i1] = plan.support[s];
+      lo = std::min<std::size_t>(lo, i0);
+      hi = std::max<std::size_t>(hi, i1);
       if (imp == Op::min) {
-        for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t i = i0; i < i1; ++i)
           mu[i] = std::max(mu[i], std::min(w, row[i]));
       } else {
-        for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t i = i0; i < i1; ++i)
           mu[i] = std::max(mu[i], w * row[i]);
       }
     }
   } else {
+    lo = 0;
+    hi = n;
     // Octave: aggregate every rule's implied set, zero for rules that did not fire.
     const Op agg = fis_.aggregation();
     for (std::size_t i = 0; i < n; ++i) {
@@ -376,21 +477,19 @@ double Engine::mamdani_sampled(std::size_t j, Workspace& ws, Status& st) const n
     }
   }
   const double* x = plan.x.data();
-  double total = 0.0;
-  for (std::size_t i = 0; i < n; ++i)
+  double total = 0.0, moment = 0.0;  // in MATLAB's order: sum(mu), sum(mu .* x)
+  for (std::size_t i = lo; i < hi; ++i) {
     total += mu[i];
+    moment += mu[i] * x[i];
+  }
   const auto& var = fis_.outputs()[j];
   if (total == 0) {
     st = Status::no_rule_fired;
     return (var.min + var.max) / 2;
   }
   switch (fis_.defuzz()) {
-    case Defuzz::centroid: {
-      double m = 0.0;
-      for (std::size_t i = 0; i < n; ++i)
-        m += mu[i] * x[i];
-      return m / total;
-    }
+    case Defuzz::centroid:
+      return moment / total;
     case Defuzz::bisector: {  // MATLAB defuzz.m: first point where the running sum reaches half
       double acc = 0.0;
       for (std::size_t i = 0; i < n; ++i) {

@@ -82,10 +82,11 @@ class Workspace {
   std::vector<double> inputs_;
   std::vector<double> strengths_;
   std::vector<Status> status_;
-  std::vector<double> input_mu_;  // membership of every input term, flattened
-  std::vector<double> literal_;   // value of each distinct antecedent clause
-  std::vector<double> slot_w_;    // folded strength per consequent slot (max aggregation)
-  std::vector<double> samples_;   // sampled aggregated sets, `points` per Mamdani output
+  std::vector<double> input_mu_;      // membership of every input term, flattened
+  std::vector<double> literal_;       // value of each distinct antecedent clause
+  std::vector<std::uint32_t> fired_;  // the rules with a nonzero strength, in no set order
+  std::vector<double> slot_w_;        // folded strength per consequent slot (max aggregation)
+  std::vector<double> samples_;       // sampled aggregated sets, `points` per Mamdani output
   std::size_t points_ = 0;
   // exact-mode scratch, sized once
   std::vector<double> breaks_;
@@ -93,6 +94,8 @@ class Workspace {
   std::vector<Piece> pieces_;
   std::vector<std::pair<int, double>> sets_;  // (slot, strength) contributing to one output
   std::vector<double> line_a_, line_b_;       // per set: line on the current interval
+  std::vector<Piece> implied_;                // max aggregation: each set's implied segments
+  std::vector<std::uint32_t> set_begin_, cursor_;
 };
 
 class Engine {
@@ -138,8 +141,13 @@ class Engine {
     std::vector<int> rule_slot;  // per rule: slot index, or -1 when the rule skips this output
     std::vector<double> table;   // sampled mode: slots x points, hedge and NOT applied
     std::vector<double> x;       // sampled mode: the points
-    bool analytic = false;       // exact mode: piecewise-linear path
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> support;  // per slot: nonzero [i0, i1)
+    bool analytic = false;              // exact mode: piecewise-linear path
     std::vector<double> smooth_breaks;  // exact quadrature: where the integrand may bend
+    // exact analytic: each slot's membership (NOT applied) as linear segments covering the
+    // output range: segments[segment_begin[s], segment_begin[s+1])
+    std::vector<Piece> segments;
+    std::vector<std::uint32_t> segment_begin;
   };
 
   double slot_membership(const OutputPlan& plan, int slot, std::size_t output,
@@ -148,6 +156,15 @@ class Engine {
   double mamdani_sampled(std::size_t j, Workspace& ws, Status& st) const noexcept;
   double mamdani_exact(std::size_t j, Workspace& ws, Status& st) const;
   double exact_analytic(std::size_t j, Workspace& ws, Status& st) const;
+  /// Max aggregation: the upper envelope of the implied sets by one sweep over their segments;
+  /// fills Workspace::pieces_ and returns false when no set is active.
+  bool max_envelope(std::size_t j, Workspace& ws, double& area, double& moment) const;
+  void plan_segments(std::size_t j);
+  /// Sum and bounded-sum aggregation: the pieces of the aggregated set; ws.sets_ empty when
+  /// no set is active.
+  void sum_of_sets(std::size_t j, Workspace& ws, double& area, double& moment) const;
+  double defuzz_pieces(Workspace& ws, double lo, double hi, double area, double moment,
+                       Status& st) const;
   double exact_quadrature(std::size_t j, Workspace& ws, Status& st) const;
   double sugeno(std::size_t j, std::span<const double> x, const Workspace& ws,
                 Status& st) const noexcept;
@@ -155,13 +172,15 @@ class Engine {
   /// slot_w_[s] = max strength of the rules whose consequent is slot s (max aggregation).
   void fold_onto_slots(const OutputPlan& plan, Workspace& ws) const noexcept;
 
-  struct Literal {  // a distinct antecedent clause (input term, NOT, hedge)
+  struct Literal {       // a distinct antecedent clause (input term, NOT, hedge)
     std::uint32_t term;  // flattened input term
     bool negated;
     int hedge_code;
   };
   struct TermRef {  // a flattened input term that some rule uses
     std::uint32_t flat, input, term;
+    Shape shape;
+    double p[4];  // trimf and trapmf parameters, evaluated inline
   };
 
   Fis fis_;
@@ -172,7 +191,20 @@ class Engine {
   std::vector<Literal> literals_;
   std::vector<std::uint32_t> rule_begin_;  // rule r's literals: rule_literal_[begin[r], begin[r+1])
   std::vector<std::uint32_t> rule_literal_;
+  struct RuleCode {  // what the hot loop needs of a rule, without touching the Fis
+    std::uint32_t begin, end;
+    double weight;
+    bool and_;
+  };
+  std::vector<RuleCode> rule_code_;
   bool min_max_ = false;  // AND is min and OR is max: rules fold without the generic operators
+  // Rules skipped when a literal is zero: an AND rule under min or prod with a plain clause on
+  // the pivot input has strength exactly 0 when that clause is 0. Group g holds the rules of
+  // guard literal guard_literal_[g]: guarded_rule_[guard_begin_[g], guard_begin_[g+1]).
+  std::vector<std::uint32_t> guard_literal_, guard_begin_, guarded_rule_;
+  std::vector<std::uint32_t> unguarded_rule_;  // evaluated at every call
+  inline void rule_strength(std::uint32_t r, const double* lit, Workspace& ws) const noexcept;
+  void plan_rule_guards();
   std::vector<OutputPlan> outputs_;
   std::size_t max_sets_ = 0;
 };

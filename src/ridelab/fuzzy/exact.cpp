@@ -28,10 +28,13 @@ struct Integrals {
   double moment = 0.0;
 };
 
-void add_piece(const Piece& p, Integrals& in) noexcept {
+void add_piece(const Piece& p, double& area, double& moment) noexcept {
   const double len = p.b - p.a;
-  in.area += 0.5 * (p.ya + p.yb) * len;
-  in.moment += len * (p.a * (2 * p.ya + p.yb) + p.b * (p.ya + 2 * p.yb)) / 6.0;
+  area += 0.5 * (p.ya + p.yb) * len;
+  moment += len * (p.a * (2 * p.ya + p.yb) + p.b * (p.ya + 2 * p.yb)) / 6.0;
+}
+void add_piece(const Piece& p, Integrals& in) noexcept {
+  add_piece(p, in.area, in.moment);
 }
 
 // Within a linear piece, the t in [0, len] where the area from a reaches r.
@@ -46,33 +49,216 @@ double solve_in_piece(const Piece& p, double r) noexcept {
 
 }  // namespace
 
+void Engine::plan_segments(std::size_t j) {
+  auto& plan = outputs_[j];
+  const auto& var = fis_.outputs()[j];
+  const double lo = var.min, hi = var.max;
+  plan.segment_begin.assign(1, 0);
+  for (const Slot& sl : plan.slots) {
+    const Term& t = var.terms[static_cast<std::size_t>(sl.term)];
+    Knot k[4];
+    const std::size_t n = piecewise_linear_knots(t.shape, t.params, k);
+    if (sl.negated)
+      for (std::size_t i = 0; i < n; ++i)
+        k[i].y = 1.0 - k[i].y;
+    double xs[6];
+    std::size_t m = 0;
+    xs[m++] = lo;
+    for (std::size_t i = 0; i < n; ++i)
+      if (k[i].x > lo && k[i].x < hi && k[i].x > xs[m - 1]) xs[m++] = k[i].x;
+    xs[m++] = hi;
+    const std::size_t first = plan.segments.size();
+    for (std::size_t i = 0; i + 1 < m; ++i) {
+      const double a = xs[i], b = xs[i + 1], mid = 0.5 * (a + b);
+      const Piece g{a, b, pl_value(k, n, a, mid), pl_value(k, n, b, mid)};
+      // only the support: no zero segments before it, none after it
+      if (plan.segments.size() == first && g.ya == 0 && g.yb == 0) continue;
+      plan.segments.push_back(g);
+    }
+    while (plan.segments.size() > first && plan.segments.back().ya == 0 &&
+           plan.segments.back().yb == 0)
+      plan.segments.pop_back();
+    plan.segment_begin.push_back(static_cast<std::uint32_t>(plan.segments.size()));
+  }
+}
+
+bool Engine::max_envelope(std::size_t j, Workspace& ws, double& area, double& moment) const {
+  const auto& plan = outputs_[j];
+  const double lo = fis_.outputs()[j].min, hi = fis_.outputs()[j].max;
+  const bool clip = fis_.implication() == Op::min;
+  double tot_area = 0.0, tot_moment = 0.0;
+  fold_onto_slots(plan, ws);
+  auto& segs = ws.implied_;
+  auto& begin = ws.set_begin_;
+  segs.clear();
+  begin.clear();
+  for (std::size_t s = 0; s < plan.slots.size(); ++s) {
+    const double w = ws.slot_w_[s];
+    if (!(w > 0)) continue;
+    begin.push_back(static_cast<std::uint32_t>(segs.size()));
+    for (std::uint32_t g = plan.segment_begin[s]; g < plan.segment_begin[s + 1]; ++g) {
+      const Piece& sg = plan.segments[g];
+      if (!clip) {
+        segs.push_back(Piece{sg.a, sg.b, w * sg.ya, w * sg.yb});
+      } else if (sg.ya <= w && sg.yb <= w) {
+        segs.push_back(sg);
+      } else if (sg.ya >= w && sg.yb >= w) {
+        segs.push_back(Piece{sg.a, sg.b, w, w});
+      } else {  // the segment crosses the clip level once
+        const double c = sg.a + (sg.b - sg.a) * (w - sg.ya) / (sg.yb - sg.ya);
+        segs.push_back(Piece{sg.a, c, std::min(sg.ya, w), w});
+        segs.push_back(Piece{c, sg.b, w, std::min(sg.yb, w)});
+      }
+    }
+  }
+  const std::size_t k = begin.size();
+  if (k == 0) return false;
+  begin.push_back(static_cast<std::uint32_t>(segs.size()));
+  auto& cur = ws.cursor_;
+  cur.assign(begin.begin(), begin.end() - 1);
+  auto& va = ws.line_a_;
+  auto& vb = ws.line_b_;
+  va.resize(k);
+  vb.resize(k);
+  auto at = [](const Piece& g, double y) {
+    if (y == g.a || g.b == g.a) return g.ya;
+    if (y == g.b) return g.yb;
+    return g.ya + (g.yb - g.ya) * (y - g.a) / (g.b - g.a);
+  };
+  auto emit = [&](double a, double b, double ya, double yb) {
+    if (!(b > a)) return;
+    const Piece pc{a, b, ya, yb};
+    add_piece(pc, tot_area, tot_moment);  // locals: no store per piece
+    ws.pieces_.push_back(pc);
+  };
+  // Each set is its segments over its support and zero elsewhere. The sweep visits every
+  // boundary of every set in order and skips the stretches where all sets are zero.
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  double p = lo;
+  while (p < hi) {
+    double q = inf;
+    for (std::size_t s = 0; s < k; ++s) {
+      if (cur[s] == begin[s + 1]) continue;
+      const Piece& g = segs[cur[s]];
+      q = std::min(q, p < g.a ? g.a : g.b);
+    }
+    if (q == inf) break;
+    if (q > p) {
+      // On [p, q] every set is one line; the envelope of lines is convex: take the line on top
+      // at p; where another is on top at q, split at their crossing, recursively if a third
+      // line is above the crossing.
+      std::size_t live = 0;  // the sets not zero on [p, q], compacted to the front
+      for (std::size_t s = 0; s < k; ++s) {
+        if (cur[s] == begin[s + 1] || segs[cur[s]].a > p) continue;
+        const double ya = at(segs[cur[s]], p), yb = at(segs[cur[s]], q);
+        if (ya > 0 || yb > 0) {
+          va[live] = ya;
+          vb[live] = yb;
+          ++live;
+        }
+      }
+      if (live == 0) {
+        // nothing here
+      } else if (live == 1) {
+        emit(p, q, va[0], vb[0]);
+      } else if (live == 2) {
+        const std::size_t s = va[0] > va[1] || (va[0] == va[1] && vb[0] >= vb[1]) ? 0 : 1;
+        const std::size_t t = 1 - s;
+        if (vb[s] >= vb[t]) {
+          emit(p, q, va[s], vb[s]);
+        } else {  // s on top at p, t at q: split at the crossing
+          const double da = va[s] - va[t], db = vb[s] - vb[t];
+          const double c = std::clamp(p + (q - p) * da / (da - db), p, q);
+          const double vc = c == p ? va[s] : va[s] + (vb[s] - va[s]) * (c - p) / (q - p);
+          emit(p, c, va[s], vc);
+          emit(c, q, vc, vb[t]);
+        }
+      } else {
+        const double P = p, L = q - p;
+        auto line = [&](std::size_t s, double y) {
+          return y == P ? va[s] : (y == q ? vb[s] : va[s] + (vb[s] - va[s]) * (y - P) / L);
+        };
+        auto top = [&](double y, bool right) {  // the line on top at y; ties by slope
+          std::size_t best = 0;
+          for (std::size_t s = 1; s < live; ++s) {
+            const double d = line(s, y) - line(best, y);
+            const double slope = (vb[s] - va[s]) - (vb[best] - va[best]);
+            if (d > 0 || (d == 0 && (right ? slope < 0 : slope > 0))) best = s;
+          }
+          return best;
+        };
+        auto envelope = [&](auto& self, double a, double b, int depth) -> void {
+          const std::size_t s = top(a, false), t = top(b, true);
+          const double sa = line(s, a), sb = line(s, b), tb = line(t, b);
+          if (s == t || sb >= tb || depth > 16) {
+            emit(a, b, sa, std::max(sb, tb));
+            return;
+          }
+          const double da = sa - line(t, a), db = sb - tb;  // da >= 0 > db
+          const double c = std::clamp(a + (b - a) * da / (da - db), a, b);
+          const double vc = line(s, c);
+          double mc = vc;
+          for (std::size_t u = 0; u < live; ++u)
+            mc = std::max(mc, line(u, c));
+          if (mc <= vc + 1e-15 * std::fabs(vc)) {
+            emit(a, c, sa, vc);
+            emit(c, b, line(t, c), tb);
+          } else {
+            self(self, a, c, depth + 1);
+            self(self, c, b, depth + 1);
+          }
+        };
+        envelope(envelope, p, q, 0);
+      }
+    }
+    for (std::size_t s = 0; s < k; ++s)
+      while (cur[s] < begin[s + 1] && segs[cur[s]].b <= q)
+        ++cur[s];
+    p = q;
+  }
+  area = tot_area;
+  moment = tot_moment;
+  return true;
+}
+
 double Engine::mamdani_exact(std::size_t j, Workspace& ws, Status& st) const {
   ws.pieces_.clear();
   return outputs_[j].analytic ? exact_analytic(j, ws, st) : exact_quadrature(j, ws, st);
 }
 
 double Engine::exact_analytic(std::size_t j, Workspace& ws, Status& st) const {
+  const auto& var = fis_.outputs()[j];
+  const double lo = var.min, hi = var.max;
+  const Op agg = fis_.aggregation();
+
+  Integrals tot;
+  if (agg == Op::max) {
+    if (!max_envelope(j, ws, tot.area, tot.moment)) {
+      st = Status::no_rule_fired;
+      return (lo + hi) / 2;
+    }
+  } else {
+    sum_of_sets(j, ws, tot.area, tot.moment);
+    if (ws.sets_.empty()) {
+      st = Status::no_rule_fired;
+      return (lo + hi) / 2;
+    }
+  }
+  return defuzz_pieces(ws, lo, hi, tot.area, tot.moment, st);
+}
+
+void Engine::sum_of_sets(std::size_t j, Workspace& ws, double& area, double& moment) const {
   const auto& plan = outputs_[j];
   const auto& var = fis_.outputs()[j];
   const double lo = var.min, hi = var.max;
   const Op agg = fis_.aggregation();
   const bool clip = fis_.implication() == Op::min;
-
   auto& sets = ws.sets_;
   sets.clear();
-  if (agg == Op::max) {  // fold the rules onto their consequent slots (exact for max)
-    fold_onto_slots(plan, ws);
-    for (std::size_t s = 0; s < plan.slots.size(); ++s)
-      if (ws.slot_w_[s] > 0) sets.emplace_back(static_cast<int>(s), ws.slot_w_[s]);
-  } else {
-    for (std::size_t r = 0; r < plan.rule_slot.size(); ++r)
-      if (plan.rule_slot[r] >= 0 && ws.strengths_[r] > 0)
-        sets.emplace_back(plan.rule_slot[r], ws.strengths_[r]);
-  }
-  if (sets.empty()) {
-    st = Status::no_rule_fired;
-    return (lo + hi) / 2;
-  }
+  for (std::size_t r = 0; r < plan.rule_slot.size(); ++r)
+    if (plan.rule_slot[r] >= 0 && ws.strengths_[r] > 0)
+      sets.emplace_back(plan.rule_slot[r], ws.strengths_[r]);
+  if (sets.empty()) return;
 
   // Knots of every contributing set: between consecutive breaks every set is linear.
   Knot knots[64][4];
@@ -105,7 +291,7 @@ double Engine::exact_analytic(std::size_t j, Workspace& ws, Status& st) const {
   auto& la = ws.line_a_;
   auto& lb = ws.line_b_;
   auto& cuts = ws.cuts_;
-  Integrals tot;
+  Integrals tot;  // added to area and moment at the end
   for (std::size_t iv = 0; iv + 1 < br.size(); ++iv) {
     const double p = br[iv], q = br[iv + 1];
     if (!(q > p)) continue;
@@ -189,11 +375,17 @@ double Engine::exact_analytic(std::size_t j, Workspace& ws, Status& st) const {
       ws.pieces_.push_back(pc);
     }
   }
+  area += tot.area;
+  moment += tot.moment;
+}
 
-  if (!(tot.area > 0)) {
+double Engine::defuzz_pieces(Workspace& ws, double lo, double hi, double area, double moment,
+                             Status& st) const {
+  if (!(area > 0)) {
     st = Status::no_rule_fired;
     return (lo + hi) / 2;
   }
+  const Integrals tot{area, moment};
   const auto& pieces = ws.pieces_;
   switch (fis_.defuzz()) {
     case Defuzz::centroid:

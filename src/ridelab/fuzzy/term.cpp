@@ -138,26 +138,10 @@ void validate_term(const Term& t, std::size_t num_inputs, std::string_view conte
 double membership(Shape s, std::span<const double> p, double x) noexcept {
   if (std::isnan(x)) return std::numeric_limits<double>::quiet_NaN();
   switch (s) {
-    case Shape::trimf: {  // MATLAB trimf.m, region by region
-      const double a = p[0], b = p[1], c = p[2];
-      if (x == b) return 1.0;
-      if (x <= a || x >= c) return 0.0;
-      if (x < b) return (x - a) / (b - a);
-      return (c - x) / (c - b);
-    }
-    case Shape::trapmf: {  // MATLAB trapmf.m: min of the rising and the falling edge
-      const double a = p[0], b = p[1], c = p[2], d = p[3];
-      double y1 = 1.0, y2 = 1.0;
-      if (x < a)
-        y1 = 0.0;
-      else if (x < b)
-        y1 = (x - a) / (b - a);
-      if (x > d)
-        y2 = 0.0;
-      else if (x > c)
-        y2 = (d - x) / (d - c);
-      return y1 < y2 ? y1 : y2;
-    }
+    case Shape::trimf:
+      return trimf_value(p[0], p[1], p[2], x);
+    case Shape::trapmf:
+      return trapmf_value(p[0], p[1], p[2], p[3], x);
     case Shape::gaussmf: {
       const double d = x - p[1];
       return std::exp(-(d * d) / (2 * p[0] * p[0]));

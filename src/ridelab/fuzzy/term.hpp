@@ -56,6 +56,27 @@ struct Term {
 /// NaN/inf, or constraints such as a <= b <= c for trimf. `context` prefixes the message.
 void validate_term(const Term& t, std::size_t num_inputs, std::string_view context);
 
+/// MATLAB's trimf.m, region by region (x not NaN).
+inline double trimf_value(double a, double b, double c, double x) noexcept {
+  if (x == b) return 1.0;
+  if (x <= a || x >= c) return 0.0;
+  if (x < b) return (x - a) / (b - a);
+  return (c - x) / (c - b);
+}
+/// MATLAB's trapmf.m: the min of the rising and the falling edge (x not NaN).
+inline double trapmf_value(double a, double b, double c, double d, double x) noexcept {
+  double y1 = 1.0, y2 = 1.0;
+  if (x < a)
+    y1 = 0.0;
+  else if (x < b)
+    y1 = (x - a) / (b - a);
+  if (x > d)
+    y2 = 0.0;
+  else if (x > c)
+    y2 = (d - x) / (d - c);
+  return y1 < y2 ? y1 : y2;
+}
+
 /// mu(x) for a membership shape (not constant/linear). NaN in gives NaN out.
 double membership(Shape s, std::span<const double> p, double x) noexcept;
 inline double membership(const Term& t, double x) noexcept {

@@ -56,11 +56,12 @@ class Plant {
     return k2_ * (road.height_m - x[kWheelPos]) + b2_ * (road.rate_m_per_s - x[kWheelVel]);
   }
   /// x1'' and x2'' from Eqs. 1-2.
-  Accelerations accelerations(const State& x, double force_N, const RoadInput& road) const noexcept {
+  Accelerations accelerations(const State& x, double force_N,
+                              const RoadInput& road) const noexcept {
     const double suspension =
         -k1_ * (x[kBodyPos] - x[kWheelPos]) - b1_ * (x[kBodyVel] - x[kWheelVel]);  // on body
-    return {(suspension + force_N) * inv_m1_,                               // Eq. 1
-            (-suspension + tyre_force_N(x, road) - force_N) * inv_m2_};     // Eq. 2
+    return {(suspension + force_N) * inv_m1_,                                      // Eq. 1
+            (-suspension + tyre_force_N(x, road) - force_N) * inv_m2_};            // Eq. 2
   }
   /// dx/dt for the state (the plant as an odeint-style system).
   void derivatives(const State& x, double force_N, const RoadInput& road,

@@ -33,8 +33,8 @@ class LinearRk4 {
   }
 
  private:
-  std::array<std::array<double, 4>, 4> r_{};   // R, row-major
-  model::State c_u_{};                         // per unit force
+  std::array<std::array<double, 4>, 4> r_{};    // R, row-major
+  model::State c_u_{};                          // per unit force
   std::array<model::State, 3> c_w_{}, c_wd_{};  // per unit W and W' at each stage
 };
 

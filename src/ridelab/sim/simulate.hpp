@@ -40,9 +40,20 @@ struct Trace {
   std::size_t size() const noexcept { return t_s.size(); }
   /// Every signal, for loops over all of them.
   std::array<std::vector<double>*, 14> signals() noexcept {
-    return {&t_s, &road_m, &road_rate_m_per_s, &body_m, &wheel_m, &body_velocity_m_per_s,
-            &wheel_velocity_m_per_s, &deflection_m, &velocity_m_per_s, &acceleration_m_per_s2,
-            &body_accel_m_per_s2, &wheel_accel_m_per_s2, &tyre_force_N, &force_N};
+    return {&t_s,
+            &road_m,
+            &road_rate_m_per_s,
+            &body_m,
+            &wheel_m,
+            &body_velocity_m_per_s,
+            &wheel_velocity_m_per_s,
+            &deflection_m,
+            &velocity_m_per_s,
+            &acceleration_m_per_s2,
+            &body_accel_m_per_s2,
+            &wheel_accel_m_per_s2,
+            &tyre_force_N,
+            &force_N};
   }
 };
 
@@ -61,9 +72,8 @@ Trace simulate(const model::QuarterCarParams& vehicle, const road::Profile& road
 
 /// The same into an existing Trace, whose vectors keep their capacity: loops that run many
 /// simulations (sweeps, tuning) reuse one Trace per thread and allocate nothing after the first.
-void simulate_into(Trace& trace, const model::QuarterCarParams& vehicle,
-                   const road::Profile& road, control::Controller& controller,
-                   const control::ActuatorSpec& actuator, const SimConfig& config,
-                   model::State initial = {0, 0, 0, 0});
+void simulate_into(Trace& trace, const model::QuarterCarParams& vehicle, const road::Profile& road,
+                   control::Controller& controller, const control::ActuatorSpec& actuator,
+                   const SimConfig& config, model::State initial = {0, 0, 0, 0});
 
 }  // namespace ridelab::sim
