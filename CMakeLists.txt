@@ -58,6 +58,7 @@ add_library(ridelab_core
   src/ridelab/control/controller.cpp
   src/ridelab/sim/simulate.cpp
   src/ridelab/sim/linear_rk4.cpp
+  src/ridelab/sweep/sweep.cpp
   src/ridelab/metrics/peaks.cpp
   src/ridelab/scenario/scenario.cpp
   src/ridelab/report/study.cpp

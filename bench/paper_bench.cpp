@@ -2,13 +2,18 @@
 // ratios, not absolute times (bench/compare prints them).
 #include <benchmark/benchmark.h>
 
+#include <filesystem>
 #include <random>
 
 #include "ridelab/control/controller.hpp"
 #include "ridelab/fuzzy/engine.hpp"
 #include "ridelab/fuzzy/fis_io.hpp"
+#include "ridelab/report/files.hpp"
+#include "ridelab/report/paper.hpp"
+#include "ridelab/report/study.hpp"
 #include "ridelab/scenario/scenario.hpp"
 #include "ridelab/sim/simulate.hpp"
+#include "ridelab/sweep/sweep.hpp"
 
 namespace {
 
@@ -78,6 +83,40 @@ void BM_PaperPassiveSim5s(benchmark::State& s) {
 }
 BENCHMARK(BM_PaperFuzzySim5s)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperPassiveSim5s)->Unit(benchmark::kMillisecond);
+
+// `ridelab reproduce --no-figures` without the process: the three paper runs, the tables,
+// the comparison with the paper and the result files (traces included), written atomically.
+void BM_PaperReproduceNoFigures(benchmark::State& state) {
+  const std::string dir = std::filesystem::temp_directory_path() / "ridelab-bench-reproduce";
+  for (auto _ : state) {
+    const auto sc = scenario::read_scenario(std::string(RIDELAB_SOURCE_DIR) + "/data/paper.toml");
+    const auto r = report::run_study(sc);
+    const auto rows = report::compare_with_paper(r);
+    report::write_results(r, &rows, dir, false);
+  }
+  std::filesystem::remove_all(dir);
+}
+BENCHMARK(BM_PaperReproduceNoFigures)->Unit(benchmark::kMillisecond);
+
+// A sweep of the paper's scenario: 24 cases (PID gain x body mass), three controllers each,
+// on 1 and 2 threads (real time: bench/compare prints the speed-up).
+void BM_PaperSweep(benchmark::State& state) {
+  const std::vector<sweep::Axis> axes = {
+      sweep::parse_axis("controllers.pid.kp=600,900,1200,1800,2400,3600"),
+      sweep::parse_axis("vehicle.body_mass_kg=400,450,500,550")};
+  const auto cases = sweep::expand(std::string(RIDELAB_SOURCE_DIR) + "/data/paper.toml", axes);
+  for (auto _ : state) {
+    auto r = sweep::run(cases, axes, static_cast<std::size_t>(state.range(0)));
+    benchmark::DoNotOptimize(r.rows.size());
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(cases.size()));
+}
+BENCHMARK(BM_PaperSweep)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

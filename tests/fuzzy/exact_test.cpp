@@ -143,6 +143,35 @@ TEST(Exact, SmoothSystemsMatchIndependentIntegral) {
   EXPECT_GE(systems, 8);
 }
 
+// Three lines on one stretch without knots, where the crossing of the outer two lies under the
+// third: A = 1 - y/10 falls, B = (y + 5)/15 rises (they cross at y = 4, mu = 0.6), C is flat at
+// 0.7 (clipped). The envelope is A to 3, C to 5.5, B after; the centroid in closed form.
+TEST(Exact, EnvelopeOfThreeLinesOnOneStretch) {
+  FisSpec s;
+  s.inputs.push_back(Variable{"x", 0, 1, {Term{"all", Shape::trapmf, {-1, 0, 1, 2}}}});
+  s.outputs.push_back(
+      Variable{"y",
+               0,
+               10,
+               {Term{"A", Shape::trimf, {-10, 0, 10}}, Term{"B", Shape::trimf, {-5, 10, 25}},
+                Term{"C", Shape::trapmf, {-1, 0, 10, 11}}}});
+  for (int t = 0; t < 3; ++t)
+    s.rules.push_back(
+        Rule{{Clause{0, false, 0}}, {Clause{t, false, 0}}, t == 2 ? 0.7 : 1.0, Connection::and_});
+  const Engine e(Fis(s), {DefuzzMode::exact, 101, InputPolicy::clamp});
+  Workspace ws = e.make_workspace();
+  double out[1];
+  const double in[1] = {0.5};
+  e.evaluate(in, out, ws);
+  auto b_prim = [](double y) { return (y * y / 2 + 5 * y) / 15; };             // of (y + 5)/15
+  auto b_mom = [](double y) { return (y * y * y / 3 + 5 * y * y / 2) / 15; };  // of y (y + 5)/15
+  const double area = (3 - 0.45) + 0.7 * 2.5 + (b_prim(10) - b_prim(5.5));
+  const double moment = (4.5 - 0.9) + 0.7 * (5.5 * 5.5 - 9) / 2 + (b_mom(10) - b_mom(5.5));
+  EXPECT_NEAR(out[0], moment / area, 1e-12);
+  const Reference r = reference(e, ws, 0);
+  EXPECT_NEAR(out[0], r.moment / r.area, 1e-9);
+}
+
 TEST(Exact, MaximumBasedMethodsOnPiecewiseLinearSets) {
   // One rule clipped at 0.5 on trapmf [2 4 6 9] within [0, 10]: the maximum set is the plateau
   // [3, 7.5] -> mom 5.25, som 3, lom 7.5. Sampled with many points converges to the same.

@@ -60,6 +60,48 @@ TEST(Scenario, ReadsThePaperScenario) {
   EXPECT_TRUE(s.write_traces);
 }
 
+TEST(Scenario, OverridesEditBeforeReading) {
+  const std::string path = test::source_path("data/paper.toml");
+  const Scenario s = read_scenario(path, {{"vehicle.body_mass_kg", "420"},
+                                          {"controllers.pid.kp", "1500.5"},
+                                          {"controllers.1.points", "1001"},
+                                          {"actuator.max_force_N", "5000"},
+                                          {"road.kind", "ramp"},
+                                          {"road.duration_s", "0.02"}});
+  EXPECT_EQ(s.vehicle.body_mass_kg, 420);
+  EXPECT_EQ(s.controllers[2].pid.kp, 1500.5);
+  EXPECT_EQ(s.controllers[1].eval.points, 1001u);
+  EXPECT_EQ(s.actuator.max_force_N, 5000);  // [actuator] had no keys: created
+  ASSERT_TRUE(std::holds_alternative<road::Ramp>(s.road)) << "a bare word is a string";
+  EXPECT_EQ(std::get<road::Ramp>(s.road).duration_s, 0.02);
+}
+
+TEST(Scenario, BadOverridesNameTheKey) {
+  const std::string path = test::source_path("data/paper.toml");
+  auto message = [&](const std::string& key, const std::string& value) {
+    try {
+      read_scenario(path, {{key, value}});
+    } catch (const ScenarioError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message("vehicle.body_mas_kg", "1")
+                .rfind(path + ": vehicle.body_mas_kg (as overridden): unknown key", 0),
+            0u)
+      << message("vehicle.body_mas_kg", "1");
+  EXPECT_NE(message("vehicle.body_mass_kg", "-1").find("(as overridden): must be a positive"),
+            std::string::npos);
+  EXPECT_NE(message("controllers.lqr.kp", "1")
+                .find("no controller 'lqr'; the scenario has "
+                      "passive, fuzzy, pid"),
+            std::string::npos);
+  EXPECT_NE(message("vehicle", "3").find("expected a table"), std::string::npos);
+  EXPECT_NE(message("vehicle..x", "3").find("empty part"), std::string::npos);
+  EXPECT_NE(message("controllers.pid", "3").find("controllers.NAME.KEY"), std::string::npos);
+  EXPECT_NE(message("simulation.solver", "euler").find("not a solver"), std::string::npos);
+}
+
 TEST(Scenario, BaseCaseIsValid) {
   EXPECT_NO_THROW(read_scenario(scenario_file(kBase)));
 }

@@ -2,6 +2,7 @@
 
 #include "ridelab/report/html.hpp"
 
+#include <charconv>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -16,9 +17,7 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string num(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
+  return csv_number(v);
 }
 
 void write_file(const fs::path& p, const std::string& text) {
@@ -28,21 +27,40 @@ void write_file(const fs::path& p, const std::string& text) {
   if (!out) throw std::runtime_error("cannot write " + p.string());
 }
 
+// printf's %.9g (or %.6f) through std::to_chars: the same text, several times faster
+void append_number(std::string& s, double v, bool fixed6 = false) {
+  char buf[64];
+  const auto r = fixed6 ? std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, 6)
+                        : std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 9);
+  s.append(buf, r.ptr);
+}
+
 std::string trace_csv(const sim::Trace& t) {
   std::string s =
       "t_s,road_m,road_rate_m_s,body_m,wheel_m,body_velocity_m_s,wheel_velocity_m_s,"
       "deflection_m,velocity_m_s,acceleration_m_s2,body_accel_m_s2,wheel_accel_m_s2,"
       "tyre_force_N,force_N\n";
   s.reserve(t.size() * 200);
-  char buf[512];
+  const std::vector<double>* cols[] = {&t.road_m,
+                                       &t.road_rate_m_per_s,
+                                       &t.body_m,
+                                       &t.wheel_m,
+                                       &t.body_velocity_m_per_s,
+                                       &t.wheel_velocity_m_per_s,
+                                       &t.deflection_m,
+                                       &t.velocity_m_per_s,
+                                       &t.acceleration_m_per_s2,
+                                       &t.body_accel_m_per_s2,
+                                       &t.wheel_accel_m_per_s2,
+                                       &t.tyre_force_N,
+                                       &t.force_N};
   for (std::size_t i = 0; i < t.size(); ++i) {
-    std::snprintf(buf, sizeof buf,
-                  "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n",
-                  t.t_s[i], t.road_m[i], t.road_rate_m_per_s[i], t.body_m[i], t.wheel_m[i],
-                  t.body_velocity_m_per_s[i], t.wheel_velocity_m_per_s[i], t.deflection_m[i],
-                  t.velocity_m_per_s[i], t.acceleration_m_per_s2[i], t.body_accel_m_per_s2[i],
-                  t.wheel_accel_m_per_s2[i], t.tyre_force_N[i], t.force_N[i]);
-    s += buf;
+    append_number(s, t.t_s[i], true);
+    for (const auto* c : cols) {
+      s += ',';
+      append_number(s, (*c)[i]);
+    }
+    s += '\n';
   }
   return s;
 }
@@ -63,6 +81,12 @@ std::string temporary_sibling(const std::string& dir) {
   return tmp.string();
 }
 
+std::string csv_number(double v) {
+  std::string s;
+  append_number(s, v);
+  return s;
+}
+
 void replace_directory(const std::string& tmp, const std::string& dir) {
   const fs::path target = fs::absolute(dir);
   std::string old_name = ".";
@@ -77,7 +101,7 @@ void replace_directory(const std::string& tmp, const std::string& dir) {
 
 std::vector<std::string> write_results(const StudyResult& r,
                                        const std::vector<ComparisonRow>* paper,
-                                       const std::string& dir) {
+                                       const std::string& dir, bool figures) {
   std::vector<std::string> missing;
   const fs::path target = fs::absolute(dir);
   const fs::path tmp = temporary_sibling(dir);
@@ -130,9 +154,10 @@ std::vector<std::string> write_results(const StudyResult& r,
     }
     // figures and the HTML report
     const fs::path figdir = tmp / "figures";
-    std::vector<Figure> figs = study_figures(r, figdir.string());
+    std::vector<Figure> figs;
+    if (figures) figs = study_figures(r, figdir.string());
     for (const auto& sys : r.systems) {
-      if (!sys.engine) continue;
+      if (!sys.engine || !figures) continue;
       for (auto& f : membership_figures(sys.engine->fis(), figdir.string(), sys.name + "_"))
         figs.push_back(f);
       for (auto& f : surface_figures(*sys.engine, figdir.string(), sys.name + "_"))

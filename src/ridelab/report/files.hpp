@@ -18,14 +18,18 @@ namespace ridelab::report {
 ///   report.html            the self-contained report
 /// Returns the figures that could not be drawn, each with the reason (gnuplot missing...).
 /// Throws std::runtime_error on I/O failure (DIR is then left as it was).
+/// With `figures` false, no figures are drawn (report.html has the tables only).
 std::vector<std::string> write_results(const StudyResult& r,
                                        const std::vector<ComparisonRow>* paper,
-                                       const std::string& dir);
+                                       const std::string& dir, bool figures = true);
 
 /// A fresh temporary folder beside `dir` (".NAME.tmp-N"), for building a result in.
 std::string temporary_sibling(const std::string& dir);
 /// Moves the finished folder `tmp` to `dir`, replacing what was there only now.
 void replace_directory(const std::string& tmp, const std::string& dir);
+
+/// A number as the result tables write it (9 significant digits).
+std::string csv_number(double v);
 
 /// Tables 2 and 3 (and the comparison, when given) as text for the terminal.
 std::string summary_text(const StudyResult& r, const std::vector<ComparisonRow>* paper);

@@ -2,6 +2,7 @@
 
 #include <toml++/toml.h>
 #include <filesystem>
+#include <functional>
 #include <set>
 
 #include "ridelab/fuzzy/error.hpp"
@@ -18,8 +19,11 @@ class TableReader {
 
   [[noreturn]] void fail(const toml::node* n, const std::string& key,
                          const std::string& msg) const {
-    std::size_t line = n ? n->source().begin.line : t_.source().begin.line;
-    throw ScenarioError(file_ + ":" + std::to_string(line) + ": " + qualified(key) + ": " + msg);
+    if (n && n->source().begin.line == 0)  // a value set by an override has no line
+      throw ScenarioError(file_ + ": " + qualified(key) + " (as overridden): " + msg);
+    const std::size_t line = n ? n->source().begin.line : t_.source().begin.line;
+    throw ScenarioError(file_ + ":" + (line ? std::to_string(line) + ":" : "") + " " +
+                        qualified(key) + ": " + msg);
   }
   std::string qualified(const std::string& key) const {
     return path_.empty() ? key : path_ + "." + key;
@@ -117,9 +121,86 @@ const toml::table& sub_table(TableReader& parent, const std::string& key,
   return *n->as_table();
 }
 
+// Sets `o.key` in `root` to `o.value`, creating tables on the way.
+void apply_override(toml::table& root, const Override& o) {
+  const auto fail = [&](const std::string& msg) {
+    throw ScenarioError("override " + o.key + "=" + o.value + ": " + msg);
+  };
+  std::vector<std::string> parts;
+  for (std::size_t b = 0;;) {
+    const std::size_t e = o.key.find('.', b);
+    parts.push_back(o.key.substr(b, e == std::string::npos ? e : e - b));
+    if (parts.back().empty()) fail("empty part in the key");
+    if (e == std::string::npos) break;
+    b = e + 1;
+  }
+  toml::table* t = &root;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    const std::string& part = parts[i];
+    if (part == "controllers") {
+      toml::array* arr = (*t)[part].as_array();
+      if (!arr || i + 2 >= parts.size())
+        fail("expected controllers.NAME.KEY or controllers.INDEX.KEY");
+      const std::string& which = parts[++i];
+      toml::table* found = nullptr;
+      std::string names;
+      for (std::size_t k = 0; k < arr->size(); ++k) {
+        toml::table* c = (*arr)[k].as_table();
+        if (!c) continue;
+        const std::string name = (*c)["name"].value_or(std::string());
+        names += (names.empty() ? "" : ", ") + name;
+        if (name == which || std::to_string(k) == which) found = c;
+      }
+      if (!found) fail("no controller '" + which + "'; the scenario has " + names);
+      t = found;
+      continue;
+    }
+    toml::node* n = t->get(part);
+    if (!n) {
+      t->insert(part, toml::table{});
+      n = t->get(part);
+    }
+    if (!n->is_table()) fail("'" + part + "' is not a table");
+    t = n->as_table();
+  }
+  // the value as TOML, else as a string
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + o.value);
+  } catch (const toml::parse_error&) {
+    parsed.insert("v", o.value);
+  }
+  // rebuilt without the source position of the parsed text, so that errors say "overridden"
+  const std::function<void(const toml::node&, toml::array*)> put = [&](const toml::node& n,
+                                                                       toml::array* into) {
+    auto place = [&](auto&& v) {
+      if (into)
+        into->push_back(std::forward<decltype(v)>(v));
+      else
+        t->insert_or_assign(parts.back(), std::forward<decltype(v)>(v));
+    };
+    if (auto i = n.as_integer()) return place(i->get());
+    if (auto d = n.as_floating_point()) return place(d->get());
+    if (auto b = n.as_boolean()) return place(b->get());
+    if (auto str = n.as_string()) return place(str->get());
+    if (auto a = n.as_array()) {
+      toml::array out;
+      for (const auto& e : *a)
+        put(e, &out);
+      return place(std::move(out));
+    }
+    fail("unsupported value (tables, dates and times cannot be overridden)");
+  };
+  put(*parsed.get("v"), nullptr);
+}
+
 }  // namespace
 
 Scenario read_scenario(const std::string& path) {
+  return read_scenario(path, {});
+}
+
+Scenario read_scenario(const std::string& path, const std::vector<Override>& overrides) {
   toml::table root;
   try {
     root = toml::parse_file(path);
@@ -130,6 +211,8 @@ Scenario read_scenario(const std::string& path) {
   } catch (const std::exception& e) {
     throw ScenarioError(path + ": cannot read the scenario: " + e.what());
   }
+  for (const Override& o : overrides)
+    apply_override(root, o);
   const std::filesystem::path base = std::filesystem::path(path).parent_path();
   Scenario s;
   s.path = path;

@@ -45,8 +45,20 @@ struct Scenario {
   bool write_traces = true;
 };
 
+/// One edit of a scenario before it is read: a dotted key (`vehicle.body_mass_kg`,
+/// `road.height_m`, `controllers.pid.kp` by controller name or `controllers.2.kp` by 0-based
+/// position) and a value in TOML syntax (`1500`, `0.2`, `true`, `"bump"`; a bare word is a
+/// string).
+struct Override {
+  std::string key;
+  std::string value;
+};
+
 /// Reads and validates a scenario file; .fis files are checked to exist and parse.
 Scenario read_scenario(const std::string& path);
+/// The same with edits applied first. A key that does not name a place in the scenario
+/// (unknown table, no such controller) is a ScenarioError naming the key.
+Scenario read_scenario(const std::string& path, const std::vector<Override>& overrides);
 
 /// Builds the controller a spec describes (reads its .fis).
 std::unique_ptr<control::Controller> make_controller(const ControllerSpec& spec);
