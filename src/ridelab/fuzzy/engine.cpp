@@ -299,19 +299,21 @@ void Engine::firing_strengths(std::span<const double> x, Workspace& ws) const no
     lit[l] = apply_clause(mu[c.term], c.negated, c.hedge_code);
   }
   ws.fired_.clear();
-  if (guard_literal_.empty()) {
+  if (!guarded_) {
     for (std::uint32_t r = 0; r < rule_code_.size(); ++r)
       rule_strength(r, lit, ws);
     return;
   }
   std::fill(ws.strengths_.begin(), ws.strengths_.end(), 0.0);
-  for (std::size_t g = 0; g < guard_literal_.size(); ++g) {
-    if (lit[guard_literal_[g]] == 0) continue;
-    for (std::uint32_t k = guard_begin_[g]; k < guard_begin_[g + 1]; ++k)
-      rule_strength(guarded_rule_[k], lit, ws);
+  for (const Guard& g1 : level1_) {
+    if (g1.literal != kAlways && lit[g1.literal] == 0) continue;
+    for (std::uint32_t h = g1.begin; h < g1.end; ++h) {
+      const Guard& g2 = level2_[h];
+      if (g2.literal != kAlways && lit[g2.literal] == 0) continue;
+      for (std::uint32_t k = g2.begin; k < g2.end; ++k)
+        rule_strength(guarded_rule_[k], lit, ws);
+    }
   }
-  for (std::uint32_t r : unguarded_rule_)
-    rule_strength(r, lit, ws);
 }
 
 void Engine::plan_rule_guards() {
@@ -329,33 +331,50 @@ void Engine::plan_rule_guards() {
       if (rule.antecedents[before].used()) ++k;
     return static_cast<int>(rule_literal_[k]);
   };
-  // Pivot: the input that guards the most rules, spread over the most terms.
-  std::size_t pivot = 0, best = 0;
-  for (std::size_t i = 0; i < fis_.inputs().size(); ++i) {
+  // Pivots: the inputs that guard the most rules, spread over the most terms.
+  const std::size_t n_in = fis_.inputs().size();
+  auto score = [&](std::size_t i) {
     std::size_t covered = 0;
     for (std::size_t r = 0; r < rules.size(); ++r)
       covered += guard(r, i) >= 0;
-    const std::size_t score = covered * fis_.inputs()[i].terms.size();
-    if (score > best) {
-      best = score;
-      pivot = i;
+    return covered * fis_.inputs()[i].terms.size();
+  };
+  std::size_t p1 = n_in, p2 = n_in, s1 = 0, s2 = 0;
+  for (std::size_t i = 0; i < n_in; ++i) {
+    const std::size_t sc = score(i);
+    if (sc > s1) {
+      p2 = p1;
+      s2 = s1;
+      p1 = i;
+      s1 = sc;
+    } else if (sc > s2) {
+      p2 = i;
+      s2 = sc;
     }
   }
-  if (best == 0) return;
-  guard_begin_.push_back(0);
-  for (std::uint32_t l = 0; l < literals_.size(); ++l) {
-    bool any = false;
-    for (std::size_t r = 0; r < rules.size(); ++r)
-      if (guard(r, pivot) == static_cast<int>(l)) {
-        guarded_rule_.push_back(static_cast<std::uint32_t>(r));
-        any = true;
-      }
-    if (!any) continue;
-    guard_literal_.push_back(l);
-    guard_begin_.push_back(static_cast<std::uint32_t>(guarded_rule_.size()));
+  if (s1 == 0) return;
+  guarded_ = true;
+  auto key = [&](std::size_t r, std::size_t pivot) {
+    const int g = pivot < n_in ? guard(r, pivot) : -1;
+    return g < 0 ? kAlways : static_cast<std::uint32_t>(g);
+  };
+  std::vector<std::uint32_t> keys1;  // the literals of the first pivot, in order, then kAlways
+  for (std::uint32_t l = 0; l < literals_.size(); ++l)
+    keys1.push_back(l);
+  keys1.push_back(kAlways);
+  for (const std::uint32_t k1 : keys1) {
+    Guard g1{k1, static_cast<std::uint32_t>(level2_.size()), 0};
+    for (const std::uint32_t k2 : keys1) {
+      Guard g2{k2, static_cast<std::uint32_t>(guarded_rule_.size()), 0};
+      for (std::size_t r = 0; r < rules.size(); ++r)
+        if (key(r, p1) == k1 && key(r, p2) == k2)
+          guarded_rule_.push_back(static_cast<std::uint32_t>(r));
+      g2.end = static_cast<std::uint32_t>(guarded_rule_.size());
+      if (g2.end > g2.begin) level2_.push_back(g2);
+    }
+    g1.end = static_cast<std::uint32_t>(level2_.size());
+    if (g1.end > g1.begin) level1_.push_back(g1);
   }
-  for (std::size_t r = 0; r < rules.size(); ++r)
-    if (guard(r, pivot) < 0) unguarded_rule_.push_back(static_cast<std::uint32_t>(r));
 }
 
 Status Engine::evaluate(std::span<const double> inputs, std::span<double> outputs,

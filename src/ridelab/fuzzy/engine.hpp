@@ -199,10 +199,16 @@ class Engine {
   std::vector<RuleCode> rule_code_;
   bool min_max_ = false;  // AND is min and OR is max: rules fold without the generic operators
   // Rules skipped when a literal is zero: an AND rule under min or prod with a plain clause on
-  // the pivot input has strength exactly 0 when that clause is 0. Group g holds the rules of
-  // guard literal guard_literal_[g]: guarded_rule_[guard_begin_[g], guard_begin_[g+1]).
-  std::vector<std::uint32_t> guard_literal_, guard_begin_, guarded_rule_;
-  std::vector<std::uint32_t> unguarded_rule_;  // evaluated at every call
+  // an input has strength exactly 0 when that clause is 0. Rules are grouped by their clause on
+  // a first pivot input, then on a second: a group is skipped when its clause is 0.
+  static constexpr std::uint32_t kAlways = 0xffffffffu;  // a group without a condition
+  struct Guard {
+    std::uint32_t literal;     // the clause, or kAlways
+    std::uint32_t begin, end;  // level 1: into level2_; level 2: into guarded_rule_
+  };
+  std::vector<Guard> level1_, level2_;
+  std::vector<std::uint32_t> guarded_rule_;
+  bool guarded_ = false;
   inline void rule_strength(std::uint32_t r, const double* lit, Workspace& ws) const noexcept;
   void plan_rule_guards();
   std::vector<OutputPlan> outputs_;
