@@ -55,13 +55,18 @@ target_link_libraries(ridelab_fuzzy PUBLIC Boost::headers PRIVATE ridelab_warnin
 add_library(ridelab_core
   src/ridelab/model/quarter_car.cpp
   src/ridelab/road/profile.cpp
+  src/ridelab/road/iso8608.cpp
   src/ridelab/control/controller.cpp
   src/ridelab/sim/simulate.cpp
   src/ridelab/sim/linear_rk4.cpp
   src/ridelab/sweep/sweep.cpp
   src/ridelab/metrics/peaks.cpp
+  src/ridelab/metrics/iso2631.cpp
+  src/ridelab/metrics/spectrum.cpp
+  src/ridelab/metrics/ride.cpp
   src/ridelab/scenario/scenario.cpp
   src/ridelab/report/study.cpp
+  src/ridelab/report/cargo.cpp
   src/ridelab/report/paper.cpp
   src/ridelab/report/files.cpp
   src/ridelab/report/figures.cpp

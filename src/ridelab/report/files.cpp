@@ -1,5 +1,6 @@
 #include "ridelab/report/files.hpp"
 
+#include "ridelab/report/cargo.hpp"
 #include "ridelab/report/html.hpp"
 
 #include <charconv>
@@ -115,6 +116,10 @@ std::vector<std::string> write_results(const StudyResult& r,
                      {"step_s", r.scenario.sim.step_s},
                      {"controller_rate_hz", r.scenario.sim.controller_rate_hz},
                      {"solver", sim::to_string(r.scenario.sim.solver)}};
+    j["metrics_limits"] = {{"bump_stop_m", r.scenario.metrics.bump_stop_m},
+                           {"fragility_g", r.scenario.metrics.fragility_g},
+                           {"grms_band_hz",
+                            {r.scenario.metrics.grms_low_hz, r.scenario.metrics.grms_high_hz}}};
     const SystemResult* base = r.baseline >= 0 ? &r.systems[r.baseline] : nullptr;
     if (base) j["baseline"] = base->name;
     for (const auto& s : r.systems) {
@@ -130,6 +135,12 @@ std::vector<std::string> write_results(const StudyResult& r,
           js[kSignals[k]]["reduction_percent"] = red;
         }
       }
+      auto& jr = js["ride"];
+      for (const auto& [name, value] : metrics::named_values(s.ride))
+        jr[name] = value;  // NaN (not settled) is written as null
+      jr["fragility_exceeded"] = s.ride.fragility_exceeded;
+      jr["comfort"] = s.ride.body.comfort;
+      if (!s.ride.body.band_limited) jr["note"] = "sampled too slowly for the 100 Hz band limit";
       js["samples"] = s.trace.size();
       if (s.unfired) js["no_rule_fired_samples"] = s.unfired;
       if (r.scenario.write_traces)
@@ -179,6 +190,42 @@ std::vector<std::string> write_results(const StudyResult& r,
   }
 }
 
+std::string cargo_heading(const StudyResult& r) {
+  const auto& c = r.scenario.metrics;
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "What the cargo feels (beyond the paper; bump stop %.3g m, fragility %.3g g, "
+                "Grms %.3g-%.3g Hz)",
+                c.bump_stop_m, c.fragility_g, c.grms_low_hz, c.grms_high_hz);
+  return buf;
+}
+
+std::string cargo_text(const StudyResult& r) {
+  std::vector<const metrics::RideMetrics*> ms;
+  for (const auto& s : r.systems)
+    ms.push_back(&s.ride);
+  std::ostringstream o;
+  o << cargo_heading(r) << "\n";
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "  %-34s", "");
+  o << buf;
+  for (const auto& s : r.systems) {
+    std::snprintf(buf, sizeof buf, " %24s", s.name.c_str());
+    o << buf;
+  }
+  o << "\n";
+  for (const auto& row : cargo_rows(ms)) {
+    std::snprintf(buf, sizeof buf, "  %-34s", row.label.c_str());
+    o << buf;
+    for (const auto& v : row.values) {
+      std::snprintf(buf, sizeof buf, " %24s", v.c_str());
+      o << buf;
+    }
+    o << "\n";
+  }
+  return o.str();
+}
+
 std::string summary_text(const StudyResult& r, const std::vector<ComparisonRow>* paper) {
   std::ostringstream o;
   char buf[256];
@@ -208,6 +255,7 @@ std::string summary_text(const StudyResult& r, const std::vector<ComparisonRow>*
       o << "\n";
     }
   }
+  o << "\n" << cargo_text(r);
   if (paper) {
     o << "\nridelab beside the paper (difference in % of the paper's value)\n";
     std::snprintf(buf, sizeof buf, "  %-8s %-13s %-18s %11s %11s %9s\n", "system", "signal", "stat",

@@ -31,6 +31,10 @@ void replace_directory(const std::string& tmp, const std::string& dir);
 /// A number as the result tables write it (9 significant digits).
 std::string csv_number(double v);
 
+/// The heading of the cargo metrics table, with the limits used, and the table as text.
+std::string cargo_heading(const StudyResult& r);
+std::string cargo_text(const StudyResult& r);
+
 /// Tables 2 and 3 (and the comparison, when given) as text for the terminal.
 std::string summary_text(const StudyResult& r, const std::vector<ComparisonRow>* paper);
 

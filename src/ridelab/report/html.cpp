@@ -1,5 +1,8 @@
 #include "ridelab/report/html.hpp"
 
+#include "ridelab/report/cargo.hpp"
+#include "ridelab/report/files.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -101,6 +104,22 @@ std::string report_html(const StudyResult& r, const std::vector<ComparisonRow>* 
       for (int k = 0; k < 3; ++k)
         o << "<td>" << num(metrics::reduction_percent(b.peaks[k].width, s.peaks[k].width))
           << "</td>";
+      o << "</tr>\n";
+    }
+    o << "</table>\n";
+  }
+  {
+    std::vector<const metrics::RideMetrics*> ms;
+    o << "<h2>" << esc(cargo_heading(r)) << "</h2>\n<table><tr><th>metric</th>";
+    for (const auto& s : r.systems) {
+      ms.push_back(&s.ride);
+      o << "<th>" << esc(s.name) << "</th>";
+    }
+    o << "</tr>\n";
+    for (const auto& row : cargo_rows(ms)) {
+      o << "<tr><td class=l>" << esc(row.label) << "</td>";
+      for (const auto& v : row.values)
+        o << "<td>" << esc(v) << "</td>";
       o << "</tr>\n";
     }
     o << "</table>\n";

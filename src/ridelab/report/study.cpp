@@ -13,6 +13,7 @@ StudyResult run_study(const scenario::Scenario& s) {
     r.peaks[0] = metrics::peaks(r.trace.deflection_m);
     r.peaks[1] = metrics::peaks(r.trace.velocity_m_per_s);
     r.peaks[2] = metrics::peaks(r.trace.acceleration_m_per_s2);
+    r.ride = metrics::ride_metrics(r.trace, s.vehicle, s.metrics);
     if (auto* f = dynamic_cast<control::Fuzzy*>(controller.get())) {
       r.unfired = f->unfired_samples();
       r.engine = f->engine();

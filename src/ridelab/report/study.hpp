@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "ridelab/metrics/peaks.hpp"
+#include "ridelab/metrics/ride.hpp"
 #include "ridelab/scenario/scenario.hpp"
 #include "ridelab/sim/simulate.hpp"
 
@@ -17,6 +18,7 @@ struct SystemResult {
   std::string name;
   sim::Trace trace;
   metrics::Peaks peaks[3];                      // per kSignals
+  metrics::RideMetrics ride;                    // comfort, travel, road holding, goods
   std::size_t unfired = 0;                      // fuzzy: samples where no rule fired
   std::shared_ptr<const fuzzy::Engine> engine;  // fuzzy: the FIS it evaluated, for figures
 };

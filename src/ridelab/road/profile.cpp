@@ -27,6 +27,18 @@ double rise_rate(double u) {
   return 0.5 * kPi * std::sin(kPi * u);
 }
 
+// A plateau of `height` and `length` with half-cosine edges of `edge`, at distance s into it,
+// driven at v: height and dW/dt.
+model::RoadInput plateau(double height, double length, double edge, double s, double v) {
+  if (s <= 0 || s >= length) return {0.0, 0.0};
+  if (s < edge) return {height * rise(s / edge), height * rise_rate(s / edge) * v / edge};
+  if (s > length - edge) {
+    const double u = (length - s) / edge;
+    return {height * rise(u), -height * rise_rate(u) * v / edge};
+  }
+  return {height, 0.0};
+}
+
 }  // namespace
 
 void validate(const Profile& p) {
@@ -56,6 +68,16 @@ void validate(const Profile& p) {
           require(finite(r.amplitude_m), "road.amplitude_m must be a finite number");
           require(finite(r.frequency_hz) && r.frequency_hz > 0, "road.frequency_hz must be > 0");
           require(finite(r.phase_rad), "road.phase_rad must be a finite number");
+        } else if constexpr (std::is_same_v<T, SpeedBump>) {
+          require(finite(r.height_m), "road.height_m must be a finite number");
+          require(finite(r.length_m) && r.length_m > 0, "road.length_m must be > 0");
+          require(finite(r.ramp_m) && r.ramp_m > 0 && 2 * r.ramp_m <= r.length_m,
+                  "road.ramp_m must be > 0 and at most half of road.length_m");
+          require(finite(r.start_m), "road.start_m must be a finite number");
+          require(finite(r.speed_m_per_s) && r.speed_m_per_s > 0, "road.speed_m_per_s must be > 0");
+        } else if constexpr (std::is_same_v<T, Iso8608Road>) {
+          require(finite(r.speed_m_per_s) && r.speed_m_per_s > 0, "road.speed_m_per_s must be > 0");
+          require(r.profile != nullptr, "road: the ISO 8608 profile was not generated");
         } else {
           require(r.abscissa.size() >= 2 && r.abscissa.size() == r.height_m.size(),
                   "road table needs at least two rows");
@@ -83,17 +105,15 @@ model::RoadInput evaluate(const Profile& p, double t) noexcept {
           return {0.5 * r.height_m * (1 - std::cos(2 * kPi * u)),
                   r.height_m * kPi * std::sin(2 * kPi * u) * r.speed_m_per_s / r.length_m};
         } else if constexpr (std::is_same_v<T, Pothole>) {
-          const double s = r.speed_m_per_s * t - r.start_m;
-          if (s <= 0 || s >= r.length_m) return {0.0, 0.0};
-          const double v = r.speed_m_per_s;
-          if (s < r.edge_m)
-            return {-r.depth_m * rise(s / r.edge_m),
-                    -r.depth_m * rise_rate(s / r.edge_m) * v / r.edge_m};
-          if (s > r.length_m - r.edge_m) {
-            const double u = (r.length_m - s) / r.edge_m;
-            return {-r.depth_m * rise(u), r.depth_m * rise_rate(u) * v / r.edge_m};
-          }
-          return {-r.depth_m, 0.0};
+          return plateau(-r.depth_m, r.length_m, r.edge_m, r.speed_m_per_s * t - r.start_m,
+                         r.speed_m_per_s);
+        } else if constexpr (std::is_same_v<T, SpeedBump>) {
+          return plateau(r.height_m, r.length_m, r.ramp_m, r.speed_m_per_s * t - r.start_m,
+                         r.speed_m_per_s);
+        } else if constexpr (std::is_same_v<T, Iso8608Road>) {
+          double h = 0, slope = 0;
+          r.profile->at(r.speed_m_per_s * t, h, slope);
+          return {h, slope * r.speed_m_per_s};
         } else if constexpr (std::is_same_v<T, Sine>) {
           const double w = 2 * kPi * r.frequency_hz;
           return {r.amplitude_m * std::sin(w * t + r.phase_rad),
@@ -155,7 +175,8 @@ Table read_table_csv(const std::string& path, double speed_m_per_s) {
 }
 
 std::string kind_name(const Profile& p) {
-  static const char* names[] = {"step", "ramp", "bump", "pothole", "sine", "csv"};
+  static const char* names[] = {"step", "ramp", "bump", "pothole", "sine", "csv", "speed_bump",
+                                "iso8608"};
   return names[p.index()];
 }
 

@@ -1,11 +1,13 @@
 #pragma once
 // Road profiles: the height W under the tyre and its rate dW/dt at time t. Spatial profiles
 // (bump, pothole, CSV in x) are driven at a constant speed: x = v t, dW/dt = v dW/dx.
+#include <memory>
 #include <string>
 #include <variant>
 #include <vector>
 
 #include "ridelab/model/quarter_car.hpp"
+#include "ridelab/road/iso8608.hpp"
 
 namespace ridelab::road {
 
@@ -37,6 +39,20 @@ struct Pothole {
   double start_m = 1.0;
   double speed_m_per_s = 10.0;
 };
+/// A speed bump (road hump): rises by `height_m` over `ramp_m` (half-cosine), stays up, and comes
+/// down over `ramp_m`; `length_m` overall, starting at `start_m`.
+struct SpeedBump {
+  double height_m = 0.08;
+  double length_m = 3.0;
+  double ramp_m = 1.0;
+  double start_m = 1.0;
+  double speed_m_per_s = 5.0;
+};
+/// An ISO 8608 random road driven at a constant speed (see iso8608.hpp).
+struct Iso8608Road {
+  double speed_m_per_s = 20.0;
+  std::shared_ptr<const Iso8608Profile> profile;
+};
 struct Sine {
   double amplitude_m = 0.01;
   double frequency_hz = 1.0;
@@ -51,7 +67,7 @@ struct Table {
   std::vector<double> height_m;
 };
 
-using Profile = std::variant<Step, Ramp, Bump, Pothole, Sine, Table>;
+using Profile = std::variant<Step, Ramp, Bump, Pothole, Sine, Table, SpeedBump, Iso8608Road>;
 
 /// Throws std::invalid_argument naming the bad field.
 void validate(const Profile& p);

@@ -194,6 +194,17 @@ void apply_override(toml::table& root, const Override& o) {
   put(*parsed.get("v"), nullptr);
 }
 
+// A road message names its field ("road.height_m must be ..."): point at the field's line.
+[[noreturn]] void road_error(const toml::table& root, const std::string& path,
+                             const std::string& msg) {
+  std::string key = "kind";
+  if (msg.rfind("road.", 0) == 0) key = msg.substr(5, msg.find(' ') - 5);
+  const toml::node* bad = root["road"][key].node();
+  const toml::node* at = bad ? bad : root["road"].node();
+  const std::size_t line = at ? at->source().begin.line : 0;
+  throw ScenarioError(path + ":" + (line ? std::to_string(line) + ":" : "") + " " + msg);
+}
+
 }  // namespace
 
 Scenario read_scenario(const std::string& path) {
@@ -299,21 +310,48 @@ Scenario read_scenario(const std::string& path, const std::vector<Override>& ove
           throw std::invalid_argument(e.what());
         }
       });
+    } else if (kind == "speed_bump") {
+      s.road = road::SpeedBump{num("height_m", 0.08), num("length_m", 3.0), num("ramp_m", 1.0),
+                               num("start_m", 1), num("speed_m_per_s", 5)};
+    } else if (kind == "iso8608") {
+      keys.insert(keys.end(), {"class", "speed_km_h", "speed_m_per_s", "seed"});
+      road::Iso8608Spec spec;
+      const std::string cls = r.string("class", "C");
+      if (cls.size() != 1 || cls[0] < 'A' || cls[0] > 'H')
+        r.fail(root["road"]["class"].node(), "class",
+               "'" + cls + "' is not an ISO 8608 class; expected one of A ... H");
+      spec.road_class = cls[0];
+      if (r.has("speed_km_h") && r.has("speed_m_per_s"))
+        r.fail(root["road"]["speed_m_per_s"].node(), "speed_m_per_s",
+               "give speed_km_h or speed_m_per_s, not both");
+      const double speed = r.has("speed_km_h") ? r.positive("speed_km_h", 72) / 3.6
+                                               : r.positive("speed_m_per_s", 20);
+      const double seed = r.number("seed", 1);
+      if (!(seed >= 0 && seed <= 9007199254740992.0 && seed == std::floor(seed)))
+        r.fail(root["road"]["seed"].node(), "seed", "expected a non-negative whole number");
+      spec.seed = static_cast<std::uint64_t>(seed);
+      spec.n_min = num("n_min", spec.n_min);
+      spec.n_max = num("n_max", spec.n_max);
+      spec.step_m = num("step_m", spec.step_m);
+      // default: the distance driven, with a margin, and at least the longest wavelength
+      spec.length_m =
+          num("length_m", std::max(speed * s.sim.duration_s + 10.0, 1.0 / spec.n_min));
+      try {
+        spec.validate();
+      } catch (const std::invalid_argument& e) {
+        road_error(root, path, e.what());
+      }
+      s.road = road::Iso8608Road{speed, std::make_shared<const road::Iso8608Profile>(spec)};
     } else {
       r.fail(root["road"]["kind"].node(), "kind",
-             "'" + kind + "' is not a road kind; expected step, ramp, bump, pothole, sine or csv");
+             "'" + kind +
+                 "' is not a road kind; expected step, ramp, bump, pothole, speed_bump, sine, "
+                 "iso8608 or csv");
     }
     try {
       road::validate(s.road);
     } catch (const std::invalid_argument& e) {
-      // the message names the field ("road.height_m must be ..."): point at its line
-      std::string msg = e.what(), key = "kind";
-      if (msg.rfind("road.", 0) == 0) key = msg.substr(5, msg.find(' ') - 5);
-      const toml::node* bad = root["road"][key].node();
-      throw ScenarioError(path + ":" +
-                          std::to_string(bad ? bad->source().begin.line
-                                             : root["road"].node()->source().begin.line) +
-                          ": " + msg);
+      road_error(root, path, e.what());
     }
     r.finish(keys);
   }
@@ -325,6 +363,26 @@ Scenario read_scenario(const std::string& path, const std::vector<Override>& ove
     a.max_force_N = r.number("max_force_N", a.max_force_N);
     r.guard("max_force_N", [&] { a.validate(); });
     r.finish({"time_constant_s", "rate_limit_N_per_s", "max_force_N"});
+  }
+  {  // [metrics]
+    TableReader r(sub_table(top, "metrics", empty), "metrics", path);
+    auto& m = s.metrics;
+    m.bump_stop_m = r.number("bump_stop_m", m.bump_stop_m);
+    m.fragility_g = r.number("fragility_g", m.fragility_g);
+    const auto band = r.numbers("grms_band_hz", {m.grms_low_hz, m.grms_high_hz});
+    if (band.size() != 2)
+      r.fail(root["metrics"]["grms_band_hz"].node(), "grms_band_hz",
+             "expected [low, high] in Hz");
+    m.grms_low_hz = band[0];
+    m.grms_high_hz = band[1];
+    try {
+      m.validate();
+    } catch (const std::invalid_argument& e) {
+      const std::string msg = e.what();
+      const std::string key = msg.substr(8, msg.find(' ') - 8);  // "metrics.KEY must ..."
+      r.fail(root["metrics"][key].node(), key, msg.substr(msg.find(' ') + 1));
+    }
+    r.finish({"bump_stop_m", "fragility_g", "grms_band_hz"});
   }
   {  // [output]
     TableReader r(sub_table(top, "output", empty), "output", path);

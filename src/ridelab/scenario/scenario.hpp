@@ -8,6 +8,7 @@
 
 #include "ridelab/control/controller.hpp"
 #include "ridelab/fuzzy/engine.hpp"
+#include "ridelab/metrics/ride.hpp"
 #include "ridelab/model/quarter_car.hpp"
 #include "ridelab/road/profile.hpp"
 #include "ridelab/sim/simulate.hpp"
@@ -39,6 +40,8 @@ struct Scenario {
   control::ActuatorSpec actuator;
   sim::SimConfig sim;
   std::vector<ControllerSpec> controllers;
+  /// [metrics]: the limits comfort, travel and goods metrics are measured against.
+  metrics::RideConfig metrics;
   /// [output]: where `ridelab simulate` writes when --out is not given (relative to the
   /// working directory), and whether to write the per-sample traces.
   std::string output_dir;

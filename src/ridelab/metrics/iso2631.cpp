@@ -1,0 +1,123 @@
+#include "ridelab/metrics/iso2631.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <numbers>
+#include <stdexcept>
+
+namespace ridelab::metrics {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+// ISO 2631-1 Table A.2, Wk
+constexpr double f1 = 0.4, f2 = 100, f3 = 12.5, f4 = 12.5, q4 = 0.63, f5 = 2.37, q5 = 0.91,
+                 f6 = 3.35, q6 = 0.91;
+const double q1 = 1 / std::sqrt(2.0);
+
+// An analogue section (n2 s^2 + n1 s + n0) / (d2 s^2 + d1 s + d0).
+struct Analog {
+  double n2, n1, n0, d2, d1, d0;
+  double prewarp_hz;
+};
+
+double w(double f) {
+  return 2 * kPi * f;
+}
+
+std::vector<Analog> sections(bool with_lowpass) {
+  std::vector<Analog> s;
+  s.push_back({1, 0, 0, 1, w(f1) / q1, w(f1) * w(f1), f1});  // high pass
+  if (with_lowpass) s.push_back({0, 0, w(f2) * w(f2), 1, w(f2) / q1, w(f2) * w(f2), f2});
+  s.push_back({0, 1 / w(f3), 1, 1 / (w(f4) * w(f4)), 1 / (q4 * w(f4)), 1, f4});  // transition
+  const double g = (w(f5) / w(f6)) * (w(f5) / w(f6));                          // upward step
+  s.push_back({g / (w(f5) * w(f5)), g / (q5 * w(f5)), g, 1 / (w(f6) * w(f6)), 1 / (q6 * w(f6)),
+               1, f6});
+  return s;
+}
+
+std::complex<double> eval(const Analog& a, std::complex<double> s) {
+  return (a.n2 * s * s + a.n1 * s + a.n0) / (a.d2 * s * s + a.d1 * s + a.d0);
+}
+
+// Bilinear transform s = K (z - 1)/(z + 1), K prewarped so that the section's corner maps
+// exactly.
+Biquad bilinear(const Analog& a, double fs) {
+  const double wp = w(a.prewarp_hz);
+  const double k = wp / std::tan(wp / (2 * fs));
+  const double k2 = k * k;
+  const double b0 = a.n2 * k2 + a.n1 * k + a.n0, b1 = 2 * (a.n0 - a.n2 * k2),
+               b2 = a.n2 * k2 - a.n1 * k + a.n0;
+  const double a0 = a.d2 * k2 + a.d1 * k + a.d0, a1 = 2 * (a.d0 - a.d2 * k2),
+               a2 = a.d2 * k2 - a.d1 * k + a.d0;
+  return Biquad{b0 / a0, b1 / a0, b2 / a0, a1 / a0, a2 / a0};
+}
+
+}  // namespace
+
+double wk_gain(double f) noexcept {
+  const std::complex<double> s(0, w(f));
+  std::complex<double> h = 1;
+  for (const Analog& a : sections(true))
+    h *= eval(a, s);
+  return std::abs(h);
+}
+
+WkFilter::WkFilter(double fs) {
+  if (!(fs > 0) || !std::isfinite(fs))
+    throw std::invalid_argument("the sampling rate must be a positive number");
+  band_limited_ = fs / 2 > 1.25 * f2;
+  for (const Analog& a : sections(band_limited_))
+    sections_.push_back(bilinear(a, fs));
+}
+
+std::vector<double> WkFilter::apply(std::span<const double> a) const {
+  std::vector<Biquad> st = sections_;
+  std::vector<double> y(a.begin(), a.end());
+  for (auto& s : st)
+    for (double& v : y)
+      v = s.step(v);
+  return y;
+}
+
+double rms(std::span<const double> s) noexcept {
+  if (s.empty()) return std::nan("");
+  double sum = 0;
+  for (double v : s)
+    sum += v * v;
+  return std::sqrt(sum / static_cast<double>(s.size()));
+}
+
+std::string comfort_label(double aw) noexcept {
+  if (!(aw >= 0)) return "unknown";
+  if (aw < 0.315) return "not uncomfortable";
+  if (aw < 0.63) return "a little uncomfortable";
+  if (aw < 1.0) return "fairly uncomfortable";
+  if (aw < 1.6) return "uncomfortable";
+  if (aw < 2.5) return "very uncomfortable";
+  return "extremely uncomfortable";
+}
+
+AccelerationMetrics acceleration_metrics(std::span<const double> a, double fs) {
+  if (a.size() < 2) throw std::invalid_argument("at least 2 samples are needed");
+  AccelerationMetrics m;
+  for (double v : a)
+    m.peak = std::max(m.peak, std::fabs(v));
+  m.rms = rms(a);
+  m.crest_factor = m.rms > 0 ? m.peak / m.rms : 0;
+  const WkFilter wk(fs);
+  const std::vector<double> aw = wk.apply(a);
+  m.band_limited = wk.band_limited();
+  m.aw = rms(aw);
+  double q = 0;
+  for (double v : aw) {
+    q += v * v * v * v;
+    m.weighted_peak = std::max(m.weighted_peak, std::fabs(v));
+  }
+  m.vdv = std::pow(q / fs, 0.25);
+  m.weighted_crest_factor = m.aw > 0 ? m.weighted_peak / m.aw : 0;
+  m.comfort = comfort_label(m.aw);
+  return m;
+}
+
+}  // namespace ridelab::metrics

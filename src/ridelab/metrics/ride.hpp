@@ -1,0 +1,60 @@
+#pragma once
+// What the cargo feels: comfort, suspension travel, road holding, settling, goods safety and
+// actuator effort of one run, from its recorded signals.
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "ridelab/metrics/iso2631.hpp"
+#include "ridelab/model/quarter_car.hpp"
+#include "ridelab/sim/simulate.hpp"
+
+namespace ridelab::metrics {
+
+inline constexpr double kStandardGravity = 9.80665;  // m/s^2
+
+/// The limits the metrics are measured against ([metrics] in a scenario).
+struct RideConfig {
+  double bump_stop_m = 0.08;  ///< suspension travel to the bump stop, either way
+  double fragility_g = 1.0;   ///< the goods' limit on the floor acceleration
+  double grms_low_hz = 1.0;   ///< the band of Grms (clipped to the Nyquist frequency)
+  double grms_high_hz = 200.0;
+  /// Throws std::invalid_argument naming the bad field ("metrics.bump_stop_m must be ...").
+  void validate() const;
+};
+
+struct RideMetrics {
+  AccelerationMetrics body;  ///< the body (load floor) acceleration x1''
+  // suspension travel x1 - x2
+  double travel_peak_m = 0, travel_rms_m = 0, bump_stop_m = 0, travel_margin_m = 0;
+  double time_beyond_bump_stop_s = 0;
+  // road holding: the dynamic tyre load against the static load (m1 + m2) g
+  double static_load_N = 0, tyre_load_peak_fraction = 0, tyre_load_rms_fraction = 0;
+  double time_tyre_unloaded_s = 0;  ///< dynamic load <= -static: the tyre leaves the road
+  // settling times (NaN: not settled)
+  double settle_deflection_2pct_s = 0, settle_deflection_5pct_s = 0;
+  double settle_body_2pct_s = 0, settle_body_5pct_s = 0;
+  // goods
+  double floor_peak_g = 0, fragility_g = 0, fragility_margin_g = 0;
+  bool fragility_exceeded = false;
+  double grms_g = 0, grms_low_hz = 0, grms_high_hz = 0;
+  double time_liftoff_s = 0;  ///< floor acceleration below -1 g: loose cargo lifts off
+  // actuator
+  double force_peak_N = 0, force_rms_N = 0, power_peak_W = 0, energy_J = 0;
+};
+
+/// Throws std::invalid_argument for a trace of fewer than 8 samples.
+RideMetrics ride_metrics(const sim::Trace& trace, const model::QuarterCarParams& vehicle,
+                         const RideConfig& config);
+
+/// Every number of RideMetrics with its name and unit, in a fixed order (for CSV and JSON).
+/// Booleans are 0/1; NaN stands for "not settled".
+std::vector<std::pair<std::string, double>> named_values(const RideMetrics& m);
+
+/// The time after which x stays within `fraction` of its largest excursion from its final
+/// value (the last sample); NaN when that happens only in the last 10% of the record (a signal
+/// that is still moving has not settled).
+double settling_time(std::span<const double> t, std::span<const double> x, double fraction);
+
+}  // namespace ridelab::metrics

@@ -1,0 +1,92 @@
+#include "ridelab/road/iso8608.hpp"
+
+#include <cmath>
+#include <complex>
+#include <numbers>
+#include <random>
+#include <stdexcept>
+#include <unsupported/Eigen/FFT>
+
+namespace ridelab::road {
+
+double iso8608_gd_n0(char c) {
+  if (c < 'A' || c > 'H') throw std::invalid_argument("the ISO 8608 class must be A ... H");
+  return 16e-6 * std::pow(4.0, c - 'A');
+}
+
+double iso8608_psd(char c, double n) {
+  const double r = n / 0.1;
+  return iso8608_gd_n0(c) / (r * r);
+}
+
+void Iso8608Spec::validate() const {
+  const auto require = [](bool ok, const std::string& what) {
+    if (!ok) throw std::invalid_argument(what);
+  };
+  require(road_class >= 'A' && road_class <= 'H', "road.class must be one of A ... H");
+  require(std::isfinite(length_m) && length_m > 0 && length_m <= 1e6,
+          "road.length_m must be > 0 and at most 1000 km");
+  require(std::isfinite(n_min) && n_min > 0, "road.n_min must be > 0");
+  require(std::isfinite(n_max) && n_max > n_min, "road.n_max must be > road.n_min");
+  require(std::isfinite(step_m) && step_m > 0 && step_m < 0.5 / n_max,
+          "road.step_m must be > 0 and below 1 / (2 n_max) = " + std::to_string(0.5 / n_max) +
+              " m, to resolve the shortest wavelength");
+  require(length_m / step_m <= 1 << 26, "road.length_m / road.step_m is too large (> 2^26)");
+  require(length_m * n_min >= 1,
+          "road.length_m must be at least 1 / n_min = " + std::to_string(1 / n_min) +
+              " m, so that the longest wavelength fits");
+}
+
+Iso8608Profile::Iso8608Profile(const Iso8608Spec& spec) : spec_(spec) {
+  spec_.validate();
+  std::size_t m = 2;
+  while (static_cast<double>(m) * spec_.step_m < spec_.length_m)
+    m *= 2;
+  dx_ = spec_.step_m;
+  const double period = dx_ * static_cast<double>(m);
+  const double dn = 1.0 / period;
+  // phases: the top 53 bits of a 64-bit Mersenne twister, the same on every platform
+  std::mt19937_64 rng(spec_.seed);
+  const double two_pi = 2 * std::numbers::pi;
+  std::vector<std::complex<double>> zh(m), zd(m);
+  for (std::size_t i = 1; i < m / 2; ++i) {
+    const double u = static_cast<double>(rng() >> 11) * 0x1.0p-53;
+    const double n = static_cast<double>(i) * dn;
+    if (n < spec_.n_min || n > spec_.n_max) continue;
+    const double amp = std::sqrt(2 * iso8608_psd(spec_.road_class, n) * dn);
+    const std::complex<double> c = std::polar(amp, two_pi * u);
+    zh[i] = c;                                         // A cos(2 pi n x + phi) = Re(c e^{..})
+    zd[i] = c * std::complex<double>(0, two_pi * n);  // its derivative
+  }
+  Eigen::FFT<double> fft;
+  fft.SetFlag(Eigen::FFT<double>::Unscaled);  // inv() without the 1/m factor
+  std::vector<std::complex<double>> th, td;
+  fft.inv(th, zh);
+  fft.inv(td, zd);
+  h_.resize(m);
+  d_.resize(m);
+  for (std::size_t k = 0; k < m; ++k) {
+    h_[k] = th[k].real();
+    d_[k] = td[k].real();
+  }
+}
+
+void Iso8608Profile::at(double x, double& height, double& slope) const noexcept {
+  const double period = period_m();
+  double s = std::fmod(x, period);
+  if (s < 0) s += period;
+  const double fk = std::floor(s / dx_);
+  std::size_t k = static_cast<std::size_t>(fk);
+  if (k >= h_.size()) k = h_.size() - 1;
+  const std::size_t k1 = k + 1 == h_.size() ? 0 : k + 1;
+  const double u = s / dx_ - static_cast<double>(k);
+  const double u2 = u * u, u3 = u2 * u;
+  const double h00 = 2 * u3 - 3 * u2 + 1, h10 = u3 - 2 * u2 + u, h01 = -2 * u3 + 3 * u2,
+               h11 = u3 - u2;
+  height = h00 * h_[k] + h10 * dx_ * d_[k] + h01 * h_[k1] + h11 * dx_ * d_[k1];
+  const double g00 = 6 * u2 - 6 * u, g10 = 3 * u2 - 4 * u + 1, g01 = -6 * u2 + 6 * u,
+               g11 = 3 * u2 - 2 * u;
+  slope = (g00 * h_[k] + g01 * h_[k1]) / dx_ + g10 * d_[k] + g11 * d_[k1];
+}
+
+}  // namespace ridelab::road
