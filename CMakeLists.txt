@@ -67,6 +67,7 @@ add_library(ridelab_core
   src/ridelab/scenario/scenario.cpp
   src/ridelab/report/study.cpp
   src/ridelab/report/cargo.cpp
+  src/ridelab/scenario/csv_columns.cpp
   src/ridelab/report/paper.cpp
   src/ridelab/report/files.cpp
   src/ridelab/report/figures.cpp
@@ -78,7 +79,8 @@ target_link_libraries(ridelab_core PUBLIC ridelab::fuzzy Eigen3::Eigen tomlplusp
 add_executable(ridelab
   src/ridelab/cli/main.cpp
   src/ridelab/cli/fis_commands.cpp
-  src/ridelab/cli/sim_commands.cpp)
+  src/ridelab/cli/sim_commands.cpp
+  src/ridelab/cli/road_commands.cpp)
 target_link_libraries(ridelab PRIVATE ridelab::core CLI11::CLI11 ridelab_warnings)
 target_compile_definitions(ridelab PRIVATE RIDELAB_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 # The executable lands at build/ridelab whatever the generator's layout.

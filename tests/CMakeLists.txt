@@ -13,6 +13,7 @@ add_executable(ridelab_tests
   sim/sim_test.cpp
   sim/scenario_test.cpp
   sim/sweep_test.cpp
+  metrics/metrics_test.cpp
   cli/reproduce_test.cpp)
 target_link_libraries(ridelab_tests PRIVATE ridelab::core GTest::gtest GTest::gtest_main
                       ridelab_warnings)

@@ -12,7 +12,9 @@ inline constexpr int kExitInternal = 1;
 
 /// Registers `fis eval` and `fis show` (and later `fis plot`); sets `run` to the chosen action.
 void add_fis_commands(CLI::App& app, std::function<int()>& run);
-/// Registers `reproduce` and `simulate`.
+/// Registers `reproduce`, `simulate` and `sweep`.
 void add_sim_commands(CLI::App& app, std::function<int()>& run);
+/// Registers `road iso8608` and `analyze`.
+void add_road_commands(CLI::App& app, std::function<int()>& run);
 
 }  // namespace ridelab::cli

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   std::function<int()> run;
   add_fis_commands(app, run);
   add_sim_commands(app, run);
+  add_road_commands(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

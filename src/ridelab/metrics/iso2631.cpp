@@ -30,9 +30,9 @@ std::vector<Analog> sections(bool with_lowpass) {
   s.push_back({1, 0, 0, 1, w(f1) / q1, w(f1) * w(f1), f1});  // high pass
   if (with_lowpass) s.push_back({0, 0, w(f2) * w(f2), 1, w(f2) / q1, w(f2) * w(f2), f2});
   s.push_back({0, 1 / w(f3), 1, 1 / (w(f4) * w(f4)), 1 / (q4 * w(f4)), 1, f4});  // transition
-  const double g = (w(f5) / w(f6)) * (w(f5) / w(f6));                          // upward step
-  s.push_back({g / (w(f5) * w(f5)), g / (q5 * w(f5)), g, 1 / (w(f6) * w(f6)), 1 / (q6 * w(f6)),
-               1, f6});
+  const double g = (w(f5) / w(f6)) * (w(f5) / w(f6));                            // upward step
+  s.push_back(
+      {g / (w(f5) * w(f5)), g / (q5 * w(f5)), g, 1 / (w(f6) * w(f6)), 1 / (q6 * w(f6)), 1, f6});
   return s;
 }
 

@@ -16,8 +16,8 @@ Spectrum welch(std::span<const double> x, double fs, std::size_t segment) {
   std::vector<double> win(n);
   double wsum2 = 0;
   for (std::size_t i = 0; i < n; ++i) {  // periodic Hann (scipy's default)
-    win[i] = 0.5 - 0.5 * std::cos(2 * std::numbers::pi * static_cast<double>(i) /
-                                  static_cast<double>(n));
+    win[i] = 0.5 -
+             0.5 * std::cos(2 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(n));
     wsum2 += win[i] * win[i];
   }
   Spectrum s;

@@ -9,7 +9,7 @@
 namespace ridelab::report {
 
 struct CargoRow {
-  std::string label;  ///< with its unit
+  std::string label;                ///< with its unit
   std::vector<std::string> values;  ///< per system
 };
 

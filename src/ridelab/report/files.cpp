@@ -116,10 +116,10 @@ std::vector<std::string> write_results(const StudyResult& r,
                      {"step_s", r.scenario.sim.step_s},
                      {"controller_rate_hz", r.scenario.sim.controller_rate_hz},
                      {"solver", sim::to_string(r.scenario.sim.solver)}};
-    j["metrics_limits"] = {{"bump_stop_m", r.scenario.metrics.bump_stop_m},
-                           {"fragility_g", r.scenario.metrics.fragility_g},
-                           {"grms_band_hz",
-                            {r.scenario.metrics.grms_low_hz, r.scenario.metrics.grms_high_hz}}};
+    j["metrics_limits"] = {
+        {"bump_stop_m", r.scenario.metrics.bump_stop_m},
+        {"fragility_g", r.scenario.metrics.fragility_g},
+        {"grms_band_hz", {r.scenario.metrics.grms_low_hz, r.scenario.metrics.grms_high_hz}}};
     const SystemResult* base = r.baseline >= 0 ? &r.systems[r.baseline] : nullptr;
     if (base) j["baseline"] = base->name;
     for (const auto& s : r.systems) {

@@ -55,7 +55,7 @@ Iso8608Profile::Iso8608Profile(const Iso8608Spec& spec) : spec_(spec) {
     if (n < spec_.n_min || n > spec_.n_max) continue;
     const double amp = std::sqrt(2 * iso8608_psd(spec_.road_class, n) * dn);
     const std::complex<double> c = std::polar(amp, two_pi * u);
-    zh[i] = c;                                         // A cos(2 pi n x + phi) = Re(c e^{..})
+    zh[i] = c;                                        // A cos(2 pi n x + phi) = Re(c e^{..})
     zd[i] = c * std::complex<double>(0, two_pi * n);  // its derivative
   }
   Eigen::FFT<double> fft;

@@ -14,7 +14,7 @@
 namespace ridelab::road {
 
 struct Iso8608Spec {
-  char road_class = 'C';  ///< A ... H
+  char road_class = 'C';   ///< A ... H
   double length_m = 1000;  ///< at least this long; the profile repeats after its period
   double step_m = 0.02;    ///< grid step; must resolve n_max (step < 1 / (2 n_max))
   std::uint64_t seed = 1;

@@ -175,8 +175,8 @@ Table read_table_csv(const std::string& path, double speed_m_per_s) {
 }
 
 std::string kind_name(const Profile& p) {
-  static const char* names[] = {"step", "ramp", "bump", "pothole", "sine", "csv", "speed_bump",
-                                "iso8608"};
+  static const char* names[] = {"step", "ramp", "bump",       "pothole",
+                                "sine", "csv",  "speed_bump", "iso8608"};
   return names[p.index()];
 }
 

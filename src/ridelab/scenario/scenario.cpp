@@ -334,8 +334,7 @@ Scenario read_scenario(const std::string& path, const std::vector<Override>& ove
       spec.n_max = num("n_max", spec.n_max);
       spec.step_m = num("step_m", spec.step_m);
       // default: the distance driven, with a margin, and at least the longest wavelength
-      spec.length_m =
-          num("length_m", std::max(speed * s.sim.duration_s + 10.0, 1.0 / spec.n_min));
+      spec.length_m = num("length_m", std::max(speed * s.sim.duration_s + 10.0, 1.0 / spec.n_min));
       try {
         spec.validate();
       } catch (const std::invalid_argument& e) {
@@ -371,8 +370,7 @@ Scenario read_scenario(const std::string& path, const std::vector<Override>& ove
     m.fragility_g = r.number("fragility_g", m.fragility_g);
     const auto band = r.numbers("grms_band_hz", {m.grms_low_hz, m.grms_high_hz});
     if (band.size() != 2)
-      r.fail(root["metrics"]["grms_band_hz"].node(), "grms_band_hz",
-             "expected [low, high] in Hz");
+      r.fail(root["metrics"]["grms_band_hz"].node(), "grms_band_hz", "expected [low, high] in Hz");
     m.grms_low_hz = band[0];
     m.grms_high_hz = band[1];
     try {

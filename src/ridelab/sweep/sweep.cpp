@@ -10,6 +10,7 @@
 
 #include "ridelab/fuzzy/error.hpp"
 #include "ridelab/metrics/peaks.hpp"
+#include "ridelab/metrics/ride.hpp"
 #include "ridelab/report/files.hpp"
 #include "ridelab/sim/simulate.hpp"
 
@@ -22,23 +23,26 @@ std::string trim(std::string s) {
   return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
 }
 
-// The metrics of one run, by name.
+// The metrics of one run: the paper's peaks, then what the cargo feels (metrics::named_values).
 std::vector<std::string> metric_names() {
   std::vector<std::string> n;
-  for (const char* sig : {"deflection_m", "velocity_m_per_s", "acceleration_m_per_s2",
-                          "body_accel_m_per_s2", "force_N"})
+  for (const char* sig : {"deflection_m", "velocity_m_per_s", "acceleration_m_per_s2"})
     for (const char* stat : {"max", "min", "width"})
       n.push_back(std::string(sig) + "_" + stat);
+  for (const auto& [name, value] : metrics::named_values(metrics::RideMetrics{}))
+    n.push_back(name);
   return n;
 }
 
-std::vector<double> metric_values(const sim::Trace& t) {
+std::vector<double> metric_values(const sim::Trace& t, const scenario::Scenario& s) {
   std::vector<double> v;
-  for (const auto* sig : {&t.deflection_m, &t.velocity_m_per_s, &t.acceleration_m_per_s2,
-                          &t.body_accel_m_per_s2, &t.force_N}) {
+  for (const auto* sig : {&t.deflection_m, &t.velocity_m_per_s, &t.acceleration_m_per_s2}) {
     const metrics::Peaks p = metrics::peaks(*sig);
     v.insert(v.end(), {p.max, p.min, p.width});
   }
+  for (const auto& [name, value] :
+       metrics::named_values(metrics::ride_metrics(t, s.vehicle, s.metrics)))
+    v.push_back(value);
   return v;
 }
 
@@ -145,7 +149,7 @@ Result run(std::vector<Case> cases, std::vector<Axis> axes, std::size_t threads,
         try {
           auto ctl = scenario::make_controller(spec);
           sim::simulate_into(trace, s.vehicle, s.road, *ctl, s.actuator, s.sim);
-          row.values = metric_values(trace);
+          row.values = metric_values(trace, s);
         } catch (const sim::SimulationError& e) {
           row.status = e.what();
         } catch (const fuzzy::FisError& e) {
