@@ -102,6 +102,23 @@ TEST(Scenario, BadOverridesNameTheKey) {
   EXPECT_NE(message("simulation.solver", "euler").find("not a solver"), std::string::npos);
 }
 
+TEST(Scenario, IsoRoadAndMetricsLimits) {
+  const Scenario s = read_scenario(
+      scenario_file(replace(kBase, "kind = \"step\"\nheight_m = -0.1",
+                            "kind = \"iso8608\"\nclass = \"B\"\nspeed_km_h = 36\nseed = 4") +
+                    "[metrics]\nbump_stop_m = 0.1\nfragility_g = 0.3\ngrms_band_hz = [2, 100]\n"));
+  const auto& r = std::get<road::Iso8608Road>(s.road);
+  EXPECT_NEAR(r.speed_m_per_s, 10, 1e-12);
+  EXPECT_EQ(r.profile->spec().road_class, 'B');
+  EXPECT_EQ(r.profile->spec().seed, 4u);
+  // the default length: the distance driven (0.5 s) plus 10 m, at least the longest wavelength
+  EXPECT_NEAR(r.profile->spec().length_m, 1 / 0.011, 1e-9);
+  EXPECT_EQ(s.metrics.bump_stop_m, 0.1);
+  EXPECT_EQ(s.metrics.fragility_g, 0.3);
+  EXPECT_EQ(s.metrics.grms_low_hz, 2);
+  EXPECT_EQ(s.metrics.grms_high_hz, 100);
+}
+
 TEST(Scenario, BaseCaseIsValid) {
   EXPECT_NO_THROW(read_scenario(scenario_file(kBase)));
 }
@@ -134,6 +151,25 @@ TEST(Scenario, BadInputNamesFileLineAndKey) {
       {kBase + "x = = 1\n", "s.toml:18: Error while parsing"},
       {replace(kBase, "fis = \"FIS\"", "fis = \"FIS\"\ninputs = [\"deflection\"]"),
        "the FIS has 3 inputs but 1 signals are mapped"},
+      {replace(kBase, "kind = \"step\"\nheight_m = -0.1", "kind = \"iso8608\"\nclass = \"Q\""),
+       ":10: road.class: 'Q' is not an ISO 8608 class"},
+      {replace(kBase, "kind = \"step\"\nheight_m = -0.1",
+               "kind = \"iso8608\"\nspeed_km_h = 72\nspeed_m_per_s = 20"),
+       ":11: road.speed_m_per_s: give speed_km_h or speed_m_per_s, not both"},
+      {replace(kBase, "kind = \"step\"\nheight_m = -0.1", "kind = \"iso8608\"\nstep_m = 0.3"),
+       ":10: road.step_m must be > 0 and below"},
+      {replace(kBase, "kind = \"step\"\nheight_m = -0.1", "kind = \"iso8608\"\nseed = -1"),
+       ":10: road.seed: expected a non-negative whole number"},
+      {replace(kBase, "kind = \"step\"\nheight_m = -0.1", "kind = \"iso8608\"\nheight_m = 1"),
+       ":10: road.height_m: unknown key"},
+      {replace(kBase, "kind = \"step\"\nheight_m = -0.1",
+               "kind = \"speed_bump\"\nramp_m = 2\nlength_m = 3"),
+       ":10: road.ramp_m must be > 0 and at most half of road.length_m"},
+      {kBase + "[metrics]\nbump_stop_m = 0\n", ":19: metrics.bump_stop_m: must be > 0"},
+      {kBase + "[metrics]\ngrms_band_hz = [5]\n",
+       ":19: metrics.grms_band_hz: expected [low, high]"},
+      {kBase + "[metrics]\ngrms_band_hz = [50, 5]\n", ":19: metrics.grms_band_hz: must be"},
+      {kBase + "[metrics]\nfragile = 1\n", ":19: metrics.fragile: unknown key"},
   };
   for (const Case& c : cases) {
     try {

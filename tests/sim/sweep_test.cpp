@@ -1,6 +1,7 @@
 // Parameter sweeps: expansion, validation before any run, results independent of the threads.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -63,7 +64,11 @@ TEST(Sweep, ResultsDoNotDependOnThreadsAndMatchASingleRun) {
   for (std::size_t i = 0; i < one.rows.size(); ++i) {
     EXPECT_EQ(one.rows[i].case_index, i / 3);
     EXPECT_EQ(one.rows[i].controller, two.rows[i].controller);
-    EXPECT_EQ(one.rows[i].values, two.rows[i].values);  // bit for bit
+    ASSERT_EQ(one.rows[i].values.size(), two.rows[i].values.size());
+    for (std::size_t k = 0; k < one.rows[i].values.size(); ++k) {  // bit for bit (NaN too)
+      const double a = one.rows[i].values[k], b = two.rows[i].values[k];
+      EXPECT_EQ(std::memcmp(&a, &b, sizeof a), 0) << one.metric_names[k] << ": " << a << " " << b;
+    }
   }
   // case 4 = (kp 2400, W -0.1), its PID row, against a run of its own
   const auto& sc = cases[4].scenario;

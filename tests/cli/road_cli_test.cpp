@@ -1,0 +1,137 @@
+// `ridelab road iso8608`, `ridelab analyze` and the ISO-road scenarios as a user runs them.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "ridelab/scenario/scenario.hpp"
+#include "support/paths.hpp"
+#include "support/run.hpp"
+
+namespace {
+
+using ridelab::test::Result;
+using ridelab::test::run;
+using ridelab::test::write_temp;
+
+TEST(RoadCli, Iso8608PrintsAProfile) {
+  const Result r = run("road iso8608 --class D --length-m 200 --step-m 0.1 --seed 7");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::istringstream in(r.out);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "x_m,height_m");
+  std::size_t rows = 0;
+  double sum2 = 0, last_x = -1;
+  while (std::getline(in, line)) {
+    const auto comma = line.find(',');
+    const double x = std::stod(line.substr(0, comma)), h = std::stod(line.substr(comma + 1));
+    EXPECT_GT(x, last_x);
+    last_x = x;
+    sum2 += h * h;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 2001u);
+  EXPECT_NEAR(last_x, 200, 1e-9);
+  EXPECT_GT(std::sqrt(sum2 / static_cast<double>(rows)), 1e-3);  // class D: centimetres
+  EXPECT_EQ(run("road iso8608 --class D --length-m 200 --step-m 0.1 --seed 7").out, r.out);
+  EXPECT_NE(run("road iso8608 --class D --length-m 200 --step-m 0.1 --seed 8").out, r.out);
+  for (const char* bad :
+       {"--class Q", "--class CC", "--step-m 0.5", "--length-m -3", "--length-m 20", "--n-min 3"}) {
+    const Result e = run(std::string("road iso8608 ") + bad);
+    EXPECT_EQ(e.code, 2) << bad;
+    EXPECT_TRUE(e.out.empty()) << bad;
+    EXPECT_NE(e.err.find("ridelab: error: --"), std::string::npos) << bad << ": " << e.err;
+  }
+}
+
+TEST(RoadCli, AnalyzeATrace) {
+  std::string csv = "t_s,accel\n";
+  for (int i = 0; i <= 20000; ++i) {
+    const double t = i * 1e-3;
+    csv += std::to_string(t) + "," + std::to_string(1.5 * std::sin(2 * M_PI * 4 * t)) + "\n";
+  }
+  const std::string file = write_temp("ridelab_log.csv", csv);
+  const Result r = run("analyze " + file + " --column accel");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* key :
+       {"iso2631_aw_m_s2", "vdv_m_s1_75", "rms_m_s2", "peak_m_s2", "crest_factor", "comfort"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_NEAR(j["rms_m_s2"].get<double>(), 1.5 / std::sqrt(2.0), 1e-3);
+  EXPECT_NEAR(j["iso2631_aw_m_s2"].get<double>(), 0.967 * 1.5 / std::sqrt(2.0), 0.02);
+  EXPECT_EQ(j["comfort"], "uncomfortable");  // a_w = 1.03
+  EXPECT_EQ(j["sample_rate_hz"].get<double>(), 1000.0);
+}
+
+TEST(RoadCli, AnalyzeTheSimulatorsOwnTrace) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("ridelab_an_" + std::to_string(::getpid()));
+  ASSERT_EQ(run("reproduce --no-figures --out " + dir.string()).code, 0);
+  const Result r = run("analyze " + (dir / "traces" / "passive.csv").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream mj(dir / "metrics.json");
+  const auto metrics = nlohmann::json::parse(mj);
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["column"], "body_accel_m_s2");
+  // the trace CSV keeps 9 digits: the same a_w as the run's own metrics to 1e-6
+  EXPECT_NEAR(j["iso2631_aw_m_s2"].get<double>(),
+              metrics["systems"]["passive"]["ride"]["iso2631_aw_m_s2"].get<double>(), 1e-6);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(RoadCli, AnalyzeBadInput) {
+  const std::string ok = write_temp("ridelab_an_ok.csv", "t_s,a\n0,1\n0.1,2\n");
+  struct Case {
+    std::string args, message;
+  };
+  const std::string uneven =
+      write_temp("ridelab_an_uneven.csv",
+                 "t_s,a\n0,0\n0.001,0\n0.002,0\n0.004,0\n0.005,0\n0.006,0\n0.007,0\n0.008,0\n");
+  const std::string text = write_temp("ridelab_an_text.csv", "t_s,a\n0,0\n0.001,x\n");
+  for (const Case& c : std::vector<Case>{
+           {"analyze /nonexistent.csv", "/nonexistent.csv: cannot open the file"},
+           {"analyze " + ok + " --column b", ":1: no column 'b'; the header has t_s, a"},
+           {"analyze " + ok + " --column a", "2 rows; at least 8 are needed"},
+           {"analyze " + uneven + " --column a", "t_s must increase in equal steps"},
+           {"analyze " + text + " --column a", ":3: a: 'x' is not a finite number"}}) {
+    const Result r = run(c.args);
+    EXPECT_EQ(r.code, 2) << c.args;
+    EXPECT_TRUE(r.out.empty()) << c.args;
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << c.args << ": " << r.err;
+  }
+}
+
+TEST(RoadCli, IsoAndBumpScenariosRun) {
+  for (const char* name : {"iso-c-72kmh", "bump-0.1m"}) {
+    const auto s = ridelab::scenario::read_scenario(
+        ridelab::test::source_path(std::string("data/") + name + ".toml"));
+    EXPECT_EQ(s.controllers.size(), 3u) << name;
+  }
+  const auto iso =
+      ridelab::scenario::read_scenario(ridelab::test::source_path("data/iso-c-72kmh.toml"));
+  EXPECT_EQ(iso.sim.duration_s, 60);
+  ASSERT_TRUE(std::holds_alternative<ridelab::road::Iso8608Road>(iso.road));
+  EXPECT_NEAR(std::get<ridelab::road::Iso8608Road>(iso.road).speed_m_per_s, 20, 1e-12);
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("ridelab_bump_" + std::to_string(::getpid()));
+  const Result r = run("simulate data/bump-0.1m.toml --no-figures --out " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("What the cargo feels"), std::string::npos);
+  EXPECT_NE(r.out.find("ISO 2631 a_w (Wk) [m/s^2]"), std::string::npos);
+  EXPECT_NE(r.out.find("Table 2"), std::string::npos);  // the paper's metrics beside
+  std::ifstream mj(dir / "metrics.json");
+  const auto j = nlohmann::json::parse(mj);
+  for (const char* sys : {"passive", "fuzzy", "pid"}) {
+    const auto& ride = j["systems"][sys]["ride"];
+    for (const char* key :
+         {"iso2631_aw_m_s2", "vdv_m_s1_75", "travel_margin_m", "tyre_load_rms_fraction",
+          "settle_body_5pct_s", "grms_g", "time_liftoff_s", "energy_J", "comfort"})
+      EXPECT_TRUE(ride.contains(key)) << sys << " " << key;
+  }
+  EXPECT_EQ(j["metrics_limits"]["fragility_g"], 0.5);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
