@@ -57,6 +57,7 @@ add_library(ridelab_core
   src/ridelab/road/profile.cpp
   src/ridelab/road/iso8608.cpp
   src/ridelab/control/controller.cpp
+  src/ridelab/control/hybrid.cpp
   src/ridelab/sim/simulate.cpp
   src/ridelab/sim/linear_rk4.cpp
   src/ridelab/sweep/sweep.cpp

@@ -1,5 +1,7 @@
 #include "ridelab/report/study.hpp"
 
+#include "ridelab/control/hybrid.hpp"
+
 namespace ridelab::report {
 
 StudyResult run_study(const scenario::Scenario& s) {
@@ -17,6 +19,11 @@ StudyResult run_study(const scenario::Scenario& s) {
     if (auto* f = dynamic_cast<control::Fuzzy*>(controller.get())) {
       r.unfired = f->unfired_samples();
       r.engine = f->engine();
+    } else if (auto* b = dynamic_cast<control::Blend*>(controller.get())) {
+      r.unfired = b->fuzzy().unfired_samples();
+      r.engine = b->fuzzy().engine();
+    } else if (auto* g = dynamic_cast<control::FuzzyPid*>(controller.get())) {
+      r.engine = g->engine();
     }
     out.systems.push_back(std::move(r));
   }

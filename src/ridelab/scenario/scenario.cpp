@@ -1,6 +1,7 @@
 #include "ridelab/scenario/scenario.hpp"
 
 #include <toml++/toml.h>
+#include <algorithm>
 #include <filesystem>
 #include <functional>
 #include <set>
@@ -405,11 +406,8 @@ Scenario read_scenario(const std::string& path, const std::vector<Override>& ove
       if (!names.insert(c.name).second)
         r.fail(t->get("name"), "name", "duplicate controller name '" + c.name + "'");
       const std::string kind = r.required_string("kind");
-      if (kind == "passive") {
-        c.kind = ControllerKind::passive;
-        r.finish({"name", "kind"});
-      } else if (kind == "pid") {
-        c.kind = ControllerKind::pid;
+      std::vector<std::string> keys = {"name", "kind"};
+      auto read_pid = [&] {
         auto& g = c.pid;
         g.kp = r.number("kp", g.kp);
         g.ki = r.number("ki", g.ki);
@@ -418,19 +416,10 @@ Scenario read_scenario(const std::string& path, const std::vector<Override>& ove
         g.output_limit_N = r.number("output_limit_N", g.output_limit_N);
         g.anti_windup = r.boolean("anti_windup", g.anti_windup);
         r.guard("kp", [&] { g.validate(); });
-        r.finish({"name", "kind", "kp", "ki", "kd", "derivative_filter_hz", "output_limit_N",
-                  "anti_windup"});
-      } else if (kind == "fuzzy") {
-        c.kind = ControllerKind::fuzzy;
-        c.fis_path = (base / r.required_string("fis")).string();
-        std::vector<std::string> signals =
-            r.strings("inputs", {"deflection", "velocity", "acceleration"});
-        c.mapping.inputs.clear();
-        for (const auto& sig : signals)
-          c.mapping.inputs.push_back(
-              r.guard("inputs", [&] { return control::signal_from_string(sig); }));
-        c.mapping.input_scale = r.numbers("input_scale", std::vector<double>(signals.size(), 1.0));
-        c.mapping.output_scale = r.number("output_scale", 1.0);
+        keys.insert(keys.end(),
+                    {"kp", "ki", "kd", "derivative_filter_hz", "output_limit_N", "anti_windup"});
+      };
+      auto read_eval = [&] {
         const std::string centroid = r.string("centroid", "sampled");
         if (centroid != "sampled" && centroid != "exact")
           r.fail(t->get("centroid"), "centroid", "expected sampled or exact");
@@ -444,26 +433,132 @@ Scenario read_scenario(const std::string& path, const std::vector<Override>& ove
           r.fail(t->get("out_of_range"), "out_of_range", "expected clamp or as-is");
         c.eval.out_of_range =
             oor == "clamp" ? fuzzy::InputPolicy::clamp : fuzzy::InputPolicy::as_is;
-        r.finish({"name", "kind", "fis", "inputs", "input_scale", "output_scale", "centroid",
-                  "points", "out_of_range"});
-        // the .fis must exist and parse, and the mapping must fit it
+        c.fis_path = (base / r.required_string("fis")).string();
+        keys.insert(keys.end(), {"fis", "centroid", "points", "out_of_range"});
+      };
+      auto read_mapping = [&] {
+        std::vector<std::string> signals =
+            r.strings("inputs", {"deflection", "velocity", "acceleration"});
+        c.mapping.inputs.clear();
+        for (const auto& sig : signals)
+          c.mapping.inputs.push_back(
+              r.guard("inputs", [&] { return control::signal_from_string(sig); }));
+        c.mapping.input_scale = r.numbers("input_scale", std::vector<double>(signals.size(), 1.0));
+        c.mapping.output_scale = r.number("output_scale", 1.0);
+        if (const toml::node* w = r.node("mf_warp")) {
+          const toml::table* wt = w->as_table();
+          if (!wt) r.fail(w, "mf_warp", "expected a table {variable = exponent, ...}");
+          for (const auto& [k, v] : *wt) {
+            const auto e = v.value<double>();
+            if (!e || !(*e > 0) || !std::isfinite(*e))
+              r.fail(&v, "mf_warp",
+                     "the exponent of '" + std::string(k.str()) + "' must be a positive number");
+            c.mf_warp.emplace_back(std::string(k.str()), *e);
+          }
+        }
+        keys.insert(keys.end(), {"inputs", "input_scale", "output_scale", "mf_warp"});
+      };
+      // the .fis must exist and parse, and the mapping must fit it
+      auto check_builds = [&] {
         try {
           (void)make_controller(c);
         } catch (const fuzzy::FisError& e) {
           r.fail(t->get("fis"), "fis", e.what());
         } catch (const std::invalid_argument& e) {
-          r.fail(t->get("inputs"), "inputs", e.what());
+          r.fail(t->get(c.kind == ControllerKind::fuzzy_pid ? "fis" : "inputs"),
+                 c.kind == ControllerKind::fuzzy_pid ? "fis" : "inputs", e.what());
         }
+      };
+      if (kind == "passive") {
+        c.kind = ControllerKind::passive;
+        r.finish(keys);
+      } else if (kind == "pid") {
+        c.kind = ControllerKind::pid;
+        read_pid();
+        r.finish(keys);
+      } else if (kind == "fuzzy") {
+        c.kind = ControllerKind::fuzzy;
+        read_eval();
+        read_mapping();
+        r.finish(keys);
+        check_builds();
+      } else if (kind == "blend") {
+        c.kind = ControllerKind::blend;
+        read_eval();
+        read_mapping();
+        read_pid();
+        if (r.has("weight") && (r.has("weight_small") || r.has("weight_large")))
+          r.fail(t->get("weight"), "weight", "give weight, or weight_small and weight_large");
+        const double w = r.number("weight", 0.5);
+        c.blend.small = r.number("weight_small", w);
+        c.blend.large = r.number("weight_large", w);
+        c.blend.schedule_m = r.number("schedule_m", c.blend.schedule_m);
+        r.guard("weight_small", [&] { c.blend.validate(); });
+        keys.insert(keys.end(), {"weight", "weight_small", "weight_large", "schedule_m"});
+        r.finish(keys);
+        check_builds();
+      } else if (kind == "fuzzy_pid") {
+        c.kind = ControllerKind::fuzzy_pid;
+        read_eval();
+        read_pid();
+        auto& g = c.schedule;
+        g.kp_range = r.number("kp_range", g.kp_range);
+        g.ki_range = r.number("ki_range", g.ki_range);
+        g.kd_range = r.number("kd_range", g.kd_range);
+        g.input_scale = r.numbers("input_scale", g.input_scale);
+        r.guard("input_scale", [&] { g.validate(); });
+        keys.insert(keys.end(), {"kp_range", "ki_range", "kd_range", "input_scale"});
+        r.finish(keys);
+        check_builds();
       } else {
         r.fail(t->get("kind"), "kind",
-               "'" + kind + "' is not a controller kind; expected passive, pid or fuzzy");
+               "'" + kind +
+                   "' is not a controller kind; expected passive, pid, fuzzy, blend or fuzzy_pid");
       }
       s.controllers.push_back(std::move(c));
     }
   }
-  top.finish({"name", "description", "simulation", "vehicle", "road", "actuator", "output",
-              "controllers"});
+  top.finish({"name", "description", "simulation", "vehicle", "road", "actuator", "metrics",
+              "output", "controllers"});
   return s;
+}
+
+std::string to_string(ControllerKind k) {
+  switch (k) {
+    case ControllerKind::passive:
+      return "passive";
+    case ControllerKind::pid:
+      return "pid";
+    case ControllerKind::fuzzy:
+      return "fuzzy";
+    case ControllerKind::blend:
+      return "blend";
+    case ControllerKind::fuzzy_pid:
+      return "fuzzy_pid";
+  }
+  return "?";
+}
+
+fuzzy::Fis warped_fis(const ControllerSpec& c) {
+  fuzzy::Fis fis = fuzzy::read_fis_file(c.fis_path);
+  if (c.mf_warp.empty()) return fis;
+  fuzzy::FisSpec spec = fis.spec();
+  for (const auto& [name, p] : c.mf_warp) {
+    auto it = std::find_if(spec.inputs.begin(), spec.inputs.end(),
+                           [&](const fuzzy::Variable& v) { return v.name == name; });
+    if (it == spec.inputs.end())
+      throw fuzzy::FisError(c.fis_path + ": mf_warp: no input variable '" + name + "'");
+    // on the range mapped to [-1, 1]: x -> sign(x) |x|^p, monotone, ends and centre fixed
+    const double mid = 0.5 * (it->min + it->max), half = 0.5 * (it->max - it->min);
+    const double exponent = p;
+    for (auto& term : it->terms)
+      for (double& x : term.params) {
+        const double u = (x - mid) / half;
+        const double w = std::copysign(std::pow(std::fabs(u), exponent), u);
+        x = mid + half * w;
+      }
+  }
+  return fuzzy::Fis(std::move(spec));
 }
 
 std::unique_ptr<control::Controller> make_controller(const ControllerSpec& c) {
@@ -473,8 +568,18 @@ std::unique_ptr<control::Controller> make_controller(const ControllerSpec& c) {
     case ControllerKind::pid:
       return std::make_unique<control::Pid>(c.pid);
     case ControllerKind::fuzzy: {
-      auto engine = std::make_shared<const fuzzy::Engine>(fuzzy::read_fis_file(c.fis_path), c.eval);
+      auto engine = std::make_shared<const fuzzy::Engine>(warped_fis(c), c.eval);
       return std::make_unique<control::Fuzzy>(std::move(engine), c.mapping);
+    }
+    case ControllerKind::blend: {
+      auto engine = std::make_shared<const fuzzy::Engine>(warped_fis(c), c.eval);
+      return std::make_unique<control::Blend>(
+          std::make_unique<control::Fuzzy>(std::move(engine), c.mapping),
+          std::make_unique<control::Pid>(c.pid), c.blend);
+    }
+    case ControllerKind::fuzzy_pid: {
+      auto engine = std::make_shared<const fuzzy::Engine>(fuzzy::read_fis_file(c.fis_path), c.eval);
+      return std::make_unique<control::FuzzyPid>(std::move(engine), c.pid, c.schedule);
     }
   }
   return nullptr;

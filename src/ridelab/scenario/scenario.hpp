@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "ridelab/control/controller.hpp"
+#include "ridelab/control/hybrid.hpp"
 #include "ridelab/fuzzy/engine.hpp"
 #include "ridelab/metrics/ride.hpp"
 #include "ridelab/model/quarter_car.hpp"
@@ -20,15 +21,21 @@ class ScenarioError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-enum class ControllerKind { passive, pid, fuzzy };
+enum class ControllerKind { passive, pid, fuzzy, blend, fuzzy_pid };
+std::string to_string(ControllerKind k);
 
 struct ControllerSpec {
   std::string name;
   ControllerKind kind = ControllerKind::passive;
-  control::PidGains pid;
-  std::string fis_path;  // resolved against the scenario's folder
-  control::FuzzyMapping mapping;
+  control::PidGains pid;          // pid; blend (its PID part); fuzzy_pid (the base gains)
+  std::string fis_path;           // fuzzy, blend, fuzzy_pid; resolved against the scenario's folder
+  control::FuzzyMapping mapping;  // fuzzy, blend
   fuzzy::EvalOptions eval;
+  control::BlendWeights blend;     // blend
+  control::GainSchedule schedule;  // fuzzy_pid
+  /// fuzzy, blend: per input variable, an exponent that moves its terms' breakpoints
+  /// (x -> sign(x) |x|^p on the range scaled to [-1, 1]; order and ends kept). Tuning uses it.
+  std::vector<std::pair<std::string, double>> mf_warp;
 };
 
 struct Scenario {
@@ -65,5 +72,9 @@ Scenario read_scenario(const std::string& path, const std::vector<Override>& ove
 
 /// Builds the controller a spec describes (reads its .fis).
 std::unique_ptr<control::Controller> make_controller(const ControllerSpec& spec);
+
+/// The FIS of a fuzzy or blend spec with its mf_warp applied (throws FisError naming an
+/// unknown variable).
+fuzzy::Fis warped_fis(const ControllerSpec& spec);
 
 }  // namespace ridelab::scenario

@@ -1,0 +1,72 @@
+#include "ridelab/control/hybrid.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace ridelab::control {
+
+void BlendWeights::validate() const {
+  if (!(small >= 0 && small <= 1)) throw std::invalid_argument("weight_small must be in [0, 1]");
+  if (!(large >= 0 && large <= 1)) throw std::invalid_argument("weight_large must be in [0, 1]");
+  if (!(schedule_m > 0) || !std::isfinite(schedule_m))
+    throw std::invalid_argument("schedule_m must be > 0");
+}
+
+Blend::Blend(std::unique_ptr<Fuzzy> fuzzy, std::unique_ptr<Pid> pid, BlendWeights w)
+    : fuzzy_(std::move(fuzzy)), pid_(std::move(pid)), w_(w) {
+  w_.validate();
+}
+
+void Blend::reset() {
+  fuzzy_->reset();
+  pid_->reset();
+}
+
+double Blend::force_N(const Measurement& m, double dt) {
+  const double uf = fuzzy_->force_N(m, dt);
+  const double up = pid_->force_N(m, dt);
+  const double w =
+      w_.small + (w_.large - w_.small) * std::min(std::fabs(m.deflection_m) / w_.schedule_m, 1.0);
+  return w * uf + (1 - w) * up;
+}
+
+void GainSchedule::validate() const {
+  for (double r : {kp_range, ki_range, kd_range})
+    if (!std::isfinite(r) || r < 0)
+      throw std::invalid_argument("kp_range, ki_range and kd_range must be >= 0");
+  if (input_scale.size() != 2 || !std::isfinite(input_scale[0]) || !std::isfinite(input_scale[1]))
+    throw std::invalid_argument("input_scale needs 2 finite values (e, de/dt)");
+}
+
+FuzzyPid::FuzzyPid(std::shared_ptr<const fuzzy::Engine> schedule, PidGains base, GainSchedule s)
+    : engine_(std::move(schedule)), base_(base), s_(std::move(s)), ws_(engine_->make_workspace()) {
+  base_.validate();
+  s_.validate();
+  if (engine_->fis().inputs().size() != 2 || engine_->fis().outputs().size() != 3)
+    throw std::invalid_argument(
+        "a gain-scheduling FIS needs 2 inputs (e, de/dt) and 3 outputs (Kp, Ki, Kd); this one "
+        "has " +
+        std::to_string(engine_->fis().inputs().size()) + " and " +
+        std::to_string(engine_->fis().outputs().size()));
+}
+
+void FuzzyPid::reset() {
+  integral_ = previous_error_ = 0;
+  first_ = true;
+}
+
+double FuzzyPid::force_N(const Measurement& m, double dt) {
+  const double e = -m.deflection_m, de = -m.velocity_m_per_s;
+  in_[0] = s_.input_scale[0] * e;
+  in_[1] = s_.input_scale[1] * de;
+  engine_->evaluate(in_, out_, ws_);
+  const double kp = base_.kp * (1 + s_.kp_range * out_[0]);
+  const double ki = base_.ki * (1 + s_.ki_range * out_[1]);
+  const double kd = base_.kd * (1 + s_.kd_range * out_[2]);
+  if (!first_) integral_ += 0.5 * (e + previous_error_) * dt;
+  previous_error_ = e;
+  first_ = false;
+  return kp * e + ki * integral_ + kd * de;
+}
+
+}  // namespace ridelab::control
