@@ -35,6 +35,8 @@ find_package(CLI11 REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
+find_package(pagmo REQUIRED)
+find_package(Threads REQUIRED)
 
 configure_file(src/ridelab/version.hpp.in ${PROJECT_BINARY_DIR}/generated/ridelab/version.hpp @ONLY)
 
@@ -61,6 +63,8 @@ add_library(ridelab_core
   src/ridelab/sim/simulate.cpp
   src/ridelab/sim/linear_rk4.cpp
   src/ridelab/sweep/sweep.cpp
+  src/ridelab/tune/optimise.cpp
+  src/ridelab/tune/tune.cpp
   src/ridelab/metrics/peaks.cpp
   src/ridelab/metrics/iso2631.cpp
   src/ridelab/metrics/spectrum.cpp
@@ -75,13 +79,15 @@ add_library(ridelab_core
   src/ridelab/report/html.cpp)
 add_library(ridelab::core ALIAS ridelab_core)
 target_link_libraries(ridelab_core PUBLIC ridelab::fuzzy Eigen3::Eigen tomlplusplus::tomlplusplus
-                      nlohmann_json::nlohmann_json PRIVATE ridelab_warnings)
+                      nlohmann_json::nlohmann_json Threads::Threads
+                      PRIVATE Pagmo::pagmo ridelab_warnings)
 
 add_executable(ridelab
   src/ridelab/cli/main.cpp
   src/ridelab/cli/fis_commands.cpp
   src/ridelab/cli/sim_commands.cpp
-  src/ridelab/cli/road_commands.cpp)
+  src/ridelab/cli/road_commands.cpp
+  src/ridelab/cli/tune_commands.cpp)
 target_link_libraries(ridelab PRIVATE ridelab::core CLI11::CLI11 ridelab_warnings)
 target_compile_definitions(ridelab PRIVATE RIDELAB_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 # The executable lands at build/ridelab whatever the generator's layout.

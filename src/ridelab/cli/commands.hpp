@@ -16,5 +16,7 @@ void add_fis_commands(CLI::App& app, std::function<int()>& run);
 void add_sim_commands(CLI::App& app, std::function<int()>& run);
 /// Registers `road iso8608` and `analyze`.
 void add_road_commands(CLI::App& app, std::function<int()>& run);
+/// Registers `tune`.
+void add_tune_commands(CLI::App& app, std::function<int()>& run);
 
 }  // namespace ridelab::cli

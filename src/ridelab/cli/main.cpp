@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   add_fis_commands(app, run);
   add_sim_commands(app, run);
   add_road_commands(app, run);
+  add_tune_commands(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

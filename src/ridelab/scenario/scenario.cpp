@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <functional>
 #include <set>
+#include <sstream>
 
 #include "ridelab/fuzzy/error.hpp"
 #include "ridelab/fuzzy/fis_io.hpp"
@@ -210,6 +211,30 @@ void apply_override(toml::table& root, const Override& o) {
 
 Scenario read_scenario(const std::string& path) {
   return read_scenario(path, {});
+}
+
+std::string scenario_text(const std::string& path, const std::vector<Override>& overrides) {
+  toml::table root;
+  try {
+    root = toml::parse_file(path);
+  } catch (const std::exception& e) {
+    throw ScenarioError(path + ": cannot read the scenario: " + e.what());
+  }
+  for (const Override& o : overrides)
+    apply_override(root, o);
+  const std::filesystem::path base = std::filesystem::absolute(path).parent_path();
+  auto absolute = [&](toml::table* t, const char* key) {
+    if (!t) return;
+    if (auto f = (*t)[key].value<std::string>(); f && std::filesystem::path(*f).is_relative())
+      t->insert_or_assign(key, (base / *f).lexically_normal().string());
+  };
+  absolute(root["road"].as_table(), "file");
+  if (toml::array* arr = root["controllers"].as_array())
+    for (auto& c : *arr)
+      absolute(c.as_table(), "fis");
+  std::ostringstream out;
+  out << root << "\n";
+  return out.str();
 }
 
 Scenario read_scenario(const std::string& path, const std::vector<Override>& overrides) {

@@ -70,6 +70,10 @@ Scenario read_scenario(const std::string& path);
 /// (unknown table, no such controller) is a ScenarioError naming the key.
 Scenario read_scenario(const std::string& path, const std::vector<Override>& overrides);
 
+/// The scenario file as TOML text with `overrides` applied and its relative file paths (.fis,
+/// road CSV) made absolute, so that the text runs from any folder. Comments are not kept.
+std::string scenario_text(const std::string& path, const std::vector<Override>& overrides);
+
 /// Builds the controller a spec describes (reads its .fis).
 std::unique_ptr<control::Controller> make_controller(const ControllerSpec& spec);
 

@@ -1,0 +1,117 @@
+// `ridelab tune`.
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "ridelab/cli/commands.hpp"
+#include "ridelab/tune/tune.hpp"
+
+namespace ridelab::cli {
+namespace {
+
+struct TuneArgs {
+  std::string scenario, controller, algorithm = "pso", out;
+  std::vector<std::string> vars, objectives, constraints;
+  unsigned generations = 20, population = 16, seed = 1;
+  std::size_t threads = 0;
+};
+
+int run_tune(const TuneArgs& a) {
+  tune::TuneSpec spec;
+  try {
+    spec.scenario_path = a.scenario;
+    spec.controller = a.controller;
+    for (const auto& v : a.vars)
+      spec.variables.push_back(tune::parse_variable(v));
+    for (const auto& text : a.objectives) {  // several objectives: ';' between them, or repeat
+      std::size_t b = 0;
+      for (;;) {
+        const std::size_t e = text.find(';', b);
+        spec.objectives.emplace_back(text.substr(b, e == std::string::npos ? e : e - b));
+        if (e == std::string::npos) break;
+        b = e + 1;
+      }
+    }
+    for (const auto& c : a.constraints)
+      spec.constraints.push_back(tune::parse_constraint(c));
+    spec.options.algorithm = tune::algorithm_from_string(a.algorithm);
+    spec.options.generations = a.generations;
+    spec.options.population = a.population;
+    spec.options.seed = a.seed;
+    spec.options.threads = a.threads;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "ridelab: error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  const std::string out = a.out.empty() ? "out/tune-" + a.controller : a.out;
+  const bool tty = isatty(fileno(stderr));
+  auto last = std::chrono::steady_clock::now() - std::chrono::hours(1);
+  auto progress = [&](const tune::Progress& p) {
+    const auto now = std::chrono::steady_clock::now();
+    if (p.generation < p.generations && now - last < std::chrono::milliseconds(tty ? 200 : 2000))
+      return;
+    last = now;
+    const double left =
+        p.elapsed_s * (p.generations - p.generation) / std::max(1u, p.generation);
+    std::fprintf(stderr, "%stune: generation %u/%u, best %.6g, %.1f s elapsed, ~%.1f s left%s",
+                 tty ? "\r" : "", p.generation, p.generations, p.best, p.elapsed_s, left,
+                 tty ? "    " : "\n");
+    if (tty && p.generation == p.generations) std::fputc('\n', stderr);
+  };
+  tune::TuneResult r;
+  try {
+    r = tune::run_tune(spec, progress);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "ridelab: error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  tune::write_tune_results(spec, r, out);
+  std::printf("ridelab: tuned %s in %s (%s, %u generations x %u x %zu islands, seed %u, %zu runs)\n",
+              a.controller.c_str(), a.scenario.c_str(), a.algorithm.c_str(), a.generations,
+              a.population, r.optimum.islands, a.seed, r.optimum.evaluations);
+  for (const auto& o : r.best)
+    std::printf("  %s = %s\n", o.key.c_str(), o.value.c_str());
+  std::printf("objective:");
+  for (double f : r.optimum.f)
+    std::printf(" %.6g", f);
+  std::printf("\n\n  %-26s %14s %14s\n", "metric", "as given", "tuned");
+  for (const char* m : {"iso2631_aw_m_s2", "vdv_m_s1_75", "body_accel_rms_m_s2",
+                        "body_accel_peak_m_s2", "travel_peak_m", "travel_margin_m",
+                        "tyre_load_rms_fraction", "force_peak_N", "force_rms_N"})
+    std::printf("  %-26s %14.5g %14.5g\n", m, r.start_metrics.at(m), r.best_metrics.at(m));
+  std::printf("\nwrote %s/ (best.toml, history.csv, comparison.csv%s)\n", out.c_str(),
+              r.optimum.pareto.empty() ? "" : ", pareto.csv");
+  return kExitOk;
+}
+
+}  // namespace
+
+void add_tune_commands(CLI::App& app, std::function<int()>& run) {
+  auto a = std::make_shared<TuneArgs>();
+  CLI::App* t = app.add_subcommand(
+      "tune", "Tune a controller of a scenario by optimisation (pagmo2) against an objective "
+              "over the run's metrics");
+  t->add_option("scenario", a->scenario, "Scenario file (.toml)")->required();
+  t->add_option("--controller", a->controller, "The [[controllers]] name to tune")->required();
+  t->add_option("--var", a->vars,
+                "KEY=LO:HI: a key of that controller (kp, ki, kd, weight_small, output_scale, "
+                "input_scale.0, mf_warp.deflection, ...) and its bounds; repeat")
+      ->required();
+  t->add_option("--objective", a->objectives,
+                "An expression over metrics to minimise (e.g. \"aw + 0.5*travel_rms\"); nsga2: "
+                "several, separated by ';' or repeated")
+      ->required();
+  t->add_option("--constraint", a->constraints, "NAME>=VALUE or NAME<=VALUE; repeat");
+  t->add_option("--algorithm", a->algorithm, "ga, pso, cmaes, de or nsga2")->capture_default_str();
+  t->add_option("--generations", a->generations, "Generations")->capture_default_str();
+  t->add_option("--population", a->population, "Individuals per island")->capture_default_str();
+  t->add_option("--seed", a->seed, "Seed")->capture_default_str();
+  t->add_option("--threads", a->threads, "Islands, one per thread (default: all cores)");
+  t->add_option("--out", a->out, "Output folder (default: out/tune-<controller>)");
+  t->callback([&run, a] { run = [a] { return run_tune(*a); }; });
+}
+
+}  // namespace ridelab::cli
