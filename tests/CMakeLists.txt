@@ -14,6 +14,7 @@ add_executable(ridelab_tests
   sim/scenario_test.cpp
   sim/sweep_test.cpp
   metrics/metrics_test.cpp
+  tune/tune_test.cpp
   cli/reproduce_test.cpp
   cli/road_cli_test.cpp)
 target_link_libraries(ridelab_tests PRIVATE ridelab::core GTest::gtest GTest::gtest_main

@@ -54,8 +54,7 @@ int run_tune(const TuneArgs& a) {
     if (p.generation < p.generations && now - last < std::chrono::milliseconds(tty ? 200 : 2000))
       return;
     last = now;
-    const double left =
-        p.elapsed_s * (p.generations - p.generation) / std::max(1u, p.generation);
+    const double left = p.elapsed_s * (p.generations - p.generation) / std::max(1u, p.generation);
     std::fprintf(stderr, "%stune: generation %u/%u, best %.6g, %.1f s elapsed, ~%.1f s left%s",
                  tty ? "\r" : "", p.generation, p.generations, p.best, p.elapsed_s, left,
                  tty ? "    " : "\n");
@@ -69,9 +68,10 @@ int run_tune(const TuneArgs& a) {
     return kExitBadInput;
   }
   tune::write_tune_results(spec, r, out);
-  std::printf("ridelab: tuned %s in %s (%s, %u generations x %u x %zu islands, seed %u, %zu runs)\n",
-              a.controller.c_str(), a.scenario.c_str(), a.algorithm.c_str(), a.generations,
-              a.population, r.optimum.islands, a.seed, r.optimum.evaluations);
+  std::printf(
+      "ridelab: tuned %s in %s (%s, %u generations x %u x %zu islands, seed %u, %zu runs)\n",
+      a.controller.c_str(), a.scenario.c_str(), a.algorithm.c_str(), a.generations, a.population,
+      r.optimum.islands, a.seed, r.optimum.evaluations);
   for (const auto& o : r.best)
     std::printf("  %s = %s\n", o.key.c_str(), o.value.c_str());
   std::printf("objective:");
@@ -92,8 +92,9 @@ int run_tune(const TuneArgs& a) {
 void add_tune_commands(CLI::App& app, std::function<int()>& run) {
   auto a = std::make_shared<TuneArgs>();
   CLI::App* t = app.add_subcommand(
-      "tune", "Tune a controller of a scenario by optimisation (pagmo2) against an objective "
-              "over the run's metrics");
+      "tune",
+      "Tune a controller of a scenario by optimisation (pagmo2) against an objective "
+      "over the run's metrics");
   t->add_option("scenario", a->scenario, "Scenario file (.toml)")->required();
   t->add_option("--controller", a->controller, "The [[controllers]] name to tune")->required();
   t->add_option("--var", a->vars,

@@ -31,7 +31,9 @@ struct Udp {
     count->fetch_add(1, std::memory_order_relaxed);
     return p->fitness(x);
   }
-  std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const { return {p->lo, p->hi}; }
+  std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const {
+    return {p->lo, p->hi};
+  }
   pagmo::vector_double::size_type get_nobj() const { return p->objectives; }
   std::string get_name() const { return "ridelab"; }
 };
@@ -39,13 +41,12 @@ struct Udp {
 pagmo::algorithm make_algorithm(Algorithm a, unsigned seed) {
   switch (a) {
     case Algorithm::ga:
-      return pagmo::algorithm(pagmo::sga(1u, 0.9, 1.0, 0.02, 1.0, 2u, "exponential", "polynomial",
-                                         "tournament", seed));
+      return pagmo::algorithm(
+          pagmo::sga(1u, 0.9, 1.0, 0.02, 1.0, 2u, "exponential", "polynomial", "tournament", seed));
     case Algorithm::pso:  // memory: velocities survive from one generation to the next
       return pagmo::algorithm(pagmo::pso(1u, 0.7298, 2.05, 2.05, 0.5, 5u, 2u, 4u, true, seed));
     case Algorithm::cmaes:
-      return pagmo::algorithm(
-          pagmo::cmaes(1u, -1, -1, -1, -1, 0.5, 1e-9, 1e-9, true, true, seed));
+      return pagmo::algorithm(pagmo::cmaes(1u, -1, -1, -1, -1, 0.5, 1e-9, 1e-9, true, true, seed));
     case Algorithm::de:
       return pagmo::algorithm(pagmo::de(1u, 0.8, 0.9, 2u, 1e-9, 1e-9, seed));
     case Algorithm::nsga2:
@@ -73,10 +74,11 @@ std::string to_string(Algorithm a) {
 }
 
 Algorithm algorithm_from_string(const std::string& s) {
-  for (Algorithm a : {Algorithm::ga, Algorithm::pso, Algorithm::cmaes, Algorithm::de,
-                      Algorithm::nsga2})
+  for (Algorithm a :
+       {Algorithm::ga, Algorithm::pso, Algorithm::cmaes, Algorithm::de, Algorithm::nsga2})
     if (to_string(a) == s) return a;
-  throw std::invalid_argument("'" + s + "' is not an algorithm; expected ga, pso, cmaes, de or nsga2");
+  throw std::invalid_argument("'" + s +
+                              "' is not an algorithm; expected ga, pso, cmaes, de or nsga2");
 }
 
 void Options::validate() const {

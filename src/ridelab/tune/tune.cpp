@@ -18,12 +18,15 @@ namespace ridelab::tune {
 namespace {
 
 const std::map<std::string, std::string>& aliases() {
-  static const std::map<std::string, std::string> a = {
-      {"aw", "iso2631_aw_m_s2"},           {"vdv", "vdv_m_s1_75"},
-      {"rms_accel", "body_accel_rms_m_s2"}, {"peak_accel", "body_accel_peak_m_s2"},
-      {"travel_peak", "travel_peak_m"},     {"travel_rms", "travel_rms_m"},
-      {"tyre_rms", "tyre_load_rms_fraction"}, {"force_peak", "force_peak_N"},
-      {"force_rms", "force_rms_N"}};
+  static const std::map<std::string, std::string> a = {{"aw", "iso2631_aw_m_s2"},
+                                                       {"vdv", "vdv_m_s1_75"},
+                                                       {"rms_accel", "body_accel_rms_m_s2"},
+                                                       {"peak_accel", "body_accel_peak_m_s2"},
+                                                       {"travel_peak", "travel_peak_m"},
+                                                       {"travel_rms", "travel_rms_m"},
+                                                       {"tyre_rms", "tyre_load_rms_fraction"},
+                                                       {"force_peak", "force_peak_N"},
+                                                       {"force_rms", "force_rms_N"}};
   return a;
 }
 
@@ -268,8 +271,8 @@ std::map<std::string, double> run_metrics(const scenario::Scenario& s,
   m["deflection_width_m"] = metrics::peaks(trace.deflection_m).width;
   m["velocity_width_m_s"] = metrics::peaks(trace.velocity_m_per_s).width;
   m["acceleration_width_m_s2"] = metrics::peaks(trace.acceleration_m_per_s2).width;
-  for (const auto& [name, v] : metrics::named_values(metrics::ride_metrics(trace, s.vehicle,
-                                                                           s.metrics)))
+  for (const auto& [name, v] :
+       metrics::named_values(metrics::ride_metrics(trace, s.vehicle, s.metrics)))
     m[name] = v;
   return m;
 }
@@ -302,8 +305,8 @@ TuneResult run_tune(const TuneSpec& t, const std::function<void(const Progress&)
     try {
       (void)scenario::read_scenario(t.scenario_path, overrides_for(t, base, x));
     } catch (const scenario::ScenarioError& e) {
-      throw std::invalid_argument(std::string("--var bounds: at the ") +
-                                  (high ? "high" : "low") + " bounds: " + e.what());
+      throw std::invalid_argument(std::string("--var bounds: at the ") + (high ? "high" : "low") +
+                                  " bounds: " + e.what());
     }
   }
   Problem p;
