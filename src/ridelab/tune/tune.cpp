@@ -406,7 +406,7 @@ void write_tune_results(const TuneSpec& t, const TuneResult& r, const std::strin
     };
     road::Iso8608Spec iso;
     iso.road_class = 'C';
-    iso.seed = 8608;
+    iso.seed = 20261213;  // not the tuning road of data/tune.toml (seed 8608): out of sample
     iso.length_m = 20.0 * 20 + 10;
     const std::vector<RoadCase> roads = {
         {"paper_step", road::Step{-0.1, 0}, 5.0},
