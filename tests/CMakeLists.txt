@@ -13,6 +13,7 @@ add_executable(ridelab_tests
   sim/sim_test.cpp
   sim/scenario_test.cpp
   sim/sweep_test.cpp
+  sim/hybrid_test.cpp
   metrics/metrics_test.cpp
   tune/tune_test.cpp
   cli/reproduce_test.cpp

@@ -170,6 +170,16 @@ TEST(Scenario, BadInputNamesFileLineAndKey) {
        ":19: metrics.grms_band_hz: expected [low, high]"},
       {kBase + "[metrics]\ngrms_band_hz = [50, 5]\n", ":19: metrics.grms_band_hz: must be"},
       {kBase + "[metrics]\nfragile = 1\n", ":19: metrics.fragile: unknown key"},
+      {replace(kBase, "kind = \"fuzzy\"", "kind = \"blend\"\nweight = 0.5\nweight_small = 0.2"),
+       "controllers[1].weight: give weight, or weight_small and weight_large"},
+      {replace(kBase, "kind = \"fuzzy\"", "kind = \"blend\"\nweight_large = 1.5"),
+       "controllers[1].weight_small: weight_large must be in [0, 1]"},
+      {replace(kBase, "kind = \"fuzzy\"", "kind = \"fuzzy_pid\""),
+       "controllers[1].fis: a gain-scheduling FIS needs 2 inputs (e, de/dt) and 3 outputs"},
+      {replace(kBase, "kind = \"fuzzy\"", "kind = \"fuzzy\"\nmf_warp = {deflection = -1}"),
+       "controllers[1].mf_warp: the exponent of 'deflection' must be a positive number"},
+      {replace(kBase, "kind = \"fuzzy\"", "kind = \"fuzzy\"\nmf_warp = {height = 2}"),
+       "mf_warp: no input variable 'height'"},
   };
   for (const Case& c : cases) {
     try {
