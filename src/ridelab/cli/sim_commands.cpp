@@ -1,6 +1,4 @@
 // `ridelab reproduce` and `ridelab simulate`.
-#include <unistd.h>
-
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -8,6 +6,7 @@
 #include <memory>
 
 #include "ridelab/cli/commands.hpp"
+#include "ridelab/cli/progress.hpp"
 #include "ridelab/report/files.hpp"
 #include "ridelab/report/paper.hpp"
 #include "ridelab/report/study.hpp"
@@ -51,21 +50,18 @@ int run_sweep(const Args& a) {
     return kExitBadInput;
   }
   const std::string out = a.out.empty() ? "out/" + cases.front().scenario.name + "-sweep" : a.out;
-  const bool tty = isatty(fileno(stderr));
-  auto last = std::chrono::steady_clock::now() - std::chrono::hours(1);
-  const auto start = std::chrono::steady_clock::now();
+  ProgressLine line;
   auto progress = [&](std::size_t done, std::size_t total) {
-    const auto now = std::chrono::steady_clock::now();
-    if (done < total && now - last < std::chrono::milliseconds(tty ? 200 : 2000)) return;
-    last = now;
-    const double el = std::chrono::duration<double>(now - start).count();
-    const double left =
-        done ? el * static_cast<double>(total - done) / static_cast<double>(done) : 0;
-    char eta[48] = "";
-    if (done > 0 && done < total) std::snprintf(eta, sizeof eta, ", ~%.1f s left", left);
-    std::fprintf(stderr, "%ssweep: %zu/%zu cases, %.1f s elapsed%s%s", tty ? "\r" : "", done, total,
-                 el, eta, tty ? "      " : "\n");
-    if (tty && done == total) std::fputc('\n', stderr);
+    const double el = line.elapsed_s();
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "sweep: %zu/%zu cases, %.1f s elapsed", done, total, el);
+    std::string text = buf;
+    if (done > 0 && done < total) {
+      std::snprintf(buf, sizeof buf, ", ~%.1f s left",
+                    el * static_cast<double>(total - done) / static_cast<double>(done));
+      text += buf;
+    }
+    line.show(text, done == total);
   };
   const sweep::Result r = sweep::run(std::move(cases), axes, a.threads, progress);
   const std::string csv = (std::filesystem::path(out) / "sweep.csv").string();

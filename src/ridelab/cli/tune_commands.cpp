@@ -1,12 +1,10 @@
 // `ridelab tune`.
-#include <unistd.h>
-
-#include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <memory>
 
 #include "ridelab/cli/commands.hpp"
+#include "ridelab/cli/progress.hpp"
 #include "ridelab/tune/tune.hpp"
 
 namespace ridelab::cli {
@@ -47,18 +45,14 @@ int run_tune(const TuneArgs& a) {
     return kExitBadInput;
   }
   const std::string out = a.out.empty() ? "out/tune-" + a.controller : a.out;
-  const bool tty = isatty(fileno(stderr));
-  auto last = std::chrono::steady_clock::now() - std::chrono::hours(1);
+  ProgressLine line;
   auto progress = [&](const tune::Progress& p) {
-    const auto now = std::chrono::steady_clock::now();
-    if (p.generation < p.generations && now - last < std::chrono::milliseconds(tty ? 200 : 2000))
-      return;
-    last = now;
     const double left = p.elapsed_s * (p.generations - p.generation) / std::max(1u, p.generation);
-    std::fprintf(stderr, "%stune: generation %u/%u, best %.6g, %.1f s elapsed, ~%.1f s left%s",
-                 tty ? "\r" : "", p.generation, p.generations, p.best, p.elapsed_s, left,
-                 tty ? "    " : "\n");
-    if (tty && p.generation == p.generations) std::fputc('\n', stderr);
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "tune: generation %u/%u, best %.6g, %.1f s elapsed, ~%.1f s left", p.generation,
+                  p.generations, p.best, p.elapsed_s, left);
+    line.show(buf, p.generation == p.generations);
   };
   tune::TuneResult r;
   try {
