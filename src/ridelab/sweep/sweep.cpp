@@ -134,6 +134,7 @@ Result run(std::vector<Case> cases, std::vector<Axis> axes, std::size_t threads,
   r.threads = threads;
   std::vector<std::vector<Row>> per_case(r.cases.size());
   std::atomic<std::size_t> next{0}, done{0};
+  std::atomic<bool> failed{false};
   std::mutex error_mutex;
   std::exception_ptr internal;
   auto worker = [&] {
@@ -159,7 +160,8 @@ Result run(std::vector<Case> cases, std::vector<Axis> axes, std::size_t threads,
         } catch (...) {
           std::lock_guard<std::mutex> lock(error_mutex);
           if (!internal) internal = std::current_exception();
-          next = r.cases.size();
+          failed = true;
+          next = r.cases.size();  // the other workers stop after their current case
         }
         per_case[c].push_back(std::move(row));
       }
@@ -171,11 +173,10 @@ Result run(std::vector<Case> cases, std::vector<Axis> axes, std::size_t threads,
   for (std::size_t i = 0; i < threads; ++i)
     pool.emplace_back(worker);
   if (progress) {
-    while (done.load() < r.cases.size() && next.load() <= r.cases.size() + threads) {
+    while (done.load() < r.cases.size() && !failed.load()) {
       progress(done.load(), r.cases.size());
-      for (int i = 0; i < 20 && done.load() < r.cases.size(); ++i)
+      for (int i = 0; i < 20 && done.load() < r.cases.size() && !failed.load(); ++i)
         std::this_thread::sleep_for(std::chrono::milliseconds(10));
-      if (internal) break;
     }
   }
   for (auto& t : pool)
