@@ -148,6 +148,11 @@ class Engine {
     // output range: segments[segment_begin[s], segment_begin[s+1])
     std::vector<Piece> segments;
     std::vector<std::uint32_t> segment_begin;
+    // exact centroid when no point lies in more than two slots' supports (min implication, max
+    // aggregation): int max = sum of int f_s - sum over overlapping pairs of int min(f_s, f_t),
+    // in closed form, without building the envelope
+    bool pairwise = false;
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;  // slots whose supports overlap
   };
 
   double slot_membership(const OutputPlan& plan, int slot, std::size_t output,
@@ -159,6 +164,8 @@ class Engine {
   /// Max aggregation: the upper envelope of the implied sets by one sweep over their segments;
   /// fills Workspace::pieces_ and returns false when no set is active.
   bool max_envelope(std::size_t j, Workspace& ws, double& area, double& moment) const;
+  /// The pairwise closed form (OutputPlan::pairwise); false when no set is active.
+  bool pairwise_centroid(std::size_t j, Workspace& ws, double& area, double& moment) const;
   void plan_segments(std::size_t j);
   /// Sum and bounded-sum aggregation: the pieces of the aggregated set; ws.sets_ empty when
   /// no set is active.

@@ -80,6 +80,121 @@ void Engine::plan_segments(std::size_t j) {
       plan.segments.pop_back();
     plan.segment_begin.push_back(static_cast<std::uint32_t>(plan.segments.size()));
   }
+  // pairwise: every elementary interval between segment ends lies in at most two supports
+  plan.pairwise = false;
+  plan.pairs.clear();
+  if (fis_.implication() != Op::min || fis_.aggregation() != Op::max ||
+      fis_.defuzz() != Defuzz::centroid)
+    return;
+  const std::size_t n = plan.slots.size();
+  std::vector<double> ends, sa(n), sb(n);
+  for (std::size_t s = 0; s < n; ++s) {
+    const auto b = plan.segment_begin[s], e = plan.segment_begin[s + 1];
+    if (b == e) {
+      sa[s] = sb[s] = lo;  // empty support
+      continue;
+    }
+    sa[s] = plan.segments[b].a;
+    sb[s] = plan.segments[e - 1].b;
+    ends.push_back(sa[s]);
+    ends.push_back(sb[s]);
+  }
+  std::sort(ends.begin(), ends.end());
+  for (std::size_t i = 0; i + 1 < ends.size(); ++i) {
+    const double m = 0.5 * (ends[i] + ends[i + 1]);
+    if (!(ends[i + 1] > ends[i])) continue;
+    int covering = 0;
+    for (std::size_t s = 0; s < n; ++s)
+      covering += sa[s] < m && m < sb[s];
+    if (covering > 2) return;
+  }
+  for (std::size_t s = 0; s < n; ++s)
+    for (std::size_t t = s + 1; t < n; ++t)
+      if (sa[s] < sb[t] && sa[t] < sb[s])
+        plan.pairs.emplace_back(static_cast<std::uint32_t>(s), static_cast<std::uint32_t>(t));
+  plan.pairwise = true;
+}
+
+namespace {
+
+// int over [a, b] of min(w, the line from ya to yb), and its moment, added to area and moment.
+inline void add_clipped(double a, double b, double ya, double yb, double w, double& area,
+                        double& moment) noexcept {
+  if (!(b > a)) return;
+  if (ya <= w && yb <= w) {
+    add_piece(Piece{a, b, ya, yb}, area, moment);
+  } else if (ya >= w && yb >= w) {
+    add_piece(Piece{a, b, w, w}, area, moment);
+  } else {
+    const double c = a + (b - a) * (w - ya) / (yb - ya);
+    add_piece(Piece{a, c, std::min(ya, w), w}, area, moment);
+    add_piece(Piece{c, b, w, std::min(yb, w)}, area, moment);
+  }
+}
+
+inline double line_at(const Piece& g, double y) noexcept {
+  if (y == g.a || g.b == g.a) return g.ya;
+  if (y == g.b) return g.yb;
+  return g.ya + (g.yb - g.ya) * (y - g.a) / (g.b - g.a);
+}
+
+}  // namespace
+
+bool Engine::pairwise_centroid(std::size_t j, Workspace& ws, double& area,
+                               double& moment) const {
+  const auto& plan = outputs_[j];
+  fold_onto_slots(plan, ws);
+  double ar = 0, mo = 0;
+  bool any = false;
+  for (std::size_t s = 0; s < plan.slots.size(); ++s) {
+    const double w = ws.slot_w_[s];
+    if (!(w > 0)) continue;
+    any = true;
+    for (std::uint32_t g = plan.segment_begin[s]; g < plan.segment_begin[s + 1]; ++g) {
+      const Piece& sg = plan.segments[g];
+      add_clipped(sg.a, sg.b, sg.ya, sg.yb, w, ar, mo);
+    }
+  }
+  if (!any) return false;
+  // minus the overlaps: int min(w_s, f_s, w_t, f_t) over the common support
+  double oa = 0, om = 0;
+  for (const auto& [s, t] : plan.pairs) {
+    const double ws_ = ws.slot_w_[s], wt = ws.slot_w_[t];
+    if (!(ws_ > 0) || !(wt > 0)) continue;
+    const double m = std::min(ws_, wt);
+    std::uint32_t i = plan.segment_begin[s], k = plan.segment_begin[t];
+    const std::uint32_t ie = plan.segment_begin[s + 1], ke = plan.segment_begin[t + 1];
+    double p = std::max(plan.segments[i].a, plan.segments[k].a);
+    const double end = std::min(plan.segments[ie - 1].b, plan.segments[ke - 1].b);
+    while (i < ie && plan.segments[i].b <= p)
+      ++i;
+    while (k < ke && plan.segments[k].b <= p)
+      ++k;
+    while (p < end && i < ie && k < ke) {
+      const Piece& gs = plan.segments[i];
+      const Piece& gt = plan.segments[k];
+      const double q = std::min({gs.b, gt.b, end});
+      if (q > p) {
+        const double s0 = line_at(gs, p), s1 = line_at(gs, q);
+        const double t0 = line_at(gt, p), t1 = line_at(gt, q);
+        const double d0 = s0 - t0, d1 = s1 - t1;
+        if ((d0 < 0 && d1 > 0) || (d0 > 0 && d1 < 0)) {  // the lines cross inside
+          const double c = p + (q - p) * d0 / (d0 - d1);
+          const double vc = s0 + (s1 - s0) * (c - p) / (q - p);
+          add_clipped(p, c, std::min(s0, t0), vc, m, oa, om);
+          add_clipped(c, q, vc, std::min(s1, t1), m, oa, om);
+        } else {
+          add_clipped(p, q, std::min(s0, t0), std::min(s1, t1), m, oa, om);
+        }
+      }
+      p = q;
+      if (gs.b <= p) ++i;
+      if (gt.b <= p) ++k;
+    }
+  }
+  area = ar - oa;
+  moment = mo - om;
+  return true;
 }
 
 bool Engine::max_envelope(std::size_t j, Workspace& ws, double& area, double& moment) const {
@@ -232,6 +347,14 @@ double Engine::exact_analytic(std::size_t j, Workspace& ws, Status& st) const {
   const Op agg = fis_.aggregation();
 
   Integrals tot;
+  if (outputs_[j].pairwise) {  // centroid, min, max: the closed form, no pieces
+    ws.pieces_.clear();
+    if (!pairwise_centroid(j, ws, tot.area, tot.moment) || !(tot.area > 0)) {
+      st = Status::no_rule_fired;
+      return (lo + hi) / 2;
+    }
+    return tot.moment / tot.area;
+  }
   if (agg == Op::max) {
     if (!max_envelope(j, ws, tot.area, tot.moment)) {
       st = Status::no_rule_fired;
