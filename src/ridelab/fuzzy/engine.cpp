@@ -305,6 +305,32 @@ void Engine::firing_strengths(std::span<const double> x, Workspace& ws) const no
     return;
   }
   std::fill(ws.strengths_.begin(), ws.strengths_.end(), 0.0);
+  if (!rest_begin_.empty()) {  // AND = min: share the guards' min
+    for (const Guard& g1 : level1_) {
+      const double l1 = g1.literal == kAlways ? 1.0 : lit[g1.literal];
+      if (l1 == 0) continue;
+      for (std::uint32_t h = g1.begin; h < g1.end; ++h) {
+        const Guard& g2 = level2_[h];
+        const double l2 = g2.literal == kAlways ? 1.0 : lit[g2.literal];
+        if (l2 == 0) continue;
+        const double base = std::min(l1, l2);
+        for (std::uint32_t k = g2.begin; k < g2.end; ++k) {
+          if (!rule_code_[guarded_rule_[k]].and_) {  // OR rules sit in the unguarded group
+            rule_strength(guarded_rule_[k], lit, ws);
+            continue;
+          }
+          double v = base;
+          for (std::uint32_t q = rest_begin_[k]; q < rest_begin_[k + 1]; ++q)
+            v = std::min(v, lit[rest_literal_[q]]);
+          const std::uint32_t r = guarded_rule_[k];
+          const double w = rule_code_[r].weight * v;
+          ws.strengths_[r] = w;
+          if (w != 0) ws.fired_.push_back(r);
+        }
+      }
+    }
+    return;
+  }
   for (const Guard& g1 : level1_) {
     if (g1.literal != kAlways && lit[g1.literal] == 0) continue;
     for (std::uint32_t h = g1.begin; h < g1.end; ++h) {
@@ -375,6 +401,29 @@ void Engine::plan_rule_guards() {
     g1.end = static_cast<std::uint32_t>(level2_.size());
     if (g1.end > g1.begin) level1_.push_back(g1);
   }
+  if (!min_max_) return;  // guarded rules are AND rules; with min their guards can be shared
+  rest_begin_.push_back(0);
+  for (const Guard& g1 : level1_)
+    for (std::uint32_t h = g1.begin; h < g1.end; ++h) {
+      const Guard& g2 = level2_[h];
+      for (std::uint32_t k = g2.begin; k < g2.end; ++k) {
+        const RuleCode& rc = rule_code_[guarded_rule_[k]];
+        bool skip1 = g1.literal != kAlways, skip2 = g2.literal != kAlways;
+        for (std::uint32_t q = rc.begin; q < rc.end; ++q) {
+          const std::uint32_t l = rule_literal_[q];
+          if (skip1 && l == g1.literal) {
+            skip1 = false;
+            continue;
+          }
+          if (skip2 && l == g2.literal) {
+            skip2 = false;
+            continue;
+          }
+          rest_literal_.push_back(l);
+        }
+        rest_begin_.push_back(static_cast<std::uint32_t>(rest_literal_.size()));
+      }
+    }
 }
 
 Status Engine::evaluate(std::span<const double> inputs, std::span<double> outputs,

@@ -215,6 +215,10 @@ class Engine {
   };
   std::vector<Guard> level1_, level2_;
   std::vector<std::uint32_t> guarded_rule_;
+  // with AND = min: the min of a group's two guard literals is shared by its rules, each then
+  // taking the min with the rest of its literals, rest_literal_[rest_begin_[k], rest_begin_[k+1])
+  // for guarded_rule_[k] (min is exact: the same bits as the full fold)
+  std::vector<std::uint32_t> rest_begin_, rest_literal_;
   bool guarded_ = false;
   inline void rule_strength(std::uint32_t r, const double* lit, Workspace& ws) const noexcept;
   void plan_rule_guards();

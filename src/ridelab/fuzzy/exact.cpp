@@ -140,8 +140,7 @@ inline double line_at(const Piece& g, double y) noexcept {
 
 }  // namespace
 
-bool Engine::pairwise_centroid(std::size_t j, Workspace& ws, double& area,
-                               double& moment) const {
+bool Engine::pairwise_centroid(std::size_t j, Workspace& ws, double& area, double& moment) const {
   const auto& plan = outputs_[j];
   fold_onto_slots(plan, ws);
   double ar = 0, mo = 0;
