@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <tuple>
 
 #include "ridelab/fuzzy/error.hpp"
 
@@ -118,13 +119,17 @@ Engine::Engine(Fis fis, EvalOptions options) : fis_(std::move(fis)), options_(op
       const auto flat =
           static_cast<std::uint32_t>(term_offset_[i] + static_cast<std::size_t>(c.term));
       term_used[flat] = true;
+      if (!c.negated && c.hedge_code == 0) {  // a plain clause is its term's membership
+        rule_literal_.push_back(flat);
+        continue;
+      }
       std::size_t l = 0;
       while (l < literals_.size() &&
              !(literals_[l].term == flat && literals_[l].negated == c.negated &&
                literals_[l].hedge_code == c.hedge_code))
         ++l;
       if (l == literals_.size()) literals_.push_back(Literal{flat, c.negated, c.hedge_code});
-      rule_literal_.push_back(static_cast<std::uint32_t>(l));
+      rule_literal_.push_back(static_cast<std::uint32_t>(total_terms_ + l));
     }
     rule_begin_.push_back(static_cast<std::uint32_t>(rule_literal_.size()));
     rule_code_.push_back(RuleCode{rule_begin_[rule_begin_.size() - 2], rule_begin_.back(),
@@ -219,8 +224,7 @@ Workspace Engine::make_workspace() const {
   ws.inputs_.resize(fis_.inputs().size());
   ws.strengths_.resize(fis_.rules().size());
   ws.status_.resize(fis_.outputs().size());
-  ws.input_mu_.resize(total_terms_);
-  ws.literal_.resize(literals_.size());
+  ws.literal_.resize(total_terms_ + literals_.size());
   ws.fired_.reserve(fis_.rules().size());
   std::size_t slots = 0;
   for (const auto& p : outputs_)
@@ -283,7 +287,8 @@ inline void Engine::rule_strength(std::uint32_t r, const double* lit,
 
 void Engine::firing_strengths(std::span<const double> x, Workspace& ws) const noexcept {
   const auto& in = fis_.inputs();
-  double* mu = ws.input_mu_.data();
+  // literal_ holds every term's membership, then the negated or hedged clauses
+  double* mu = ws.literal_.data();
   for (const TermRef& t : used_terms_) {
     const double v = x[t.input];
     if (t.shape == Shape::trimf)
@@ -296,7 +301,7 @@ void Engine::firing_strengths(std::span<const double> x, Workspace& ws) const no
   double* lit = ws.literal_.data();
   for (std::size_t l = 0; l < literals_.size(); ++l) {
     const Literal& c = literals_[l];
-    lit[l] = apply_clause(mu[c.term], c.negated, c.hedge_code);
+    lit[total_terms_ + l] = apply_clause(mu[c.term], c.negated, c.hedge_code);
   }
   ws.fired_.clear();
   if (!guarded_) {
@@ -384,22 +389,24 @@ void Engine::plan_rule_guards() {
     const int g = pivot < n_in ? guard(r, pivot) : -1;
     return g < 0 ? kAlways : static_cast<std::uint32_t>(g);
   };
-  std::vector<std::uint32_t> keys1;  // the literals of the first pivot, in order, then kAlways
-  for (std::uint32_t l = 0; l < literals_.size(); ++l)
-    keys1.push_back(l);
-  keys1.push_back(kAlways);
-  for (const std::uint32_t k1 : keys1) {
+  // groups by (clause on the first pivot, clause on the second), kAlways last; rules in order
+  std::vector<std::tuple<std::uint32_t, std::uint32_t, std::uint32_t>> order;
+  for (std::size_t r = 0; r < rules.size(); ++r)
+    order.emplace_back(key(r, p1), key(r, p2), static_cast<std::uint32_t>(r));
+  std::sort(order.begin(), order.end());
+  for (std::size_t i = 0; i < order.size();) {
+    const std::uint32_t k1 = std::get<0>(order[i]);
     Guard g1{k1, static_cast<std::uint32_t>(level2_.size()), 0};
-    for (const std::uint32_t k2 : keys1) {
+    while (i < order.size() && std::get<0>(order[i]) == k1) {
+      const std::uint32_t k2 = std::get<1>(order[i]);
       Guard g2{k2, static_cast<std::uint32_t>(guarded_rule_.size()), 0};
-      for (std::size_t r = 0; r < rules.size(); ++r)
-        if (key(r, p1) == k1 && key(r, p2) == k2)
-          guarded_rule_.push_back(static_cast<std::uint32_t>(r));
+      while (i < order.size() && std::get<0>(order[i]) == k1 && std::get<1>(order[i]) == k2)
+        guarded_rule_.push_back(std::get<2>(order[i++]));
       g2.end = static_cast<std::uint32_t>(guarded_rule_.size());
-      if (g2.end > g2.begin) level2_.push_back(g2);
+      level2_.push_back(g2);
     }
     g1.end = static_cast<std::uint32_t>(level2_.size());
-    if (g1.end > g1.begin) level1_.push_back(g1);
+    level1_.push_back(g1);
   }
   if (!min_max_) return;  // guarded rules are AND rules; with min their guards can be shared
   rest_begin_.push_back(0);

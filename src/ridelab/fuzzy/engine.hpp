@@ -82,8 +82,8 @@ class Workspace {
   std::vector<double> inputs_;
   std::vector<double> strengths_;
   std::vector<Status> status_;
-  std::vector<double> input_mu_;      // membership of every input term, flattened
-  std::vector<double> literal_;       // value of each distinct antecedent clause
+  std::vector<double> literal_;       // every input term's membership, then each distinct
+                                      // negated or hedged antecedent clause
   std::vector<std::uint32_t> fired_;  // the rules with a nonzero strength, in no set order
   std::vector<double> slot_w_;        // folded strength per consequent slot (max aggregation)
   std::vector<double> samples_;       // sampled aggregated sets, `points` per Mamdani output
@@ -192,7 +192,7 @@ class Engine {
 
   Fis fis_;
   EvalOptions options_;
-  std::vector<std::size_t> term_offset_;  // per input: offset into Workspace::input_mu_
+  std::vector<std::size_t> term_offset_;  // per input: offset into Workspace::literal_
   std::size_t total_terms_ = 0;
   std::vector<TermRef> used_terms_;
   std::vector<Literal> literals_;
