@@ -28,6 +28,10 @@ endif()
 if(RIDELAB_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
+  # Under ASan Eigen stops trusting glibc's 16-byte aligned malloc and switches to its own
+  # aligned allocator; Debian's libpagmo (built without ASan) frees Eigen memory our code
+  # allocated (cmaes), so both sides must agree: keep glibc's, as the library does.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
 find_package(Boost 1.74 REQUIRED)
