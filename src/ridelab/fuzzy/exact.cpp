@@ -47,6 +47,13 @@ double solve_in_piece(const Piece& p, double r) noexcept {
   return p.a + std::clamp(2 * r / denom, 0.0, len);
 }
 
+// The line of segment g at y (g.ya, g.yb exactly at its ends).
+inline double line_at(const Piece& g, double y) noexcept {
+  if (y == g.a || g.b == g.a) return g.ya;
+  if (y == g.b) return g.yb;
+  return g.ya + (g.yb - g.ya) * (y - g.a) / (g.b - g.a);
+}
+
 }  // namespace
 
 void Engine::plan_segments(std::size_t j) {
@@ -130,12 +137,6 @@ inline void add_clipped(double a, double b, double ya, double yb, double w, doub
     add_piece(Piece{a, c, std::min(ya, w), w}, area, moment);
     add_piece(Piece{c, b, w, std::min(yb, w)}, area, moment);
   }
-}
-
-inline double line_at(const Piece& g, double y) noexcept {
-  if (y == g.a || g.b == g.a) return g.ya;
-  if (y == g.b) return g.yb;
-  return g.ya + (g.yb - g.ya) * (y - g.a) / (g.b - g.a);
 }
 
 }  // namespace
@@ -234,11 +235,6 @@ bool Engine::max_envelope(std::size_t j, Workspace& ws, double& area, double& mo
   auto& vb = ws.line_b_;
   va.resize(k);
   vb.resize(k);
-  auto at = [](const Piece& g, double y) {
-    if (y == g.a || g.b == g.a) return g.ya;
-    if (y == g.b) return g.yb;
-    return g.ya + (g.yb - g.ya) * (y - g.a) / (g.b - g.a);
-  };
   auto emit = [&](double a, double b, double ya, double yb) {
     if (!(b > a)) return;
     const Piece pc{a, b, ya, yb};
@@ -264,7 +260,7 @@ bool Engine::max_envelope(std::size_t j, Workspace& ws, double& area, double& mo
       std::size_t live = 0;  // the sets not zero on [p, q], compacted to the front
       for (std::size_t s = 0; s < k; ++s) {
         if (cur[s] == begin[s + 1] || segs[cur[s]].a > p) continue;
-        const double ya = at(segs[cur[s]], p), yb = at(segs[cur[s]], q);
+        const double ya = line_at(segs[cur[s]], p), yb = line_at(segs[cur[s]], q);
         if (ya > 0 || yb > 0) {
           va[live] = ya;
           vb[live] = yb;

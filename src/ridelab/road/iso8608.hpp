@@ -35,7 +35,6 @@ class Iso8608Profile {
   explicit Iso8608Profile(const Iso8608Spec& spec);
   const Iso8608Spec& spec() const noexcept { return spec_; }
   double period_m() const noexcept { return dx_ * static_cast<double>(h_.size()); }
-  double step_m() const noexcept { return dx_; }
   /// Height [m] and slope dh/dx at x (any x: the profile repeats).
   void at(double x, double& height, double& slope) const noexcept;
   /// The grid values (x = k step).

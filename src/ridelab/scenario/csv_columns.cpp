@@ -4,6 +4,8 @@
 #include <cmath>
 #include <fstream>
 
+#include "ridelab/text.hpp"
+
 namespace ridelab::scenario {
 namespace {
 
@@ -19,11 +21,8 @@ std::vector<std::string> split(const std::string& line) {
       out.back() += c;
     }
   }
-  for (auto& f : out) {
-    const auto b = f.find_first_not_of(" \t");
-    const auto e = f.find_last_not_of(" \t");
-    f = b == std::string::npos ? std::string() : f.substr(b, e - b + 1);
-  }
+  for (auto& f : out)
+    f = trim_blanks(f);
   return out;
 }
 

@@ -548,22 +548,6 @@ Scenario read_scenario(const std::string& path, const std::vector<Override>& ove
   return s;
 }
 
-std::string to_string(ControllerKind k) {
-  switch (k) {
-    case ControllerKind::passive:
-      return "passive";
-    case ControllerKind::pid:
-      return "pid";
-    case ControllerKind::fuzzy:
-      return "fuzzy";
-    case ControllerKind::blend:
-      return "blend";
-    case ControllerKind::fuzzy_pid:
-      return "fuzzy_pid";
-  }
-  return "?";
-}
-
 fuzzy::Fis warped_fis(const ControllerSpec& c) {
   fuzzy::Fis fis = fuzzy::read_fis_file(c.fis_path);
   if (c.mf_warp.empty()) return fis;

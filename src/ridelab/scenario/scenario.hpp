@@ -22,7 +22,6 @@ class ScenarioError : public std::runtime_error {
 };
 
 enum class ControllerKind { passive, pid, fuzzy, blend, fuzzy_pid };
-std::string to_string(ControllerKind k);
 
 struct ControllerSpec {
   std::string name;

@@ -13,15 +13,10 @@
 #include "ridelab/metrics/ride.hpp"
 #include "ridelab/report/files.hpp"
 #include "ridelab/sim/simulate.hpp"
+#include "ridelab/text.hpp"
 
 namespace ridelab::sweep {
 namespace {
-
-std::string trim(std::string s) {
-  const auto b = s.find_first_not_of(" \t");
-  const auto e = s.find_last_not_of(" \t");
-  return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
-}
 
 // The metrics of one run: the paper's peaks, then what the cargo feels (metrics::named_values).
 std::vector<std::string> metric_names() {
@@ -61,7 +56,7 @@ Axis parse_axis(const std::string& text) {
   if (eq == std::string::npos)
     throw std::invalid_argument("'" + text + "': expected KEY=V1,V2,...");
   Axis a;
-  a.key = trim(text.substr(0, eq));
+  a.key = trim_blanks(text.substr(0, eq));
   if (a.key.empty()) throw std::invalid_argument("'" + text + "': the key is empty");
   // values split at commas outside quotes and brackets
   std::string cur;
@@ -74,7 +69,7 @@ Axis parse_axis(const std::string& text) {
     if (!quoted && (c == '[' || c == '{')) ++depth;
     if (!quoted && (c == ']' || c == '}')) --depth;
     if (c == ',' && !quoted && depth == 0 && i <= rest.size()) {
-      const std::string v = trim(cur);
+      const std::string v = trim_blanks(cur);
       if (v.empty())
         throw std::invalid_argument("'" + text + "': empty value in the list for " + a.key);
       a.values.push_back(v);

@@ -9,10 +9,12 @@
 #include <stdexcept>
 
 #include "ridelab/fuzzy/error.hpp"
+#include "ridelab/fuzzy/fis_io.hpp"
 #include "ridelab/metrics/peaks.hpp"
 #include "ridelab/metrics/ride.hpp"
 #include "ridelab/report/files.hpp"
 #include "ridelab/sim/simulate.hpp"
+#include "ridelab/text.hpp"
 
 namespace ridelab::tune {
 namespace {
@@ -57,18 +59,6 @@ double parse_number(const std::string& s, const std::string& what) {
   return v;
 }
 
-std::string shortest(double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t");
-  const auto e = s.find_last_not_of(" \t");
-  return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
-}
-
 // The overrides for a decision vector. input_scale.K edits one element of the array.
 std::vector<scenario::Override> overrides_for(const TuneSpec& t, const scenario::Scenario& base,
                                               const std::vector<double>& x) {
@@ -87,12 +77,12 @@ std::vector<scenario::Override> overrides_for(const TuneSpec& t, const scenario:
       scale_changed = true;
       continue;
     }
-    ov.push_back({"controllers." + t.controller + "." + k, shortest(x[i])});
+    ov.push_back({"controllers." + t.controller + "." + k, fuzzy::format_number(x[i])});
   }
   if (scale_changed) {
     std::string arr = "[";
     for (std::size_t i = 0; i < in_scale.size(); ++i)
-      arr += (i ? ", " : "") + shortest(in_scale[i]);
+      arr += (i ? ", " : "") + fuzzy::format_number(in_scale[i]);
     ov.push_back({"controllers." + t.controller + ".input_scale", arr + "]"});
   }
   return ov;
@@ -116,10 +106,11 @@ Variable parse_variable(const std::string& text) {
   if (eq == std::string::npos || colon == std::string::npos)
     throw std::invalid_argument("--var '" + text + "': expected KEY=LO:HI");
   Variable v;
-  v.key = trim(text.substr(0, eq));
+  v.key = trim_blanks(text.substr(0, eq));
   if (v.key.empty()) throw std::invalid_argument("--var '" + text + "': the key is empty");
-  v.lo = parse_number(trim(text.substr(eq + 1, colon - eq - 1)), "--var " + v.key + " low bound");
-  v.hi = parse_number(trim(text.substr(colon + 1)), "--var " + v.key + " high bound");
+  v.lo = parse_number(trim_blanks(text.substr(eq + 1, colon - eq - 1)),
+                      "--var " + v.key + " low bound");
+  v.hi = parse_number(trim_blanks(text.substr(colon + 1)), "--var " + v.key + " high bound");
   if (!(v.lo < v.hi))
     throw std::invalid_argument("--var " + v.key + ": the low bound must be below the high one");
   return v;
@@ -254,11 +245,11 @@ Constraint parse_constraint(const std::string& text) {
   }
   if (at == std::string::npos)
     throw std::invalid_argument("--constraint '" + text + "': expected NAME>=VALUE or NAME<=VALUE");
-  c.metric = canonical(trim(text.substr(0, at)));
+  c.metric = canonical(trim_blanks(text.substr(0, at)));
   if (!known_metric(c.metric))
     throw std::invalid_argument("--constraint '" + text + "': unknown metric '" + c.metric +
                                 "'; expected one of " + names_list());
-  c.bound = parse_number(trim(text.substr(at + 2)), "--constraint " + c.metric);
+  c.bound = parse_number(trim_blanks(text.substr(at + 2)), "--constraint " + c.metric);
   return c;
 }
 
