@@ -46,6 +46,7 @@ configure_file(src/ridelab/version.hpp.in ${PROJECT_BINARY_DIR}/generated/ridela
 
 add_library(ridelab_fuzzy
   src/ridelab/fuzzy/term.cpp
+  src/ridelab/fuzzy/term_cells.cpp
   src/ridelab/fuzzy/operators.cpp
   src/ridelab/fuzzy/fis.cpp
   src/ridelab/fuzzy/fis_io.cpp

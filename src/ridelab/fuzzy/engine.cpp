@@ -135,18 +135,12 @@ Engine::Engine(Fis fis, EvalOptions options) : fis_(std::move(fis)), options_(op
     rule_code_.push_back(RuleCode{rule_begin_[rule_begin_.size() - 2], rule_begin_.back(),
                                   rule.weight, rule.connection == Connection::and_});
   }
-  for (std::size_t i = 0; i < in.size(); ++i)
-    for (std::size_t t = 0; t < in[i].terms.size(); ++t)
-      if (term_used[term_offset_[i] + t]) {
-        TermRef ref{static_cast<std::uint32_t>(term_offset_[i] + t),
-                    static_cast<std::uint32_t>(i),
-                    static_cast<std::uint32_t>(t),
-                    in[i].terms[t].shape,
-                    {0, 0, 0, 0}};
-        if (ref.shape == Shape::trimf || ref.shape == Shape::trapmf)
-          std::copy(in[i].terms[t].params.begin(), in[i].terms[t].params.end(), ref.p);
-        used_terms_.push_back(ref);
-      }
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    const std::vector<bool> used(
+        term_used.begin() + static_cast<std::ptrdiff_t>(term_offset_[i]),
+        term_used.begin() + static_cast<std::ptrdiff_t>(term_offset_[i] + in[i].terms.size()));
+    cells_.emplace_back(in[i], used, static_cast<std::uint32_t>(term_offset_[i]));
+  }
   min_max_ = fis_.and_method() == Op::min && fis_.or_method() == Op::max;
   plan_rule_guards();
   const bool mamdani = fis_.type() == FisType::mamdani;
@@ -222,6 +216,7 @@ Engine::Engine(Fis fis, EvalOptions options) : fis_(std::move(fis)), options_(op
 Workspace Engine::make_workspace() const {
   Workspace ws;
   ws.inputs_.resize(fis_.inputs().size());
+  ws.cell_.resize(fis_.inputs().size());
   ws.strengths_.resize(fis_.rules().size());
   ws.status_.resize(fis_.outputs().size());
   ws.literal_.resize(total_terms_ + literals_.size());
@@ -230,6 +225,7 @@ Workspace Engine::make_workspace() const {
   for (const auto& p : outputs_)
     slots = std::max(slots, p.slots.size());
   ws.slot_w_.resize(slots);
+  ws.active_.resize(slots + 1);
   if (fis_.type() == FisType::mamdani && options_.mode == DefuzzMode::sampled) {
     ws.points_ = options_.points;
     ws.samples_.resize(options_.points * outputs_.size());
@@ -286,36 +282,46 @@ inline void Engine::rule_strength(std::uint32_t r, const double* lit,
 }
 
 void Engine::firing_strengths(std::span<const double> x, Workspace& ws) const noexcept {
-  const auto& in = fis_.inputs();
   // literal_ holds every term's membership, then the negated or hedged clauses
   double* mu = ws.literal_.data();
-  for (const TermRef& t : used_terms_) {
-    const double v = x[t.input];
-    if (t.shape == Shape::trimf)
-      mu[t.flat] = trimf_value(t.p[0], t.p[1], t.p[2], v);
-    else if (t.shape == Shape::trapmf)
-      mu[t.flat] = trapmf_value(t.p[0], t.p[1], t.p[2], t.p[3], v);
-    else
-      mu[t.flat] = membership(in[t.input].terms[t.term], v);
+  for (std::size_t i = 0; i < cells_.size(); ++i) {
+    const std::uint32_t c = cells_[i].cell(x[i]);
+    ws.cell_[i] = c;
+    cells_[i].evaluate(x[i], c, mu);
   }
   double* lit = ws.literal_.data();
   for (std::size_t l = 0; l < literals_.size(); ++l) {
     const Literal& c = literals_[l];
     lit[total_terms_ + l] = apply_clause(mu[c.term], c.negated, c.hedge_code);
   }
-  ws.fired_.clear();
   if (!guarded_) {
+    ws.fired_.clear();
     for (std::uint32_t r = 0; r < rule_code_.size(); ++r)
       rule_strength(r, lit, ws);
     return;
   }
-  std::fill(ws.strengths_.begin(), ws.strengths_.end(), 0.0);
+  // every rule not visited has strength +0.0: reset those the last call set
+  if (ws.strengths_clean_) {
+    for (const std::uint32_t r : ws.fired_)
+      ws.strengths_[r] = 0.0;
+  } else {
+    std::fill(ws.strengths_.begin(), ws.strengths_.end(), 0.0);
+    ws.strengths_clean_ = true;
+  }
+  ws.fired_.clear();
+  const std::uint32_t c1 = ws.cell_[pivot_[0]];
+  const std::uint32_t c2 = pivot_[1] < cells_.size() ? ws.cell_[pivot_[1]] : 0;
+  const std::uint32_t* v1 = visit1_.data();
+  const std::uint32_t* v2 = visit2_.data();
   if (!rest_begin_.empty()) {  // AND = min: share the guards' min
-    for (const Guard& g1 : level1_) {
+    for (std::uint32_t e = visit1_begin_[c1]; e < visit1_begin_[c1 + 1]; ++e) {
+      const std::uint32_t g = v1[e];
+      const Guard& g1 = level1_[g];
       const double l1 = g1.literal == kAlways ? 1.0 : lit[g1.literal];
       if (l1 == 0) continue;
-      for (std::uint32_t h = g1.begin; h < g1.end; ++h) {
-        const Guard& g2 = level2_[h];
+      const std::uint32_t* b2 = visit2_begin_.data() + g * visit2_cells_ + c2;
+      for (std::uint32_t f = b2[0]; f < b2[1]; ++f) {
+        const Guard& g2 = level2_[v2[f]];
         const double l2 = g2.literal == kAlways ? 1.0 : lit[g2.literal];
         if (l2 == 0) continue;
         const double base = std::min(l1, l2);
@@ -336,10 +342,13 @@ void Engine::firing_strengths(std::span<const double> x, Workspace& ws) const no
     }
     return;
   }
-  for (const Guard& g1 : level1_) {
+  for (std::uint32_t e = visit1_begin_[c1]; e < visit1_begin_[c1 + 1]; ++e) {
+    const std::uint32_t q = v1[e];
+    const Guard& g1 = level1_[q];
     if (g1.literal != kAlways && lit[g1.literal] == 0) continue;
-    for (std::uint32_t h = g1.begin; h < g1.end; ++h) {
-      const Guard& g2 = level2_[h];
+    const std::uint32_t* b2 = visit2_begin_.data() + q * visit2_cells_ + c2;
+    for (std::uint32_t f = b2[0]; f < b2[1]; ++f) {
+      const Guard& g2 = level2_[v2[f]];
       if (g2.literal != kAlways && lit[g2.literal] == 0) continue;
       for (std::uint32_t k = g2.begin; k < g2.end; ++k)
         rule_strength(guarded_rule_[k], lit, ws);
@@ -408,6 +417,33 @@ void Engine::plan_rule_guards() {
     g1.end = static_cast<std::uint32_t>(level2_.size());
     level1_.push_back(g1);
   }
+  // Which groups a call visits, by the cells of the pivots' values: a group whose clause's term
+  // is not listed in the cell has that clause exactly 0. Visited in the same order as before.
+  pivot_[0] = static_cast<std::uint32_t>(p1);
+  pivot_[1] = static_cast<std::uint32_t>(p2);
+  auto listed = [&](std::uint32_t literal, std::size_t pivot, std::uint32_t cell) {
+    if (literal == kAlways || pivot >= n_in) return true;
+    const std::uint32_t t =
+        literal < total_terms_ ? literal : literals_[literal - total_terms_].term;
+    const auto l = cells_[pivot].listed(cell);
+    return std::find(l.begin(), l.end(), t) != l.end();
+  };
+  const std::uint32_t cells1 = cells_[p1].cell_count();
+  const std::uint32_t cells2 = p2 < n_in ? cells_[p2].cell_count() : 1;
+  visit1_begin_.assign(1, 0);
+  for (std::uint32_t c = 0; c < cells1; ++c) {
+    for (std::uint32_t q = 0; q < level1_.size(); ++q)
+      if (listed(level1_[q].literal, p1, c)) visit1_.push_back(q);
+    visit1_begin_.push_back(static_cast<std::uint32_t>(visit1_.size()));
+  }
+  visit2_cells_ = cells2;
+  visit2_begin_.assign(1, 0);
+  for (const Guard& g1 : level1_)
+    for (std::uint32_t c = 0; c < cells2; ++c) {
+      for (std::uint32_t h = g1.begin; h < g1.end; ++h)
+        if (listed(level2_[h].literal, p2, c)) visit2_.push_back(h);
+      visit2_begin_.push_back(static_cast<std::uint32_t>(visit2_.size()));
+    }
   if (!min_max_) return;  // guarded rules are AND rules; with min their guards can be shared
   rest_begin_.push_back(0);
   for (const Guard& g1 : level1_)
@@ -447,6 +483,7 @@ Status Engine::evaluate(std::span<const double> inputs, std::span<double> output
       std::fill(ws.status_.begin(), ws.status_.end(), Status::invalid_input);
       std::fill(ws.strengths_.begin(), ws.strengths_.end(),
                 std::numeric_limits<double>::quiet_NaN());
+      ws.strengths_clean_ = false;
       return Status::invalid_input;
     }
     if (options_.out_of_range == InputPolicy::clamp) v = std::clamp(v, in[i].min, in[i].max);
@@ -471,10 +508,18 @@ Status Engine::evaluate(std::span<const double> inputs, std::span<double> output
 void Engine::fold_onto_slots(const OutputPlan& plan, Workspace& ws) const noexcept {
   // max is exact and order-free, so only the fired rules need visiting
   std::fill(ws.slot_w_.begin(), ws.slot_w_.begin() + plan.slots.size(), 0.0);
+  double* w = ws.slot_w_.data();
+  std::uint32_t* active = ws.active_.data();
+  std::size_t n = 0;
   for (std::uint32_t r : ws.fired_) {
     const int s = plan.rule_slot[r];
-    if (s >= 0) ws.slot_w_[s] = std::max(ws.slot_w_[s], ws.strengths_[r]);
+    if (s < 0) continue;
+    const double v = ws.strengths_[r];
+    active[n] = static_cast<std::uint32_t>(s);  // kept when the slot turns active
+    n += static_cast<std::size_t>(w[s] == 0) & static_cast<std::size_t>(v > 0);
+    w[s] = std::max(w[s], v);
   }
+  ws.active_n_ = n;
 }
 
 bool Engine::folds() const noexcept {

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "ridelab/fuzzy/fis.hpp"
+#include "ridelab/fuzzy/term_cells.hpp"
 
 namespace ridelab::fuzzy {
 
@@ -80,13 +81,17 @@ class Workspace {
  private:
   friend class Engine;
   std::vector<double> inputs_;
+  std::vector<std::uint32_t> cell_;  // per input: its TermCells cell
   std::vector<double> strengths_;
   std::vector<Status> status_;
-  std::vector<double> literal_;       // every input term's membership, then each distinct
-                                      // negated or hedged antecedent clause
-  std::vector<std::uint32_t> fired_;  // the rules with a nonzero strength, in no set order
-  std::vector<double> slot_w_;        // folded strength per consequent slot (max aggregation)
-  std::vector<double> samples_;       // sampled aggregated sets, `points` per Mamdani output
+  std::vector<double> literal_;        // every input term's membership, then each distinct
+                                       // negated or hedged antecedent clause
+  std::vector<std::uint32_t> fired_;   // the rules with a nonzero strength, in no set order
+  bool strengths_clean_ = true;        // strengths_ is 0 but for the rules in fired_
+  std::vector<double> slot_w_;         // folded strength per consequent slot (max aggregation)
+  std::vector<std::uint32_t> active_;  // the slots with slot_w_ > 0: active_[0, active_n_)
+  std::size_t active_n_ = 0;
+  std::vector<double> samples_;  // sampled aggregated sets, `points` per Mamdani output
   std::size_t points_ = 0;
   // exact-mode scratch, sized once
   std::vector<double> breaks_;
@@ -136,6 +141,17 @@ class Engine {
     bool negated;
     int hedge_code;
   };
+  // For a fixed piecewise-linear f >= 0, A(w) = int min(w, f) and M(w) = int (y - ref) min(w, f)
+  // are polynomials in w between consecutive knot heights h_k of f (degree 2 and 3: dA/dw is the
+  // length of {f > w}, whose ends move linearly in w). So A(w) is the sum over the height
+  // intervals of P_k(u_k), u_k = clamp(w, h_k, h_k+1) - h_k, with P_k(0) = 0; likewise M. A
+  // ClipTerm is one such P_k, in s = u * inv_d, scaled by `sign`, for the clipping height
+  // w = min(slot_w[i], slot_w[j]).
+  struct ClipTerm {
+    std::uint32_t i, j;
+    double h0, width, inv_d;
+    double a1, a2, m1, m2, m3;
+  };
   struct OutputPlan {
     std::vector<Slot> slots;
     std::vector<int> rule_slot;  // per rule: slot index, or -1 when the rule skips this output
@@ -153,6 +169,11 @@ class Engine {
     // in closed form, without building the envelope
     bool pairwise = false;
     std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;  // slots whose supports overlap
+    // ... as ClipTerms: +int min(w_s, f_s) for each slot, -int min(w_s, w_t, min(f_s, f_t))
+    // for each pair; moments about moment_ref
+    std::vector<ClipTerm> clip_terms;  // slot s's, then its pairs' (s, t): from clip_begin[s]
+    std::vector<std::uint32_t> clip_begin;
+    double moment_ref = 0;
   };
 
   double slot_membership(const OutputPlan& plan, int slot, std::size_t output,
@@ -167,6 +188,9 @@ class Engine {
   /// The pairwise closed form (OutputPlan::pairwise); false when no set is active.
   bool pairwise_centroid(std::size_t j, Workspace& ws, double& area, double& moment) const;
   void plan_segments(std::size_t j);
+  /// Appends the ClipTerms of f (sign +1 or -1) for the clipping height min(w_i, w_j).
+  static void add_clip_terms(std::span<const Piece> f, double ref, double sign, std::uint32_t i,
+                             std::uint32_t j, std::vector<ClipTerm>& out);
   /// Sum and bounded-sum aggregation: the pieces of the aggregated set; ws.sets_ empty when
   /// no set is active.
   void sum_of_sets(std::size_t j, Workspace& ws, double& area, double& moment) const;
@@ -184,17 +208,11 @@ class Engine {
     bool negated;
     int hedge_code;
   };
-  struct TermRef {  // a flattened input term that some rule uses
-    std::uint32_t flat, input, term;
-    Shape shape;
-    double p[4];  // trimf and trapmf parameters, evaluated inline
-  };
-
   Fis fis_;
   EvalOptions options_;
   std::vector<std::size_t> term_offset_;  // per input: offset into Workspace::literal_
   std::size_t total_terms_ = 0;
-  std::vector<TermRef> used_terms_;
+  std::vector<TermCells> cells_;  // per input: its terms by cell
   std::vector<Literal> literals_;
   std::vector<std::uint32_t> rule_begin_;  // rule r's literals: rule_literal_[begin[r], begin[r+1])
   std::vector<std::uint32_t> rule_literal_;
@@ -219,6 +237,12 @@ class Engine {
   // taking the min with the rest of its literals, rest_literal_[rest_begin_[k], rest_begin_[k+1])
   // for guarded_rule_[k] (min is exact: the same bits as the full fold)
   std::vector<std::uint32_t> rest_begin_, rest_literal_;
+  // The groups worth visiting, by cell of the pivots (TermCells::listed): level-1 groups
+  // visit1_[visit1_begin_[c1] ...), then in level-1 group q the level-2 groups
+  // visit2_[visit2_begin_[q * visit2_cells_ + c2] ...)
+  std::uint32_t pivot_[2] = {0, 0};
+  std::uint32_t visit2_cells_ = 1;
+  std::vector<std::uint32_t> visit1_begin_, visit1_, visit2_begin_, visit2_;
   bool guarded_ = false;
   inline void rule_strength(std::uint32_t r, const double* lit, Workspace& ws) const noexcept;
   void plan_rule_guards();

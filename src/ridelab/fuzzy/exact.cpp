@@ -4,6 +4,8 @@
 #include <boost/math/tools/roots.hpp>
 #include <cmath>
 #include <limits>
+#include <span>
+#include <vector>
 
 #include "ridelab/fuzzy/engine.hpp"
 
@@ -52,6 +54,65 @@ inline double line_at(const Piece& g, double y) noexcept {
   if (y == g.a || g.b == g.a) return g.ya;
   if (y == g.b) return g.yb;
   return g.ya + (g.yb - g.ya) * (y - g.a) / (g.b - g.a);
+}
+
+// int over [a, b] of min(w, the line from ya to yb), and its moment, added to area and moment.
+inline void add_clipped(double a, double b, double ya, double yb, double w, double& area,
+                        double& moment) noexcept {
+  if (!(b > a)) return;
+  if (ya <= w && yb <= w) {
+    add_piece(Piece{a, b, ya, yb}, area, moment);
+  } else if (ya >= w && yb >= w) {
+    add_piece(Piece{a, b, w, w}, area, moment);
+  } else {
+    const double c = a + (b - a) * (w - ya) / (yb - ya);
+    add_piece(Piece{a, c, std::min(ya, w), w}, area, moment);
+    add_piece(Piece{c, b, w, std::min(yb, w)}, area, moment);
+  }
+}
+
+// min(f, g) of two piecewise-linear functions given as segments over their supports, as
+// segments over the common support (split where the lines cross).
+std::vector<Piece> min_of(std::span<const Piece> f, std::span<const Piece> g) {
+  std::vector<Piece> out;
+  if (f.empty() || g.empty()) return out;
+  std::size_t i = 0, k = 0;
+  double p = std::max(f.front().a, g.front().a);
+  const double end = std::min(f.back().b, g.back().b);
+  while (i < f.size() && f[i].b <= p)
+    ++i;
+  while (k < g.size() && g[k].b <= p)
+    ++k;
+  while (p < end && i < f.size() && k < g.size()) {
+    const Piece& gs = f[i];
+    const Piece& gt = g[k];
+    const double q = std::min({gs.b, gt.b, end});
+    if (q > p) {
+      const double s0 = line_at(gs, p), s1 = line_at(gs, q);
+      const double t0 = line_at(gt, p), t1 = line_at(gt, q);
+      const double d0 = s0 - t0, d1 = s1 - t1;
+      if ((d0 < 0 && d1 > 0) || (d0 > 0 && d1 < 0)) {  // the lines cross inside
+        const double c = p + (q - p) * d0 / (d0 - d1);
+        const double vc = s0 + (s1 - s0) * (c - p) / (q - p);
+        out.push_back({p, c, std::min(s0, t0), vc});
+        out.push_back({c, q, vc, std::min(s1, t1)});
+      } else {
+        out.push_back({p, q, std::min(s0, t0), std::min(s1, t1)});
+      }
+    }
+    p = q;
+    if (gs.b <= p) ++i;
+    if (gt.b <= p) ++k;
+  }
+  return out;
+}
+
+// A(w) = int min(w, f) and M(w) = int (y - ref) min(w, f) over the pieces of f.
+void clipped_integrals(std::span<const Piece> f, double w, double ref, double& area,
+                       double& moment) noexcept {
+  area = moment = 0;
+  for (const Piece& g : f)
+    add_clipped(g.a - ref, g.b - ref, g.ya, g.yb, w, area, moment);
 }
 
 }  // namespace
@@ -120,80 +181,76 @@ void Engine::plan_segments(std::size_t j) {
       if (sa[s] < sb[t] && sa[t] < sb[s])
         plan.pairs.emplace_back(static_cast<std::uint32_t>(s), static_cast<std::uint32_t>(t));
   plan.pairwise = true;
-}
-
-namespace {
-
-// int over [a, b] of min(w, the line from ya to yb), and its moment, added to area and moment.
-inline void add_clipped(double a, double b, double ya, double yb, double w, double& area,
-                        double& moment) noexcept {
-  if (!(b > a)) return;
-  if (ya <= w && yb <= w) {
-    add_piece(Piece{a, b, ya, yb}, area, moment);
-  } else if (ya >= w && yb >= w) {
-    add_piece(Piece{a, b, w, w}, area, moment);
-  } else {
-    const double c = a + (b - a) * (w - ya) / (yb - ya);
-    add_piece(Piece{a, c, std::min(ya, w), w}, area, moment);
-    add_piece(Piece{c, b, w, std::min(yb, w)}, area, moment);
+  plan.moment_ref = 0.5 * (lo + hi);
+  plan.clip_terms.clear();
+  plan.clip_begin.assign(1, 0);
+  auto segments = [&](std::uint32_t k) {
+    return std::span(plan.segments.data() + plan.segment_begin[k],
+                     plan.segments.data() + plan.segment_begin[k + 1]);
+  };
+  for (std::uint32_t s = 0; s < n; ++s) {  // each slot's terms, then those of its pairs (s, t)
+    add_clip_terms(segments(s), plan.moment_ref, 1.0, s, s, plan.clip_terms);
+    for (const auto& [s1, t] : plan.pairs)
+      if (s1 == s)
+        add_clip_terms(min_of(segments(s), segments(t)), plan.moment_ref, -1.0, s, t,
+                       plan.clip_terms);
+    plan.clip_begin.push_back(static_cast<std::uint32_t>(plan.clip_terms.size()));
   }
 }
 
-}  // namespace
+// Each P_k from the values of A and M at four evenly spaced heights of its interval (exact for
+// degree 3: Newton's forward differences), less their values at h_k.
+void Engine::add_clip_terms(std::span<const Piece> f, double ref, double sign, std::uint32_t i,
+                            std::uint32_t j, std::vector<ClipTerm>& out) {
+  std::vector<double> h{0.0};
+  for (const Piece& g : f)
+    for (const double y : {g.ya, g.yb})
+      if (y > 0) h.push_back(y);
+  std::sort(h.begin(), h.end());
+  h.erase(std::unique(h.begin(), h.end()), h.end());
+  // in s = (w - h_k) / d: p(s) = D1 s + D2 s(s-1)/2 + D3 s(s-1)(s-2)/6
+  auto power = [](const double v[4], double e[4]) {
+    const double d1 = v[1] - v[0], d2 = v[2] - 2 * v[1] + v[0];
+    const double d3 = v[3] - 3 * v[2] + 3 * v[1] - v[0];
+    e[1] = d1 - d2 / 2 + d3 / 3;
+    e[2] = d2 / 2 - d3 / 2;
+    e[3] = d3 / 6;
+  };
+  for (std::size_t k = 0; k + 1 < h.size(); ++k) {
+    const double width = h[k + 1] - h[k], d = width / 3;
+    double av[4], mv[4], ea[4], em[4];
+    for (int q = 0; q < 4; ++q)
+      clipped_integrals(f, q == 3 ? h[k + 1] : h[k] + q * d, ref, av[q], mv[q]);
+    power(av, ea);
+    power(mv, em);
+    // A is quadratic: its e3 is rounding, folded in where it is exact at s = 1
+    out.push_back(ClipTerm{i, j, h[k], width, 1 / d, sign * ea[1], sign * (ea[2] + ea[3]),
+                           sign * em[1], sign * em[2], sign * em[3]});
+  }
+}
 
 bool Engine::pairwise_centroid(std::size_t j, Workspace& ws, double& area, double& moment) const {
   const auto& plan = outputs_[j];
   fold_onto_slots(plan, ws);
-  double ar = 0, mo = 0;
-  bool any = false;
-  for (std::size_t s = 0; s < plan.slots.size(); ++s) {
-    const double w = ws.slot_w_[s];
-    if (!(w > 0)) continue;
-    any = true;
-    for (std::uint32_t g = plan.segment_begin[s]; g < plan.segment_begin[s + 1]; ++g) {
-      const Piece& sg = plan.segments[g];
-      add_clipped(sg.a, sg.b, sg.ya, sg.yb, w, ar, mo);
+  const double* w = ws.slot_w_.data();
+  if (ws.active_n_ == 0) return false;
+  // Only the active slots, each with the pairs it opens: a pair whose other slot is inactive, or
+  // a term whose clipping height is at or below its interval, adds exactly 0 (no branches on
+  // which sets are active: they change from call to call). Two accumulators each.
+  double ar[2] = {0, 0}, mo[2] = {0, 0};
+  const ClipTerm* c = plan.clip_terms.data();
+  for (std::size_t a = 0; a < ws.active_n_; ++a) {
+    const std::uint32_t sl = ws.active_[a];
+    for (std::uint32_t k = plan.clip_begin[sl]; k < plan.clip_begin[sl + 1]; ++k) {
+      const double h = std::min(w[c[k].i], w[c[k].j]);
+      const double u = std::min(std::max(h - c[k].h0, 0.0), c[k].width);
+      const double s = u * c[k].inv_d;
+      ar[k & 1] += s * (c[k].a1 + s * c[k].a2);
+      mo[k & 1] += s * (c[k].m1 + s * (c[k].m2 + s * c[k].m3));
     }
   }
-  if (!any) return false;
-  // minus the overlaps: int min(w_s, f_s, w_t, f_t) over the common support
-  double oa = 0, om = 0;
-  for (const auto& [s, t] : plan.pairs) {
-    const double ws_ = ws.slot_w_[s], wt = ws.slot_w_[t];
-    if (!(ws_ > 0) || !(wt > 0)) continue;
-    const double m = std::min(ws_, wt);
-    std::uint32_t i = plan.segment_begin[s], k = plan.segment_begin[t];
-    const std::uint32_t ie = plan.segment_begin[s + 1], ke = plan.segment_begin[t + 1];
-    double p = std::max(plan.segments[i].a, plan.segments[k].a);
-    const double end = std::min(plan.segments[ie - 1].b, plan.segments[ke - 1].b);
-    while (i < ie && plan.segments[i].b <= p)
-      ++i;
-    while (k < ke && plan.segments[k].b <= p)
-      ++k;
-    while (p < end && i < ie && k < ke) {
-      const Piece& gs = plan.segments[i];
-      const Piece& gt = plan.segments[k];
-      const double q = std::min({gs.b, gt.b, end});
-      if (q > p) {
-        const double s0 = line_at(gs, p), s1 = line_at(gs, q);
-        const double t0 = line_at(gt, p), t1 = line_at(gt, q);
-        const double d0 = s0 - t0, d1 = s1 - t1;
-        if ((d0 < 0 && d1 > 0) || (d0 > 0 && d1 < 0)) {  // the lines cross inside
-          const double c = p + (q - p) * d0 / (d0 - d1);
-          const double vc = s0 + (s1 - s0) * (c - p) / (q - p);
-          add_clipped(p, c, std::min(s0, t0), vc, m, oa, om);
-          add_clipped(c, q, vc, std::min(s1, t1), m, oa, om);
-        } else {
-          add_clipped(p, q, std::min(s0, t0), std::min(s1, t1), m, oa, om);
-        }
-      }
-      p = q;
-      if (gs.b <= p) ++i;
-      if (gt.b <= p) ++k;
-    }
-  }
-  area = ar - oa;
-  moment = mo - om;
+  area = ar[0] + ar[1];
+  moment = mo[0] + mo[1];  // about plan.moment_ref
   return true;
 }
 
@@ -348,7 +405,7 @@ double Engine::exact_analytic(std::size_t j, Workspace& ws, Status& st) const {
       st = Status::no_rule_fired;
       return (lo + hi) / 2;
     }
-    return tot.moment / tot.area;
+    return outputs_[j].moment_ref + tot.moment / tot.area;
   }
   if (agg == Op::max) {
     if (!max_envelope(j, ws, tot.area, tot.moment)) {

@@ -1,0 +1,101 @@
+#include "ridelab/fuzzy/term_cells.hpp"
+
+#include <algorithm>
+#include <limits>
+
+#include "ridelab/fuzzy/term.hpp"
+
+namespace ridelab::fuzzy {
+namespace {
+
+bool bounded(Shape s) noexcept {
+  return s == Shape::trimf || s == Shape::trapmf;
+}
+
+// The closed support of a bounded term: mu is 0 outside it.
+void support(const Term& t, double& lo, double& hi) noexcept {
+  lo = t.params.front();
+  hi = t.params.back();
+}
+
+}  // namespace
+
+TermCells::TermCells(const Variable& var, const std::vector<bool>& used, std::uint32_t first_slot)
+    : first_slot_(first_slot), slot_count_(static_cast<std::uint32_t>(var.terms.size())) {
+  for (std::size_t t = 0; t < var.terms.size(); ++t)
+    if (used[t] && bounded(var.terms[t].shape))
+      knots_.insert(knots_.end(), var.terms[t].params.begin(), var.terms[t].params.end());
+  std::sort(knots_.begin(), knots_.end());
+  knots_.erase(std::unique(knots_.begin(), knots_.end()), knots_.end());
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  linear_begin_.push_back(0);
+  call_begin_.push_back(0);
+  listed_begin_.push_back(0);
+  for (std::uint32_t c = 0; c < cell_count(); ++c) {
+    const bool point = c % 2 == 1;
+    // the cell: the open interval (p, q), or the knot p = q
+    const double p = point ? knots_[c / 2] : (c == 0 ? -inf : knots_[c / 2 - 1]);
+    const double q = point ? p : (c / 2 == knots_.size() ? inf : knots_[c / 2]);
+    for (std::size_t t = 0; t < var.terms.size(); ++t) {
+      if (!used[t]) continue;
+      const Term& term = var.terms[t];
+      const auto slot = static_cast<std::uint32_t>(first_slot_ + t);
+      auto call = [&] {
+        calls_.push_back(Call{slot, term.shape, static_cast<std::uint32_t>(params_.size()),
+                              static_cast<std::uint32_t>(term.params.size())});
+        params_.insert(params_.end(), term.params.begin(), term.params.end());
+        listed_.push_back(slot);
+      };
+      if (!bounded(term.shape)) {
+        call();
+        continue;
+      }
+      double lo, hi;
+      support(term, lo, hi);
+      if (point) {
+        if (lo <= p && p <= hi) call();
+        continue;
+      }
+      if (q <= lo || p >= hi) continue;  // mu = 0 on (p, q)
+      const auto& k = term.params;
+      // lo <= p < q <= hi, and every parameter is a knot: one region of the shape's formula
+      Linear f{slot, 0.0, 1.0, 0.0, 1.0};
+      if (term.shape == Shape::trimf) {
+        if (q <= k[1])
+          f = {slot, k[0], k[1] - k[0], 1.0, 0.0};  // (x - a) / (b - a)
+        else
+          f = {slot, k[2], k[1] - k[2], 1.0, 0.0};  // (c - x) / (c - b)
+      } else {
+        if (q <= k[1])
+          f = {slot, k[0], k[1] - k[0], 1.0, 0.0};  // y1 = (x - a) / (b - a), y2 = 1
+        else if (p >= k[2])
+          f = {slot, k[3], k[2] - k[3], 1.0, 0.0};  // y1 = 1, y2 = (d - x) / (d - c)
+      }
+      linear_.push_back(f);
+      listed_.push_back(slot);
+    }
+    linear_begin_.push_back(static_cast<std::uint32_t>(linear_.size()));
+    call_begin_.push_back(static_cast<std::uint32_t>(calls_.size()));
+    listed_begin_.push_back(static_cast<std::uint32_t>(listed_.size()));
+  }
+}
+
+void TermCells::evaluate(double x, std::uint32_t cell, double* mu) const noexcept {
+  std::fill(mu + first_slot_, mu + first_slot_ + slot_count_, 0.0);
+  for (std::uint32_t i = linear_begin_[cell]; i < linear_begin_[cell + 1]; ++i) {
+    const Linear& f = linear_[i];
+    mu[f.slot] = ((x - f.o) / f.d) * f.s + f.t;
+  }
+  for (std::uint32_t i = call_begin_[cell]; i < call_begin_[cell + 1]; ++i) {
+    const Call& f = calls_[i];
+    const double* p = params_.data() + f.begin;
+    if (f.shape == Shape::trimf)
+      mu[f.slot] = trimf_value(p[0], p[1], p[2], x);
+    else if (f.shape == Shape::trapmf)
+      mu[f.slot] = trapmf_value(p[0], p[1], p[2], p[3], x);
+    else
+      mu[f.slot] = membership(f.shape, std::span<const double>(p, f.n), x);
+  }
+}
+
+}  // namespace ridelab::fuzzy
