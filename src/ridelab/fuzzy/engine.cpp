@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
-#include <tuple>
 
 #include "ridelab/fuzzy/error.hpp"
 
@@ -220,7 +219,7 @@ Workspace Engine::make_workspace() const {
   ws.strengths_.resize(fis_.rules().size());
   ws.status_.resize(fis_.outputs().size());
   ws.literal_.resize(total_terms_ + literals_.size());
-  ws.fired_.reserve(fis_.rules().size());
+  ws.fired_.resize(fis_.rules().size() + 1);
   std::size_t slots = 0;
   for (const auto& p : outputs_)
     slots = std::max(slots, p.slots.size());
@@ -278,7 +277,8 @@ inline void Engine::rule_strength(std::uint32_t r, const double* lit,
   }
   const double w = rc.weight * v;
   ws.strengths_[r] = w;
-  if (w != 0) ws.fired_.push_back(r);
+  ws.fired_[ws.fired_n_] = r;  // kept when the rule fired: no branch on it
+  ws.fired_n_ += static_cast<std::size_t>(w != 0);
 }
 
 void Engine::firing_strengths(std::span<const double> x, Workspace& ws) const noexcept {
@@ -294,90 +294,49 @@ void Engine::firing_strengths(std::span<const double> x, Workspace& ws) const no
     const Literal& c = literals_[l];
     lit[total_terms_ + l] = apply_clause(mu[c.term], c.negated, c.hedge_code);
   }
-  if (!guarded_) {
-    ws.fired_.clear();
+  if (!guarded_) {  // every rule is written
+    ws.fired_n_ = 0;
+    ws.strengths_clean_ = true;
     for (std::uint32_t r = 0; r < rule_code_.size(); ++r)
       rule_strength(r, lit, ws);
     return;
   }
   // every rule not visited has strength +0.0: reset those the last call set
   if (ws.strengths_clean_) {
-    for (const std::uint32_t r : ws.fired_)
-      ws.strengths_[r] = 0.0;
+    for (std::size_t k = 0; k < ws.fired_n_; ++k)
+      ws.strengths_[ws.fired_[k]] = 0.0;
   } else {
     std::fill(ws.strengths_.begin(), ws.strengths_.end(), 0.0);
     ws.strengths_clean_ = true;
   }
-  ws.fired_.clear();
+  ws.fired_n_ = 0;
   const std::uint32_t c1 = ws.cell_[pivot_[0]];
   const std::uint32_t c2 = pivot_[1] < cells_.size() ? ws.cell_[pivot_[1]] : 0;
-  const std::uint32_t* v1 = visit1_.data();
-  const std::uint32_t* v2 = visit2_.data();
-  if (!rest_begin_.empty()) {  // AND = min: share the guards' min
-    for (std::uint32_t e = visit1_begin_[c1]; e < visit1_begin_[c1 + 1]; ++e) {
-      const std::uint32_t g = v1[e];
-      const Guard& g1 = level1_[g];
-      const double l1 = g1.literal == kAlways ? 1.0 : lit[g1.literal];
-      if (l1 == 0) continue;
-      const std::uint32_t* b2 = visit2_begin_.data() + g * visit2_cells_ + c2;
-      for (std::uint32_t f = b2[0]; f < b2[1]; ++f) {
-        const Guard& g2 = level2_[v2[f]];
-        const double l2 = g2.literal == kAlways ? 1.0 : lit[g2.literal];
-        if (l2 == 0) continue;
-        const double base = std::min(l1, l2);
-        for (std::uint32_t k = g2.begin; k < g2.end; ++k) {
-          if (!rule_code_[guarded_rule_[k]].and_) {  // OR rules sit in the unguarded group
-            rule_strength(guarded_rule_[k], lit, ws);
-            continue;
-          }
-          double v = base;
-          for (std::uint32_t q = rest_begin_[k]; q < rest_begin_[k + 1]; ++q)
-            v = std::min(v, lit[rest_literal_[q]]);
-          const std::uint32_t r = guarded_rule_[k];
-          const double w = rule_code_[r].weight * v;
-          ws.strengths_[r] = w;
-          if (w != 0) ws.fired_.push_back(r);
-        }
-      }
-    }
-    return;
-  }
-  for (std::uint32_t e = visit1_begin_[c1]; e < visit1_begin_[c1 + 1]; ++e) {
-    const std::uint32_t q = v1[e];
-    const Guard& g1 = level1_[q];
-    if (g1.literal != kAlways && lit[g1.literal] == 0) continue;
-    const std::uint32_t* b2 = visit2_begin_.data() + q * visit2_cells_ + c2;
-    for (std::uint32_t f = b2[0]; f < b2[1]; ++f) {
-      const Guard& g2 = level2_[v2[f]];
-      if (g2.literal != kAlways && lit[g2.literal] == 0) continue;
-      for (std::uint32_t k = g2.begin; k < g2.end; ++k)
-        rule_strength(guarded_rule_[k], lit, ws);
-    }
-  }
+  const std::uint32_t combo = c1 * combo_cells2_ + c2;
+  for (std::uint32_t k = combo_begin_[combo]; k < combo_begin_[combo + 1]; ++k)
+    rule_strength(combo_rule_[k], lit, ws);
 }
 
 void Engine::plan_rule_guards() {
   const auto& rules = fis_.rules();
   const Op and_op = fis_.and_method();
   if (and_op != Op::min && and_op != Op::prod && and_op != Op::algebraic_product) return;
-  // The guard of rule r on input i: its literal there, when it is a plain (or hedged) clause.
+  // The term guarding rule r on input i: that of its clause there, when the clause is plain or
+  // hedged (a hedge of 0 is 0), not negated, in an AND rule.
   auto guard = [&](std::size_t r, std::size_t i) -> int {
     const Rule& rule = rules[r];
     if (rule.connection != Connection::and_ || !rule.antecedents[i].used() ||
         rule.antecedents[i].negated)
       return -1;
-    std::uint32_t k = rule_begin_[r];
-    for (std::size_t before = 0; before < i; ++before)
-      if (rule.antecedents[before].used()) ++k;
-    return static_cast<int>(rule_literal_[k]);
+    return static_cast<int>(term_offset_[i]) + rule.antecedents[i].term;
   };
-  // Pivots: the inputs that guard the most rules, spread over the most terms.
+  // Pivots: the inputs that guard the most rules over the most cells.
   const std::size_t n_in = fis_.inputs().size();
   auto score = [&](std::size_t i) {
     std::size_t covered = 0;
     for (std::size_t r = 0; r < rules.size(); ++r)
       covered += guard(r, i) >= 0;
-    return covered * fis_.inputs()[i].terms.size();
+    return covered * (cells_[i].cell_count() - 1);
   };
   std::size_t p1 = n_in, p2 = n_in, s1 = 0, s2 = 0;
   for (std::size_t i = 0; i < n_in; ++i) {
@@ -393,79 +352,41 @@ void Engine::plan_rule_guards() {
     }
   }
   if (s1 == 0) return;
-  guarded_ = true;
-  auto key = [&](std::size_t r, std::size_t pivot) {
-    const int g = pivot < n_in ? guard(r, pivot) : -1;
-    return g < 0 ? kAlways : static_cast<std::uint32_t>(g);
+  // may rule r fire in cell c of input i? (always, when i is no pivot or does not guard it)
+  auto possible = [&](std::size_t r, std::size_t i, std::uint32_t c) {
+    const int g = i < n_in ? guard(r, i) : -1;
+    if (g < 0) return true;
+    const auto l = cells_[i].listed(c);
+    return std::find(l.begin(), l.end(), static_cast<std::uint32_t>(g)) != l.end();
   };
-  // groups by (clause on the first pivot, clause on the second), kAlways last; rules in order
-  std::vector<std::tuple<std::uint32_t, std::uint32_t, std::uint32_t>> order;
-  for (std::size_t r = 0; r < rules.size(); ++r)
-    order.emplace_back(key(r, p1), key(r, p2), static_cast<std::uint32_t>(r));
-  std::sort(order.begin(), order.end());
-  for (std::size_t i = 0; i < order.size();) {
-    const std::uint32_t k1 = std::get<0>(order[i]);
-    Guard g1{k1, static_cast<std::uint32_t>(level2_.size()), 0};
-    while (i < order.size() && std::get<0>(order[i]) == k1) {
-      const std::uint32_t k2 = std::get<1>(order[i]);
-      Guard g2{k2, static_cast<std::uint32_t>(guarded_rule_.size()), 0};
-      while (i < order.size() && std::get<0>(order[i]) == k1 && std::get<1>(order[i]) == k2)
-        guarded_rule_.push_back(std::get<2>(order[i++]));
-      g2.end = static_cast<std::uint32_t>(guarded_rule_.size());
-      level2_.push_back(g2);
+  auto cells = [&](std::size_t i) { return i < n_in ? cells_[i].cell_count() : 1u; };
+  // the lists' total length, kept bounded: drop the second pivot, then guarding, if too long
+  constexpr std::size_t kMaxEntries = std::size_t{1} << 22;
+  auto entries = [&](std::size_t second) {
+    std::size_t total = 0;
+    for (std::size_t r = 0; r < rules.size(); ++r) {
+      std::size_t n1 = 0, n2 = 0;
+      for (std::uint32_t c = 0; c < cells(p1); ++c)
+        n1 += possible(r, p1, c);
+      for (std::uint32_t c = 0; c < cells(second); ++c)
+        n2 += possible(r, second, c);
+      total += n1 * n2;
     }
-    g1.end = static_cast<std::uint32_t>(level2_.size());
-    level1_.push_back(g1);
-  }
-  // Which groups a call visits, by the cells of the pivots' values: a group whose clause's term
-  // is not listed in the cell has that clause exactly 0. Visited in the same order as before.
+    return total;
+  };
+  if (entries(p2) > kMaxEntries) p2 = n_in;
+  if (entries(p2) > kMaxEntries) return;
+  guarded_ = true;
   pivot_[0] = static_cast<std::uint32_t>(p1);
   pivot_[1] = static_cast<std::uint32_t>(p2);
-  auto listed = [&](std::uint32_t literal, std::size_t pivot, std::uint32_t cell) {
-    if (literal == kAlways || pivot >= n_in) return true;
-    const std::uint32_t t =
-        literal < total_terms_ ? literal : literals_[literal - total_terms_].term;
-    const auto l = cells_[pivot].listed(cell);
-    return std::find(l.begin(), l.end(), t) != l.end();
-  };
-  const std::uint32_t cells1 = cells_[p1].cell_count();
-  const std::uint32_t cells2 = p2 < n_in ? cells_[p2].cell_count() : 1;
-  visit1_begin_.assign(1, 0);
-  for (std::uint32_t c = 0; c < cells1; ++c) {
-    for (std::uint32_t q = 0; q < level1_.size(); ++q)
-      if (listed(level1_[q].literal, p1, c)) visit1_.push_back(q);
-    visit1_begin_.push_back(static_cast<std::uint32_t>(visit1_.size()));
-  }
-  visit2_cells_ = cells2;
-  visit2_begin_.assign(1, 0);
-  for (const Guard& g1 : level1_)
-    for (std::uint32_t c = 0; c < cells2; ++c) {
-      for (std::uint32_t h = g1.begin; h < g1.end; ++h)
-        if (listed(level2_[h].literal, p2, c)) visit2_.push_back(h);
-      visit2_begin_.push_back(static_cast<std::uint32_t>(visit2_.size()));
-    }
-  if (!min_max_) return;  // guarded rules are AND rules; with min their guards can be shared
-  rest_begin_.push_back(0);
-  for (const Guard& g1 : level1_)
-    for (std::uint32_t h = g1.begin; h < g1.end; ++h) {
-      const Guard& g2 = level2_[h];
-      for (std::uint32_t k = g2.begin; k < g2.end; ++k) {
-        const RuleCode& rc = rule_code_[guarded_rule_[k]];
-        bool skip1 = g1.literal != kAlways, skip2 = g2.literal != kAlways;
-        for (std::uint32_t q = rc.begin; q < rc.end; ++q) {
-          const std::uint32_t l = rule_literal_[q];
-          if (skip1 && l == g1.literal) {
-            skip1 = false;
-            continue;
-          }
-          if (skip2 && l == g2.literal) {
-            skip2 = false;
-            continue;
-          }
-          rest_literal_.push_back(l);
-        }
-        rest_begin_.push_back(static_cast<std::uint32_t>(rest_literal_.size()));
-      }
+  combo_cells2_ = cells(p2);
+  combo_begin_.assign(1, 0);
+  for (std::uint32_t c1 = 0; c1 < cells(p1); ++c1)
+    for (std::uint32_t c2 = 0; c2 < combo_cells2_; ++c2) {
+      for (std::size_t r = 0; r < rules.size(); ++r)
+        if (possible(r, p1, c1) && possible(r, p2, c2))
+          combo_rule_.push_back(static_cast<std::uint32_t>(r));
+      combo_begin_.push_back(static_cast<std::uint32_t>(combo_rule_.size()));
     }
 }
 
@@ -484,6 +405,7 @@ Status Engine::evaluate(std::span<const double> inputs, std::span<double> output
       std::fill(ws.strengths_.begin(), ws.strengths_.end(),
                 std::numeric_limits<double>::quiet_NaN());
       ws.strengths_clean_ = false;
+      ws.fired_n_ = 0;
       return Status::invalid_input;
     }
     if (options_.out_of_range == InputPolicy::clamp) v = std::clamp(v, in[i].min, in[i].max);
@@ -511,7 +433,8 @@ void Engine::fold_onto_slots(const OutputPlan& plan, Workspace& ws) const noexce
   double* w = ws.slot_w_.data();
   std::uint32_t* active = ws.active_.data();
   std::size_t n = 0;
-  for (std::uint32_t r : ws.fired_) {
+  for (std::size_t k = 0; k < ws.fired_n_; ++k) {
+    const std::uint32_t r = ws.fired_[k];
     const int s = plan.rule_slot[r];
     if (s < 0) continue;
     const double v = ws.strengths_[r];

@@ -84,9 +84,10 @@ class Workspace {
   std::vector<std::uint32_t> cell_;  // per input: its TermCells cell
   std::vector<double> strengths_;
   std::vector<Status> status_;
-  std::vector<double> literal_;        // every input term's membership, then each distinct
-                                       // negated or hedged antecedent clause
-  std::vector<std::uint32_t> fired_;   // the rules with a nonzero strength, in no set order
+  std::vector<double> literal_;       // every input term's membership, then each distinct
+                                      // negated or hedged antecedent clause
+  std::vector<std::uint32_t> fired_;  // the rules with a nonzero strength: fired_[0, fired_n_)
+  std::size_t fired_n_ = 0;
   bool strengths_clean_ = true;        // strengths_ is 0 but for the rules in fired_
   std::vector<double> slot_w_;         // folded strength per consequent slot (max aggregation)
   std::vector<std::uint32_t> active_;  // the slots with slot_w_ > 0: active_[0, active_n_)
@@ -223,26 +224,14 @@ class Engine {
   };
   std::vector<RuleCode> rule_code_;
   bool min_max_ = false;  // AND is min and OR is max: rules fold without the generic operators
-  // Rules skipped when a literal is zero: an AND rule under min or prod with a plain clause on
-  // an input has strength exactly 0 when that clause is 0. Rules are grouped by their clause on
-  // a first pivot input, then on a second: a group is skipped when its clause is 0.
-  static constexpr std::uint32_t kAlways = 0xffffffffu;  // a group without a condition
-  struct Guard {
-    std::uint32_t literal;     // the clause, or kAlways
-    std::uint32_t begin, end;  // level 1: into level2_; level 2: into guarded_rule_
-  };
-  std::vector<Guard> level1_, level2_;
-  std::vector<std::uint32_t> guarded_rule_;
-  // with AND = min: the min of a group's two guard literals is shared by its rules, each then
-  // taking the min with the rest of its literals, rest_literal_[rest_begin_[k], rest_begin_[k+1])
-  // for guarded_rule_[k] (min is exact: the same bits as the full fold)
-  std::vector<std::uint32_t> rest_begin_, rest_literal_;
-  // The groups worth visiting, by cell of the pivots (TermCells::listed): level-1 groups
-  // visit1_[visit1_begin_[c1] ...), then in level-1 group q the level-2 groups
-  // visit2_[visit2_begin_[q * visit2_cells_ + c2] ...)
-  std::uint32_t pivot_[2] = {0, 0};
-  std::uint32_t visit2_cells_ = 1;
-  std::vector<std::uint32_t> visit1_begin_, visit1_, visit2_begin_, visit2_;
+  // Rules skipped when a clause is zero: an AND rule under min or prod with a plain (or hedged)
+  // clause on an input has strength exactly 0 when that clause's term is 0, which it is in every
+  // cell of the input where TermCells does not list the term. For two pivot inputs, each
+  // combination of their cells (c1, c2) lists the rules that may fire there:
+  // combo_rule_[combo_begin_[c1 * combo_cells2_ + c2] ...), in rule order.
+  std::uint32_t pivot_[2] = {0, 0};  // the second is fis_.inputs().size() when there is none
+  std::uint32_t combo_cells2_ = 1;
+  std::vector<std::uint32_t> combo_begin_, combo_rule_;
   bool guarded_ = false;
   inline void rule_strength(std::uint32_t r, const double* lit, Workspace& ws) const noexcept;
   void plan_rule_guards();

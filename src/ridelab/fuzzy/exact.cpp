@@ -3,6 +3,9 @@
 #include <boost/math/quadrature/gauss_kronrod.hpp>
 #include <boost/math/tools/roots.hpp>
 #include <cmath>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 #include <limits>
 #include <span>
 #include <vector>
@@ -47,6 +50,15 @@ double solve_in_piece(const Piece& p, double r) noexcept {
   const double denom = p.ya + std::sqrt(disc);
   if (denom <= 0) return p.a;
   return p.a + std::clamp(2 * r / denom, 0.0, len);
+}
+
+// max(h, 0) without a branch (GCC turns std::max into one here, and this one is unpredictable)
+inline double max0(double h) noexcept {
+#if defined(__SSE2__)
+  return _mm_cvtsd_f64(_mm_max_sd(_mm_set_sd(h), _mm_setzero_pd()));
+#else
+  return h > 0.0 ? h : 0.0;
+#endif
 }
 
 // The line of segment g at y (g.ya, g.yb exactly at its ends).
@@ -236,21 +248,21 @@ bool Engine::pairwise_centroid(std::size_t j, Workspace& ws, double& area, doubl
   if (ws.active_n_ == 0) return false;
   // Only the active slots, each with the pairs it opens: a pair whose other slot is inactive, or
   // a term whose clipping height is at or below its interval, adds exactly 0 (no branches on
-  // which sets are active: they change from call to call). Two accumulators each.
-  double ar[2] = {0, 0}, mo[2] = {0, 0};
+  // which sets are active: they change from call to call).
+  double ar = 0, mo = 0;
   const ClipTerm* c = plan.clip_terms.data();
   for (std::size_t a = 0; a < ws.active_n_; ++a) {
     const std::uint32_t sl = ws.active_[a];
     for (std::uint32_t k = plan.clip_begin[sl]; k < plan.clip_begin[sl + 1]; ++k) {
-      const double h = std::min(w[c[k].i], w[c[k].j]);
-      const double u = std::min(std::max(h - c[k].h0, 0.0), c[k].width);
+      const double h = std::min(w[c[k].i], w[c[k].j]) - c[k].h0;
+      const double u = std::min(max0(h), c[k].width);
       const double s = u * c[k].inv_d;
-      ar[k & 1] += s * (c[k].a1 + s * c[k].a2);
-      mo[k & 1] += s * (c[k].m1 + s * (c[k].m2 + s * c[k].m3));
+      ar += s * (c[k].a1 + s * c[k].a2);
+      mo += s * (c[k].m1 + s * (c[k].m2 + s * c[k].m3));
     }
   }
-  area = ar[0] + ar[1];
-  moment = mo[0] + mo[1];  // about plan.moment_ref
+  area = ar;
+  moment = mo;  // about plan.moment_ref
   return true;
 }
 
