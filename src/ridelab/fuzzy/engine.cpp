@@ -429,9 +429,11 @@ Status Engine::evaluate(std::span<const double> inputs, std::span<double> output
 
 void Engine::fold_onto_slots(const OutputPlan& plan, Workspace& ws) const noexcept {
   // max is exact and order-free, so only the fired rules need visiting
-  std::fill(ws.slot_w_.begin(), ws.slot_w_.begin() + plan.slots.size(), 0.0);
+  // slot_w_ is 0 but for the slots the last fold made active (of whichever output)
   double* w = ws.slot_w_.data();
   std::uint32_t* active = ws.active_.data();
+  for (std::size_t a = 0; a < ws.active_n_; ++a)
+    w[active[a]] = 0.0;
   std::size_t n = 0;
   for (std::size_t k = 0; k < ws.fired_n_; ++k) {
     const std::uint32_t r = ws.fired_[k];

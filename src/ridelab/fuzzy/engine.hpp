@@ -89,7 +89,8 @@ class Workspace {
   std::vector<std::uint32_t> fired_;  // the rules with a nonzero strength: fired_[0, fired_n_)
   std::size_t fired_n_ = 0;
   bool strengths_clean_ = true;        // strengths_ is 0 but for the rules in fired_
-  std::vector<double> slot_w_;         // folded strength per consequent slot (max aggregation)
+  std::vector<double> slot_w_;         // folded strength per consequent slot (max aggregation),
+                                       // 0 but for the active slots of the last fold
   std::vector<std::uint32_t> active_;  // the slots with slot_w_ > 0: active_[0, active_n_)
   std::size_t active_n_ = 0;
   std::vector<double> samples_;  // sampled aggregated sets, `points` per Mamdani output

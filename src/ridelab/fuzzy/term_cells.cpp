@@ -21,7 +21,7 @@ void support(const Term& t, double& lo, double& hi) noexcept {
 }  // namespace
 
 TermCells::TermCells(const Variable& var, const std::vector<bool>& used, std::uint32_t first_slot)
-    : first_slot_(first_slot), slot_count_(static_cast<std::uint32_t>(var.terms.size())) {
+    : first_slot_(first_slot) {
   for (std::size_t t = 0; t < var.terms.size(); ++t)
     if (used[t] && bounded(var.terms[t].shape))
       knots_.insert(knots_.end(), var.terms[t].params.begin(), var.terms[t].params.end());
@@ -31,6 +31,7 @@ TermCells::TermCells(const Variable& var, const std::vector<bool>& used, std::ui
   linear_begin_.push_back(0);
   call_begin_.push_back(0);
   listed_begin_.push_back(0);
+  zero_begin_.push_back(0);
   for (std::uint32_t c = 0; c < cell_count(); ++c) {
     const bool point = c % 2 == 1;
     // the cell: the open interval (p, q), or the knot p = q
@@ -53,10 +54,16 @@ TermCells::TermCells(const Variable& var, const std::vector<bool>& used, std::ui
       double lo, hi;
       support(term, lo, hi);
       if (point) {
-        if (lo <= p && p <= hi) call();
+        if (lo <= p && p <= hi)
+          call();
+        else
+          zero_.push_back(slot);
         continue;
       }
-      if (q <= lo || p >= hi) continue;  // mu = 0 on (p, q)
+      if (q <= lo || p >= hi) {  // mu = 0 on (p, q)
+        zero_.push_back(slot);
+        continue;
+      }
       const auto& k = term.params;
       // lo <= p < q <= hi, and every parameter is a knot: one region of the shape's formula
       Linear f{slot, 0.0, 1.0, 0.0, 1.0};
@@ -77,15 +84,11 @@ TermCells::TermCells(const Variable& var, const std::vector<bool>& used, std::ui
     linear_begin_.push_back(static_cast<std::uint32_t>(linear_.size()));
     call_begin_.push_back(static_cast<std::uint32_t>(calls_.size()));
     listed_begin_.push_back(static_cast<std::uint32_t>(listed_.size()));
+    zero_begin_.push_back(static_cast<std::uint32_t>(zero_.size()));
   }
 }
 
-void TermCells::evaluate(double x, std::uint32_t cell, double* mu) const noexcept {
-  std::fill(mu + first_slot_, mu + first_slot_ + slot_count_, 0.0);
-  for (std::uint32_t i = linear_begin_[cell]; i < linear_begin_[cell + 1]; ++i) {
-    const Linear& f = linear_[i];
-    mu[f.slot] = ((x - f.o) / f.d) * f.s + f.t;
-  }
+void TermCells::call(double x, std::uint32_t cell, double* mu) const noexcept {
   for (std::uint32_t i = call_begin_[cell]; i < call_begin_[cell + 1]; ++i) {
     const Call& f = calls_[i];
     const double* p = params_.data() + f.begin;

@@ -21,7 +21,7 @@ class TermCells {
  public:
   TermCells() = default;
   /// `used[t]` says whether term t of `var` is needed; its membership is written to
-  /// mu[first_slot + t] by evaluate().
+  /// mu[first_slot + t] by evaluate() (the unused slots are left alone).
   TermCells(const Variable& var, const std::vector<bool>& used, std::uint32_t first_slot);
 
   std::uint32_t cell_count() const noexcept {
@@ -35,7 +35,15 @@ class TermCells {
     return c;
   }
   /// Writes the membership of every used term at x, in `cell`: zero for those not listed there.
-  void evaluate(double x, std::uint32_t cell, double* mu) const noexcept;
+  void evaluate(double x, std::uint32_t cell, double* mu) const noexcept {
+    for (std::uint32_t i = zero_begin_[cell]; i < zero_begin_[cell + 1]; ++i)
+      mu[zero_[i]] = 0.0;
+    for (std::uint32_t i = linear_begin_[cell]; i < linear_begin_[cell + 1]; ++i) {
+      const Linear& f = linear_[i];
+      mu[f.slot] = ((x - f.o) / f.d) * f.s + f.t;
+    }
+    if (call_begin_[cell] != call_begin_[cell + 1]) call(x, cell, mu);
+  }
   /// The slots (first_slot + term) that may be nonzero in a cell; every other used term is 0.
   std::span<const std::uint32_t> listed(std::uint32_t cell) const noexcept {
     return {listed_.data() + listed_begin_[cell], listed_.data() + listed_begin_[cell + 1]};
@@ -51,13 +59,15 @@ class TermCells {
     Shape shape;
     std::uint32_t begin, n;  // its parameters: params_[begin, begin + n)
   };
-  std::uint32_t first_slot_ = 0, slot_count_ = 0;
+  void call(double x, std::uint32_t cell, double* mu) const noexcept;
+  std::uint32_t first_slot_ = 0;
   std::vector<double> knots_;
   std::vector<Linear> linear_;
   std::vector<Call> calls_;
   std::vector<double> params_;
-  std::vector<std::uint32_t> linear_begin_, call_begin_, listed_begin_;  // per cell, + 1
-  std::vector<std::uint32_t> listed_;
+  // per cell, + 1: its linear terms, called terms, listed slots, and used slots that are 0
+  std::vector<std::uint32_t> linear_begin_, call_begin_, listed_begin_, zero_begin_;
+  std::vector<std::uint32_t> listed_, zero_;
 };
 
 }  // namespace ridelab::fuzzy
