@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <thread>
 
 #include "ridelab/fuzzy/engine.hpp"
@@ -66,6 +68,105 @@ TEST(Engine, SampledCentroidIsMatlabsFormula) {
         den += mu;
       }
       EXPECT_NEAR(got, num / den, 1e-9) << n;
+    }
+  }
+}
+
+// The engine's fast paths (terms by cell, rules by combination of the pivots' cells, the
+// padded rule code, the max fold done while firing, strengths reset by the fired list) against
+// the plain definitions, bit for bit: every rule's strength from membership(), hedge, NOT and
+// the AND/OR fold in clause order, and MATLAB's sampled centroid over all rules. Variants make
+// each path run: OR rules, hedges and NOT on pivot inputs, a rule that skips a pivot, smooth and
+// trapezoidal input terms, two outputs (no fused fold), AND = prod (no rule code); inputs on the
+// knots and a NaN input between good ones.
+TEST(Engine, FastPathsGiveThePlainDefinitionBitForBit) {
+  const FisSpec base = paper().spec();
+  std::vector<std::pair<std::string, FisSpec>> variants{{"paper", base}};
+  {
+    FisSpec s = base;
+    for (std::size_t r : {3u, 17u, 30u, 44u})
+      s.rules[r].connection = Connection::or_;
+    variants.emplace_back("or rules", s);
+  }
+  {
+    FisSpec s = base;
+    s.rules[5].antecedents[0].hedge_code = 20;  // very
+    s.rules[6].antecedents[1].negated = true;
+    s.rules[7].antecedents[0] = Clause{};  // no clause on the first input
+    s.rules[8].antecedents[1].hedge_code = 5;
+    s.rules[9].weight = 0.5;
+    variants.emplace_back("hedges, NOT, skipped input", s);
+  }
+  {
+    FisSpec s = base;
+    s.inputs[0].terms[1] = Term{"NS", Shape::gaussmf, {0.2, -0.5}};
+    s.inputs[1].terms[2] = Term{"ZE", Shape::trapmf, {-0.6, -0.1, 0.1, 0.6}};
+    s.inputs[1].terms[3] = Term{"PS", Shape::trapmf, {0.1, 0.5, 0.5, 1.0}};
+    variants.emplace_back("gaussmf and trapmf inputs", s);
+  }
+  {
+    FisSpec s = base;
+    s.outputs.push_back(s.outputs[0]);
+    for (Rule& r : s.rules)
+      r.consequents.push_back(r.consequents[0]);
+    s.rules[2].consequents[1] = Clause{};
+    variants.emplace_back("two outputs", s);
+  }
+  {
+    FisSpec s = base;
+    s.and_method = Op::prod;
+    variants.emplace_back("and = prod", s);
+  }
+  std::vector<std::vector<double>> inputs;
+  for (double a : {-1.0, -0.5, 0.0, 0.25, 0.5, 1.0})
+    for (double b : {-1.0, -0.75, 0.0, 0.5, 0.9})
+      for (double c : {-0.1, -0.05, 0.0, 0.03, 0.1})
+        inputs.push_back({a, b, c});
+  inputs.insert(inputs.begin() + 40, {0.1, std::nan(""), 0.0});
+  for (const auto& [name, spec] : variants) {
+    const Fis f(spec);
+    const Engine e(f, {DefuzzMode::sampled, 101, InputPolicy::clamp});
+    Workspace ws = e.make_workspace();
+    std::vector<double> out(f.outputs().size());
+    for (const auto& in : inputs) {
+      const Status st = e.evaluate(in, out, ws);
+      if (std::isnan(in[1])) {
+        EXPECT_EQ(st, Status::invalid_input);
+        continue;
+      }
+      std::vector<double> w(f.rules().size());
+      for (std::size_t r = 0; r < f.rules().size(); ++r) {
+        const Rule& rule = f.rules()[r];
+        const bool and_ = rule.connection == Connection::and_;
+        double v = and_ ? 1.0 : 0.0;
+        for (std::size_t i = 0; i < in.size(); ++i) {
+          const Clause& c = rule.antecedents[i];
+          if (!c.used()) continue;
+          double mu = membership(f.inputs()[i].terms[c.term], in[i]);
+          if (c.hedge_code != 0) mu = std::pow(mu, c.hedge_code / 10.0);
+          if (c.negated) mu = 1.0 - mu;
+          v = and_ ? (f.and_method() == Op::prod ? v * mu : std::min(v, mu)) : std::max(v, mu);
+        }
+        w[r] = rule.weight * v;
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(ws.rule_strengths()[r]),
+                  std::bit_cast<std::uint64_t>(w[r]))
+            << name << " rule " << r + 1 << " at " << in[0] << " " << in[1] << " " << in[2];
+      }
+      for (std::size_t j = 0; j < out.size(); ++j) {
+        double num = 0, den = 0;
+        for (std::size_t k = 0; k < 101; ++k) {
+          const double y = -5000 + (static_cast<double>(k) * 10000) / 100.0;
+          double mu = 0;
+          for (std::size_t r = 0; r < f.rules().size(); ++r) {
+            const Clause& c = f.rules()[r].consequents[j];
+            if (c.used())
+              mu = std::max(mu, std::min(w[r], membership(f.outputs()[j].terms[c.term], y)));
+          }
+          num += mu * y;
+          den += mu;
+        }
+        EXPECT_EQ(out[j], den > 0 ? num / den : 0.0) << name << " output " << j;
+      }
     }
   }
 }

@@ -141,6 +141,18 @@ Engine::Engine(Fis fis, EvalOptions options) : fis_(std::move(fis)), options_(op
     cells_.emplace_back(in[i], used, static_cast<std::uint32_t>(term_offset_[i]));
   }
   min_max_ = fis_.and_method() == Op::min && fis_.or_method() == Op::max;
+  for (const RuleCode& rc : rule_code_)
+    rule_weight_.push_back(rc.weight);
+  one_literal_ = static_cast<std::uint32_t>(total_terms_ + literals_.size());
+  zero_literal_ = one_literal_ + 1;
+  for (const RuleCode& rc : rule_code_)
+    max_literals_ = std::max<std::size_t>(max_literals_, rc.end - rc.begin);
+  for (const RuleCode& rc : rule_code_) {
+    padded_literal_.insert(padded_literal_.end(), rule_literal_.begin() + rc.begin,
+                           rule_literal_.begin() + rc.end);
+    padded_literal_.resize(padded_literal_.size() + max_literals_ - (rc.end - rc.begin),
+                           rc.and_ ? one_literal_ : zero_literal_);
+  }
   plan_rule_guards();
   const bool mamdani = fis_.type() == FisType::mamdani;
   const bool pl_ops = (fis_.implication() == Op::min || fis_.implication() == Op::prod ||
@@ -210,6 +222,7 @@ Engine::Engine(Fis fis, EvalOptions options) : fis_(std::move(fis)), options_(op
     const std::size_t sets = fis_.aggregation() == Op::max ? plan.slots.size() : rules.size();
     max_sets_ = std::max(max_sets_, sets);
   }
+  plan_rule_code();
 }
 
 Workspace Engine::make_workspace() const {
@@ -218,7 +231,9 @@ Workspace Engine::make_workspace() const {
   ws.cell_.resize(fis_.inputs().size());
   ws.strengths_.resize(fis_.rules().size());
   ws.status_.resize(fis_.outputs().size());
-  ws.literal_.resize(total_terms_ + literals_.size());
+  ws.literal_.resize(total_terms_ + literals_.size() + 2);
+  ws.literal_[one_literal_] = 1.0;
+  ws.literal_[zero_literal_] = 0.0;
   ws.fired_.resize(fis_.rules().size() + 1);
   std::size_t slots = 0;
   for (const auto& p : outputs_)
@@ -259,14 +274,14 @@ inline void Engine::rule_strength(std::uint32_t r, const double* lit,
   const std::uint32_t* idx = rule_literal_.data();
   double v;
   if (min_max_) {  // the same operations as the folds of min and max below
+    const std::uint32_t* l = padded_literal_.data() + r * max_literals_;
+    v = lit[l[0]];  // = min(1, lit) and max(0, lit): literals are in [0, 1]
     if (rc.and_) {
-      v = 1.0;
-      for (std::uint32_t k = rc.begin; k < rc.end; ++k)
-        v = std::min(v, lit[idx[k]]);
+      for (std::size_t k = 1; k < max_literals_; ++k)
+        v = std::min(v, lit[l[k]]);
     } else {
-      v = 0.0;
-      for (std::uint32_t k = rc.begin; k < rc.end; ++k)
-        v = std::max(v, lit[idx[k]]);
+      for (std::size_t k = 1; k < max_literals_; ++k)
+        v = std::max(v, lit[l[k]]);
     }
   } else {
     const Op op = rc.and_ ? fis_.and_method() : fis_.or_method();
@@ -280,6 +295,38 @@ inline void Engine::rule_strength(std::uint32_t r, const double* lit,
   ws.fired_[ws.fired_n_] = r;  // kept when the rule fired: no branch on it
   ws.fired_n_ += static_cast<std::size_t>(w != 0);
 }
+
+namespace {
+
+// AND rules under min, from their code (rule, slot, literals): strengths, the fired list and,
+// when `fuse`, the max fold onto the slots. L literals per rule (0: `stride` - 2 at run time).
+template <std::size_t L, bool fuse>
+void and_min_rules(const std::uint32_t* e, std::size_t n, std::size_t stride, const double* lit,
+                   const double* weight, double* strength, std::uint32_t* fired, std::size_t& nf,
+                   double* slot_w, std::uint32_t* active, std::size_t& na) noexcept {
+  const std::size_t lits = L > 0 ? L : stride - 2;
+  std::size_t f = nf, a = na;
+  for (std::size_t k = 0; k < n; ++k, e += stride) {
+    const std::uint32_t r = e[0];
+    double v = lit[e[2]];  // = min(1, lit): literals are in [0, 1]
+    for (std::size_t q = 1; q < lits; ++q)
+      v = std::min(v, lit[e[2 + q]]);
+    const double w = weight[r] * v;
+    strength[r] = w;
+    fired[f] = r;  // kept when the rule fired: no branch on it
+    f += static_cast<std::size_t>(w != 0);
+    if constexpr (fuse) {
+      const std::uint32_t s = e[1];
+      active[a] = s;  // kept when the slot turns active
+      a += static_cast<std::size_t>(slot_w[s] == 0) & static_cast<std::size_t>(w > 0);
+      slot_w[s] = std::max(slot_w[s], w);
+    }
+  }
+  nf = f;
+  na = a;
+}
+
+}  // namespace
 
 void Engine::firing_strengths(std::span<const double> x, Workspace& ws) const noexcept {
   // literal_ holds every term's membership, then the negated or hedged clauses
@@ -295,6 +342,7 @@ void Engine::firing_strengths(std::span<const double> x, Workspace& ws) const no
     lit[total_terms_ + l] = apply_clause(mu[c.term], c.negated, c.hedge_code);
   }
   if (!guarded_) {  // every rule is written
+    ws.folded_ = false;
     ws.fired_n_ = 0;
     ws.strengths_clean_ = true;
     for (std::uint32_t r = 0; r < rule_code_.size(); ++r)
@@ -313,8 +361,47 @@ void Engine::firing_strengths(std::span<const double> x, Workspace& ws) const no
   const std::uint32_t c1 = ws.cell_[pivot_[0]];
   const std::uint32_t c2 = pivot_[1] < cells_.size() ? ws.cell_[pivot_[1]] : 0;
   const std::uint32_t combo = c1 * combo_cells2_ + c2;
-  for (std::uint32_t k = combo_begin_[combo]; k < combo_begin_[combo + 1]; ++k)
-    rule_strength(combo_rule_[k], lit, ws);
+  ws.folded_ = fused_fold_;
+  if (!code_begin_.empty()) {
+    const std::uint32_t* e = code_.data() + std::size_t{code_begin_[combo]} * code_stride_;
+    const std::size_t n = code_begin_[combo + 1] - code_begin_[combo];
+    double* w = ws.slot_w_.data();
+    std::size_t na = 0;
+    if (fused_fold_) {  // reset the slots the last fold made active
+      for (std::size_t a = 0; a < ws.active_n_; ++a)
+        w[ws.active_[a]] = 0.0;
+      ws.active_n_ = 0;
+    }
+    auto run = [&]<std::size_t L, bool fuse>() {
+      and_min_rules<L, fuse>(e, n, code_stride_, lit, rule_weight_.data(), ws.strengths_.data(),
+                             ws.fired_.data(), ws.fired_n_, w, ws.active_.data(), na);
+    };
+    const std::size_t lits = code_stride_ - 2;
+    if (fused_fold_) {
+      if (lits == 3)
+        run.template operator()<3, true>();
+      else if (lits == 2)
+        run.template operator()<2, true>();
+      else
+        run.template operator()<0, true>();
+      ws.active_n_ = na;
+    } else {
+      run.template operator()<0, false>();
+    }
+  }
+  for (std::uint32_t k = combo_begin_[combo]; k < combo_begin_[combo + 1]; ++k) {
+    const std::uint32_t r = combo_rule_[k];
+    const std::size_t before = ws.fired_n_;
+    rule_strength(r, lit, ws);
+    if (fused_fold_ && ws.fired_n_ != before) {  // fold it too
+      const auto s = static_cast<std::size_t>(outputs_[0].rule_slot[r]);
+      const double v = ws.strengths_[r];
+      ws.active_[ws.active_n_] = static_cast<std::uint32_t>(s);
+      ws.active_n_ +=
+          static_cast<std::size_t>(ws.slot_w_[s] == 0) & static_cast<std::size_t>(v > 0);
+      ws.slot_w_[s] = std::max(ws.slot_w_[s], v);
+    }
+  }
 }
 
 void Engine::plan_rule_guards() {
@@ -390,6 +477,36 @@ void Engine::plan_rule_guards() {
     }
 }
 
+void Engine::plan_rule_code() {
+  if (!guarded_ || !min_max_) return;
+  // One Mamdani output folded by max: its slot weights are folded as the rules are evaluated.
+  fused_fold_ = fis_.type() == FisType::mamdani && outputs_.size() == 1 && folds() &&
+                std::all_of(outputs_[0].rule_slot.begin(), outputs_[0].rule_slot.end(),
+                            [](int s) { return s >= 0; });
+  code_stride_ = 2 + max_literals_;
+  std::vector<std::uint32_t> other;
+  std::vector<std::uint32_t> other_begin{0};
+  code_begin_.assign(1, 0);
+  for (std::size_t c = 0; c + 1 < combo_begin_.size(); ++c) {
+    for (std::uint32_t k = combo_begin_[c]; k < combo_begin_[c + 1]; ++k) {
+      const std::uint32_t r = combo_rule_[k];
+      if (!rule_code_[r].and_) {
+        other.push_back(r);
+        continue;
+      }
+      code_.push_back(r);
+      code_.push_back(fused_fold_ ? static_cast<std::uint32_t>(outputs_[0].rule_slot[r]) : 0);
+      code_.insert(code_.end(),
+                   padded_literal_.begin() + static_cast<std::ptrdiff_t>(r * max_literals_),
+                   padded_literal_.begin() + static_cast<std::ptrdiff_t>((r + 1) * max_literals_));
+    }
+    code_begin_.push_back(static_cast<std::uint32_t>(code_.size() / code_stride_));
+    other_begin.push_back(static_cast<std::uint32_t>(other.size()));
+  }
+  combo_rule_ = std::move(other);
+  combo_begin_ = std::move(other_begin);
+}
+
 Status Engine::evaluate(std::span<const double> inputs, std::span<double> outputs,
                         Workspace& ws) const {
   const auto& in = fis_.inputs();
@@ -428,6 +545,7 @@ Status Engine::evaluate(std::span<const double> inputs, std::span<double> output
 }
 
 void Engine::fold_onto_slots(const OutputPlan& plan, Workspace& ws) const noexcept {
+  if (ws.folded_) return;  // done by firing_strengths
   // max is exact and order-free, so only the fired rules need visiting
   // slot_w_ is 0 but for the slots the last fold made active (of whichever output)
   double* w = ws.slot_w_.data();

@@ -89,6 +89,7 @@ class Workspace {
   std::vector<std::uint32_t> fired_;  // the rules with a nonzero strength: fired_[0, fired_n_)
   std::size_t fired_n_ = 0;
   bool strengths_clean_ = true;        // strengths_ is 0 but for the rules in fired_
+  bool folded_ = false;                // slot_w_ already folded by the last firing_strengths
   std::vector<double> slot_w_;         // folded strength per consequent slot (max aggregation),
                                        // 0 but for the active slots of the last fold
   std::vector<std::uint32_t> active_;  // the slots with slot_w_ > 0: active_[0, active_n_)
@@ -148,11 +149,11 @@ class Engine {
   // length of {f > w}, whose ends move linearly in w). So A(w) is the sum over the height
   // intervals of P_k(u_k), u_k = clamp(w, h_k, h_k+1) - h_k, with P_k(0) = 0; likewise M. A
   // ClipTerm is one such P_k, in s = u * inv_d, scaled by `sign`, for the clipping height
-  // w = min(slot_w[i], slot_w[j]).
+  // w = min(slot_w[i], slot_w[j]). A and M share s, so they are evaluated as one pair.
   struct ClipTerm {
     std::uint32_t i, j;
     double h0, width, inv_d;
-    double a1, a2, m1, m2, m3;
+    double c[3][2];  // {A, M}: P(s) = ((c[2] s + c[1]) s + c[0]) s
   };
   struct OutputPlan {
     std::vector<Slot> slots;
@@ -225,6 +226,12 @@ class Engine {
   };
   std::vector<RuleCode> rule_code_;
   bool min_max_ = false;  // AND is min and OR is max: rules fold without the generic operators
+  // With min_max_: rule r's literals at padded_literal_[r * max_literals_ ...], padded with a
+  // literal that is constantly 1 (AND) or 0 (OR), which change no min or max (literals are in
+  // [0, 1]): one loop of the same length for every rule.
+  std::size_t max_literals_ = 1;
+  std::vector<std::uint32_t> padded_literal_;
+  std::uint32_t one_literal_ = 0, zero_literal_ = 0;
   // Rules skipped when a clause is zero: an AND rule under min or prod with a plain (or hedged)
   // clause on an input has strength exactly 0 when that clause's term is 0, which it is in every
   // cell of the input where TermCells does not list the term. For two pivot inputs, each
@@ -233,6 +240,14 @@ class Engine {
   std::uint32_t pivot_[2] = {0, 0};  // the second is fis_.inputs().size() when there is none
   std::uint32_t combo_cells2_ = 1;
   std::vector<std::uint32_t> combo_begin_, combo_rule_;
+  // With min_max_, the AND rules of each combination as code: per rule code_stride_ words
+  // (rule, its slot on the only output when fused_fold_, its padded literals), combination c's
+  // at code_[code_begin_[c] * code_stride_ ...); combo_rule_ then keeps the OR rules.
+  std::vector<std::uint32_t> code_begin_, code_;
+  std::size_t code_stride_ = 0;
+  std::vector<double> rule_weight_;
+  bool fused_fold_ = false;  // firing_strengths also folds the only output onto its slots
+  void plan_rule_code();
   bool guarded_ = false;
   inline void rule_strength(std::uint32_t r, const double* lit, Workspace& ws) const noexcept;
   void plan_rule_guards();

@@ -3,6 +3,7 @@
 #include <boost/math/quadrature/gauss_kronrod.hpp>
 #include <boost/math/tools/roots.hpp>
 #include <cmath>
+#include <cstring>
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
@@ -50,6 +51,14 @@ double solve_in_piece(const Piece& p, double r) noexcept {
   const double denom = p.ya + std::sqrt(disc);
   if (denom <= 0) return p.a;
   return p.a + std::clamp(2 * r / denom, 0.0, len);
+}
+
+// Two doubles in one register (GCC and Clang vector extensions: SSE2 on x86-64, NEON on arm64).
+using Pair = double __attribute__((vector_size(16)));
+inline Pair load_pair(const double p[2]) noexcept {
+  Pair v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
 }
 
 // max(h, 0) without a branch (GCC turns std::max into one here, and this one is unpredictable)
@@ -235,9 +244,14 @@ void Engine::add_clip_terms(std::span<const Piece> f, double ref, double sign, s
       clipped_integrals(f, q == 3 ? h[k + 1] : h[k] + q * d, ref, av[q], mv[q]);
     power(av, ea);
     power(mv, em);
-    // A is quadratic: its e3 is rounding, folded in where it is exact at s = 1
-    out.push_back(ClipTerm{i, j, h[k], width, 1 / d, sign * ea[1], sign * (ea[2] + ea[3]),
-                           sign * em[1], sign * em[2], sign * em[3]});
+    out.push_back(ClipTerm{i,
+                           j,
+                           h[k],
+                           width,
+                           1 / d,
+                           {{sign * ea[1], sign * em[1]},
+                            {sign * ea[2], sign * em[2]},
+                            {sign * ea[3], sign * em[3]}}});
   }
 }
 
@@ -249,20 +263,19 @@ bool Engine::pairwise_centroid(std::size_t j, Workspace& ws, double& area, doubl
   // Only the active slots, each with the pairs it opens: a pair whose other slot is inactive, or
   // a term whose clipping height is at or below its interval, adds exactly 0 (no branches on
   // which sets are active: they change from call to call).
-  double ar = 0, mo = 0;
+  Pair sum = {0.0, 0.0};  // {area, moment}
   const ClipTerm* c = plan.clip_terms.data();
   for (std::size_t a = 0; a < ws.active_n_; ++a) {
     const std::uint32_t sl = ws.active_[a];
     for (std::uint32_t k = plan.clip_begin[sl]; k < plan.clip_begin[sl + 1]; ++k) {
       const double h = std::min(w[c[k].i], w[c[k].j]) - c[k].h0;
       const double u = std::min(max0(h), c[k].width);
-      const double s = u * c[k].inv_d;
-      ar += s * (c[k].a1 + s * c[k].a2);
-      mo += s * (c[k].m1 + s * (c[k].m2 + s * c[k].m3));
+      const Pair s = {u * c[k].inv_d, u * c[k].inv_d};
+      sum += s * (load_pair(c[k].c[0]) + s * (load_pair(c[k].c[1]) + s * load_pair(c[k].c[2])));
     }
   }
-  area = ar;
-  moment = mo;  // about plan.moment_ref
+  area = sum[0];
+  moment = sum[1];  // about plan.moment_ref
   return true;
 }
 

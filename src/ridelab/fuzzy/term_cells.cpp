@@ -28,6 +28,8 @@ TermCells::TermCells(const Variable& var, const std::vector<bool>& used, std::ui
   std::sort(knots_.begin(), knots_.end());
   knots_.erase(std::unique(knots_.begin(), knots_.end()), knots_.end());
   constexpr double inf = std::numeric_limits<double>::infinity();
+  knot_pairs_ = knots_;
+  if (knot_pairs_.size() % 2 == 1) knot_pairs_.push_back(inf);
   linear_begin_.push_back(0);
   call_begin_.push_back(0);
   listed_begin_.push_back(0);

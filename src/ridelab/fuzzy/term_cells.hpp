@@ -10,6 +10,7 @@
 // subtraction and division are exactly symmetric in sign). At a knot, and for every other shape,
 // the term's own function is called.
 #include <cstdint>
+#include <cstring>
 #include <span>
 #include <vector>
 
@@ -29,10 +30,17 @@ class TermCells {
   }
   /// The cell of x (not NaN): 2k + 1 when x is the k-th knot, 2k between knots k - 1 and k.
   std::uint32_t cell(double x) const noexcept {
-    std::uint32_t c = 0;
-    for (const double k : knots_)
-      c += static_cast<std::uint32_t>(x > k) + static_cast<std::uint32_t>(x >= k);
-    return c;
+    // two knots at a time (GCC and Clang vector extensions): a true comparison is -1 per lane
+    using Doubles = double __attribute__((vector_size(16)));
+    using Counts = std::int64_t __attribute__((vector_size(16)));
+    const Doubles xv = {x, x};
+    Counts c = {0, 0};
+    for (std::size_t k = 0; k < knot_pairs_.size(); k += 2) {
+      Doubles kv;
+      std::memcpy(&kv, knot_pairs_.data() + k, sizeof kv);
+      c -= (xv > kv) + (xv >= kv);
+    }
+    return static_cast<std::uint32_t>(c[0] + c[1]);
   }
   /// Writes the membership of every used term at x, in `cell`: zero for those not listed there.
   void evaluate(double x, std::uint32_t cell, double* mu) const noexcept {
@@ -62,6 +70,7 @@ class TermCells {
   void call(double x, std::uint32_t cell, double* mu) const noexcept;
   std::uint32_t first_slot_ = 0;
   std::vector<double> knots_;
+  std::vector<double> knot_pairs_;  // knots_, padded to an even count with +inf (never below x)
   std::vector<Linear> linear_;
   std::vector<Call> calls_;
   std::vector<double> params_;
