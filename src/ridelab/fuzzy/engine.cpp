@@ -313,13 +313,14 @@ void and_min_rules(const std::uint32_t* e, std::size_t n, std::size_t stride, co
       v = std::min(v, lit[e[2 + q]]);
     const double w = weight[r] * v;
     strength[r] = w;
-    fired[f] = r;  // kept when the rule fired: no branch on it
-    f += static_cast<std::size_t>(w != 0);
+    fired[f] = r;  // kept when the rule fired: no branch on it (w >= 0, so fired is w > 0)
+    f += static_cast<std::size_t>(w > 0);
     if constexpr (fuse) {
       const std::uint32_t s = e[1];
+      const double before = slot_w[s], after = std::max(before, w);
       active[a] = s;  // kept when the slot turns active
-      a += static_cast<std::size_t>(slot_w[s] == 0) & static_cast<std::size_t>(w > 0);
-      slot_w[s] = std::max(slot_w[s], w);
+      a += static_cast<std::size_t>(after > 0) - static_cast<std::size_t>(before > 0);
+      slot_w[s] = after;
     }
   }
   nf = f;
@@ -331,13 +332,18 @@ void and_min_rules(const std::uint32_t* e, std::size_t n, std::size_t stride, co
 void Engine::firing_strengths(std::span<const double> x, Workspace& ws) const noexcept {
   // literal_ holds every term's membership, then the negated or hedged clauses
   double* mu = ws.literal_.data();
-  for (std::size_t i = 0; i < cells_.size(); ++i) {
-    const std::uint32_t c = cells_[i].cell(x[i]);
-    ws.cell_[i] = c;
-    cells_[i].evaluate(x[i], c, mu);
+  const TermCells* cells = cells_.data();
+  std::uint32_t* cell = ws.cell_.data();
+  const std::size_t n_in = cells_.size();
+  for (std::size_t i = 0; i < n_in; ++i) {
+    const double xi = x[i];
+    const std::uint32_t c = cells[i].cell(xi);
+    cell[i] = c;
+    cells[i].evaluate(xi, c, mu);
   }
-  double* lit = ws.literal_.data();
-  for (std::size_t l = 0; l < literals_.size(); ++l) {
+  double* lit = mu;
+  const std::size_t n_lit = literals_.size();
+  for (std::size_t l = 0; l < n_lit; ++l) {
     const Literal& c = literals_[l];
     lit[total_terms_ + l] = apply_clause(mu[c.term], c.negated, c.hedge_code);
   }

@@ -176,6 +176,7 @@ class Engine {
     // for each pair; moments about moment_ref
     std::vector<ClipTerm> clip_terms;  // slot s's, then its pairs' (s, t): from clip_begin[s]
     std::vector<std::uint32_t> clip_begin;
+    bool clip_from_zero = false;  // every ClipTerm has h0 = 0: u = min(w, width)
     double moment_ref = 0;
   };
 

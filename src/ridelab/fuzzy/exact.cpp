@@ -217,6 +217,8 @@ void Engine::plan_segments(std::size_t j) {
                        plan.clip_terms);
     plan.clip_begin.push_back(static_cast<std::uint32_t>(plan.clip_terms.size()));
   }
+  plan.clip_from_zero = std::all_of(plan.clip_terms.begin(), plan.clip_terms.end(),
+                                    [](const ClipTerm& c) { return c.h0 == 0; });
 }
 
 // Each P_k from the values of A and M at four evenly spaced heights of its interval (exact for
@@ -265,15 +267,21 @@ bool Engine::pairwise_centroid(std::size_t j, Workspace& ws, double& area, doubl
   // which sets are active: they change from call to call).
   Pair sum = {0.0, 0.0};  // {area, moment}
   const ClipTerm* c = plan.clip_terms.data();
-  for (std::size_t a = 0; a < ws.active_n_; ++a) {
-    const std::uint32_t sl = ws.active_[a];
-    for (std::uint32_t k = plan.clip_begin[sl]; k < plan.clip_begin[sl + 1]; ++k) {
-      const double h = std::min(w[c[k].i], w[c[k].j]) - c[k].h0;
-      const double u = std::min(max0(h), c[k].width);
-      const Pair s = {u * c[k].inv_d, u * c[k].inv_d};
-      sum += s * (load_pair(c[k].c[0]) + s * (load_pair(c[k].c[1]) + s * load_pair(c[k].c[2])));
+  auto add = [&]<bool from_zero>() {
+    for (std::size_t a = 0; a < ws.active_n_; ++a) {
+      const std::uint32_t sl = ws.active_[a];
+      for (std::uint32_t k = plan.clip_begin[sl]; k < plan.clip_begin[sl + 1]; ++k) {
+        const double h = std::min(w[c[k].i], w[c[k].j]);  // >= 0
+        const double u = std::min(from_zero ? h : max0(h - c[k].h0), c[k].width);
+        const Pair s = {u * c[k].inv_d, u * c[k].inv_d};
+        sum += s * (load_pair(c[k].c[0]) + s * (load_pair(c[k].c[1]) + s * load_pair(c[k].c[2])));
+      }
     }
-  }
+  };
+  if (plan.clip_from_zero)  // every term's interval starts at 0 (one interval per function)
+    add.template operator()<true>();
+  else
+    add.template operator()<false>();
   area = sum[0];
   moment = sum[1];  // about plan.moment_ref
   return true;

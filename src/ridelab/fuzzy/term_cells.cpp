@@ -30,15 +30,13 @@ TermCells::TermCells(const Variable& var, const std::vector<bool>& used, std::ui
   constexpr double inf = std::numeric_limits<double>::infinity();
   knot_pairs_ = knots_;
   if (knot_pairs_.size() % 2 == 1) knot_pairs_.push_back(inf);
-  linear_begin_.push_back(0);
-  call_begin_.push_back(0);
-  listed_begin_.push_back(0);
-  zero_begin_.push_back(0);
   for (std::uint32_t c = 0; c < cell_count(); ++c) {
     const bool point = c % 2 == 1;
     // the cell: the open interval (p, q), or the knot p = q
     const double p = point ? knots_[c / 2] : (c == 0 ? -inf : knots_[c / 2 - 1]);
     const double q = point ? p : (c / 2 == knots_.size() ? inf : knots_[c / 2]);
+    const auto size = [](const auto& v) { return static_cast<std::uint32_t>(v.size()); };
+    Range range{size(zero_), 0, size(linear_), 0, size(calls_), 0, size(listed_), 0};
     for (std::size_t t = 0; t < var.terms.size(); ++t) {
       if (!used[t]) continue;
       const Term& term = var.terms[t];
@@ -83,15 +81,16 @@ TermCells::TermCells(const Variable& var, const std::vector<bool>& used, std::ui
       linear_.push_back(f);
       listed_.push_back(slot);
     }
-    linear_begin_.push_back(static_cast<std::uint32_t>(linear_.size()));
-    call_begin_.push_back(static_cast<std::uint32_t>(calls_.size()));
-    listed_begin_.push_back(static_cast<std::uint32_t>(listed_.size()));
-    zero_begin_.push_back(static_cast<std::uint32_t>(zero_.size()));
+    range.zero_end = size(zero_);
+    range.linear_end = size(linear_);
+    range.call_end = size(calls_);
+    range.listed_end = size(listed_);
+    ranges_.push_back(range);
   }
 }
 
-void TermCells::call(double x, std::uint32_t cell, double* mu) const noexcept {
-  for (std::uint32_t i = call_begin_[cell]; i < call_begin_[cell + 1]; ++i) {
+void TermCells::call(double x, const Range& r, double* mu) const noexcept {
+  for (std::uint32_t i = r.call_begin; i < r.call_end; ++i) {
     const Call& f = calls_[i];
     const double* p = params_.data() + f.begin;
     if (f.shape == Shape::trimf)

@@ -44,17 +44,18 @@ class TermCells {
   }
   /// Writes the membership of every used term at x, in `cell`: zero for those not listed there.
   void evaluate(double x, std::uint32_t cell, double* mu) const noexcept {
-    for (std::uint32_t i = zero_begin_[cell]; i < zero_begin_[cell + 1]; ++i)
+    const Range& r = ranges_[cell];
+    for (std::uint32_t i = r.zero_begin; i < r.zero_end; ++i)
       mu[zero_[i]] = 0.0;
-    for (std::uint32_t i = linear_begin_[cell]; i < linear_begin_[cell + 1]; ++i) {
+    for (std::uint32_t i = r.linear_begin; i < r.linear_end; ++i) {
       const Linear& f = linear_[i];
       mu[f.slot] = ((x - f.o) / f.d) * f.s + f.t;
     }
-    if (call_begin_[cell] != call_begin_[cell + 1]) call(x, cell, mu);
+    if (r.call_begin != r.call_end) call(x, r, mu);
   }
   /// The slots (first_slot + term) that may be nonzero in a cell; every other used term is 0.
   std::span<const std::uint32_t> listed(std::uint32_t cell) const noexcept {
-    return {listed_.data() + listed_begin_[cell], listed_.data() + listed_begin_[cell + 1]};
+    return {listed_.data() + ranges_[cell].listed_begin, listed_.data() + ranges_[cell].listed_end};
   }
 
  private:
@@ -67,15 +68,19 @@ class TermCells {
     Shape shape;
     std::uint32_t begin, n;  // its parameters: params_[begin, begin + n)
   };
-  void call(double x, std::uint32_t cell, double* mu) const noexcept;
+  // per cell: its used slots that are 0, its linear terms, called terms and listed slots
+  struct Range {
+    std::uint32_t zero_begin, zero_end, linear_begin, linear_end, call_begin, call_end,
+        listed_begin, listed_end;
+  };
+  void call(double x, const Range& r, double* mu) const noexcept;
   std::uint32_t first_slot_ = 0;
   std::vector<double> knots_;
   std::vector<double> knot_pairs_;  // knots_, padded to an even count with +inf (never below x)
   std::vector<Linear> linear_;
   std::vector<Call> calls_;
   std::vector<double> params_;
-  // per cell, + 1: its linear terms, called terms, listed slots, and used slots that are 0
-  std::vector<std::uint32_t> linear_begin_, call_begin_, listed_begin_, zero_begin_;
+  std::vector<Range> ranges_;
   std::vector<std::uint32_t> listed_, zero_;
 };
 
