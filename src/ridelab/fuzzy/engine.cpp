@@ -453,8 +453,9 @@ void Engine::plan_rule_guards() {
     return std::find(l.begin(), l.end(), static_cast<std::uint32_t>(g)) != l.end();
   };
   auto cells = [&](std::size_t i) { return i < n_in ? cells_[i].cell_count() : 1u; };
-  // the lists' total length, kept bounded: drop the second pivot, then guarding, if too long
-  constexpr std::size_t kMaxEntries = std::size_t{1} << 22;
+  // the lists' total length and the number of combinations kept bounded (a few MB): drop the
+  // second pivot, then guarding, if too long
+  constexpr std::size_t kMaxEntries = std::size_t{1} << 20;
   auto entries = [&](std::size_t second) {
     std::size_t total = 0;
     for (std::size_t r = 0; r < rules.size(); ++r) {
@@ -467,8 +468,11 @@ void Engine::plan_rule_guards() {
     }
     return total;
   };
-  if (entries(p2) > kMaxEntries) p2 = n_in;
-  if (entries(p2) > kMaxEntries) return;
+  auto too_many = [&](std::size_t second) {
+    return std::size_t{cells(p1)} * cells(second) > kMaxEntries || entries(second) > kMaxEntries;
+  };
+  if (too_many(p2)) p2 = n_in;
+  if (too_many(p2)) return;
   guarded_ = true;
   pivot_[0] = static_cast<std::uint32_t>(p1);
   pivot_[1] = static_cast<std::uint32_t>(p2);
