@@ -298,6 +298,16 @@ inline void Engine::rule_strength(std::uint32_t r, const double* lit,
 
 namespace {
 
+// The max fold of a strength v >= 0 onto slot s: w[s] = max(w[s], v), and a slot that turns
+// positive is appended to active[0, n) (no branch: the entry is kept only then).
+inline void fold_onto(double* w, std::uint32_t* active, std::size_t& n, std::uint32_t s,
+                      double v) noexcept {
+  const double before = w[s], after = std::max(before, v);
+  active[n] = s;
+  n += static_cast<std::size_t>(after > 0) - static_cast<std::size_t>(before > 0);
+  w[s] = after;
+}
+
 // AND rules under min, from their code (rule, slot, literals): strengths, the fired list and,
 // when `fuse`, the max fold onto the slots. L literals per rule (0: `stride` - 2 at run time).
 template <std::size_t L, bool fuse>
@@ -315,13 +325,7 @@ void and_min_rules(const std::uint32_t* e, std::size_t n, std::size_t stride, co
     strength[r] = w;
     fired[f] = r;  // kept when the rule fired: no branch on it (w >= 0, so fired is w > 0)
     f += static_cast<std::size_t>(w > 0);
-    if constexpr (fuse) {
-      const std::uint32_t s = e[1];
-      const double before = slot_w[s], after = std::max(before, w);
-      active[a] = s;  // kept when the slot turns active
-      a += static_cast<std::size_t>(after > 0) - static_cast<std::size_t>(before > 0);
-      slot_w[s] = after;
-    }
+    if constexpr (fuse) fold_onto(slot_w, active, a, e[1], w);
   }
   nf = f;
   na = a;
@@ -373,11 +377,7 @@ void Engine::firing_strengths(std::span<const double> x, Workspace& ws) const no
     const std::size_t n = code_begin_[combo + 1] - code_begin_[combo];
     double* w = ws.slot_w_.data();
     std::size_t na = 0;
-    if (fused_fold_) {  // reset the slots the last fold made active
-      for (std::size_t a = 0; a < ws.active_n_; ++a)
-        w[ws.active_[a]] = 0.0;
-      ws.active_n_ = 0;
-    }
+    if (fused_fold_) clear_slots(ws);
     auto run = [&]<std::size_t L, bool fuse>() {
       and_min_rules<L, fuse>(e, n, code_stride_, lit, rule_weight_.data(), ws.strengths_.data(),
                              ws.fired_.data(), ws.fired_n_, w, ws.active_.data(), na);
@@ -399,14 +399,9 @@ void Engine::firing_strengths(std::span<const double> x, Workspace& ws) const no
     const std::uint32_t r = combo_rule_[k];
     const std::size_t before = ws.fired_n_;
     rule_strength(r, lit, ws);
-    if (fused_fold_ && ws.fired_n_ != before) {  // fold it too
-      const auto s = static_cast<std::size_t>(outputs_[0].rule_slot[r]);
-      const double v = ws.strengths_[r];
-      ws.active_[ws.active_n_] = static_cast<std::uint32_t>(s);
-      ws.active_n_ +=
-          static_cast<std::size_t>(ws.slot_w_[s] == 0) & static_cast<std::size_t>(v > 0);
-      ws.slot_w_[s] = std::max(ws.slot_w_[s], v);
-    }
+    if (fused_fold_ && ws.fired_n_ != before)  // fold it too
+      fold_onto(ws.slot_w_.data(), ws.active_.data(), ws.active_n_,
+                static_cast<std::uint32_t>(outputs_[0].rule_slot[r]), ws.strengths_[r]);
   }
 }
 
@@ -554,25 +549,24 @@ Status Engine::evaluate(std::span<const double> inputs, std::span<double> output
   return worst;
 }
 
+void Engine::clear_slots(Workspace& ws) noexcept {
+  // slot_w_ is 0 but for the slots the last fold made active (of whichever output)
+  for (std::size_t a = 0; a < ws.active_n_; ++a)
+    ws.slot_w_[ws.active_[a]] = 0.0;
+  ws.active_n_ = 0;
+}
+
 void Engine::fold_onto_slots(const OutputPlan& plan, Workspace& ws) const noexcept {
   if (ws.folded_) return;  // done by firing_strengths
   // max is exact and order-free, so only the fired rules need visiting
-  // slot_w_ is 0 but for the slots the last fold made active (of whichever output)
-  double* w = ws.slot_w_.data();
-  std::uint32_t* active = ws.active_.data();
-  for (std::size_t a = 0; a < ws.active_n_; ++a)
-    w[active[a]] = 0.0;
-  std::size_t n = 0;
+  clear_slots(ws);
   for (std::size_t k = 0; k < ws.fired_n_; ++k) {
     const std::uint32_t r = ws.fired_[k];
     const int s = plan.rule_slot[r];
-    if (s < 0) continue;
-    const double v = ws.strengths_[r];
-    active[n] = static_cast<std::uint32_t>(s);  // kept when the slot turns active
-    n += static_cast<std::size_t>(w[s] == 0) & static_cast<std::size_t>(v > 0);
-    w[s] = std::max(w[s], v);
+    if (s >= 0)
+      fold_onto(ws.slot_w_.data(), ws.active_.data(), ws.active_n_, static_cast<std::uint32_t>(s),
+                ws.strengths_[r]);
   }
-  ws.active_n_ = n;
 }
 
 bool Engine::folds() const noexcept {

@@ -206,6 +206,7 @@ class Engine {
   bool folds() const noexcept;  // max aggregation with min/prod implication
   /// slot_w_[s] = max strength of the rules whose consequent is slot s (max aggregation).
   void fold_onto_slots(const OutputPlan& plan, Workspace& ws) const noexcept;
+  static void clear_slots(Workspace& ws) noexcept;  // slot_w_ all 0, no slot active
 
   struct Literal {       // a distinct antecedent clause (input term, NOT, hedge)
     std::uint32_t term;  // flattened input term
