@@ -110,7 +110,7 @@ Engine::Engine(Fis fis, EvalOptions options) : fis_(std::move(fis)), options_(op
   // Each distinct antecedent clause becomes a literal evaluated once per call, and only the
   // input terms some literal needs are evaluated.
   std::vector<bool> term_used(total_terms_, false);
-  rule_begin_.push_back(0);
+  std::vector<std::uint32_t> rule_begin{0};  // rule r: rule_literal_[begin[r], begin[r+1])
   for (const Rule& rule : rules) {
     for (std::size_t i = 0; i < rule.antecedents.size(); ++i) {
       const Clause& c = rule.antecedents[i];
@@ -130,9 +130,9 @@ Engine::Engine(Fis fis, EvalOptions options) : fis_(std::move(fis)), options_(op
       if (l == literals_.size()) literals_.push_back(Literal{flat, c.negated, c.hedge_code});
       rule_literal_.push_back(static_cast<std::uint32_t>(total_terms_ + l));
     }
-    rule_begin_.push_back(static_cast<std::uint32_t>(rule_literal_.size()));
-    rule_code_.push_back(RuleCode{rule_begin_[rule_begin_.size() - 2], rule_begin_.back(),
-                                  rule.weight, rule.connection == Connection::and_});
+    rule_begin.push_back(static_cast<std::uint32_t>(rule_literal_.size()));
+    rule_code_.push_back(RuleCode{rule_begin[rule_begin.size() - 2], rule_begin.back(), rule.weight,
+                                  rule.connection == Connection::and_});
   }
   for (std::size_t i = 0; i < in.size(); ++i) {
     const std::vector<bool> used(

@@ -171,8 +171,7 @@ class Engine {
     // aggregation): int max = sum of int f_s - sum over overlapping pairs of int min(f_s, f_t),
     // in closed form, without building the envelope
     bool pairwise = false;
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;  // slots whose supports overlap
-    // ... as ClipTerms: +int min(w_s, f_s) for each slot, -int min(w_s, w_t, min(f_s, f_t))
+    // as ClipTerms: +int min(w_s, f_s) for each slot, -int min(w_s, w_t, min(f_s, f_t))
     // for each pair; moments about moment_ref
     std::vector<ClipTerm> clip_terms;  // slot s's, then its pairs' (s, t): from clip_begin[s]
     std::vector<std::uint32_t> clip_begin;
@@ -219,7 +218,6 @@ class Engine {
   std::size_t total_terms_ = 0;
   std::vector<TermCells> cells_;  // per input: its terms by cell
   std::vector<Literal> literals_;
-  std::vector<std::uint32_t> rule_begin_;  // rule r's literals: rule_literal_[begin[r], begin[r+1])
   std::vector<std::uint32_t> rule_literal_;
   struct RuleCode {  // what the hot loop needs of a rule, without touching the Fis
     std::uint32_t begin, end;

@@ -171,12 +171,12 @@ void Engine::plan_segments(std::size_t j) {
   }
   // pairwise: every elementary interval between segment ends lies in at most two supports
   plan.pairwise = false;
-  plan.pairs.clear();
   if (fis_.implication() != Op::min || fis_.aggregation() != Op::max ||
       fis_.defuzz() != Defuzz::centroid)
     return;
   const std::size_t n = plan.slots.size();
   std::vector<double> ends, sa(n), sb(n);
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;  // slots whose supports overlap
   for (std::size_t s = 0; s < n; ++s) {
     const auto b = plan.segment_begin[s], e = plan.segment_begin[s + 1];
     if (b == e) {
@@ -200,7 +200,7 @@ void Engine::plan_segments(std::size_t j) {
   for (std::size_t s = 0; s < n; ++s)
     for (std::size_t t = s + 1; t < n; ++t)
       if (sa[s] < sb[t] && sa[t] < sb[s])
-        plan.pairs.emplace_back(static_cast<std::uint32_t>(s), static_cast<std::uint32_t>(t));
+        pairs.emplace_back(static_cast<std::uint32_t>(s), static_cast<std::uint32_t>(t));
   plan.pairwise = true;
   plan.moment_ref = 0.5 * (lo + hi);
   plan.clip_terms.clear();
@@ -211,7 +211,7 @@ void Engine::plan_segments(std::size_t j) {
   };
   for (std::uint32_t s = 0; s < n; ++s) {  // each slot's terms, then those of its pairs (s, t)
     add_clip_terms(segments(s), plan.moment_ref, 1.0, s, s, plan.clip_terms);
-    for (const auto& [s1, t] : plan.pairs)
+    for (const auto& [s1, t] : pairs)
       if (s1 == s)
         add_clip_terms(min_of(segments(s), segments(t)), plan.moment_ref, -1.0, s, t,
                        plan.clip_terms);
