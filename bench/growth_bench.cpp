@@ -6,6 +6,7 @@
 
 #include <random>
 #include <set>
+#include <utility>
 
 #include "ridelab/fuzzy/engine.hpp"
 
@@ -74,25 +75,13 @@ void BM_GrowthExact(benchmark::State& s) {
   run(s, DefuzzMode::exact);
 }
 // 5^2 = 25 distinct rules at most for 2 inputs, 125 for 3, 625 for 4
-BENCHMARK(BM_GrowthSampled)
-    ->ArgNames({"inputs", "rules", "points"})
-    ->Args({2, 25, 101})
-    ->Args({3, 25, 101})
-    ->Args({3, 50, 101})
-    ->Args({3, 125, 101})
-    ->Args({4, 50, 101})
-    ->Args({4, 200, 101})
-    ->Args({4, 625, 101})
-    ->Args({3, 50, 1001})
-    ->Args({3, 50, 10001});
-BENCHMARK(BM_GrowthExact)
-    ->ArgNames({"inputs", "rules", "points"})
-    ->Args({2, 25, 101})
-    ->Args({3, 25, 101})
-    ->Args({3, 50, 101})
-    ->Args({3, 125, 101})
-    ->Args({4, 50, 101})
-    ->Args({4, 200, 101})
-    ->Args({4, 625, 101});
+void sizes(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"inputs", "rules", "points"});
+  for (const auto& [inputs, rules] :
+       {std::pair{2, 25}, {3, 25}, {3, 50}, {3, 125}, {4, 50}, {4, 200}, {4, 625}})
+    b->Args({inputs, rules, 101});
+}
+BENCHMARK(BM_GrowthSampled)->Apply(sizes)->Args({3, 50, 1001})->Args({3, 50, 10001});
+BENCHMARK(BM_GrowthExact)->Apply(sizes);
 
 }  // namespace
