@@ -81,7 +81,10 @@ add_library(ridelab_core
   src/ridelab/report/paper.cpp
   src/ridelab/report/files.cpp
   src/ridelab/report/figures.cpp
-  src/ridelab/report/html.cpp)
+  src/ridelab/report/html.cpp
+  src/ridelab/report/output_folder.cpp
+  src/ridelab/interrupt.cpp
+  src/ridelab/process.cpp)
 add_library(ridelab::core ALIAS ridelab_core)
 target_link_libraries(ridelab_core PUBLIC ridelab::fuzzy Eigen3::Eigen tomlplusplus::tomlplusplus
                       nlohmann_json::nlohmann_json Threads::Threads
@@ -92,7 +95,8 @@ add_executable(ridelab
   src/ridelab/cli/fis_commands.cpp
   src/ridelab/cli/sim_commands.cpp
   src/ridelab/cli/road_commands.cpp
-  src/ridelab/cli/tune_commands.cpp)
+  src/ridelab/cli/tune_commands.cpp
+  src/ridelab/cli/options.cpp)
 target_link_libraries(ridelab PRIVATE ridelab::core CLI11::CLI11 ridelab_warnings)
 target_compile_definitions(ridelab PRIVATE RIDELAB_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 # The executable lands at build/ridelab whatever the generator's layout.

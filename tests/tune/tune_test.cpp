@@ -121,6 +121,7 @@ TEST(Tune, ThePapersPidImprovesMarkedly) {
   // best.toml runs and gives the tuned numbers
   const auto dir =
       std::filesystem::temp_directory_path() / ("ridelab_tune_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
   write_tune_results(t, r, dir.string());
   const scenario::Scenario best = scenario::read_scenario((dir / "best.toml").string());
   for (const auto& c : best.controllers)

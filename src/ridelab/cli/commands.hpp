@@ -10,6 +10,12 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitBadInput = 2;
 inline constexpr int kExitInternal = 1;
 
+/// --threads N: 1 ... kMaxThreads (limits.hpp), 0 for all cores; anything else is a clear error.
+void add_threads_option(CLI::App* app, std::size_t& threads, const std::string& help);
+/// --force: allow replacing an existing folder that ridelab did not write (never a file, nor a
+/// folder that holds the inputs; report/output_folder.hpp).
+void add_force_flag(CLI::App* app, bool& force);
+
 /// Registers `fis eval` and `fis show` (and later `fis plot`); sets `run` to the chosen action.
 void add_fis_commands(CLI::App& app, std::function<int()>& run);
 /// Registers `reproduce`, `simulate` and `sweep`.

@@ -16,6 +16,7 @@
 #include "ridelab/fuzzy/fis_io.hpp"
 #include "ridelab/report/figures.hpp"
 #include "ridelab/report/files.hpp"
+#include "ridelab/report/output_folder.hpp"
 
 namespace ridelab::cli {
 namespace {
@@ -138,20 +139,17 @@ void add_fis_commands(CLI::App& app, std::function<int()>& run) {
       "each pair of inputs (Fig. 3), as SVG and PNG with their data and gnuplot scripts");
   plot->add_option("fis", *plot_path, "The .fis file")->required();
   plot->add_option("--out", *plot_out, "Output folder")->capture_default_str();
-  plot->callback([&run, plot_path, plot_out] {
-    run = [plot_path, plot_out] {
+  auto plot_force = std::make_shared<bool>(false);
+  add_force_flag(plot, *plot_force);
+  plot->callback([&run, plot_path, plot_out, plot_force] {
+    run = [plot_path, plot_out, plot_force] {
       const Engine engine(read_fis_file(*plot_path));
-      const std::string tmp = report::temporary_sibling(*plot_out);
-      std::vector<report::Figure> figs;
-      try {
-        figs = report::membership_figures(engine.fis(), tmp, "");
-        for (auto& f : report::surface_figures(engine, tmp, ""))
-          figs.push_back(f);
-        report::replace_directory(tmp, *plot_out);
-      } catch (...) {
-        std::filesystem::remove_all(tmp);
-        throw;
-      }
+      report::OutputFolder folder(*plot_out, {*plot_path}, *plot_force, "fis plot");
+      std::vector<report::Figure> figs =
+          report::membership_figures(engine.fis(), folder.path(), "");
+      for (auto& f : report::surface_figures(engine, folder.path(), ""))
+        figs.push_back(f);
+      folder.commit();
       for (const auto& f : figs) {
         if (f.drawn) {
           std::cout << *plot_out << "/" << f.name << ".svg\n";

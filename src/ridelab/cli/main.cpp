@@ -1,4 +1,5 @@
 // ridelab: thin front end; parse, call, print.
+#include <algorithm>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -6,9 +7,52 @@
 
 #include "ridelab/cli/commands.hpp"
 #include "ridelab/fuzzy/error.hpp"
+#include "ridelab/interrupt.hpp"
+#include "ridelab/report/output_folder.hpp"
 #include "ridelab/scenario/scenario.hpp"
 #include "ridelab/sim/simulate.hpp"
 #include "ridelab/version.hpp"
+
+namespace {
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j)
+    row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] != b[j - 1])});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// A word where a subcommand of `app` is expected that names none: a message with the nearest
+// one, or "" when the word is a subcommand (or an option, left to CLI11).
+std::string unknown_subcommand(CLI::App& app, const std::string& word, const std::string& path) {
+  if (word.empty() || word[0] == '-') return "";
+  std::vector<std::string> names;
+  const CLI::App& capp = app;
+  for (const CLI::App* sub : capp.get_subcommands([](const CLI::App*) { return true; }))
+    names.push_back(sub->get_name());
+  if (names.empty() || std::find(names.begin(), names.end(), word) != names.end()) return "";
+  std::string best, list;
+  std::size_t best_d = std::string::npos;
+  for (const auto& n : names) {
+    list += (list.empty() ? "" : ", ") + n;
+    const std::size_t d = edit_distance(word, n);
+    if (d < best_d) best_d = d, best = n;
+  }
+  std::string msg = "'" + word + "' is not a " + path + " command";
+  if (best_d <= std::max<std::size_t>(2, word.size() / 3)) msg += "; did you mean '" + best + "'?";
+  return msg + " (commands: " + list + "; --help for more)";
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace ridelab::cli;
@@ -21,6 +65,23 @@ int main(int argc, char** argv) {
   add_sim_commands(app, run);
   add_road_commands(app, run);
   add_tune_commands(app, run);
+  // a mistyped command gets the nearest one, not CLI11's "A subcommand is required"
+  if (argc > 1) {
+    std::string msg = unknown_subcommand(app, argv[1], "ridelab");
+    if (msg.empty() && argc > 2) {
+      CLI::App* sub = nullptr;
+      try {
+        sub = app.get_subcommand(argv[1]);
+      } catch (const CLI::OptionNotFound&) {
+      }
+      if (sub && sub->get_require_subcommand_min() > 0)
+        msg = unknown_subcommand(*sub, argv[2], std::string("ridelab ") + argv[1]);
+    }
+    if (!msg.empty()) {
+      std::cerr << "ridelab: error: " << msg << "\n";
+      return kExitBadInput;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -33,8 +94,16 @@ int main(int argc, char** argv) {
     app.exit(e);  // prints the message
     return kExitBadInput;
   }
+  ridelab::install_interrupt_handlers();
   try {
     return run ? run() : kExitBadInput;
+  } catch (const ridelab::Interrupted& e) {
+    std::cout.flush();
+    std::cerr << "\nridelab: " << e.what() << ": stopped; nothing half-written was left behind\n";
+    return e.exit_code();
+  } catch (const ridelab::report::OutputError& e) {
+    std::cerr << "ridelab: error: " << e.what() << "\n";
+    return kExitBadInput;
   } catch (const ridelab::scenario::ScenarioError& e) {
     std::cerr << "ridelab: error: " << e.what() << "\n";
     return kExitBadInput;

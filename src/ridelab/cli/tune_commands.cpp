@@ -5,6 +5,7 @@
 
 #include "ridelab/cli/commands.hpp"
 #include "ridelab/cli/progress.hpp"
+#include "ridelab/report/output_folder.hpp"
 #include "ridelab/tune/tune.hpp"
 
 namespace ridelab::cli {
@@ -15,6 +16,7 @@ struct TuneArgs {
   std::vector<std::string> vars, objectives, constraints;
   unsigned generations = 20, population = 16, seed = 1;
   std::size_t threads = 0;
+  bool force = false;
 };
 
 int run_tune(const TuneArgs& a) {
@@ -45,6 +47,13 @@ int run_tune(const TuneArgs& a) {
     return kExitBadInput;
   }
   const std::string out = a.out.empty() ? "out/tune-" + a.controller : a.out;
+  std::vector<std::string> inputs = {a.scenario};
+  try {
+    inputs = scenario::input_files(scenario::read_scenario(a.scenario));
+  } catch (const scenario::ScenarioError&) {
+    // reported by run_tune below, with its context
+  }
+  report::OutputFolder folder(out, inputs, a.force, "tune");
   ProgressLine line;
   auto progress = [&](const tune::Progress& p) {
     const double left = p.elapsed_s * (p.generations - p.generation) / std::max(1u, p.generation);
@@ -61,7 +70,8 @@ int run_tune(const TuneArgs& a) {
     std::cerr << "ridelab: error: " << e.what() << "\n";
     return kExitBadInput;
   }
-  tune::write_tune_results(spec, r, out);
+  tune::write_tune_results(spec, r, folder.path());
+  folder.commit();
   std::printf(
       "ridelab: tuned %s in %s (%s, %u generations x %u x %zu islands, seed %u, %zu runs)\n",
       a.controller.c_str(), a.scenario.c_str(), a.algorithm.c_str(), a.generations, a.population,
@@ -104,8 +114,9 @@ void add_tune_commands(CLI::App& app, std::function<int()>& run) {
   t->add_option("--generations", a->generations, "Generations")->capture_default_str();
   t->add_option("--population", a->population, "Individuals per island")->capture_default_str();
   t->add_option("--seed", a->seed, "Seed")->capture_default_str();
-  t->add_option("--threads", a->threads, "Islands, one per thread (default: all cores)");
+  add_threads_option(t, a->threads, "Islands, one per thread");
   t->add_option("--out", a->out, "Output folder (default: out/tune-<controller>)");
+  add_force_flag(t, a->force);
   t->callback([&run, a] { run = [a] { return run_tune(*a); }; });
 }
 

@@ -6,6 +6,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "ridelab/process.hpp"
+
 namespace ridelab::report {
 namespace fs = std::filesystem;
 namespace {
@@ -47,17 +49,19 @@ Figure run_gnuplot(const fs::path& dir, Figure f, const std::string& script) {
         f.name + ".dat and " + f.name + ".gp";
     return f;
   }
-  const std::string cmd = "cd " + quote(dir.string()) + " && gnuplot " + quote(f.name + ".gp") +
-                          " > " + quote(f.name + ".log") + " 2>&1";
-  const int rc = std::system(cmd.c_str());
+  // bounded: a gnuplot that hangs or dies costs this figure, never the run (process.hpp)
+  const ChildResult rc = run_child({"gnuplot", f.name + ".gp"}, dir.string(),
+                                   (dir / (f.name + ".log")).string(), child_timeout_s());
   std::error_code ec;
-  const bool ok = rc == 0 && fs::file_size(dir / (f.name + ".svg"), ec) > 0 && !ec &&
+  const bool ok = rc.ok() && fs::file_size(dir / (f.name + ".svg"), ec) > 0 && !ec &&
                   fs::file_size(dir / (f.name + ".png"), ec) > 0 && !ec;
   if (ok) {
     f.drawn = true;
     fs::remove(dir / (f.name + ".log"), ec);
   } else {
-    f.missing_why = "gnuplot failed on " + f.name + ".gp (see " + f.name + ".log)";
+    f.missing_why = "gnuplot failed on " + f.name + ".gp (" +
+                    (rc.why.empty() ? std::string("no image written") : rc.why) + "; see " +
+                    f.name + ".log)";
   }
   return f;
 }
@@ -81,7 +85,7 @@ std::string line_plot(const std::string& title, const std::string& xlabel,
 }  // namespace
 
 bool gnuplot_available() {
-  return std::system("command -v gnuplot > /dev/null 2>&1") == 0;
+  return !find_on_path("gnuplot").empty();
 }
 
 std::vector<Figure> membership_figures(const fuzzy::Fis& fis, const std::string& dir_s,

@@ -9,7 +9,6 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <random>
 #include <sstream>
 #include <stdexcept>
 
@@ -68,45 +67,18 @@ std::string trace_csv(const sim::Trace& t) {
 
 }  // namespace
 
-std::string temporary_sibling(const std::string& dir) {
-  const fs::path target = fs::absolute(dir);
-  fs::create_directories(target.parent_path());
-  std::mt19937_64 rng(
-      static_cast<std::uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count()));
-  std::string name = ".";
-  name += target.filename().string();
-  name += ".tmp-";
-  name += std::to_string(rng() % 1000000007);
-  const fs::path tmp = target.parent_path() / name;
-  fs::create_directories(tmp);
-  return tmp.string();
-}
-
 std::string csv_number(double v) {
   std::string s;
   append_number(s, v);
   return s;
 }
 
-void replace_directory(const std::string& tmp, const std::string& dir) {
-  const fs::path target = fs::absolute(dir);
-  std::string old_name = ".";
-  old_name += target.filename().string();
-  old_name += ".old";
-  const fs::path old = target.parent_path() / old_name;
-  fs::remove_all(old);
-  if (fs::exists(target)) fs::rename(target, old);
-  fs::rename(tmp, target);
-  fs::remove_all(old);
-}
-
 std::vector<std::string> write_results(const StudyResult& r,
                                        const std::vector<ComparisonRow>* paper,
-                                       const std::string& dir, bool figures) {
+                                       const std::string& folder, bool figures) {
   std::vector<std::string> missing;
-  const fs::path target = fs::absolute(dir);
-  const fs::path tmp = temporary_sibling(dir);
-  try {
+  const fs::path tmp(folder);
+  {
     fs::create_directories(tmp / "traces");
     std::string t2 = "system,signal,max,min,width\n", t3 = "system,signal,reduction_percent\n";
     nlohmann::json j;
@@ -181,12 +153,7 @@ std::vector<std::string> write_results(const StudyResult& r,
     }
     write_file(tmp / "report.html", report_html(r, paper, figs, figdir.string()));
     write_file(tmp / "metrics.json", j.dump(2) + "\n");
-    replace_directory(tmp.string(), target.string());
     return missing;
-  } catch (...) {
-    std::error_code ec;
-    fs::remove_all(tmp, ec);
-    throw;
   }
 }
 

@@ -1,6 +1,6 @@
 #pragma once
-// Result files of a study, written into a temporary folder beside DIR and renamed into place
-// at the end, so that a failed run never leaves half a result:
+// Result files of a study, written into a folder (an OutputFolder's temporary folder, renamed
+// into place when the command commits it, so that a failed run never leaves half a result):
 //   table2.csv             system,signal,max,min,width
 //   table3.csv             system,signal,reduction_percent (against the baseline)
 //   paper_comparison.csv   system,signal,stat,paper,ridelab,difference_percent,note (paper only)
@@ -17,16 +17,11 @@ namespace ridelab::report {
 ///   figures/NAME.{dat,gp,svg,png}  every figure, with its data and gnuplot script
 ///   report.html            the self-contained report
 /// Returns the figures that could not be drawn, each with the reason (gnuplot missing...).
-/// Throws std::runtime_error on I/O failure (DIR is then left as it was).
+/// Throws std::runtime_error on I/O failure, Interrupted on Ctrl-C (between figures).
 /// With `figures` false, no figures are drawn (report.html has the tables only).
 std::vector<std::string> write_results(const StudyResult& r,
                                        const std::vector<ComparisonRow>* paper,
-                                       const std::string& dir, bool figures = true);
-
-/// A fresh temporary folder beside `dir` (".NAME.tmp-N"), for building a result in.
-std::string temporary_sibling(const std::string& dir);
-/// Moves the finished folder `tmp` to `dir`, replacing what was there only now.
-void replace_directory(const std::string& tmp, const std::string& dir);
+                                       const std::string& folder, bool figures = true);
 
 /// A number as the result tables write it (9 significant digits).
 std::string csv_number(double v);

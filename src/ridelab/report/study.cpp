@@ -4,14 +4,21 @@
 
 namespace ridelab::report {
 
-StudyResult run_study(const scenario::Scenario& s) {
+StudyResult run_study(const scenario::Scenario& s, const StudyProgress& progress) {
   StudyResult out;
   out.scenario = s;
-  for (const auto& spec : s.controllers) {
+  for (std::size_t i = 0; i < s.controllers.size(); ++i) {
+    const auto& spec = s.controllers[i];
     auto controller = scenario::make_controller(spec);
     SystemResult r;
     r.name = spec.name;
-    r.trace = sim::simulate(s.vehicle, s.road, *controller, s.actuator, s.sim);
+    sim::Progress p;
+    if (progress) p = [&](std::size_t done, std::size_t all) { progress(i, spec.name, done, all); };
+    try {
+      r.trace = sim::simulate(s.vehicle, s.road, *controller, s.actuator, s.sim, {0, 0, 0, 0}, p);
+    } catch (const sim::SimulationError& e) {
+      throw sim::SimulationError(s.path + ": controller '" + spec.name + "': " + e.what());
+    }
     r.peaks[0] = metrics::peaks(r.trace.deflection_m);
     r.peaks[1] = metrics::peaks(r.trace.velocity_m_per_s);
     r.peaks[2] = metrics::peaks(r.trace.acceleration_m_per_s2);

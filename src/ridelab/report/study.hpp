@@ -1,5 +1,6 @@
 #pragma once
 // Runs every controller of a scenario and reduces the traces to the paper's numbers.
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -31,7 +32,13 @@ struct StudyResult {
   int baseline = -1;
 };
 
-/// Throws sim::SimulationError or fuzzy::FisError.
-StudyResult run_study(const scenario::Scenario& s);
+/// Called during the study with the controller being run (its index and name) and that run's
+/// progress (samples done, samples in all).
+using StudyProgress =
+    std::function<void(std::size_t, const std::string&, std::size_t, std::size_t)>;
+
+/// Throws sim::SimulationError (its message begins with the controller's name and the
+/// scenario file), fuzzy::FisError, or Interrupted.
+StudyResult run_study(const scenario::Scenario& s, const StudyProgress& progress = {});
 
 }  // namespace ridelab::report

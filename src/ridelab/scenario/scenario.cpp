@@ -329,6 +329,7 @@ Scenario read_scenario(const std::string& path, const std::vector<Override>& ove
       keys.push_back("file");
       const std::string file = r.required_string("file");
       const double speed = num("speed_m_per_s", 10);
+      s.road_file = (base / file).string();
       s.road = r.guard("file", [&] {
         try {
           return road::Profile(road::read_table_csv((base / file).string(), speed));
@@ -546,6 +547,14 @@ Scenario read_scenario(const std::string& path, const std::vector<Override>& ove
   top.finish({"name", "description", "simulation", "vehicle", "road", "actuator", "metrics",
               "output", "controllers"});
   return s;
+}
+
+std::vector<std::string> input_files(const Scenario& s) {
+  std::vector<std::string> files = {s.path};
+  if (!s.road_file.empty()) files.push_back(s.road_file);
+  for (const auto& c : s.controllers)
+    if (!c.fis_path.empty()) files.push_back(c.fis_path);
+  return files;
 }
 
 fuzzy::Fis warped_fis(const ControllerSpec& c) {

@@ -52,7 +52,13 @@ struct Scenario {
   /// working directory), and whether to write the per-sample traces.
   std::string output_dir;
   bool write_traces = true;
+  /// The road profile file of a `csv` road (resolved against the scenario's folder), else "".
+  std::string road_file;
 };
+
+/// Every file a scenario reads: the scenario itself, its .fis files and road profile. Output
+/// folders must not hold any of them (report/output_folder.hpp).
+std::vector<std::string> input_files(const Scenario& s);
 
 /// One edit of a scenario before it is read: a dotted key (`vehicle.body_mass_kg`,
 /// `road.height_m`, `controllers.pid.kp` by controller name or `controllers.2.kp` by 0-based

@@ -2,6 +2,9 @@
 
 #include <boost/numeric/odeint.hpp>
 #include <cmath>
+#include <cstdio>
+
+#include "ridelab/interrupt.hpp"
 
 #include "ridelab/sim/linear_rk4.hpp"
 
@@ -50,13 +53,15 @@ std::size_t SimConfig::substeps() const {
 namespace {
 
 void check_state(const model::State& x, double t) {
-  static const char* names[] = {"body displacement x1", "body velocity x1'",
-                                "wheel displacement x2", "wheel velocity x2'"};
+  static const char* names[] = {"body displacement x1 [m]", "body velocity x1' [m/s]",
+                                "wheel displacement x2 [m]", "wheel velocity x2' [m/s]"};
   for (std::size_t i = 0; i < 4; ++i) {
-    if (!std::isfinite(x[i]) || std::fabs(x[i]) > 1e6)
-      throw SimulationError("the simulation diverged at t = " + std::to_string(t) +
-                            " s: " + names[i] + " = " + std::to_string(x[i]) +
-                            (std::isfinite(x[i]) ? " (runaway)" : ""));
+    if (!std::isfinite(x[i]) || std::fabs(x[i]) > 1e6) {
+      char buf[200];
+      std::snprintf(buf, sizeof buf, "the simulation diverged at t = %.6g s: %s = %.6g%s", t,
+                    names[i], x[i], std::isfinite(x[i]) ? " (runaway, beyond 1e6)" : "");
+      throw SimulationError(buf);
+    }
   }
 }
 
@@ -64,15 +69,15 @@ void check_state(const model::State& x, double t) {
 
 Trace simulate(const model::QuarterCarParams& p, const road::Profile& road,
                control::Controller& controller, const control::ActuatorSpec& actuator_spec,
-               const SimConfig& cfg, model::State x) {
+               const SimConfig& cfg, model::State x, const Progress& progress) {
   Trace tr;
-  simulate_into(tr, p, road, controller, actuator_spec, cfg, x);
+  simulate_into(tr, p, road, controller, actuator_spec, cfg, x, progress);
   return tr;
 }
 
 void simulate_into(Trace& tr, const model::QuarterCarParams& p, const road::Profile& road,
                    control::Controller& controller, const control::ActuatorSpec& actuator_spec,
-                   const SimConfig& cfg, model::State x) {
+                   const SimConfig& cfg, model::State x, const Progress& progress) {
   cfg.validate();
   p.validate();
   controller.reset();
@@ -94,6 +99,10 @@ void simulate_into(Trace& tr, const model::QuarterCarParams& p, const road::Prof
       boost::numeric::odeint::runge_kutta_dopri5<model::State>());
   for (std::size_t k = 0; k <= n; ++k) {
     const double t = static_cast<double>(k) * dt;
+    if ((k & 4095) == 0 && k > 0) {
+      throw_if_interrupted();
+      if (progress) progress(k, n + 1);
+    }
     check_state(x, t);
     const model::RoadInput r = road::evaluate(road, t);
     const model::Accelerations seen = plant.accelerations(x, u_prev, r);
@@ -105,9 +114,12 @@ void simulate_into(Trace& tr, const model::QuarterCarParams& p, const road::Prof
     meas.body_velocity_m_per_s = x[model::kBodyVel];
     meas.body_acceleration_m_per_s2 = seen.body_m_per_s2;
     const double demanded = controller.force_N(meas, dt);
-    if (!std::isfinite(demanded))
-      throw SimulationError(
-          "the controller returned a non-finite force at t = " + std::to_string(t) + " s");
+    if (!std::isfinite(demanded)) {
+      char buf[120];
+      std::snprintf(buf, sizeof buf,
+                    "the controller returned a non-finite force (%g) at t = %.6g s", demanded, t);
+      throw SimulationError(buf);
+    }
     const double u = actuator.apply(demanded, dt);
     const model::Accelerations a = plant.accelerations(x, u, r);
     tr.t_s.push_back(t);
@@ -125,7 +137,10 @@ void simulate_into(Trace& tr, const model::QuarterCarParams& p, const road::Prof
     tr.tyre_force_N.push_back(plant.tyre_force_N(x, r));
     tr.force_N.push_back(u);
     u_prev = u;
-    if (k == n) break;
+    if (k == n) {
+      if (progress) progress(n + 1, n + 1);
+      break;
+    }
     auto rhs = [&](const model::State& s, model::State& ds, double tt) {
       plant.derivatives(s, u, road::evaluate(road, tt), ds);
     };

@@ -2,6 +2,8 @@
 // The simulation loop: a plant integrated between controller samples with the force held
 // (zero-order hold); signals recorded at every sample. Time is t0 + n dt, never accumulated.
 #include <array>
+#include <cstddef>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -57,7 +59,12 @@ struct Trace {
   }
 };
 
-/// A run that blew up: a NaN, an infinity or a runaway state.
+/// Called during a run with (samples done, samples in all), every 4096 samples and at the end:
+/// long runs show progress with it.
+using Progress = std::function<void(std::size_t, std::size_t)>;
+
+/// A run that blew up: a NaN, an infinity or a runaway state. The message says when and which
+/// state; callers that know the controller's name put it in front.
 class SimulationError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
@@ -65,15 +72,18 @@ class SimulationError : public std::runtime_error {
 
 /// Runs one simulation from rest at static equilibrium. The controller and actuator are reset
 /// first. Accelerations recorded at a sample use the force applied from that sample on; the
-/// controller's measurement uses the force held since the previous sample.
+/// controller's measurement uses the force held since the previous sample. A run polls the
+/// interrupt flag (interrupt.hpp) and throws Interrupted after Ctrl-C.
 Trace simulate(const model::QuarterCarParams& vehicle, const road::Profile& road,
                control::Controller& controller, const control::ActuatorSpec& actuator,
-               const SimConfig& config, model::State initial = {0, 0, 0, 0});
+               const SimConfig& config, model::State initial = {0, 0, 0, 0},
+               const Progress& progress = {});
 
 /// The same into an existing Trace, whose vectors keep their capacity: loops that run many
 /// simulations (sweeps, tuning) reuse one Trace per thread and allocate nothing after the first.
 void simulate_into(Trace& trace, const model::QuarterCarParams& vehicle, const road::Profile& road,
                    control::Controller& controller, const control::ActuatorSpec& actuator,
-                   const SimConfig& config, model::State initial = {0, 0, 0, 0});
+                   const SimConfig& config, model::State initial = {0, 0, 0, 0},
+                   const Progress& progress = {});
 
 }  // namespace ridelab::sim

@@ -339,10 +339,11 @@ TuneResult run_tune(const TuneSpec& t, const std::function<void(const Progress&)
   return r;
 }
 
-void write_tune_results(const TuneSpec& t, const TuneResult& r, const std::string& dir) {
+void write_tune_results(const TuneSpec& t, const TuneResult& r, const std::string& folder) {
   namespace fs = std::filesystem;
-  const std::string tmp = report::temporary_sibling(dir);
-  try {
+  const std::string& tmp = folder;
+  const std::string& dir = folder;
+  {
     auto write = [&](const std::string& name, const std::string& text) {
       std::ofstream f(fs::path(tmp) / name, std::ios::binary);
       f << text;
@@ -427,11 +428,6 @@ void write_tune_results(const TuneSpec& t, const TuneResult& r, const std::strin
       }
     }
     write("comparison.csv", c);
-    report::replace_directory(tmp, dir);
-  } catch (...) {
-    std::error_code ec;
-    fs::remove_all(tmp, ec);
-    throw;
   }
 }
 

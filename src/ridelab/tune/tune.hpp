@@ -92,7 +92,8 @@ std::map<std::string, double> run_metrics(const scenario::Scenario& s,
 /// Writes DIR/best.toml (the scenario with the tuned values, .fis paths made absolute: `ridelab
 /// simulate DIR/best.toml` runs it), DIR/history.csv, DIR/pareto.csv (nsga2) and
 /// DIR/comparison.csv: every controller of the tuned scenario on the paper's step, a 0.1 m bump
-/// and an ISO 8608 class C road at 72 km/h. Atomic: built beside DIR and renamed.
+/// and an ISO 8608 class C road at 72 km/h. DIR is an OutputFolder's temporary folder (the
+/// command renames it into place).
 void write_tune_results(const TuneSpec& spec, const TuneResult& r, const std::string& dir);
 
 }  // namespace ridelab::tune

@@ -1,0 +1,56 @@
+#include "ridelab/interrupt.hpp"
+
+#include <atomic>
+#include <csignal>
+#include <cstring>
+#include <string>
+
+namespace ridelab {
+namespace {
+
+std::atomic<int> g_signal{0};
+static_assert(std::atomic<int>::is_always_lock_free);
+
+extern "C" void on_signal(int s) {
+  int expected = 0;
+  if (!g_signal.compare_exchange_strong(expected, s) && expected == s) {
+    // the same signal twice: the user means it; default action, now
+    std::signal(s, SIG_DFL);
+    std::raise(s);
+  }
+}
+
+std::string describe(int s) {
+  if (s == SIGINT) return "interrupted (Ctrl-C)";
+  if (s == SIGTERM) return "terminated (SIGTERM)";
+  return "stopped by signal " + std::to_string(s);
+}
+
+}  // namespace
+
+Interrupted::Interrupted(int signal) : std::runtime_error(describe(signal)), signal_(signal) {}
+
+void install_interrupt_handlers() {
+  struct sigaction sa;
+  std::memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESTART;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+int interrupt_signal() noexcept {
+  return g_signal.load(std::memory_order_relaxed);
+}
+
+void request_interrupt(int signal) noexcept {
+  int expected = 0;
+  g_signal.compare_exchange_strong(expected, signal);
+}
+
+void clear_interrupt() noexcept {
+  g_signal.store(0);
+}
+
+}  // namespace ridelab

@@ -1,0 +1,39 @@
+#pragma once
+// Ctrl-C and SIGTERM: the command line installs a handler that only records the signal; long
+// loops (the simulation loop, sweeps, tuning, a child process being waited for) poll it and
+// stop by throwing Interrupted, so that every temporary result is removed on the way out and
+// what was finished is kept. Exit codes follow the shell's convention: 128 + the signal.
+#include <stdexcept>
+
+namespace ridelab {
+
+/// Thrown by a loop that saw an interrupt; caught once by the command line.
+class Interrupted : public std::runtime_error {
+ public:
+  explicit Interrupted(int signal);
+  int signal() const noexcept { return signal_; }
+  /// 130 for SIGINT, 143 for SIGTERM.
+  int exit_code() const noexcept { return 128 + signal_; }
+
+ private:
+  int signal_;
+};
+
+/// SIGINT and SIGTERM set the interrupt flag (the handler does nothing else). A second signal
+/// of the same kind while the first is being handled ends the process at once.
+void install_interrupt_handlers();
+/// The signal received (SIGINT, SIGTERM), or 0. Async-signal-safe, lock-free.
+int interrupt_signal() noexcept;
+inline bool interrupted() noexcept {
+  return interrupt_signal() != 0;
+}
+/// Records `signal` as if it had arrived (tests; and a handler).
+void request_interrupt(int signal) noexcept;
+/// Forgets a recorded interrupt (tests).
+void clear_interrupt() noexcept;
+/// Throws Interrupted when a signal was received.
+inline void throw_if_interrupted() {
+  if (const int s = interrupt_signal()) throw Interrupted(s);
+}
+
+}  // namespace ridelab

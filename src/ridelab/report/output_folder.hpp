@@ -1,0 +1,65 @@
+#pragma once
+// The folders ridelab writes its results into, and the rule that keeps it from destroying a
+// user's files: a result is built in a temporary folder beside DIR and renamed into place at
+// the end, and an existing DIR is replaced only when ridelab itself wrote it.
+//
+// Every result folder carries a marker file, `.ridelab-output`, that lists the files ridelab
+// wrote there. An existing DIR may be replaced when it
+//   - is an empty folder, or
+//   - carries the marker and holds nothing but the files it lists.
+// It is refused (OutputError, before any work) when it
+//   - is a regular file, a symbolic link or anything else that is not a folder,
+//   - is the current folder, a parent of it, or the root of a file system,
+//   - holds one of the command's inputs (scenario, .fis, road profile), directly or deeper,
+//   - is any other folder (one that ridelab did not write, or that holds other files too):
+//     `--force` (force = true) allows replacing such a folder, and only such a folder.
+// The temporary folder is created at once, so a path that cannot be written is refused before
+// the work starts too.
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace ridelab::report {
+
+/// An output path that must not be written, with the path and the reason.
+class OutputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// The marker file in every folder ridelab writes.
+inline constexpr const char* kOutputMarker = ".ridelab-output";
+
+/// Why `dir` must not be replaced ("it is ...", "it holds ..."), or "" when it may (see the
+/// rules above).
+std::string output_refusal(const std::string& dir, const std::vector<std::string>& inputs,
+                           bool force);
+
+class OutputFolder {
+ public:
+  /// Checks `dir` against the rules (OutputError naming it and why) and creates the temporary
+  /// folder beside it. `command` names the writer in the marker ("simulate", "sweep", ...).
+  OutputFolder(std::string dir, std::vector<std::string> inputs, bool force, std::string command);
+  OutputFolder(const OutputFolder&) = delete;
+  OutputFolder& operator=(const OutputFolder&) = delete;
+  /// Removes the temporary folder unless the result was committed.
+  ~OutputFolder();
+
+  /// The temporary folder to write the result into.
+  const std::string& path() const noexcept { return tmp_; }
+  /// DIR as given.
+  const std::string& target() const noexcept { return dir_; }
+
+  /// Writes the marker (every file under path()), checks DIR again, and renames the result
+  /// into place; an earlier result there is replaced only now. When DIR was changed meanwhile
+  /// into something that may not be replaced, throws OutputError and keeps the finished
+  /// result in the temporary folder, whose path the message gives.
+  void commit();
+
+ private:
+  std::string dir_, tmp_, command_;
+  std::vector<std::string> inputs_;
+  bool force_ = false, committed_ = false;
+};
+
+}  // namespace ridelab::report
