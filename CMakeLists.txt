@@ -94,6 +94,7 @@ add_executable(ridelab
   src/ridelab/cli/main.cpp
   src/ridelab/cli/fis_commands.cpp
   src/ridelab/cli/sim_commands.cpp
+  src/ridelab/cli/sweep_commands.cpp
   src/ridelab/cli/road_commands.cpp
   src/ridelab/cli/tune_commands.cpp
   src/ridelab/cli/options.cpp)

@@ -13,4 +13,32 @@ inline std::string trim_blanks(std::string_view s) {
   return std::string(s.substr(b, e - b + 1));
 }
 
+/// At most `max` characters of `s` for an error message, quoted, with control characters and
+/// bytes that are not printable ASCII escaped (\xNN), and "..." when cut: a binary file never
+/// reaches the terminal raw.
+inline std::string excerpt(std::string_view s, std::size_t max = 40) {
+  static const char* hex = "0123456789abcdef";
+  std::string out = "'";
+  std::size_t shown = 0;
+  for (const char ch : s) {
+    if (shown >= max) {
+      out += "...";
+      break;
+    }
+    const auto c = static_cast<unsigned char>(ch);
+    if (c == '\\' || c == '\'') {
+      out += '\\';
+      out += static_cast<char>(c);
+    } else if (c >= 0x20 && c < 0x7f) {
+      out += static_cast<char>(c);
+    } else {
+      out += "\\x";
+      out += hex[c >> 4];
+      out += hex[c & 15];
+    }
+    ++shown;
+  }
+  return out + "'";
+}
+
 }  // namespace ridelab

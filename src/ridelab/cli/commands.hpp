@@ -18,8 +18,10 @@ void add_force_flag(CLI::App* app, bool& force);
 
 /// Registers `fis eval` and `fis show` (and later `fis plot`); sets `run` to the chosen action.
 void add_fis_commands(CLI::App& app, std::function<int()>& run);
-/// Registers `reproduce`, `simulate` and `sweep`.
+/// Registers `reproduce` and `simulate`.
 void add_sim_commands(CLI::App& app, std::function<int()>& run);
+/// Registers `sweep`.
+void add_sweep_commands(CLI::App& app, std::function<int()>& run);
 /// Registers `road iso8608` and `analyze`.
 void add_road_commands(CLI::App& app, std::function<int()>& run);
 /// Registers `tune`.

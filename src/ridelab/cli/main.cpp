@@ -63,6 +63,7 @@ int main(int argc, char** argv) {
   std::function<int()> run;
   add_fis_commands(app, run);
   add_sim_commands(app, run);
+  add_sweep_commands(app, run);
   add_road_commands(app, run);
   add_tune_commands(app, run);
   // a mistyped command gets the nearest one, not CLI11's "A subcommand is required"
