@@ -1,0 +1,193 @@
+// The rule that keeps ridelab from destroying a user's files (report/output_folder.hpp).
+#include "ridelab/report/output_folder.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+namespace {
+namespace fs = std::filesystem;
+using ridelab::report::output_refusal;
+using ridelab::report::OutputError;
+using ridelab::report::OutputFolder;
+
+class OutputFolderTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    root_ = fs::temp_directory_path() /
+            ("ridelab_out_" + std::to_string(getpid()) + "_" +
+             ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(root_);
+    fs::create_directories(root_);
+  }
+  void TearDown() override { fs::remove_all(root_); }
+  std::string at(const std::string& rel) const { return (root_ / rel).string(); }
+  void write(const std::string& rel, const std::string& text) const {
+    fs::create_directories(fs::path(at(rel)).parent_path());
+    std::ofstream(at(rel)) << text;
+  }
+  std::string read(const std::string& rel) const {
+    std::ifstream in(at(rel));
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  }
+  // a folder written by ridelab: result files and the marker
+  void make_result(const std::string& rel, const std::string& content) {
+    OutputFolder f(at(rel), {}, false, "test");
+    std::ofstream(fs::path(f.path()) / "table.csv") << content;
+    fs::create_directories(fs::path(f.path()) / "traces");
+    std::ofstream(fs::path(f.path()) / "traces" / "a.csv") << content;
+    f.commit();
+  }
+  fs::path root_;
+};
+
+TEST_F(OutputFolderTest, ANewPathIsWrittenWithItsMarker) {
+  make_result("new/deeper", "1\n");
+  EXPECT_EQ(read("new/deeper/table.csv"), "1\n");
+  const std::string marker = read("new/deeper/.ridelab-output");
+  EXPECT_EQ(marker.rfind("# ridelab output folder", 0), 0u) << marker;
+  EXPECT_NE(marker.find("\ntable.csv\n"), std::string::npos) << marker;
+  EXPECT_NE(marker.find("\ntraces/a.csv\n"), std::string::npos) << marker;
+  // nothing else beside it: the temporary folder is gone
+  std::size_t n = 0;
+  for (const auto& e : fs::directory_iterator(root_ / "new")) {
+    ++n;
+    EXPECT_EQ(e.path().filename(), "deeper");
+  }
+  EXPECT_EQ(n, 1u);
+}
+
+TEST_F(OutputFolderTest, ARidelabFolderIsReplaced) {
+  make_result("out", "1\n");
+  make_result("out", "2\n");
+  EXPECT_EQ(read("out/table.csv"), "2\n");
+  EXPECT_EQ(output_refusal(at("out"), {}, false), "");
+}
+
+TEST_F(OutputFolderTest, AnEmptyFolderMayBeUsed) {
+  fs::create_directories(at("empty"));
+  EXPECT_EQ(output_refusal(at("empty"), {}, false), "");
+  make_result("empty", "1\n");
+  EXPECT_EQ(read("empty/table.csv"), "1\n");
+}
+
+TEST_F(OutputFolderTest, ARegularFileIsNeverReplaced) {
+  write("file.txt", "mine");
+  for (const bool force : {false, true}) {
+    const std::string why = output_refusal(at("file.txt"), {}, force);
+    EXPECT_NE(why.find("not a folder"), std::string::npos) << why;
+    EXPECT_THROW(OutputFolder(at("file.txt"), {}, force, "test"), OutputError);
+  }
+  EXPECT_EQ(read("file.txt"), "mine");
+}
+
+TEST_F(OutputFolderTest, ASymbolicLinkIsRefused) {
+  make_result("real", "1\n");
+  fs::create_directory_symlink(at("real"), at("link"));
+  for (const bool force : {false, true}) {
+    const std::string why = output_refusal(at("link"), {}, force);
+    EXPECT_NE(why.find("symbolic link"), std::string::npos) << why;
+  }
+  EXPECT_EQ(read("real/table.csv"), "1\n");
+}
+
+TEST_F(OutputFolderTest, AFolderRidelabDidNotWriteNeedsForce) {
+  write("project/notes.txt", "mine");
+  std::string why = output_refusal(at("project"), {}, false);
+  EXPECT_NE(why.find("did not write"), std::string::npos) << why;
+  EXPECT_NE(why.find("--force"), std::string::npos) << why;
+  EXPECT_NE(why.find("notes.txt"), std::string::npos) << why;
+  try {
+    OutputFolder f(at("project"), {}, false, "test");
+    ADD_FAILURE() << "not refused";
+  } catch (const OutputError& e) {
+    EXPECT_NE(std::string(e.what()).find(at("project")), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(read("project/notes.txt"), "mine");
+  EXPECT_EQ(output_refusal(at("project"), {}, true), "");
+}
+
+TEST_F(OutputFolderTest, ARidelabFolderWithAFileAddedByTheUserIsRefused) {
+  make_result("out", "1\n");
+  write("out/traces/my-analysis.txt", "mine");
+  const std::string why = output_refusal(at("out"), {}, false);
+  EXPECT_NE(why.find("traces/my-analysis.txt"), std::string::npos) << why;
+  EXPECT_EQ(output_refusal(at("out"), {}, true), "");
+}
+
+TEST_F(OutputFolderTest, AForgedOrDamagedMarkerDoesNotCount) {
+  write("out/data.csv", "mine");
+  write("out/.ridelab-output", "hello\ndata.csv\n");  // not ridelab's marker
+  EXPECT_NE(output_refusal(at("out"), {}, false), "");
+}
+
+TEST_F(OutputFolderTest, AFolderHoldingAnInputIsNeverReplaced) {
+  make_result("out", "1\n");
+  write("out/sub/scenario.toml", "x");
+  write("elsewhere/paper.fis", "x");
+  for (const bool force : {false, true}) {
+    const std::string why = output_refusal(at("out"), {at("out/sub/scenario.toml")}, force);
+    EXPECT_NE(why.find("holds the input"), std::string::npos) << why;
+    // a parent of the input's folder too
+    EXPECT_NE(output_refusal(root_.string(), {at("elsewhere/paper.fis")}, force), "");
+  }
+  // an input elsewhere does not matter
+  fs::remove_all(at("out/sub"));
+  EXPECT_EQ(output_refusal(at("out"), {at("elsewhere/paper.fis")}, false), "");
+}
+
+TEST_F(OutputFolderTest, TheCurrentFolderAndItsParentsAreRefused) {
+  const fs::path before = fs::current_path();
+  fs::create_directories(at("work/here"));
+  fs::current_path(at("work/here"));
+  for (const bool force : {false, true}) {
+    EXPECT_NE(output_refusal(".", {}, force).find("current folder"), std::string::npos);
+    EXPECT_NE(output_refusal("./", {}, force).find("current folder"), std::string::npos);
+    EXPECT_NE(output_refusal("..", {}, force).find("current folder"), std::string::npos);
+    EXPECT_NE(output_refusal(at("work"), {}, force), "");
+  }
+  EXPECT_NE(output_refusal("/", {}, true), "");
+  fs::current_path(before);
+}
+
+TEST_F(OutputFolderTest, AnUnwritablePathFailsBeforeAnyWork) {
+  EXPECT_THROW(OutputFolder("/proc/ridelab-x", {}, false, "test"), OutputError);
+  write("file.txt", "mine");
+  EXPECT_THROW(OutputFolder(at("file.txt/sub"), {}, false, "test"), OutputError);
+  EXPECT_EQ(read("file.txt"), "mine");
+}
+
+TEST_F(OutputFolderTest, AnUncommittedResultLeavesNothingAndKeepsTheEarlierOne) {
+  make_result("out", "1\n");
+  {
+    OutputFolder f(at("out"), {}, false, "test");
+    std::ofstream(fs::path(f.path()) / "table.csv") << "half";
+    EXPECT_TRUE(fs::exists(f.path()));
+  }  // an exception, an interrupt: no commit
+  EXPECT_EQ(read("out/table.csv"), "1\n");
+  std::size_t n = 0;
+  for (const auto& e : fs::directory_iterator(root_)) {
+    ++n;
+    EXPECT_EQ(e.path().filename(), "out");
+  }
+  EXPECT_EQ(n, 1u);
+}
+
+TEST_F(OutputFolderTest, APathChangedDuringTheWorkIsCheckedAgainAtCommit) {
+  OutputFolder f(at("out"), {}, false, "test");
+  std::ofstream(fs::path(f.path()) / "table.csv") << "result";
+  write("out/precious.txt", "mine");  // appeared while ridelab worked
+  try {
+    f.commit();
+    ADD_FAILURE() << "not refused";
+  } catch (const OutputError& e) {
+    EXPECT_NE(std::string(e.what()).find(f.path()), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(read("out/precious.txt"), "mine");
+  EXPECT_TRUE(fs::exists(fs::path(f.path()) / "table.csv"));  // the finished result is kept
+  fs::remove_all(f.path());
+}
+
+}  // namespace
