@@ -95,7 +95,13 @@ int main(int argc, char** argv) {
     app.exit(e);  // prints the message
     return kExitBadInput;
   }
-  ridelab::install_interrupt_handlers();
+  // Commands that poll the interrupt flag stop cleanly on Ctrl-C (keeping what they finished);
+  // the others (reading stdin, printing) keep the default: Ctrl-C ends them at once.
+  const bool polls = app.got_subcommand("reproduce") || app.got_subcommand("simulate") ||
+                     app.got_subcommand("sweep") || app.got_subcommand("tune") ||
+                     app.get_subcommand("fis")->got_subcommand("plot") ||
+                     app.get_subcommand("road")->got_subcommand("iso8608");
+  if (polls) ridelab::install_interrupt_handlers();
   try {
     return run ? run() : kExitBadInput;
   } catch (const ridelab::Interrupted& e) {
