@@ -9,12 +9,16 @@ namespace ridelab {
 namespace {
 
 std::atomic<int> g_signal{0};
+std::atomic<int> g_count{0};
 static_assert(std::atomic<int>::is_always_lock_free);
 
 extern "C" void on_signal(int s) {
   int expected = 0;
-  if (!g_signal.compare_exchange_strong(expected, s) && expected == s) {
-    // the same signal twice: the user means it; default action, now
+  g_signal.compare_exchange_strong(expected, s);
+  // Every loop polls the flag within a fraction of a second, so a second Ctrl-C changes
+  // nothing (dying then would leave the temporary folder behind); a third one is an escape
+  // hatch should something not poll after all: the default action, now.
+  if (g_count.fetch_add(1) + 1 >= 3) {
     std::signal(s, SIG_DFL);
     std::raise(s);
   }
@@ -23,6 +27,7 @@ extern "C" void on_signal(int s) {
 std::string describe(int s) {
   if (s == SIGINT) return "interrupted (Ctrl-C)";
   if (s == SIGTERM) return "terminated (SIGTERM)";
+  if (s == SIGHUP) return "hung up (SIGHUP: the terminal closed)";
   return "stopped by signal " + std::to_string(s);
 }
 
@@ -38,6 +43,7 @@ void install_interrupt_handlers() {
   sa.sa_flags = SA_RESTART;
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  sigaction(SIGHUP, &sa, nullptr);
 }
 
 int interrupt_signal() noexcept {
@@ -51,6 +57,7 @@ void request_interrupt(int signal) noexcept {
 
 void clear_interrupt() noexcept {
   g_signal.store(0);
+  g_count.store(0);
 }
 
 }  // namespace ridelab

@@ -12,15 +12,15 @@ class Interrupted : public std::runtime_error {
  public:
   explicit Interrupted(int signal);
   int signal() const noexcept { return signal_; }
-  /// 130 for SIGINT, 143 for SIGTERM.
+  /// 130 for SIGINT, 143 for SIGTERM, 129 for SIGHUP.
   int exit_code() const noexcept { return 128 + signal_; }
 
  private:
   int signal_;
 };
 
-/// SIGINT and SIGTERM set the interrupt flag (the handler does nothing else). A second signal
-/// of the same kind while the first is being handled ends the process at once.
+/// SIGINT, SIGTERM and SIGHUP set the interrupt flag (the handler does nothing else). A second
+/// signal changes nothing; a third ends the process at once (an escape hatch).
 void install_interrupt_handlers();
 /// The signal received (SIGINT, SIGTERM), or 0. Async-signal-safe, lock-free.
 int interrupt_signal() noexcept;

@@ -8,7 +8,9 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <thread>
+#include <vector>
 
 #include "support/paths.hpp"
 #include "support/run.hpp"
@@ -179,6 +181,34 @@ TEST_F(Safety, CtrlCDuringReproduceLeavesTheEarlierResultAndNoTemporaryFolder) {
   }
 }
 
+TEST_F(Safety, ASecondCtrlCStillLeavesNothingBehind) {
+  const std::string env = fake_gnuplot("sleep 60");
+  Spawned p("reproduce --out " + at("out"), at("log.txt"), env);
+  std::this_thread::sleep_for(std::chrono::milliseconds(800));
+  p.signal_group(SIGINT);
+  p.signal_group(SIGINT);
+  EXPECT_EQ(p.wait(10), 130) << read("log.txt");
+  const std::string log = read("log.txt");
+  EXPECT_EQ(log.rfind("ridelab: interrupted", 0), 0u) << "one line, no blank line first: " << log;
+  for (const auto& e : fs::directory_iterator(root_))
+    EXPECT_EQ(e.path().filename().string().find(".out."), std::string::npos)
+        << "left behind: " << e.path();
+}
+
+TEST_F(Safety, ManyRunsOnOneFolderAtOnceAllFinish) {
+  std::vector<std::unique_ptr<Spawned>> runs;
+  for (int i = 0; i < 6; ++i)
+    runs.push_back(std::make_unique<Spawned>(
+        "simulate " + at("sandbox/base.toml") + " --no-figures --out " + at("out"),
+        at("log" + std::to_string(i) + ".txt")));
+  for (int i = 0; i < 6; ++i)
+    EXPECT_EQ(runs[i]->wait(60), 0) << read("log" + std::to_string(i) + ".txt");
+  EXPECT_TRUE(fs::exists(at("out/table2.csv")));
+  for (const auto& e : fs::directory_iterator(root_))
+    EXPECT_EQ(e.path().filename().string().find(".out."), std::string::npos)
+        << "left behind: " << e.path();
+}
+
 TEST_F(Safety, CtrlCStopsALongSimulationPromptly) {
   write("sandbox/long.toml", read("sandbox/base.toml") + "");
   std::string text = read("sandbox/base.toml");
@@ -214,6 +244,9 @@ TEST_F(Safety, AGnuplotThatHangsOrDiesCostsTheFigureNotTheRun) {
               std::string::npos)
         << log;
     EXPECT_LT(s, 30.0) << body;
+    if (body[0] == 's') {  // after one timeout the other figures are not tried
+      EXPECT_NE(log.find("not tried: gnuplot ran out of time"), std::string::npos) << log;
+    }
     EXPECT_TRUE(fs::exists(at("plots/.ridelab-output")));
   }
 }

@@ -1,7 +1,11 @@
 // The rule that keeps ridelab from destroying a user's files (report/output_folder.hpp).
 #include "ridelab/report/output_folder.hpp"
 
+#include "ridelab/interrupt.hpp"
+
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -188,6 +192,104 @@ TEST_F(OutputFolderTest, APathChangedDuringTheWorkIsCheckedAgainAtCommit) {
   EXPECT_EQ(read("out/precious.txt"), "mine");
   EXPECT_TRUE(fs::exists(fs::path(f.path()) / "table.csv"));  // the finished result is kept
   fs::remove_all(f.path());
+}
+
+TEST_F(OutputFolderTest, ALinkFollowedByDotDotMeansWhereTheLinkLeads) {
+  // link/../victim is, for the kernel, the sibling of the link's target
+  write("far/deep/victim/thesis.tex", "mine");
+  fs::create_directories(at("far/deep/sub"));
+  fs::create_directory_symlink(at("far/deep/sub"), at("symsub"));
+  make_result("victim", "1\n");  // a ridelab folder at the lexical reading of the path
+  const std::string why = output_refusal(at("symsub/../victim"), {}, false);
+  EXPECT_NE(why.find("did not write"), std::string::npos) << why;
+  // with --force, it is far/deep/victim that is replaced, as the kernel reads the path
+  {
+    OutputFolder f(at("symsub/../victim"), {}, true, "test");
+    std::ofstream(fs::path(f.path()) / "table.csv") << "new";
+    f.commit();
+  }
+  EXPECT_EQ(read("far/deep/victim/table.csv"), "new");
+  EXPECT_EQ(read("victim/table.csv"), "1\n");
+}
+
+TEST_F(OutputFolderTest, OnlyWhatTheMarkerListsMayBeInARidelabFolder) {
+  make_result("out", "1\n");
+  // an empty folder of the user's
+  fs::create_directories(at("out/my_notes"));
+  EXPECT_NE(output_refusal(at("out"), {}, false).find("my_notes"), std::string::npos);
+  fs::remove(at("out/my_notes"));
+  EXPECT_EQ(output_refusal(at("out"), {}, false), "");
+  // a listed file replaced by a link, or by a folder
+  write("precious.txt", "mine");
+  fs::remove(at("out/table.csv"));
+  fs::create_symlink(at("precious.txt"), at("out/table.csv"));
+  EXPECT_NE(output_refusal(at("out"), {}, false).find("table.csv"), std::string::npos);
+  fs::remove(at("out/table.csv"));
+  fs::create_directories(at("out/table.csv"));
+  EXPECT_NE(output_refusal(at("out"), {}, false).find("table.csv"), std::string::npos);
+  fs::remove(at("out/table.csv"));
+  // the marker itself a link to a marker elsewhere
+  make_result("other", "1\n");
+  write("mine/data.csv", "mine");
+  fs::create_symlink(at("other/.ridelab-output"), at("mine/.ridelab-output"));
+  EXPECT_NE(output_refusal(at("mine"), {}, false), "");
+}
+
+TEST_F(OutputFolderTest, AnInputReachedThroughALinkProtectsTheFolderOfTheLink) {
+  write("real/paper.toml", "x");
+  fs::create_directories(at("work"));
+  fs::create_symlink(at("real/paper.toml"), at("work/paper.toml"));
+  for (const bool force : {false, true})
+    EXPECT_NE(output_refusal(at("work"), {at("work/paper.toml")}, force).find("holds the input"),
+              std::string::npos);
+  EXPECT_NE(output_refusal(at("real"), {at("work/paper.toml")}, true), "");
+}
+
+TEST_F(OutputFolderTest, AnInterruptBeforeTheCommitLeavesTheEarlierResult) {
+  make_result("out", "1\n");
+  OutputFolder f(at("out"), {}, false, "test");
+  std::ofstream(fs::path(f.path()) / "table.csv") << "2\n";
+  ridelab::request_interrupt(SIGINT);
+  EXPECT_THROW(f.commit(), ridelab::Interrupted);
+  ridelab::clear_interrupt();
+  EXPECT_EQ(read("out/table.csv"), "1\n");
+}
+
+TEST_F(OutputFolderTest, WhatAKilledRunLeftBehindIsRemovedByTheNextOne) {
+  // a temporary folder whose builder is gone, and one whose builder still runs (this process)
+  const pid_t child = fork();
+  if (child == 0) _exit(0);
+  waitpid(child, nullptr, 0);
+  write(".out.tmp-1/.ridelab-building", std::to_string(child) + "\n");
+  write(".out.tmp-1/traces/big.csv", "half");
+  write(".out.tmp-2/.ridelab-building", std::to_string(getpid()) + "\n");
+  write(".out.tmp-3/notes.txt", "no owner file: not ridelab's to remove");
+  make_result("out", "1\n");
+  EXPECT_FALSE(fs::exists(at(".out.tmp-1")));
+  EXPECT_TRUE(fs::exists(at(".out.tmp-2")));
+  EXPECT_TRUE(fs::exists(at(".out.tmp-3/notes.txt")));
+}
+
+TEST_F(OutputFolderTest, ALongFolderNameStillGetsItsTemporarySibling) {
+  const std::string name(250, 'n');
+  make_result(name, "1\n");
+  EXPECT_EQ(read(name + "/table.csv"), "1\n");
+}
+
+TEST_F(OutputFolderTest, TwoRunsOnOneFolderBothFinishAndTheLastWins) {
+  // both built, then committed one after the other: the second swaps the first's out
+  OutputFolder a(at("out"), {}, false, "test"), b(at("out"), {}, false, "test");
+  std::ofstream(fs::path(a.path()) / "table.csv") << "a";
+  std::ofstream(fs::path(b.path()) / "table.csv") << "b";
+  EXPECT_EQ(a.commit(), "");
+  EXPECT_EQ(b.commit(), "");
+  EXPECT_EQ(read("out/table.csv"), "b");
+  std::size_t n = 0;
+  for (const auto& e : fs::directory_iterator(root_)) {
+    ++n;
+    EXPECT_EQ(e.path().filename(), "out");
+  }
+  EXPECT_EQ(n, 1u);
 }
 
 }  // namespace

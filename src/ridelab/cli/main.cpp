@@ -1,4 +1,6 @@
 // ridelab: thin front end; parse, call, print.
+#include <unistd.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <exception>
@@ -106,7 +108,9 @@ int main(int argc, char** argv) {
     return run ? run() : kExitBadInput;
   } catch (const ridelab::Interrupted& e) {
     std::cout.flush();
-    std::cerr << "\nridelab: " << e.what() << ": stopped; nothing half-written was left behind\n";
+    // a progress line may be open on a terminal: end it first
+    std::cerr << (isatty(2) ? "\n" : "") << "ridelab: " << e.what()
+              << ": stopped; nothing half-written was left behind\n";
     return e.exit_code();
   } catch (const ridelab::report::OutputError& e) {
     std::cerr << "ridelab: error: " << e.what() << "\n";

@@ -19,9 +19,21 @@ namespace {
 int run_scenario(const std::string& path, std::string out, bool paper, bool figures, bool force,
                  const char* command) {
   const scenario::Scenario s = scenario::read_scenario(path);
+  const bool from_scenario = out.empty() && !s.output_dir.empty();
   if (out.empty()) out = s.output_dir.empty() ? "out/" + s.name : s.output_dir;
+  while (out.size() > 1 && out.back() == '/')
+    out.pop_back();
   // checked before any simulation: refused paths and unwritable ones cost nothing
-  report::OutputFolder folder(out, scenario::input_files(s), force, command);
+  std::unique_ptr<report::OutputFolder> made;
+  try {
+    made = std::make_unique<report::OutputFolder>(out, scenario::input_files(s), force, command);
+  } catch (const report::OutputError& e) {
+    if (!from_scenario) throw;
+    throw report::OutputError(std::string(e.what()) +
+                              " (the path is the scenario's [output] dir, " + "in " + path +
+                              ", taken relative to the current folder)");
+  }
+  report::OutputFolder& folder = *made;
   ProgressLine line;
   bool shown = false;
   auto progress = [&](std::size_t i, const std::string& name, std::size_t done, std::size_t all) {
@@ -38,12 +50,13 @@ int run_scenario(const std::string& path, std::string out, bool paper, bool figu
   std::vector<report::ComparisonRow> rows;
   if (paper) rows = report::compare_with_paper(r);
   const auto missing = report::write_results(r, paper ? &rows : nullptr, folder.path(), figures);
-  folder.commit();
+  const std::string warning = folder.commit();
   std::cout << "ridelab: " << s.name << " (" << path << ")\n\n"
             << report::summary_text(r, paper ? &rows : nullptr) << "\nwrote " << out
             << "/ (report: " << out << "/report.html)\n";
   for (const auto& m : missing)
     std::cerr << "ridelab: figure not drawn: " << m << "\n";
+  if (!warning.empty()) std::cerr << "ridelab: warning: " << warning << "\n";
   return kExitOk;
 }
 

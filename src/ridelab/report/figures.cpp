@@ -1,11 +1,13 @@
 #include "ridelab/report/figures.hpp"
 
+#include <atomic>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "ridelab/interrupt.hpp"
 #include "ridelab/process.hpp"
 
 namespace ridelab::report {
@@ -40,8 +42,20 @@ std::string terminal_block(const std::string& name, const std::string& plot_body
   return gp.str();
 }
 
+// Set once gnuplot has run out of time: the figures after it are not tried (each would wait
+// the whole bound again), and say why.
+std::atomic<bool> g_gnuplot_stalled{false};
+
 Figure run_gnuplot(const fs::path& dir, Figure f, const std::string& script) {
+  throw_if_interrupted();
   { std::ofstream(dir / (f.name + ".gp")) << script; }
+  if (g_gnuplot_stalled.load()) {
+    f.missing_why =
+        "not tried: gnuplot ran out of time on an earlier figure; the data and the "
+        "script are in " +
+        f.name + ".dat and " + f.name + ".gp";
+    return f;
+  }
   if (!gnuplot_available()) {
     f.missing_why =
         "gnuplot is not installed (Debian: apt-get install gnuplot-nox); the data and "
@@ -52,6 +66,7 @@ Figure run_gnuplot(const fs::path& dir, Figure f, const std::string& script) {
   // bounded: a gnuplot that hangs or dies costs this figure, never the run (process.hpp)
   const ChildResult rc = run_child({"gnuplot", f.name + ".gp"}, dir.string(),
                                    (dir / (f.name + ".log")).string(), child_timeout_s());
+  if (rc.outcome == ChildResult::Outcome::timed_out) g_gnuplot_stalled = true;
   std::error_code ec;
   const bool ok = rc.ok() && fs::file_size(dir / (f.name + ".svg"), ec) > 0 && !ec &&
                   fs::file_size(dir / (f.name + ".png"), ec) > 0 && !ec;

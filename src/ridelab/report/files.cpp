@@ -3,6 +3,8 @@
 #include "ridelab/report/cargo.hpp"
 #include "ridelab/report/html.hpp"
 
+#include "ridelab/interrupt.hpp"
+
 #include <charconv>
 #include <chrono>
 #include <cstdio>
@@ -55,6 +57,7 @@ std::string trace_csv(const sim::Trace& t) {
                                        &t.tyre_force_N,
                                        &t.force_N};
   for (std::size_t i = 0; i < t.size(); ++i) {
+    if ((i & 65535) == 65535) throw_if_interrupted();
     append_number(s, t.t_s[i], true);
     for (const auto* c : cols) {
       s += ',';
@@ -115,6 +118,7 @@ std::vector<std::string> write_results(const StudyResult& r,
       if (!s.ride.body.band_limited) jr["note"] = "sampled too slowly for the 100 Hz band limit";
       js["samples"] = s.trace.size();
       if (s.unfired) js["no_rule_fired_samples"] = s.unfired;
+      throw_if_interrupted();
       if (r.scenario.write_traces)
         write_file(tmp / "traces" / (s.name + ".csv"), trace_csv(s.trace));
     }

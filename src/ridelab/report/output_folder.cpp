@@ -1,31 +1,45 @@
 #include "ridelab/report/output_folder.hpp"
 
+#include <fcntl.h>
+#include <signal.h>
+#include <stdio.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <set>
 #include <sstream>
 
+#include "ridelab/interrupt.hpp"
 #include "ridelab/version.hpp"
 
 namespace ridelab::report {
 namespace fs = std::filesystem;
 namespace {
 
-// DIR as an absolute, normalised path without a trailing separator.
-fs::path normalised(const std::string& dir) {
-  fs::path p = fs::absolute(dir).lexically_normal();
-  while (!p.has_filename() && p.has_parent_path() && p != p.root_path())
-    p = p.parent_path();
-  return p;
+// The file in a temporary folder that names the process building it, so that a later run can
+// remove what a killed one left behind.
+constexpr const char* kOwnerFile = ".ridelab-building";
+
+// DIR as the file system resolves it: absolute, every component but the last resolved through
+// symbolic links (so that "link/../x" means what the kernel makes of it), the last kept as
+// named (so that a symbolic link there is seen as one), no trailing separator.
+fs::path resolved(const std::string& dir) {
+  fs::path a = fs::absolute(dir);
+  while (!a.has_filename() && a.has_parent_path() && a != a.root_path())
+    a = a.parent_path();
+  const std::string last = a.filename().string();
+  if (last == "." || last == ".." || a == a.root_path()) return fs::weakly_canonical(a);
+  return fs::weakly_canonical(a.parent_path()) / a.filename();
 }
 
-// True when `inner` is `outer` or lies inside it (both canonical).
+// True when `inner` is `outer` or lies inside it.
 bool inside(const fs::path& inner, const fs::path& outer) {
   auto o = outer.begin(), i = inner.begin();
   for (; o != outer.end(); ++o, ++i)
@@ -37,9 +51,18 @@ std::string in_quotes(const fs::path& p) {
   return "'" + p.string() + "'";
 }
 
-// The files listed in DIR's marker, or nothing when there is no readable marker.
+bool is_link(const fs::path& p) {
+  std::error_code ec;
+  return fs::is_symlink(fs::symlink_status(p, ec));
+}
+
+// The files listed in DIR's marker; false when there is no genuine marker (a regular file,
+// not a link, starting with ridelab's header).
 bool read_manifest(const fs::path& dir, std::set<std::string>& files) {
-  std::ifstream in(dir / kOutputMarker);
+  const fs::path m = dir / kOutputMarker;
+  std::error_code ec;
+  if (!fs::is_regular_file(fs::symlink_status(m, ec))) return false;
+  std::ifstream in(m);
   if (!in) return false;
   std::string line;
   if (!std::getline(in, line) || line.rfind("# ridelab output folder", 0) != 0) return false;
@@ -58,12 +81,54 @@ std::vector<fs::path> entries(const fs::path& dir) {
   return out;
 }
 
+// The first entry of a ridelab folder that ridelab did not put there: anything but the marker,
+// the listed regular files and the folders that hold them. nullptr when there is none.
+const fs::path* foreign_entry(const fs::path& dir, const std::vector<fs::path>& all,
+                              const std::set<std::string>& manifest) {
+  std::set<std::string> folders;
+  for (const auto& f : manifest)
+    for (fs::path p = fs::path(f).parent_path(); !p.empty(); p = p.parent_path())
+      folders.insert(p.generic_string());
+  for (const auto& e : all) {
+    const std::string name = e.generic_string();
+    std::error_code ec;
+    const auto st = fs::symlink_status(dir / e, ec);
+    if (name == kOutputMarker && fs::is_regular_file(st)) continue;
+    if (fs::is_regular_file(st) && manifest.count(name)) continue;
+    if (fs::is_directory(st) && folders.count(name)) continue;
+    return &e;
+  }
+  return nullptr;
+}
+
+bool alive(pid_t pid) {
+  return pid > 0 && (kill(pid, 0) == 0 || errno == EPERM);
+}
+
+// Temporary folders (".NAME.tmp-N") beside `target` that a killed run left behind: removed
+// when the process that built them is gone.
+void remove_stale_siblings(const fs::path& target) {
+  const std::string prefix = "." + target.filename().string().substr(0, 200) + ".tmp-";
+  std::error_code ec;
+  for (auto it = fs::directory_iterator(target.parent_path(), ec);
+       !ec && it != fs::directory_iterator(); it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.rfind(prefix, 0) != 0 || is_link(it->path())) continue;
+    std::ifstream owner(it->path() / kOwnerFile);
+    long pid = 0;
+    if (!(owner >> pid) || alive(static_cast<pid_t>(pid))) continue;
+    std::error_code ignored;
+    fs::remove_all(it->path(), ignored);
+  }
+}
+
 }  // namespace
 
 std::string output_refusal(const std::string& dir, const std::vector<std::string>& inputs,
                            bool force) {
   if (dir.empty()) return "the output path is empty";
-  const fs::path p = normalised(dir);
+  std::error_code ec;
+  const fs::path p = resolved(dir);
   if (p == p.root_path()) return "it is the root of the file system";
   struct stat st;
   if (lstat(p.c_str(), &st) != 0) return "";  // nothing there yet (writability: see below)
@@ -73,7 +138,6 @@ std::string output_refusal(const std::string& dir, const std::vector<std::string
   if (!S_ISDIR(st.st_mode))
     return "it exists and is not a folder; ridelab never replaces a file (choose another "
            "--out)";
-  std::error_code ec;
   const fs::path real = fs::canonical(p, ec);
   if (ec) return ec.message();
   const fs::path cwd = fs::canonical(fs::current_path(ec), ec);
@@ -82,36 +146,28 @@ std::string output_refusal(const std::string& dir, const std::vector<std::string
            "; ridelab will not replace it (choose a new folder for --out)";
   for (const auto& in : inputs) {
     if (in.empty()) continue;
-    const fs::path f = fs::weakly_canonical(fs::absolute(in), ec);
-    if (!ec && inside(f, real))
-      return "it holds the input " + in_quotes(in) +
-             "; ridelab never replaces a folder that holds its inputs (choose another --out)";
+    // the input as named (a link in the folder is the user's too) and as resolved
+    const fs::path named = resolved(in);
+    const fs::path target = fs::weakly_canonical(fs::absolute(in), ec);
+    for (const fs::path& f : {named, target})
+      if (inside(f, real) || inside(f, p))
+        return "it holds the input " + in_quotes(in) +
+               "; ridelab never replaces a folder that holds its inputs (choose another --out)";
   }
   std::vector<fs::path> all;
   try {
     all = entries(real);
   } catch (const fs::filesystem_error& e) {
-    return "it cannot be read: " + e.code().message();
+    return "it cannot be read (" + e.path1().string() + ": " + e.code().message() + ")";
   }
   if (all.empty()) return "";
   std::set<std::string> manifest;
-  const bool ours = read_manifest(real, manifest);
-  if (ours) {
-    const fs::path* foreign = nullptr;
-    for (const auto& e : all) {
-      const fs::path full = real / e;
-      const auto status = fs::symlink_status(full, ec);
-      if (e == kOutputMarker || (fs::is_directory(status) && !fs::is_symlink(status))) continue;
-      if (!manifest.count(e.generic_string())) {
-        foreign = &e;
-        break;
-      }
-    }
-    if (!foreign) return "";
-    if (force) return "";
+  if (read_manifest(real, manifest)) {
+    const fs::path* foreign = foreign_entry(real, all, manifest);
+    if (!foreign || force) return "";
     return "it was written by ridelab but now also holds " + in_quotes(*foreign) +
-           ", which ridelab did not write; move it away, or pass --force " +
-           "to replace the folder with everything in it";
+           ", which ridelab did not write; move it away, or pass --force to replace the folder "
+           "with everything in it";
   }
   if (force) return "";
   return std::string("it is a folder that ridelab did not write (it has no ") + kOutputMarker +
@@ -128,18 +184,20 @@ OutputFolder::OutputFolder(std::string dir, std::vector<std::string> inputs, boo
       force_(force) {
   if (const std::string why = output_refusal(dir_, inputs_, force_); !why.empty())
     throw OutputError("cannot write the results to '" + dir_ + "': " + why);
-  const fs::path target = normalised(dir_);
+  const fs::path target = resolved(dir_);
   std::error_code ec;
   fs::create_directories(target.parent_path(), ec);
   if (ec)
     throw OutputError("cannot write the results to '" + dir_ + "': cannot create " +
                       in_quotes(target.parent_path()) + ": " + ec.message());
+  remove_stale_siblings(target);
   std::mt19937_64 rng(
-      static_cast<std::uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count() ^
-                                 (std::uint64_t(getpid()) << 32)));
+      static_cast<std::uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count()) ^
+      (static_cast<std::uint64_t>(getpid()) << 32));
+  // short enough for any file system's 255-byte names, whatever the length of DIR's name
+  const std::string stem = "." + target.filename().string().substr(0, 200) + ".tmp-";
   for (int attempt = 0;; ++attempt) {
-    const fs::path tmp = target.parent_path() / ("." + target.filename().string() + ".tmp-" +
-                                                 std::to_string(rng() % 1000000007));
+    const fs::path tmp = target.parent_path() / (stem + std::to_string(rng() % 1000000007));
     if (fs::create_directory(tmp, ec)) {
       tmp_ = tmp.string();
       break;
@@ -149,6 +207,11 @@ OutputFolder::OutputFolder(std::string dir, std::vector<std::string> inputs, boo
                         in_quotes(target.parent_path()) + ": " +
                         (ec ? ec.message() : std::string("name clash")));
   }
+  std::ofstream owner(fs::path(tmp_) / kOwnerFile);
+  owner << getpid() << "\n";
+  if (!owner.flush())
+    throw OutputError("cannot write the results to '" + dir_ + "': cannot write in " +
+                      in_quotes(tmp_));
 }
 
 OutputFolder::~OutputFolder() {
@@ -157,34 +220,73 @@ OutputFolder::~OutputFolder() {
   fs::remove_all(tmp_, ec);
 }
 
-void OutputFolder::commit() {
+std::string OutputFolder::commit() {
+  throw_if_interrupted();  // an interrupt before this point leaves DIR as it was
   const fs::path tmp(tmp_);
+  std::error_code ec;
+  fs::remove(tmp / kOwnerFile, ec);
   {
     std::ostringstream m;
     m << "# ridelab output folder, written by `ridelab " << command_ << "` (ridelab " << kVersion
       << ").\n# ridelab replaces this folder only while it holds nothing but the files listed "
          "below.\n";
-    for (const auto& e : entries(tmp))
-      if (fs::is_regular_file(tmp / e) && e != kOutputMarker) m << e.generic_string() << "\n";
+    for (const auto& e : entries(tmp)) {
+      const std::string name = e.generic_string();
+      if (name.find_first_of("\n\r") != std::string::npos)
+        throw OutputError("cannot write the results to '" + dir_ +
+                          "': a file name holds a line "
+                          "break: " +
+                          in_quotes(e));
+      if (fs::is_regular_file(fs::symlink_status(tmp / e)) && e != kOutputMarker) m << name << "\n";
+    }
     std::ofstream f(tmp / kOutputMarker, std::ios::binary);
     f << m.str();
     if (!f.flush()) throw OutputError("cannot write " + (tmp / kOutputMarker).string());
   }
-  if (const std::string why = output_refusal(dir_, inputs_, force_); !why.empty()) {
+  const auto keep = [&](const std::string& why) {
     committed_ = true;  // keep the finished result where it is
     throw OutputError("cannot write the results to '" + dir_ + "': " + why +
                       "; the finished result is in '" + tmp_ + "'");
+  };
+  const fs::path target = resolved(dir_);
+  for (int attempt = 0; attempt < 20; ++attempt) {
+    if (const std::string why = output_refusal(dir_, inputs_, force_); !why.empty()) keep(why);
+    struct stat st;
+    if (lstat(target.c_str(), &st) != 0) {
+      // nothing there: a plain rename, which fails if another run got there first
+      if (::rename(tmp.c_str(), target.c_str()) == 0) {
+        committed_ = true;
+        return "";
+      }
+    } else if (renameat2(AT_FDCWD, tmp.c_str(), AT_FDCWD, target.c_str(), RENAME_EXCHANGE) == 0) {
+      // swapped in one step: DIR is never missing, and the earlier result is now at tmp
+      committed_ = true;
+      fs::remove_all(tmp, ec);
+      if (ec)
+        return "the earlier result could not be removed completely from '" + tmp_ +
+               "': " + ec.message();
+      return "";
+    } else if (errno == EINVAL || errno == ENOSYS) {
+      // a file system without RENAME_EXCHANGE: move the old one aside, then the new one in
+      const fs::path old = tmp.string() + ".old";
+      if (::rename(target.c_str(), old.c_str()) == 0) {
+        if (::rename(tmp.c_str(), target.c_str()) == 0) {
+          committed_ = true;
+          fs::remove_all(old, ec);
+          return ec ? "the earlier result could not be removed completely from '" + old.string() +
+                          "': " + ec.message()
+                    : "";
+        }
+        ::rename(old.c_str(), target.c_str());  // put it back
+      }
+    }
+    if (errno != ENOTEMPTY && errno != EEXIST && errno != ENOENT && errno != EINVAL &&
+        errno != ENOSYS)
+      keep(std::string("cannot move it into place: ") + std::strerror(errno));
+    // another run of ridelab is writing the same folder: try again
   }
-  const fs::path target = normalised(dir_);
-  std::string suffix = tmp.filename().string();
-  suffix = suffix.substr(suffix.rfind('-') + 1);
-  const fs::path old = target.parent_path() / ("." + target.filename().string() + ".old-" + suffix);
-  std::error_code ec;
-  const bool had = fs::exists(fs::symlink_status(target, ec));
-  if (had) fs::rename(target, old);
-  fs::rename(tmp, target);
-  committed_ = true;
-  if (had) fs::remove_all(old, ec);
+  keep("another process kept changing it");
+  return "";
 }
 
 }  // namespace ridelab::report

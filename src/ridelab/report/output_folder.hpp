@@ -13,8 +13,9 @@
 //   - holds one of the command's inputs (scenario, .fis, road profile), directly or deeper,
 //   - is any other folder (one that ridelab did not write, or that holds other files too):
 //     `--force` (force = true) allows replacing such a folder, and only such a folder.
+// DIR is taken as the file system resolves it ("link/../x" is where the link leads, then x).
 // The temporary folder is created at once, so a path that cannot be written is refused before
-// the work starts too.
+// the work starts too; temporary folders that a killed run left beside DIR are removed then.
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -50,11 +51,14 @@ class OutputFolder {
   /// DIR as given.
   const std::string& target() const noexcept { return dir_; }
 
-  /// Writes the marker (every file under path()), checks DIR again, and renames the result
-  /// into place; an earlier result there is replaced only now. When DIR was changed meanwhile
-  /// into something that may not be replaced, throws OutputError and keeps the finished
-  /// result in the temporary folder, whose path the message gives.
-  void commit();
+  /// Writes the marker (every file under path()), checks DIR again, and swaps the result into
+  /// place in one step (renameat2 RENAME_EXCHANGE; DIR is never missing, and of two runs on
+  /// one DIR the last wins); an earlier result there is replaced only now. Throws Interrupted
+  /// when a signal came before (DIR is then as it was). When DIR was changed meanwhile into
+  /// something that may not be replaced, throws OutputError and keeps the finished result in
+  /// the temporary folder, whose path the message gives. Returns a warning for the user (the
+  /// earlier result could not be removed completely), or "".
+  std::string commit();
 
  private:
   std::string dir_, tmp_, command_;
