@@ -60,6 +60,24 @@ class Safety : public ::testing::Test {
     fs::permissions(p, fs::perms::owner_all);
     return "PATH=" + at("bin") + ":$PATH";
   }
+  // waits until `rel` exists (the child reached a known point), at most `timeout_s`
+  bool wait_for(const std::string& rel, double timeout_s = 60) const {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    while (std::chrono::steady_clock::now() < end) {
+      if (fs::exists(at(rel))) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return false;
+  }
+  // waits until the file `rel` contains `text`
+  bool wait_for_text(const std::string& rel, const std::string& text, double timeout_s = 60) const {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    while (std::chrono::steady_clock::now() < end) {
+      if (read(rel).find(text) != std::string::npos) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return false;
+  }
   fs::path root_;
 };
 
@@ -165,10 +183,11 @@ TEST_F(Safety, CtrlCDuringReproduceLeavesTheEarlierResultAndNoTemporaryFolder) {
   const std::string earlier = read("out/table2.csv");
   ASSERT_FALSE(earlier.empty());
   // a gnuplot that never finishes: ridelab is certainly waiting on it when the signal comes
-  const std::string env = fake_gnuplot("sleep 60");
+  const std::string env = fake_gnuplot("touch " + at("started") + "; sleep 60");
   for (const int sig : {SIGINT, SIGTERM}) {
+    fs::remove(at("started"));
     Spawned p("reproduce --out " + at("out"), at("log.txt"), env);
-    std::this_thread::sleep_for(std::chrono::milliseconds(800));
+    ASSERT_TRUE(wait_for("started")) << read("log.txt");
     p.signal_group(sig);
     const int code = p.wait(10);
     EXPECT_EQ(code, 128 + sig) << read("log.txt");
@@ -182,9 +201,9 @@ TEST_F(Safety, CtrlCDuringReproduceLeavesTheEarlierResultAndNoTemporaryFolder) {
 }
 
 TEST_F(Safety, ASecondCtrlCStillLeavesNothingBehind) {
-  const std::string env = fake_gnuplot("sleep 60");
+  const std::string env = fake_gnuplot("touch " + at("started") + "; sleep 60");
   Spawned p("reproduce --out " + at("out"), at("log.txt"), env);
-  std::this_thread::sleep_for(std::chrono::milliseconds(800));
+  ASSERT_TRUE(wait_for("started")) << read("log.txt");
   p.signal_group(SIGINT);
   p.signal_group(SIGINT);
   EXPECT_EQ(p.wait(10), 130) << read("log.txt");
@@ -218,7 +237,8 @@ TEST_F(Safety, CtrlCStopsALongSimulationPromptly) {
   write("sandbox/long.toml", text);
   Spawned p("simulate " + at("sandbox/long.toml") + " --no-figures --out " + at("long"),
             at("log.txt"));
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  // running, past the first second: its progress line is out
+  ASSERT_TRUE(wait_for_text("log.txt", "simulate: controller 1/")) << read("log.txt");
   const auto t0 = std::chrono::steady_clock::now();
   p.signal_group(SIGINT);
   EXPECT_EQ(p.wait(20), 130) << read("log.txt");
@@ -226,8 +246,6 @@ TEST_F(Safety, CtrlCStopsALongSimulationPromptly) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_LT(stop_s, 5.0) << "did not stop promptly";
   EXPECT_FALSE(fs::exists(at("long")));
-  // and it showed progress while it ran
-  EXPECT_NE(read("log.txt").find("simulate: controller 1/"), std::string::npos) << read("log.txt");
 }
 
 TEST_F(Safety, AGnuplotThatHangsOrDiesCostsTheFigureNotTheRun) {
