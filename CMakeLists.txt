@@ -61,6 +61,8 @@ target_link_libraries(ridelab_fuzzy PUBLIC Boost::headers PRIVATE ridelab_warnin
 # scenario files and reports. Data flows one way: scenario -> sim -> signals -> metrics -> report.
 add_library(ridelab_core
   src/ridelab/model/quarter_car.cpp
+  src/ridelab/model/mechanical.cpp
+  src/ridelab/model/vehicles.cpp
   src/ridelab/road/profile.cpp
   src/ridelab/road/iso8608.cpp
   src/ridelab/control/controller.cpp

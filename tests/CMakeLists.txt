@@ -19,7 +19,8 @@ add_executable(ridelab_tests
   cli/reproduce_test.cpp
   cli/road_cli_test.cpp
   cli/safety_cli_test.cpp
-  report/output_folder_test.cpp)
+  report/output_folder_test.cpp
+  model/mechanical_test.cpp)
 target_link_libraries(ridelab_tests PRIVATE ridelab::core GTest::gtest GTest::gtest_main
                       ridelab_warnings)
 target_include_directories(ridelab_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -30,10 +30,11 @@ struct MechanicalModel {
 };
 
 struct StateSpaceModel {
-  std::vector<std::string> states;  ///< each dof, then each dof's rate ("body_m", ..., "body_m_rate")
-  Eigen::MatrixXd A;                ///< 2n x 2n
-  Eigen::MatrixXd B;                ///< 2n x actuators
-  Eigen::MatrixXd E;                ///< 2n x 2 contacts: the heights, then the rates
+  std::vector<std::string>
+      states;         ///< each dof, then each dof's rate ("body_m", ..., "body_m_rate")
+  Eigen::MatrixXd A;  ///< 2n x 2n
+  Eigen::MatrixXd B;  ///< 2n x actuators
+  Eigen::MatrixXd E;  ///< 2n x 2 contacts: the heights, then the rates
 };
 StateSpaceModel state_space(const MechanicalModel& m);
 
