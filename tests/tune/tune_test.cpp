@@ -93,6 +93,47 @@ TEST(Optimise, SameSeedSameResult) {
   EXPECT_NE(optimise(sphere(), o).x, a.x);
 }
 
+TEST(Optimise, SettingsBeyondTheCapsAndPagmosComplaintsAreClearErrors) {
+  auto message = [](const Options& o, const Problem& p) {
+    try {
+      optimise(p, o);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  Options o;
+  o.threads = 2;
+  o.generations = kMaxGenerations + 1;
+  EXPECT_NE(message(o, sphere()).find("--generations must be 1 ... 100000"), std::string::npos);
+  o.generations = 10;
+  o.population = kMaxPopulation + 1;
+  EXPECT_NE(message(o, sphere()).find("--population must be at most 10000"), std::string::npos);
+  o.population = 10000;
+  o.generations = 100;
+  EXPECT_NE(message(o, sphere()).find("is up to 2020000 runs; a tune is limited to 1000000"),
+            std::string::npos)
+      << message(o, sphere());
+  o.population = 8;
+  o.threads = 5000;
+  EXPECT_NE(message(o, sphere()).find("--threads must be 0 ... 1024"), std::string::npos);
+  o.threads = 2;
+  o.algorithm = Algorithm::nsga2;
+  EXPECT_NE(message(o, sphere()).find("nsga2 needs at least two objectives"), std::string::npos);
+  // what pagmo rejects comes back in ridelab's terms, without pagmo's file and line
+  o.algorithm = Algorithm::pso;
+  Problem p = sphere();
+  p.lo[1] = 6;
+  const std::string m = message(o, p);
+  EXPECT_EQ(m.rfind("--algorithm pso cannot run with --population 8 on 3 variables and 1 "
+                    "objective: ",
+                    0),
+            0u)
+      << m;
+  EXPECT_NE(m.find("lower bound"), std::string::npos) << m;
+  EXPECT_EQ(m.find("where:"), std::string::npos) << m;
+}
+
 TuneSpec paper_pid() {
   TuneSpec t;
   t.scenario_path = test::source_path("data/paper.toml");
@@ -160,6 +201,16 @@ TEST(Tune, BadInputIsAClearError) {
   EXPECT_NE(message([] { Expression("2 * comfort_index"); }).find("unknown metric 'comfort_index'"),
             std::string::npos);
   EXPECT_NE(message([] { Expression("(aw"); }).find("expected ')'"), std::string::npos);
+  // long expressions: up to 1000 characters
+  std::string sum = "aw";
+  while (sum.size() + 3 <= kMaxExpressionLength)
+    sum += "+aw";
+  const double terms = static_cast<double>((sum.size() + 1) / 3);
+  EXPECT_EQ(Expression(sum).evaluate({{"iso2631_aw_m_s2", 0.5}}), 0.5 * terms);
+  EXPECT_NE(message([&] { Expression(sum + "+aw"); }).find("longer than 1000 characters"),
+            std::string::npos);
+  EXPECT_NE(message([] { Expression(std::string(100000, '(')); }).find("longer than 1000"),
+            std::string::npos);
   EXPECT_NE(message([] { Expression("aw $"); }).find("unexpected '$'"), std::string::npos);
   EXPECT_NEAR(
       Expression("2*aw - (vdv/4) + -1").evaluate({{"iso2631_aw_m_s2", 1.5}, {"vdv_m_s1_75", 8}}),
@@ -190,6 +241,33 @@ TEST(Tune, BadInputIsAClearError) {
   t.options.algorithm = Algorithm::nsga2;
   t.options.population = 10;
   EXPECT_NE(message([&] { run_tune(t, {}); }).find("multiple of 4"), std::string::npos);
+  // nsga2 on one objective: ridelab's message, not pagmo's
+  t = paper_pid();
+  t.options.algorithm = Algorithm::nsga2;
+  EXPECT_EQ(message([&] { run_tune(t, {}); }),
+            "nsga2 needs at least two objectives (separated by ';' in --objective, or "
+            "--objective repeated); for one objective use ga, pso, cmaes or de");
+  // each key once
+  t = paper_pid();
+  t.variables = {parse_variable("kp=0:5"), parse_variable("kd=0:1"), parse_variable("kp=10:20")};
+  EXPECT_EQ(message([&] { run_tune(t, {}); }),
+            "--var kp is given twice (kp=0:5 and kp=10:20); give each key once");
+  // an objective that has no value where the search starts
+  t = paper_pid();
+  t.objectives = {Expression("aw/0")};
+  EXPECT_EQ(message([&] { run_tune(t, {}); }),
+            "objective 'aw/0' is inf at the starting point (controller 'pid' as " +
+                t.scenario_path + " gives it); an objective must be a finite number there");
+  t.objectives = {Expression("(aw - aw)/(aw - aw)")};
+  EXPECT_NE(message([&] { run_tune(t, {}); }).find("is nan at the starting point"),
+            std::string::npos)
+      << message([&] { run_tune(t, {}); });
+  // a huge input_scale index is a clear error, not std::stoul's
+  t = paper_pid();
+  t.controller = "fuzzy";
+  t.variables = {parse_variable("input_scale.99999999999999999999=0:1")};
+  EXPECT_NE(message([&] { run_tune(t, {}); }).find("input_scale has 3 elements"), std::string::npos)
+      << message([&] { run_tune(t, {}); });
 }
 
 TEST(Tune, CommandLine) {

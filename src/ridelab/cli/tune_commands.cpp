@@ -91,6 +91,15 @@ int run_tune(const TuneArgs& a) {
   return kExitOk;
 }
 
+void add_count_option(CLI::App* app, const std::string& name, unsigned& value, long long min,
+                      long long max, const std::string& help) {
+  app->add_option_function<long long>(
+         name, [&value](long long n) { value = static_cast<unsigned>(n); },
+         help + " (" + std::to_string(min) + " ... " + std::to_string(max) + "; default " +
+             std::to_string(value) + ")")
+      ->check(CLI::Range(min, max));
+}
+
 }  // namespace
 
 void add_tune_commands(CLI::App& app, std::function<int()>& run) {
@@ -103,7 +112,7 @@ void add_tune_commands(CLI::App& app, std::function<int()>& run) {
   t->add_option("--controller", a->controller, "The [[controllers]] name to tune")->required();
   t->add_option("--var", a->vars,
                 "KEY=LO:HI: a key of that controller (kp, ki, kd, weight_small, output_scale, "
-                "input_scale.0, mf_warp.deflection, ...) and its bounds; repeat")
+                "input_scale.0, mf_warp.deflection, ...) and its bounds; repeat, each key once")
       ->required();
   t->add_option("--objective", a->objectives,
                 "An expression over metrics to minimise (e.g. \"aw + 0.5*travel_rms\"); nsga2: "
@@ -111,9 +120,10 @@ void add_tune_commands(CLI::App& app, std::function<int()>& run) {
       ->required();
   t->add_option("--constraint", a->constraints, "NAME>=VALUE or NAME<=VALUE; repeat");
   t->add_option("--algorithm", a->algorithm, "ga, pso, cmaes, de or nsga2")->capture_default_str();
-  t->add_option("--generations", a->generations, "Generations")->capture_default_str();
-  t->add_option("--population", a->population, "Individuals per island")->capture_default_str();
-  t->add_option("--seed", a->seed, "Seed")->capture_default_str();
+  add_count_option(t, "--generations", a->generations, 1, tune::kMaxGenerations, "Generations");
+  add_count_option(t, "--population", a->population, 1, tune::kMaxPopulation,
+                   "Individuals per island");
+  add_count_option(t, "--seed", a->seed, 0, 4294967295LL, "Seed");
   add_threads_option(t, a->threads, "Islands, one per thread");
   t->add_option("--out", a->out, "Output folder (default: out/tune-<controller>)");
   add_force_flag(t, a->force);

@@ -20,6 +20,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "ridelab/limits.hpp"
+
 namespace ridelab::tune {
 namespace {
 
@@ -55,6 +57,15 @@ pagmo::algorithm make_algorithm(Algorithm a, unsigned seed) {
   throw std::logic_error("unknown algorithm");
 }
 
+// pagmo's messages carry "function: ... where: FILE, LINE what: TEXT": the TEXT.
+std::string pagmo_text(const std::string& what) {
+  const auto at = what.find("what: ");
+  std::string t = at == std::string::npos ? what : what.substr(at + 6);
+  while (!t.empty() && (t.back() == '\n' || t.back() == ' '))
+    t.pop_back();
+  return t;
+}
+
 }  // namespace
 
 std::string to_string(Algorithm a) {
@@ -81,15 +92,32 @@ Algorithm algorithm_from_string(const std::string& s) {
                               "' is not an algorithm; expected ga, pso, cmaes, de or nsga2");
 }
 
+std::size_t Options::islands() const {
+  return threads ? threads : std::max(1u, std::thread::hardware_concurrency());
+}
+
 void Options::validate() const {
-  if (generations < 1) throw std::invalid_argument("--generations must be at least 1");
+  if (generations < 1 || generations > kMaxGenerations)
+    throw std::invalid_argument("--generations must be 1 ... " + std::to_string(kMaxGenerations));
   const unsigned min_pop = algorithm == Algorithm::de ? 5 : (algorithm == Algorithm::cmaes ? 5 : 2);
   if (population < min_pop)
     throw std::invalid_argument("--population must be at least " + std::to_string(min_pop) +
                                 " for " + to_string(algorithm));
   if (algorithm == Algorithm::nsga2 && (population < 8 || population % 4 != 0))
     throw std::invalid_argument("--population must be a multiple of 4, at least 8, for nsga2");
-  if (population > 100000) throw std::invalid_argument("--population is too large");
+  if (population > kMaxPopulation)
+    throw std::invalid_argument("--population must be at most " + std::to_string(kMaxPopulation) +
+                                " (individuals per island)");
+  if (threads > static_cast<std::size_t>(kMaxThreads))
+    throw std::invalid_argument("--threads must be 0 ... " + std::to_string(kMaxThreads));
+  const unsigned long long runs = (generations + 1ull) * population * islands();
+  if (runs > kMaxRuns)
+    throw std::invalid_argument("--generations " + std::to_string(generations) +
+                                " with --population " + std::to_string(population) + " on " +
+                                std::to_string(islands()) + " island" +
+                                (islands() == 1 ? "" : "s") + " is up to " + std::to_string(runs) +
+                                " runs; a tune is limited to " + std::to_string(kMaxRuns) +
+                                ": fewer generations, a smaller population or fewer --threads");
 }
 
 Optimum optimise(const Problem& p, const Options& o,
@@ -100,25 +128,49 @@ Optimum optimise(const Problem& p, const Options& o,
   if (p.objectives > 1 && o.algorithm != Algorithm::nsga2)
     throw std::invalid_argument(to_string(o.algorithm) +
                                 " is single-objective; use nsga2 for several objectives");
-  std::size_t islands = o.threads ? o.threads : std::max(1u, std::thread::hardware_concurrency());
+  if (p.objectives < 2 && o.algorithm == Algorithm::nsga2)
+    throw std::invalid_argument(
+        "nsga2 needs at least two objectives (separated by ';' in --objective, or --objective "
+        "repeated); for one objective use ga, pso, cmaes or de");
+  const std::size_t islands = o.islands();
   const auto t0 = std::chrono::steady_clock::now();
   auto shared = std::make_shared<const Problem>(p);
   auto count = std::make_shared<std::atomic<std::size_t>>(0);
-  const pagmo::problem prob(Udp{shared, count});
-  const pagmo::bfe bfe{pagmo::thread_bfe{}};
+  // pagmo's std::invalid_argument becomes a message about ridelab's options
+  const auto fail = [&](std::exception_ptr e) {
+    try {
+      std::rethrow_exception(e);
+    } catch (const std::invalid_argument& ia) {
+      throw std::invalid_argument(
+          "--algorithm " + to_string(o.algorithm) + " cannot run with --population " +
+          std::to_string(o.population) + " on " + std::to_string(p.lo.size()) + " variable" +
+          (p.lo.size() == 1 ? "" : "s") + " and " + std::to_string(p.objectives) + " objective" +
+          (p.objectives == 1 ? "" : "s") + ": " + pagmo_text(ia.what()));
+    }
+  };
   pagmo::archipelago archi;
-  for (std::size_t i = 0; i < islands; ++i) {
-    const auto s = static_cast<unsigned>(o.seed * 7919u + 104729u * static_cast<unsigned>(i));
-    // the first population is evaluated in parallel (thread_bfe fills it by index)
-    pagmo::population pop(prob, bfe, o.population, s);
-    archi.push_back(pagmo::thread_island{}, make_algorithm(o.algorithm, s + 1), std::move(pop));
+  try {
+    const pagmo::problem prob(Udp{shared, count});
+    const pagmo::bfe bfe{pagmo::thread_bfe{}};
+    for (std::size_t i = 0; i < islands; ++i) {
+      const auto s = static_cast<unsigned>(o.seed * 7919u + 104729u * static_cast<unsigned>(i));
+      // the first population is evaluated in parallel (thread_bfe fills it by index)
+      pagmo::population pop(prob, bfe, o.population, s);
+      archi.push_back(pagmo::thread_island{}, make_algorithm(o.algorithm, s + 1), std::move(pop));
+    }
+  } catch (...) {
+    fail(std::current_exception());
   }
   Optimum r;
   r.islands = islands;
   double best = std::numeric_limits<double>::infinity();
   for (unsigned g = 1; g <= o.generations; ++g) {
     archi.evolve(1);
-    archi.wait_check();
+    try {
+      archi.wait_check();
+    } catch (...) {
+      fail(std::current_exception());
+    }
     double sum = 0;
     std::size_t n = 0;
     for (const auto& isl : archi) {

@@ -12,6 +12,13 @@ std::string to_string(Algorithm a);
 /// Throws std::invalid_argument listing the names.
 Algorithm algorithm_from_string(const std::string& s);
 
+/// Caps that keep a typo from turning into a run of days or an exhausted memory; each is stated
+/// in the message of the error that enforces it.
+inline constexpr unsigned kMaxGenerations = 100000;
+inline constexpr unsigned kMaxPopulation = 10000;  ///< individuals per island
+/// (generations + 1) x population x islands.
+inline constexpr unsigned long long kMaxRuns = 1000000;
+
 /// A bounded problem. `fitness` must be safe to call from several threads at once; it returns
 /// `objectives` values to minimise.
 struct Problem {
@@ -26,7 +33,10 @@ struct Options {
   unsigned population = 16;  ///< per island
   unsigned seed = 1;
   std::size_t threads = 0;  ///< islands, one per thread; 0: all cores
-  /// Throws std::invalid_argument when the algorithm cannot run with these numbers.
+  /// The number of islands: `threads`, or the number of cores when it is 0.
+  std::size_t islands() const;
+  /// Throws std::invalid_argument when the algorithm cannot run with these numbers or they
+  /// exceed the caps above.
   void validate() const;
 };
 
@@ -52,7 +62,8 @@ struct Optimum {
 
 /// Each island (one per thread) evolves its own population, seeded from `seed` and its index;
 /// they do not migrate, so the same seed and thread count give the same result. Generation by
-/// generation, `progress` is called from the calling thread.
+/// generation, `progress` is called from the calling thread. Throws std::invalid_argument for
+/// options the algorithm cannot run with, in ridelab's terms.
 Optimum optimise(const Problem& p, const Options& o,
                  const std::function<void(const Progress&)>& progress = {});
 

@@ -88,6 +88,15 @@ std::vector<scenario::Override> overrides_for(const TuneSpec& t, const scenario:
   return ov;
 }
 
+std::string variable_text(const Variable& v) {
+  return v.key + "=" + fuzzy::format_number(v.lo) + ":" + fuzzy::format_number(v.hi);
+}
+
+// A number as a message shows it; NaN as "nan" whatever its sign.
+std::string exact(double v) {
+  return std::isnan(v) ? "nan" : fuzzy::format_number(v);
+}
+
 const scenario::ControllerSpec& find_controller(const scenario::Scenario& s,
                                                 const std::string& name) {
   for (const auto& c : s.controllers)
@@ -125,6 +134,10 @@ std::vector<std::string> metric_names() {
 }
 
 Expression::Expression(const std::string& text) : text_(text) {
+  // evaluation recurses once per operator: a bound keeps a pasted blob from the stack's end
+  if (text_.size() > kMaxExpressionLength)
+    throw std::invalid_argument("objective " + excerpt(text_) + ": longer than " +
+                                std::to_string(kMaxExpressionLength) + " characters");
   root_ = parse_sum();
   while (pos_ < text_.size() && std::isspace(static_cast<unsigned char>(text_[pos_])))
     ++pos_;
@@ -271,9 +284,19 @@ std::map<std::string, double> run_metrics(const scenario::Scenario& s,
 TuneResult run_tune(const TuneSpec& t, const std::function<void(const Progress&)>& progress) {
   if (t.variables.empty()) throw std::invalid_argument("at least one --var is needed");
   if (t.objectives.empty()) throw std::invalid_argument("an --objective is needed");
-  t.options.validate();
+  for (std::size_t i = 0; i < t.variables.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (t.variables[i].key == t.variables[j].key)
+        throw std::invalid_argument("--var " + t.variables[i].key + " is given twice (" +
+                                    variable_text(t.variables[j]) + " and " +
+                                    variable_text(t.variables[i]) + "); give each key once");
   if (t.objectives.size() > 1 && t.options.algorithm != Algorithm::nsga2)
     throw std::invalid_argument("several objectives need --algorithm nsga2");
+  if (t.objectives.size() < 2 && t.options.algorithm == Algorithm::nsga2)
+    throw std::invalid_argument(
+        "nsga2 needs at least two objectives (separated by ';' in --objective, or --objective "
+        "repeated); for one objective use ga, pso, cmaes or de");
+  t.options.validate();
   const scenario::Scenario base = scenario::read_scenario(t.scenario_path);
   const scenario::ControllerSpec& start = find_controller(base, t.controller);
   for (const auto& v : t.variables) {
@@ -283,7 +306,7 @@ TuneResult run_tune(const TuneSpec& t, const std::function<void(const Progress&)
                                 ? start.schedule.input_scale.size()
                                 : start.mapping.input_scale.size();
       if (idx.empty() || idx.find_first_not_of("0123456789") != std::string::npos ||
-          std::stoul(idx) >= n)
+          idx.size() > 9 || std::stoul(idx) >= n)
         throw std::invalid_argument("--var " + v.key + ": input_scale has " + std::to_string(n) +
                                     " elements (0 ... " + std::to_string(n - 1) + ")");
     }
@@ -300,6 +323,15 @@ TuneResult run_tune(const TuneSpec& t, const std::function<void(const Progress&)
                                   " bounds: " + e.what());
     }
   }
+  TuneResult r;
+  // the starting point must give every objective a value: a tune of inf or NaN tunes nothing
+  r.start_metrics = run_metrics(base, start);
+  for (const auto& o : t.objectives)
+    if (const double v = o.evaluate(r.start_metrics); !std::isfinite(v))
+      throw std::invalid_argument("objective '" + o.text() + "' is " + exact(v) +
+                                  " at the starting point (controller '" + t.controller + "' as " +
+                                  t.scenario_path +
+                                  " gives it); an objective must be a finite number there");
   Problem p;
   for (const auto& v : t.variables) {
     p.lo.push_back(v.lo);
@@ -330,8 +362,6 @@ TuneResult run_tune(const TuneSpec& t, const std::function<void(const Progress&)
     }
     return f;
   };
-  TuneResult r;
-  r.start_metrics = run_metrics(base, start);
   r.optimum = optimise(p, t.options, progress);
   r.best = overrides_for(t, base, r.optimum.x);
   const scenario::Scenario best = scenario::read_scenario(t.scenario_path, r.best);

@@ -29,7 +29,9 @@ Variable parse_variable(const std::string& text);  // throws std::invalid_argume
 /// force_peak, force_rms.
 std::vector<std::string> metric_names();
 
-/// An arithmetic expression over metric names: + - * / ( ), numbers.
+/// An arithmetic expression over metric names: + - * / ( ), numbers; at most
+/// kMaxExpressionLength characters.
+inline constexpr std::size_t kMaxExpressionLength = 1000;
 class Expression {
  public:
   /// Throws std::invalid_argument naming the position and what was expected.
@@ -79,8 +81,10 @@ struct TuneResult {
   std::map<std::string, double> start_metrics;  ///< the controller as the scenario gives it
 };
 
-/// Validates everything first (the controller exists, each variable's bounds give a valid
-/// scenario, names in objectives and constraints): ScenarioError or std::invalid_argument.
+/// Validates everything first (the controller exists, each variable is given once and its
+/// bounds give a valid scenario, names in objectives and constraints, every objective is finite
+/// at the starting point, nsga2 has two objectives or more): ScenarioError or
+/// std::invalid_argument.
 /// A candidate whose run diverges gets a penalty, as does a violated constraint
 /// (1e6 + 1e3 x the violation, on every objective).
 TuneResult run_tune(const TuneSpec& spec, const std::function<void(const Progress&)>& progress);
