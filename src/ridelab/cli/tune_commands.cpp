@@ -1,23 +1,71 @@
 // `ridelab tune`.
+#include <unistd.h>
+
+#include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
+#include <iterator>
 #include <memory>
+#include <optional>
 
 #include "ridelab/cli/commands.hpp"
 #include "ridelab/cli/progress.hpp"
+#include "ridelab/interrupt.hpp"
 #include "ridelab/report/output_folder.hpp"
 #include "ridelab/tune/tune.hpp"
 
 namespace ridelab::cli {
 namespace {
 
+/// The run finished, but its best point violates a constraint: no tuned result (docs/tuning.md).
+constexpr int kExitNoFeasiblePoint = 3;
+
 struct TuneArgs {
   std::string scenario, controller, algorithm = "pso", out;
   std::vector<std::string> vars, objectives, constraints;
   unsigned generations = 20, population = 16, seed = 1;
   std::size_t threads = 0;
-  bool force = false;
+  bool force = false, resume = false;
 };
+
+// `word` as the shell reads it back: bare when it is plain, else in single quotes.
+std::string shell_word(const std::string& word) {
+  const bool plain = !word.empty() && word.find_first_not_of(
+                                          "abcdefghijklmnopqrstuvwxyz"
+                                          "ABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                          "0123456789_./:=+,-@%") == std::string::npos;
+  if (plain) return word;
+  std::string q = "'";
+  for (const char c : word)
+    q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+// How this program was started (argv[0]), so that the command printed runs as typed.
+std::string program_name() {
+  std::ifstream in("/proc/self/cmdline", std::ios::binary);
+  std::string argv0;
+  if (in && std::getline(in, argv0, '\0') && !argv0.empty()) return argv0;
+  return "ridelab";
+}
+
+// The command that continues this run: every setting the checkpoint must match, explicit.
+std::string resume_command(const TuneArgs& a, const std::string& out, std::size_t islands) {
+  std::string c = shell_word(program_name()) + " tune " + shell_word(a.scenario) +
+                  " --controller " + shell_word(a.controller);
+  for (const auto& v : a.vars)
+    c += " --var " + shell_word(v);
+  for (const auto& o : a.objectives)
+    c += " --objective " + shell_word(o);
+  for (const auto& k : a.constraints)
+    c += " --constraint " + shell_word(k);
+  c += " --algorithm " + shell_word(a.algorithm) + " --generations " +
+       std::to_string(a.generations) + " --population " + std::to_string(a.population) +
+       " --seed " + std::to_string(a.seed) + " --threads " + std::to_string(islands) + " --out " +
+       shell_word(out) + " --resume";
+  return c;
+}
 
 int run_tune(const TuneArgs& a) {
   tune::TuneSpec spec;
@@ -53,9 +101,36 @@ int run_tune(const TuneArgs& a) {
   } catch (const scenario::ScenarioError&) {
     // reported by run_tune below, with its context
   }
-  report::OutputFolder folder(out, inputs, a.force, "tune");
+  // A fresh run checks DIR now and, once the input is validated, replaces it with the run's
+  // partial state (checkpoint.toml, evaluations.csv, history.csv), updated every generation;
+  // --resume continues in the DIR a run left.
+  std::unique_ptr<report::OutputFolder> partial;
+  std::optional<tune::CheckpointFiles> files;
+  try {
+    if (a.resume) {
+      files = tune::CheckpointFiles::open(spec, out);
+      std::fprintf(stderr,
+                   "tune: resuming %s/: %u of %u generations done, %zu runs kept (replayed "
+                   "without simulating)\n",
+                   out.c_str(), files->generations_done(), a.generations,
+                   files->evaluations().size());
+    } else {
+      partial = std::make_unique<report::OutputFolder>(out, inputs, a.force, "tune");
+      std::ifstream previous(out + "/checkpoint.toml");
+      std::string text((std::istreambuf_iterator<char>(previous)), {});
+      if (text.find("\nfinished = false\n") != std::string::npos)
+        std::fprintf(stderr,
+                     "tune: note: %s/ holds an unfinished run; this one replaces it (stop now and "
+                     "add --resume to continue that one instead)\n",
+                     out.c_str());
+    }
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "ridelab: error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
   ProgressLine line;
-  auto progress = [&](const tune::Progress& p) {
+  tune::TuneHooks hooks;
+  hooks.progress = [&](const tune::Progress& p) {
     const double left = p.elapsed_s * (p.generations - p.generation) / std::max(1u, p.generation);
     char buf[200];
     std::snprintf(buf, sizeof buf,
@@ -63,32 +138,81 @@ int run_tune(const TuneArgs& a) {
                   p.generations, p.best, p.elapsed_s, left);
     line.show(buf, p.generation == p.generations);
   };
+  hooks.started = [&] {
+    if (files) return;
+    tune::CheckpointFiles::write_empty(spec, partial->path());
+    partial->commit();
+    files = tune::CheckpointFiles::open(spec, out);
+  };
+  hooks.replay = files ? &files->evaluations() : nullptr;
+  hooks.checkpoint = [&](const tune::Checkpoint& c) {
+    if (files) files->save(c);
+  };
   tune::TuneResult r;
   try {
-    r = tune::run_tune(spec, progress);
+    r = tune::run_tune(spec, hooks);
+    report::OutputFolder result(out, inputs, a.force, "tune");
+    tune::write_tune_results(spec, r, result.path());
+    result.commit();
   } catch (const std::invalid_argument& e) {
     std::cerr << "ridelab: error: " << e.what() << "\n";
     return kExitBadInput;
+  } catch (const Interrupted& e) {
+    if (!files) throw;  // nothing was kept; DIR is as it was
+    std::cout.flush();
+    const unsigned done = files->generations_done();
+    std::fprintf(stderr,
+                 "%sridelab: %s after %u of %u generations%s; kept %s/ (checkpoint.toml, "
+                 "history.csv, evaluations.csv: %zu runs); continue with: %s\n",
+                 isatty(fileno(stderr)) ? "\n" : "", e.what(), done, a.generations,
+                 done >= a.generations ? ", while writing the results" : "", out.c_str(),
+                 files->rows(), resume_command(a, out, spec.options.islands()).c_str());
+    return e.exit_code();
   }
-  tune::write_tune_results(spec, r, folder.path());
-  folder.commit();
-  std::printf(
-      "ridelab: tuned %s in %s (%s, %u generations x %u x %zu islands, seed %u, %zu runs)\n",
-      a.controller.c_str(), a.scenario.c_str(), a.algorithm.c_str(), a.generations, a.population,
-      r.optimum.islands, a.seed, r.optimum.evaluations);
+  const std::size_t runs = r.optimum.evaluations + r.optimum.replayed;
+  std::string replayed;
+  if (r.optimum.replayed)
+    replayed = ", " + std::to_string(r.optimum.replayed) + " of them from the checkpoint";
+  std::printf("ridelab: %s %s in %s (%s, %u generations x %u x %zu islands, seed %u, %zu runs%s)\n",
+              r.feasible() ? "tuned" : "found no feasible point for", a.controller.c_str(),
+              a.scenario.c_str(), a.algorithm.c_str(), a.generations, a.population,
+              r.optimum.islands, a.seed, runs, replayed.c_str());
+  if (!r.feasible()) std::printf("the best point found (not a tuned result):\n");
   for (const auto& o : r.best)
     std::printf("  %s = %s\n", o.key.c_str(), o.value.c_str());
   std::printf("objective:");
   for (double f : r.optimum.f)
     std::printf(" %.6g", f);
-  std::printf("\n\n  %-26s %14s %14s\n", "metric", "as given", "tuned");
+  std::printf("%s\n\n  %-26s %14s %14s\n", r.feasible() ? "" : " (with the penalties)", "metric",
+              "as given", r.feasible() ? "tuned" : "best found");
   for (const char* m : {"iso2631_aw_m_s2", "vdv_m_s1_75", "body_accel_rms_m_s2",
                         "body_accel_peak_m_s2", "travel_peak_m", "travel_margin_m",
                         "tyre_load_rms_fraction", "force_peak_N", "force_rms_N"})
     std::printf("  %-26s %14.5g %14.5g\n", m, r.start_metrics.at(m), r.best_metrics.at(m));
-  std::printf("\nwrote %s/ (best.toml, history.csv, comparison.csv%s)\n", out.c_str(),
-              r.optimum.pareto.empty() ? "" : ", pareto.csv");
-  return kExitOk;
+  if (r.feasible()) {
+    std::printf("\nwrote %s/ (best.toml, history.csv, comparison.csv%s, evaluations.csv)\n",
+                out.c_str(), r.optimum.pareto.empty() ? "" : ", pareto.csv");
+    return kExitOk;
+  }
+  std::printf("\nwrote %s/ (best-infeasible.toml, history.csv, evaluations.csv%s); no best.toml\n",
+              out.c_str(), r.optimum.pareto.empty() ? "" : ", pareto.csv");
+  std::string why;
+  for (const auto& v : r.violations) {
+    char buf[300];
+    if (std::isnan(v.by))
+      std::snprintf(buf, sizeof buf, "%s has no value (%s)", v.constraint.c_str(),
+                    v.metric.c_str());
+    else
+      std::snprintf(buf, sizeof buf, "%s is violated by %.6g (%s = %.6g)", v.constraint.c_str(),
+                    v.by, v.metric.c_str(), v.value);
+    why += (why.empty() ? "" : "; ") + std::string(buf);
+  }
+  std::cerr << "ridelab: no feasible point found"
+            << (r.feasible_points ? " at the end (" + std::to_string(r.feasible_points) +
+                                        " points tried met every constraint: see evaluations.csv)"
+                                  : " in " + std::to_string(r.optimum.log.size()) + " points tried")
+            << ": at the best point, " << why << "\n";
+  return kExitNoFeasiblePoint;
 }
 
 void add_count_option(CLI::App* app, const std::string& name, unsigned& value, long long min,
@@ -125,8 +249,14 @@ void add_tune_commands(CLI::App& app, std::function<int()>& run) {
                    "Individuals per island");
   add_count_option(t, "--seed", a->seed, 0, 4294967295LL, "Seed");
   add_threads_option(t, a->threads, "Islands, one per thread");
-  t->add_option("--out", a->out, "Output folder (default: out/tune-<controller>)");
+  t->add_option("--out", a->out,
+                "Output folder (default: out/tune-<controller>); it holds the run's checkpoint "
+                "from the first generation on");
   add_force_flag(t, a->force);
+  t->add_flag("--resume", a->resume,
+              "Continue the run whose checkpoint is in --out (after Ctrl-C, SIGTERM or a crash; "
+              "or a finished one, with more --generations); the other settings must be the "
+              "same");
   t->callback([&run, a] { run = [a] { return run_tune(*a); }; });
 }
 

@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstring>
+#include <limits>
 #include <memory>
+#include <mutex>
 #include <pagmo/algorithm.hpp>
 #include <pagmo/algorithms/cmaes.hpp>
 #include <pagmo/algorithms/de.hpp>
@@ -19,26 +22,75 @@
 #include <pagmo/utils/multi_objective.hpp>
 #include <stdexcept>
 #include <thread>
+#include <unordered_map>
 
+#include "ridelab/interrupt.hpp"
 #include "ridelab/limits.hpp"
 
 namespace ridelab::tune {
 namespace {
 
-// The pagmo user-defined problem around a Problem.
+// The exact bits of x: the key of the evaluation log.
+std::string key_of(const std::vector<double>& x) {
+  std::string k(x.size() * sizeof(double), '\0');
+  if (!x.empty()) std::memcpy(k.data(), x.data(), k.size());
+  return k;
+}
+
+// What every copy of the pagmo problem shares: the problem, the evaluation log and its index.
+struct Shared {
+  const Problem* p = nullptr;
+  std::mutex mutex;
+  std::unordered_map<std::string, std::size_t> index;  // key_of(x) -> row of state.evaluations
+  std::size_t replay_rows = 0;                         // rows [0, replay_rows) were replayed
+  Checkpoint state;
+  std::atomic<unsigned> generation{0};
+  std::size_t evaluations = 0, replayed = 0, repeated = 0;
+};
+
+// The pagmo user-defined problem around a Problem, answering logged points from the log.
 struct Udp {
-  std::shared_ptr<const Problem> p;
-  std::shared_ptr<std::atomic<std::size_t>> count;
+  std::shared_ptr<Shared> s;
   pagmo::vector_double fitness(const pagmo::vector_double& x) const {
-    count->fetch_add(1, std::memory_order_relaxed);
-    return p->fitness(x);
+    const std::size_t nobj = s->p->objectives;
+    const std::string key = key_of(x);
+    {
+      const std::lock_guard<std::mutex> lock(s->mutex);
+      if (const auto it = s->index.find(key); it != s->index.end()) {
+        ++(it->second < s->replay_rows ? s->replayed : s->repeated);
+        const auto& f = s->state.evaluations[it->second].f;
+        return {f.begin(), f.begin() + static_cast<std::ptrdiff_t>(nobj)};
+      }
+    }
+    throw_if_interrupted();  // no new work after Ctrl-C
+    std::vector<double> f = s->p->fitness(x);
+    if (f.size() != nobj + s->p->recorded)
+      throw std::logic_error("the fitness gave " + std::to_string(f.size()) + " values, not " +
+                             std::to_string(nobj + s->p->recorded));
+    // a value computed while an interrupt was pending is not trusted: it is not logged
+    throw_if_interrupted();
+    pagmo::vector_double out(f.begin(), f.begin() + static_cast<std::ptrdiff_t>(nobj));
+    const std::lock_guard<std::mutex> lock(s->mutex);
+    ++s->evaluations;
+    if (s->index.emplace(key, s->state.evaluations.size()).second)  // else: a twin, same value
+      s->state.evaluations.push_back({s->generation.load(), x, std::move(f)});
+    return out;
   }
   std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const {
-    return {p->lo, p->hi};
+    return {s->p->lo, s->p->hi};
   }
-  pagmo::vector_double::size_type get_nobj() const { return p->objectives; }
+  pagmo::vector_double::size_type get_nobj() const { return s->p->objectives; }
   std::string get_name() const { return "ridelab"; }
 };
+
+// pagmo's messages carry "function: ... where: FILE, LINE what: TEXT": the TEXT.
+std::string pagmo_text(const std::string& what) {
+  const auto at = what.find("what: ");
+  std::string t = at == std::string::npos ? what : what.substr(at + 6);
+  while (!t.empty() && (t.back() == '\n' || t.back() == ' '))
+    t.pop_back();
+  return t;
+}
 
 pagmo::algorithm make_algorithm(Algorithm a, unsigned seed) {
   switch (a) {
@@ -55,15 +107,6 @@ pagmo::algorithm make_algorithm(Algorithm a, unsigned seed) {
       return pagmo::algorithm(pagmo::nsga2(1u, 0.95, 10.0, 0.01, 50.0, seed));
   }
   throw std::logic_error("unknown algorithm");
-}
-
-// pagmo's messages carry "function: ... where: FILE, LINE what: TEXT": the TEXT.
-std::string pagmo_text(const std::string& what) {
-  const auto at = what.find("what: ");
-  std::string t = at == std::string::npos ? what : what.substr(at + 6);
-  while (!t.empty() && (t.back() == '\n' || t.back() == ' '))
-    t.pop_back();
-  return t;
 }
 
 }  // namespace
@@ -112,16 +155,16 @@ void Options::validate() const {
     throw std::invalid_argument("--threads must be 0 ... " + std::to_string(kMaxThreads));
   const unsigned long long runs = (generations + 1ull) * population * islands();
   if (runs > kMaxRuns)
-    throw std::invalid_argument("--generations " + std::to_string(generations) +
-                                " with --population " + std::to_string(population) + " on " +
-                                std::to_string(islands()) + " island" +
-                                (islands() == 1 ? "" : "s") + " is up to " + std::to_string(runs) +
-                                " runs; a tune is limited to " + std::to_string(kMaxRuns) +
-                                ": fewer generations, a smaller population or fewer --threads");
+    throw std::invalid_argument(
+        "--generations " + std::to_string(generations) + " with --population " +
+        std::to_string(population) + " on " + std::to_string(islands()) + " island" +
+        (islands() == 1 ? "" : "s") + " is up to " + std::to_string(runs) +
+        " runs; a tune is limited to " + std::to_string(kMaxRuns) +
+        " (every run is kept for --resume): fewer generations, a smaller population or fewer "
+        "--threads");
 }
 
-Optimum optimise(const Problem& p, const Options& o,
-                 const std::function<void(const Progress&)>& progress) {
+Optimum optimise(const Problem& p, const Options& o, const Hooks& hooks) {
   o.validate();
   if (p.lo.empty() || p.lo.size() != p.hi.size())
     throw std::invalid_argument("the problem needs at least one variable with bounds");
@@ -134,10 +177,27 @@ Optimum optimise(const Problem& p, const Options& o,
         "repeated); for one objective use ga, pso, cmaes or de");
   const std::size_t islands = o.islands();
   const auto t0 = std::chrono::steady_clock::now();
-  auto shared = std::make_shared<const Problem>(p);
-  auto count = std::make_shared<std::atomic<std::size_t>>(0);
-  // pagmo's std::invalid_argument becomes a message about ridelab's options
+  auto shared = std::make_shared<Shared>();
+  shared->p = &p;
+  if (hooks.replay) {
+    for (const Evaluation& e : *hooks.replay) {
+      if (e.x.size() != p.lo.size() || e.f.size() != p.objectives + p.recorded)
+        throw std::invalid_argument("the evaluations to replay do not fit the problem (" +
+                                    std::to_string(e.x.size()) + " variables, " +
+                                    std::to_string(e.f.size()) + " values)");
+      shared->index.emplace(key_of(e.x), shared->state.evaluations.size());
+      shared->state.evaluations.push_back(e);
+    }
+    shared->replay_rows = shared->state.evaluations.size();
+  }
+  Checkpoint& state = shared->state;
+  // After a failure: an interrupt saves what was finished and becomes Interrupted; pagmo's
+  // std::invalid_argument becomes a message about ridelab's options; the rest goes up as it is.
   const auto fail = [&](std::exception_ptr e) {
+    if (const int sig = interrupt_signal()) {
+      if (hooks.checkpoint) hooks.checkpoint(state);
+      throw Interrupted(sig);
+    }
     try {
       std::rethrow_exception(e);
     } catch (const std::invalid_argument& ia) {
@@ -150,7 +210,7 @@ Optimum optimise(const Problem& p, const Options& o,
   };
   pagmo::archipelago archi;
   try {
-    const pagmo::problem prob(Udp{shared, count});
+    const pagmo::problem prob(Udp{shared});
     const pagmo::bfe bfe{pagmo::thread_bfe{}};
     for (std::size_t i = 0; i < islands; ++i) {
       const auto s = static_cast<unsigned>(o.seed * 7919u + 104729u * static_cast<unsigned>(i));
@@ -165,6 +225,7 @@ Optimum optimise(const Problem& p, const Options& o,
   r.islands = islands;
   double best = std::numeric_limits<double>::infinity();
   for (unsigned g = 1; g <= o.generations; ++g) {
+    shared->generation = g;
     archi.evolve(1);
     try {
       archi.wait_check();
@@ -181,10 +242,14 @@ Optimum optimise(const Problem& p, const Options& o,
         if (f[0] < best) best = f[0];
       }
     }
-    r.history.push_back({g, best, n ? sum / static_cast<double>(n) : 0.0});
-    if (progress)
-      progress({g, o.generations, best,
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()});
+    state.history.push_back({g, best, n ? sum / static_cast<double>(n) : 0.0});
+    state.generations_done = g;
+    if (hooks.checkpoint) hooks.checkpoint(state);
+    if (hooks.progress)
+      hooks.progress(
+          {g, o.generations, best,
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()});
+    if (g < o.generations) throw_if_interrupted();  // the checkpoint holds generation g
   }
   // the best individual by its first objective, over all islands; ties to the lowest island
   std::vector<pagmo::vector_double> all_x, all_f;
@@ -207,7 +272,11 @@ Optimum optimise(const Problem& p, const Options& o,
     std::sort(r.pareto.begin(), r.pareto.end(),
               [](const auto& a, const auto& b) { return a.second < b.second; });
   }
-  r.evaluations = count->load();
+  r.history = state.history;
+  r.evaluations = shared->evaluations;
+  r.replayed = shared->replayed;
+  r.repeated = shared->repeated;
+  r.log = std::move(state.evaluations);
   return r;
 }
 

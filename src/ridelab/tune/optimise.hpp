@@ -1,5 +1,14 @@
 #pragma once
-// Optimisation on pagmo2: a bounded problem, one of pagmo's algorithms, islands on threads.
+// Optimisation on pagmo2: a bounded problem, one of pagmo's algorithms, islands on threads,
+// and runs that can be stopped and resumed exactly.
+//
+// Resuming is exact by construction: pagmo's algorithms are deterministic given their seeds and
+// the fitness values they are given, so a run is fully described by its options and the
+// fitness of every decision vector it evaluated. A checkpoint is that evaluation log (bit for
+// bit) and the number of generations completed; resuming replays the run from the start with
+// the log as a cache keyed by the exact bits of x (no fitness call for a logged point), then
+// continues live. Same options, same seed, same islands: the same result as a run that was
+// never stopped, without serialising pagmo's internal state.
 #include <cstddef>
 #include <functional>
 #include <string>
@@ -16,14 +25,17 @@ Algorithm algorithm_from_string(const std::string& s);
 /// in the message of the error that enforces it.
 inline constexpr unsigned kMaxGenerations = 100000;
 inline constexpr unsigned kMaxPopulation = 10000;  ///< individuals per island
-/// (generations + 1) x population x islands.
+/// (generations + 1) x population x islands: every run is kept in the evaluation log.
 inline constexpr unsigned long long kMaxRuns = 1000000;
 
-/// A bounded problem. `fitness` must be safe to call from several threads at once; it returns
-/// `objectives` values to minimise.
+/// A bounded problem. `fitness` must be safe to call from several threads at once and give
+/// the same values for the same x (resuming relies on it); it returns `objectives` values to
+/// minimise, then `recorded` more that the optimiser does not see but the evaluation log keeps
+/// (tune: the violation of each constraint).
 struct Problem {
   std::vector<double> lo, hi;
   std::size_t objectives = 1;
+  std::size_t recorded = 0;
   std::function<std::vector<double>(const std::vector<double>&)> fitness;
 };
 
@@ -51,20 +63,57 @@ struct Progress {
   double best, elapsed_s;
 };
 
+/// One evaluated decision vector and what `fitness` returned for it, bit for bit.
+struct Evaluation {
+  unsigned generation = 0;   ///< 0: the first populations; g: during generation g
+  std::vector<double> x, f;  ///< f: the objectives, then the recorded values
+};
+
+/// A run so far: the generations completed, their history and every distinct point evaluated
+/// (in the order the evaluations finished; a point evaluated again is not logged again).
+struct Checkpoint {
+  unsigned generations_done = 0;
+  std::vector<HistoryRow> history;  ///< one row per generation done
+  std::vector<Evaluation> evaluations;
+};
+
+struct Hooks {
+  /// Generation by generation, from the calling thread.
+  std::function<void(const Progress&)> progress;
+  /// The evaluations of an earlier run with the same problem and options (algorithm,
+  /// population, seed, islands; generations may differ): a point found here is answered from
+  /// it without calling `fitness`.
+  const std::vector<Evaluation>* replay = nullptr;
+  /// After each generation, before `progress`; and, when the run is interrupted, once more
+  /// with everything finished (the evaluations of the unfinished generation included) before
+  /// Interrupted is thrown.
+  std::function<void(const Checkpoint&)> checkpoint;
+};
+
 struct Optimum {
   std::vector<double> x, f;  ///< the best (first objective) decision vector and its fitness
   std::vector<HistoryRow> history;
   /// nsga2: the non-dominated points of all islands' final populations, (x, f).
   std::vector<std::pair<std::vector<double>, std::vector<double>>> pareto;
   std::size_t islands = 0;
-  std::size_t evaluations = 0;
+  std::size_t evaluations = 0;  ///< calls of Problem::fitness
+  std::size_t replayed = 0;     ///< points answered from Hooks::replay
+  std::size_t repeated = 0;     ///< points evaluated earlier in this run, answered from the log
+  /// Every distinct point evaluated (the replayed ones first), with the recorded values.
+  std::vector<Evaluation> log;
 };
 
 /// Each island (one per thread) evolves its own population, seeded from `seed` and its index;
-/// they do not migrate, so the same seed and thread count give the same result. Generation by
-/// generation, `progress` is called from the calling thread. Throws std::invalid_argument for
-/// options the algorithm cannot run with, in ridelab's terms.
-Optimum optimise(const Problem& p, const Options& o,
-                 const std::function<void(const Progress&)>& progress = {});
+/// they do not migrate, so the same seed and thread count give the same result. Polls the
+/// interrupt flag (interrupt.hpp) between evaluations and generations: on Ctrl-C or SIGTERM it
+/// stops, hands what was finished to Hooks::checkpoint and throws Interrupted. Throws
+/// std::invalid_argument for options the algorithm cannot run with, in ridelab's terms.
+Optimum optimise(const Problem& p, const Options& o, const Hooks& hooks);
+inline Optimum optimise(const Problem& p, const Options& o,
+                        const std::function<void(const Progress&)>& progress = {}) {
+  Hooks h;
+  h.progress = progress;
+  return optimise(p, o, h);
+}
 
 }  // namespace ridelab::tune

@@ -1,11 +1,19 @@
 #include "ridelab/tune/tune.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <toml++/toml.h>
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <set>
+#include <sstream>
 #include <stdexcept>
 
 #include "ridelab/fuzzy/error.hpp"
@@ -13,10 +21,13 @@
 #include "ridelab/metrics/peaks.hpp"
 #include "ridelab/metrics/ride.hpp"
 #include "ridelab/report/files.hpp"
+#include "ridelab/report/output_folder.hpp"
 #include "ridelab/sim/simulate.hpp"
 #include "ridelab/text.hpp"
+#include "ridelab/version.hpp"
 
 namespace ridelab::tune {
+namespace fs = std::filesystem;
 namespace {
 
 const std::map<std::string, std::string>& aliases() {
@@ -88,15 +99,6 @@ std::vector<scenario::Override> overrides_for(const TuneSpec& t, const scenario:
   return ov;
 }
 
-std::string variable_text(const Variable& v) {
-  return v.key + "=" + fuzzy::format_number(v.lo) + ":" + fuzzy::format_number(v.hi);
-}
-
-// A number as a message shows it; NaN as "nan" whatever its sign.
-std::string exact(double v) {
-  return std::isnan(v) ? "nan" : fuzzy::format_number(v);
-}
-
 const scenario::ControllerSpec& find_controller(const scenario::Scenario& s,
                                                 const std::string& name) {
   for (const auto& c : s.controllers)
@@ -106,6 +108,181 @@ const scenario::ControllerSpec& find_controller(const scenario::Scenario& s,
     names += (names.empty() ? "" : ", ") + c.name;
   throw std::invalid_argument("--controller: no controller '" + name + "' in " + s.path +
                               "; it has " + names);
+}
+
+std::string variable_text(const Variable& v) {
+  return v.key + "=" + fuzzy::format_number(v.lo) + ":" + fuzzy::format_number(v.hi);
+}
+
+// ---- the checkpoint files (CheckpointFiles) ----
+
+constexpr const char* kCheckpointFile = "checkpoint.toml";
+constexpr const char* kHistoryHeader = "generation,best,mean\n";
+// Every file a tune writes into its folder.
+const std::set<std::string> kRunFiles = {
+    report::kOutputMarker, "checkpoint.toml",      "evaluations.csv", "history.csv",
+    "best.toml",           "best-infeasible.toml", "comparison.csv",  "pareto.csv"};
+
+// The exact bits of x (a tie-break for sorting the log: 0 and -0).
+std::string key_of(const std::vector<double>& x) {
+  std::string k(x.size() * sizeof(double), '\0');
+  if (!x.empty()) std::memcpy(k.data(), x.data(), k.size());
+  return k;
+}
+
+std::string evaluations_header(const TuneSpec& t) {
+  std::string h = "generation";
+  for (const auto& v : t.variables)
+    h += "," + v.key;
+  for (std::size_t k = 1; k <= t.objectives.size(); ++k)
+    h += ",objective_" + std::to_string(k);
+  h += ",run_ok";
+  for (std::size_t k = 1; k <= t.constraints.size(); ++k)
+    h += ",violation_" + std::to_string(k);
+  return h + "\n";
+}
+
+// A number in its shortest exact form (read back, it gives the same bits); NaN as "nan".
+std::string exact(double v) {
+  return std::isnan(v) ? "nan" : fuzzy::format_number(v);
+}
+
+std::string evaluation_row(const Evaluation& e) {
+  std::string row = std::to_string(e.generation);
+  for (double v : e.x)
+    row += "," + exact(v);
+  for (double v : e.f)
+    row += "," + exact(v);
+  return row + "\n";
+}
+
+bool parse_evaluation(const std::string& line, std::size_t nx, std::size_t nf, Evaluation& e) {
+  const char* p = line.data();
+  const char* end = p + line.size();
+  const auto r = std::from_chars(p, end, e.generation);
+  if (r.ec != std::errc()) return false;
+  p = r.ptr;
+  for (std::size_t i = 0; i < nx + nf; ++i) {
+    if (p == end || *p != ',') return false;
+    double v = 0;
+    const auto q = std::from_chars(p + 1, end, v);
+    if (q.ec != std::errc()) return false;
+    p = q.ptr;
+    (i < nx ? e.x : e.f).push_back(v);
+  }
+  return p == end;
+}
+
+std::string history_row(const HistoryRow& row) {
+  return std::to_string(row.generation) + "," + report::csv_number(row.best) + "," +
+         report::csv_number(row.mean) + "\n";
+}
+
+// FNV-1a, 64 bits, of a file's bytes ("" when it cannot be read).
+std::string text_hash(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return "";
+  std::uint64_t h = 1469598103934665603ull;
+  char buf[65536];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    for (std::streamsize i = 0; i < in.gcount(); ++i) {
+      h ^= static_cast<unsigned char>(buf[i]);
+      h *= 1099511628211ull;
+    }
+  }
+  char out[32];
+  std::snprintf(out, sizeof out, "fnv1a64:%016llx", static_cast<unsigned long long>(h));
+  return out;
+}
+
+// What a checkpoint must match to be resumed by a command, field by field ([run]).
+std::vector<std::pair<std::string, std::string>> identity(const TuneSpec& t) {
+  std::string inputs;
+  try {
+    const auto files = scenario::input_files(scenario::read_scenario(t.scenario_path));
+    for (std::size_t i = 1; i < files.size(); ++i)
+      inputs += (inputs.empty() ? "" : " ") + text_hash(files[i]);
+  } catch (const scenario::ScenarioError&) {
+    inputs = "unreadable";
+  }
+  std::string vars, objectives, constraints;
+  for (const auto& v : t.variables)
+    vars += (vars.empty() ? "" : ", ") + variable_text(v);
+  for (const auto& o : t.objectives)
+    objectives += (objectives.empty() ? "" : "; ") + trim_blanks(o.text());
+  for (const auto& c : t.constraints)
+    constraints += (constraints.empty() ? "" : "; ") + c.metric + (c.at_least ? ">=" : "<=") +
+                   fuzzy::format_number(c.bound);
+  return {{"ridelab", kVersion},
+          {"scenario_text", text_hash(t.scenario_path)},
+          {"inputs_text", inputs},
+          {"controller", t.controller},
+          {"variables", vars},
+          {"objectives", objectives},
+          {"constraints", constraints},
+          {"algorithm", to_string(t.options.algorithm)},
+          {"population", std::to_string(t.options.population)},
+          {"seed", std::to_string(t.options.seed)},
+          {"islands", std::to_string(t.options.islands())}};
+}
+
+std::string field_label(const std::string& field) {
+  if (field == "ridelab") return "ridelab version";
+  if (field == "variables") return "--var set";
+  if (field == "objectives") return "--objective";
+  if (field == "constraints") return "--constraint set";
+  if (field == "islands") return "number of islands (--threads)";
+  return "--" + field;
+}
+
+std::string checkpoint_text(const TuneSpec& t, bool finished, unsigned done, std::size_t rows,
+                            std::uintmax_t evaluations_bytes, std::uintmax_t history_bytes) {
+  toml::table run;
+  for (const auto& [field, value] : identity(t))
+    run.insert(field, value);
+  const auto i64 = [](auto v) { return static_cast<std::int64_t>(v); };
+  toml::table root{{"finished", finished},
+                   {"generations", i64(t.options.generations)},
+                   {"generations_done", i64(done)},
+                   {"evaluation_rows", i64(rows)},
+                   {"evaluations_bytes", i64(evaluations_bytes)},
+                   {"history_bytes", i64(history_bytes)},
+                   {"run", std::move(run)}};
+  std::ostringstream o;
+  o << "# ridelab tune: the state of a run, which `ridelab tune ... --resume` continues from.\n"
+       "# Written by ridelab; do not edit. --resume refuses it unless [run] matches the "
+       "command.\n"
+    << root << "\n";
+  return o.str();
+}
+
+// Whole-file and append writes through the file descriptor, so that they can be synced.
+void write_fd(int fd, const std::string& text, const fs::path& p, bool sync) {
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int err = errno;
+      ::close(fd);
+      throw std::runtime_error("cannot write " + p.string() + ": " + std::strerror(err));
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (sync) ::fsync(fd);
+  ::close(fd);
+}
+
+void write_whole(const fs::path& p, const std::string& text, bool sync = false) {
+  const int fd = ::open(p.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::runtime_error("cannot write " + p.string() + ": " + std::strerror(errno));
+  write_fd(fd, text, p, sync);
+}
+
+void append(const fs::path& p, const std::string& text) {
+  const int fd = ::open(p.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+  if (fd < 0) throw std::runtime_error("cannot write " + p.string() + ": " + std::strerror(errno));
+  write_fd(fd, text, p, true);
 }
 
 }  // namespace
@@ -281,7 +458,7 @@ std::map<std::string, double> run_metrics(const scenario::Scenario& s,
   return m;
 }
 
-TuneResult run_tune(const TuneSpec& t, const std::function<void(const Progress&)>& progress) {
+TuneResult run_tune(const TuneSpec& t, const TuneHooks& hooks) {
   if (t.variables.empty()) throw std::invalid_argument("at least one --var is needed");
   if (t.objectives.empty()) throw std::invalid_argument("an --objective is needed");
   for (std::size_t i = 0; i < t.variables.size(); ++i)
@@ -338,23 +515,30 @@ TuneResult run_tune(const TuneSpec& t, const std::function<void(const Progress&)
     p.hi.push_back(v.hi);
   }
   p.objectives = t.objectives.size();
+  p.recorded = 1 + t.constraints.size();  // run_ok, violation_K
   const TuneSpec spec = t;
   p.fitness = [spec, base](const std::vector<double>& x) {
-    std::vector<double> f(spec.objectives.size(), 1e12);  // a run that fails
+    const std::size_t m = spec.objectives.size();
+    std::vector<double> f(m, 1e12);  // a run that fails
+    f.push_back(0);                  // run_ok
+    f.resize(m + 1 + spec.constraints.size(), std::numeric_limits<double>::quiet_NaN());
     try {
       const scenario::Scenario s =
           scenario::read_scenario(spec.scenario_path, overrides_for(spec, base, x));
-      const auto m = run_metrics(s, find_controller(s, spec.controller));
+      const auto metrics = run_metrics(s, find_controller(s, spec.controller));
       double penalty = 0;
-      for (const auto& c : spec.constraints) {
-        const double v = m.at(c.metric);
+      for (std::size_t k = 0; k < spec.constraints.size(); ++k) {
+        const Constraint& c = spec.constraints[k];
+        const double v = metrics.at(c.metric);
         const double violation = c.at_least ? c.bound - v : v - c.bound;
         if (violation > 0 || std::isnan(v)) penalty += 1e6 + 1e3 * (std::isnan(v) ? 1 : violation);
+        f[m + 1 + k] = std::isnan(v) ? v : std::max(0.0, violation);
       }
-      for (std::size_t k = 0; k < f.size(); ++k) {
-        const double o = spec.objectives[k].evaluate(m);
+      for (std::size_t k = 0; k < m; ++k) {
+        const double o = spec.objectives[k].evaluate(metrics);
         f[k] = (std::isfinite(o) ? o : 1e12) + penalty;
       }
+      f[m] = 1;
     } catch (const sim::SimulationError&) {
     } catch (const scenario::ScenarioError&) {
     } catch (const fuzzy::FisError&) {
@@ -362,103 +546,282 @@ TuneResult run_tune(const TuneSpec& t, const std::function<void(const Progress&)
     }
     return f;
   };
-  r.optimum = optimise(p, t.options, progress);
+  if (hooks.started) hooks.started();
+  Hooks h;
+  h.progress = hooks.progress;
+  h.replay = hooks.replay;
+  h.checkpoint = hooks.checkpoint;
+  r.optimum = optimise(p, t.options, h);
   r.best = overrides_for(t, base, r.optimum.x);
   const scenario::Scenario best = scenario::read_scenario(t.scenario_path, r.best);
   r.best_metrics = run_metrics(best, find_controller(best, t.controller));
+  for (const auto& c : t.constraints) {
+    const double v = r.best_metrics.at(c.metric);
+    const double by = c.at_least ? c.bound - v : v - c.bound;
+    if (by > 0 || std::isnan(v)) r.violations.push_back({c.text, c.metric, v, by});
+  }
+  const std::size_t m = t.objectives.size();
+  for (const auto& e : r.optimum.log)
+    if (e.f[m] == 1 && std::all_of(e.f.begin() + static_cast<std::ptrdiff_t>(m) + 1, e.f.end(),
+                                   [](double v) { return v == 0; }))
+      ++r.feasible_points;
   return r;
 }
 
 void write_tune_results(const TuneSpec& t, const TuneResult& r, const std::string& folder) {
-  namespace fs = std::filesystem;
-  const std::string& tmp = folder;
-  const std::string& dir = folder;
-  {
-    auto write = [&](const std::string& name, const std::string& text) {
-      std::ofstream f(fs::path(tmp) / name, std::ios::binary);
-      f << text;
-      if (!f.flush()) throw std::runtime_error(dir + "/" + name + ": cannot write");
-    };
-    std::string header = "# ridelab tune: " + t.controller + " in " + t.scenario_path + ", " +
-                         to_string(t.options.algorithm) + ", " +
-                         std::to_string(t.options.generations) + " generations x " +
-                         std::to_string(t.options.population) + " x " +
-                         std::to_string(r.optimum.islands) + " islands, seed " +
-                         std::to_string(t.options.seed) + "\n# objective:";
-    for (const auto& o : t.objectives)
-      header += " " + o.text() + ";";
-    header += "\n# tuned:";
-    for (const auto& o : r.best)
-      header += " " + o.key + " = " + o.value + ";";
-    // a name and an output folder of its own, so that running it does not overwrite the original
-    const std::string tuned_name =
-        scenario::read_scenario(t.scenario_path).name + "-tuned-" + t.controller;
-    auto with_name = r.best;
-    with_name.push_back({"name", "\"" + tuned_name + "\""});
-    with_name.push_back({"output.dir", "\"out/" + tuned_name + "\""});
-    write("best.toml", header + "\n" + scenario::scenario_text(t.scenario_path, with_name));
-    std::string h = "generation,best,mean\n";
-    for (const auto& row : r.optimum.history)
-      h += std::to_string(row.generation) + "," + report::csv_number(row.best) + "," +
-           report::csv_number(row.mean) + "\n";
-    write("history.csv", h);
-    if (!r.optimum.pareto.empty()) {
-      std::string pc;
-      for (const auto& v : t.variables)
-        pc += v.key + ",";
-      for (std::size_t k = 0; k < t.objectives.size(); ++k)
-        pc += "objective_" + std::to_string(k + 1) + (k + 1 < t.objectives.size() ? "," : "\n");
-      for (const auto& [x, f] : r.optimum.pareto) {
-        std::string row;
-        for (double v : x)
-          row += report::csv_number(v) + ",";
-        for (std::size_t k = 0; k < f.size(); ++k)
-          row += report::csv_number(f[k]) + (k + 1 < f.size() ? "," : "\n");
-        pc += row;
-      }
-      write("pareto.csv", pc);
-    }
-    // the tuned scenario's controllers on three roads
-    const std::string best_path = (fs::path(tmp) / "best.toml").string();
-    const scenario::Scenario best = scenario::read_scenario(best_path);
-    struct RoadCase {
-      std::string name;
-      road::Profile road;
-      double duration_s;
-    };
-    road::Iso8608Spec iso;
-    iso.road_class = 'C';
-    iso.seed = 20261213;  // not the tuning road of data/tune.toml (seed 8608): out of sample
-    iso.length_m = 20.0 * 20 + 10;
-    const std::vector<RoadCase> roads = {
-        {"paper_step", road::Step{-0.1, 0}, 5.0},
-        {"bump_0.1m", road::Bump{0.1, 2.0, 5.0, 10.0}, 5.0},
-        {"iso_c_72kmh", road::Iso8608Road{20.0, std::make_shared<const road::Iso8608Profile>(iso)},
-         20.0}};
-    std::string c = "road,controller";
-    const auto names = metric_names();
-    for (const auto& n : names)
-      c += "," + n;
-    c += "\n";
-    for (const auto& rc : roads) {
-      scenario::Scenario s = best;
-      s.road = rc.road;
-      s.sim.duration_s = rc.duration_s;
-      for (const auto& spec : s.controllers) {
-        c += rc.name + "," + spec.name;
-        try {
-          const auto m = run_metrics(s, spec);
-          for (const auto& n : names)
-            c += "," + report::csv_number(m.at(n));
-        } catch (const sim::SimulationError&) {
-          for (std::size_t k = 0; k < names.size(); ++k)
-            c += ",";
-        }
-        c += "\n";
-      }
-    }
-    write("comparison.csv", c);
+  const auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream f(fs::path(folder) / name, std::ios::binary);
+    f << text;
+    if (!f.flush()) throw std::runtime_error(folder + "/" + name + ": cannot write");
+  };
+  // the finished run's state: --resume (with more --generations) continues from it
+  std::vector<Evaluation> log = r.optimum.log;
+  std::sort(log.begin(), log.end(), [](const Evaluation& a, const Evaluation& b) {
+    if (a.generation != b.generation) return a.generation < b.generation;
+    if (a.x != b.x) return a.x < b.x;
+    return key_of(a.x) < key_of(b.x);  // 0 and -0
+  });
+  std::string ev = evaluations_header(t);
+  for (const auto& e : log)
+    ev += evaluation_row(e);
+  std::string h = kHistoryHeader;
+  for (const auto& row : r.optimum.history)
+    h += history_row(row);
+  write("evaluations.csv", ev);
+  write("history.csv", h);
+  write(kCheckpointFile, checkpoint_text(t, true, static_cast<unsigned>(r.optimum.history.size()),
+                                         log.size(), ev.size(), h.size()));
+
+  std::string header = "# ridelab tune: " + t.controller + " in " + t.scenario_path + ", " +
+                       to_string(t.options.algorithm) + ", " +
+                       std::to_string(t.options.generations) + " generations x " +
+                       std::to_string(t.options.population) + " x " +
+                       std::to_string(r.optimum.islands) + " islands, seed " +
+                       std::to_string(t.options.seed) + "\n# objective:";
+  for (const auto& o : t.objectives)
+    header += " " + o.text() + ";";
+  header += r.feasible() ? "\n# tuned:" : "\n# the best point found:";
+  for (const auto& o : r.best)
+    header += " " + o.key + " = " + o.value + ";";
+  if (!r.feasible()) {
+    header += "\n# NOT A TUNED RESULT: no feasible point was found; at this point";
+    for (const auto& v : r.violations)
+      header += " " + v.constraint + " is violated" +
+                (std::isnan(v.by) ? std::string(" (no value)")
+                                  : " by " + fuzzy::format_number(v.by) + " (" + v.metric + " = " +
+                                        fuzzy::format_number(v.value) + ")") +
+                ";";
   }
+  // a name and an output folder of its own, so that running it does not overwrite the original
+  const std::string tuned_name = scenario::read_scenario(t.scenario_path).name +
+                                 (r.feasible() ? "-tuned-" : "-infeasible-") + t.controller;
+  auto with_name = r.best;
+  with_name.push_back({"name", "\"" + tuned_name + "\""});
+  with_name.push_back({"output.dir", "\"out/" + tuned_name + "\""});
+  const std::string best_name = r.feasible() ? "best.toml" : "best-infeasible.toml";
+  write(best_name, header + "\n" + scenario::scenario_text(t.scenario_path, with_name));
+  if (!r.optimum.pareto.empty()) {
+    std::string pc;
+    for (const auto& v : t.variables)
+      pc += v.key + ",";
+    for (std::size_t k = 0; k < t.objectives.size(); ++k)
+      pc += "objective_" + std::to_string(k + 1) + (k + 1 < t.objectives.size() ? "," : "\n");
+    for (const auto& [x, f] : r.optimum.pareto) {
+      std::string row;
+      for (double v : x)
+        row += report::csv_number(v) + ",";
+      for (std::size_t k = 0; k < f.size(); ++k)
+        row += report::csv_number(f[k]) + (k + 1 < f.size() ? "," : "\n");
+      pc += row;
+    }
+    write("pareto.csv", pc);
+  }
+  if (!r.feasible()) return;  // a comparison of a point that breaks the constraints says nothing
+  // the tuned scenario's controllers on three roads
+  const std::string best_path = (fs::path(folder) / best_name).string();
+  const scenario::Scenario best = scenario::read_scenario(best_path);
+  struct RoadCase {
+    std::string name;
+    road::Profile road;
+    double duration_s;
+  };
+  road::Iso8608Spec iso;
+  iso.road_class = 'C';
+  iso.seed = 20261213;  // not the tuning road of data/tune.toml (seed 8608): out of sample
+  iso.length_m = 20.0 * 20 + 10;
+  const std::vector<RoadCase> roads = {
+      {"paper_step", road::Step{-0.1, 0}, 5.0},
+      {"bump_0.1m", road::Bump{0.1, 2.0, 5.0, 10.0}, 5.0},
+      {"iso_c_72kmh", road::Iso8608Road{20.0, std::make_shared<const road::Iso8608Profile>(iso)},
+       20.0}};
+  std::string c = "road,controller";
+  const auto names = metric_names();
+  for (const auto& n : names)
+    c += "," + n;
+  c += "\n";
+  for (const auto& rc : roads) {
+    scenario::Scenario s = best;
+    s.road = rc.road;
+    s.sim.duration_s = rc.duration_s;
+    for (const auto& spec : s.controllers) {
+      c += rc.name + "," + spec.name;
+      try {
+        const auto m = run_metrics(s, spec);
+        for (const auto& n : names)
+          c += "," + report::csv_number(m.at(n));
+      } catch (const sim::SimulationError&) {
+        for (std::size_t k = 0; k < names.size(); ++k)
+          c += ",";
+      }
+      c += "\n";
+    }
+  }
+  write("comparison.csv", c);
+}
+
+void CheckpointFiles::write_empty(const TuneSpec& t, const std::string& folder) {
+  const std::string ev = evaluations_header(t), h = kHistoryHeader;
+  write_whole(fs::path(folder) / "evaluations.csv", ev);
+  write_whole(fs::path(folder) / "history.csv", h);
+  write_whole(fs::path(folder) / kCheckpointFile,
+              checkpoint_text(t, false, 0, 0, ev.size(), h.size()));
+}
+
+CheckpointFiles CheckpointFiles::open(const TuneSpec& t, const std::string& dir) {
+  const fs::path d(dir);
+  const std::string what = "--resume: '" + dir + "'";
+  std::error_code ec;
+  if (!fs::is_directory(fs::symlink_status(d, ec)))
+    throw std::invalid_argument(
+        what + (fs::exists(fs::symlink_status(d, ec)) ? " is not a folder" : " does not exist") +
+        "; nothing to resume (run without --resume to start)");
+  if (!fs::is_regular_file(d / kCheckpointFile) || !fs::is_regular_file(d / report::kOutputMarker))
+    throw std::invalid_argument(what + " holds no checkpoint of ridelab tune (no " +
+                                std::string(kCheckpointFile) +
+                                "); nothing to resume (run without --resume to start)");
+  std::vector<std::string> inputs = {t.scenario_path};
+  try {
+    inputs = scenario::input_files(scenario::read_scenario(t.scenario_path));
+  } catch (const scenario::ScenarioError&) {
+    // reported with its context when the run is validated
+  }
+  if (const std::string why = report::output_refusal(dir, inputs, true); !why.empty())
+    throw std::invalid_argument(what + ": " + why);
+  if (!report::output_refusal(dir, inputs, false).empty()) {
+    // files a run did not write: the result could not replace the folder at the end
+    std::string other;
+    for (const auto& e : fs::recursive_directory_iterator(d))
+      if (!e.is_directory() && !kRunFiles.count(e.path().lexically_relative(d).string())) {
+        other = e.path().lexically_relative(d).string();
+        break;
+      }
+    throw std::invalid_argument(what + " also holds '" + other +
+                                "', which ridelab did not write; move it away to resume");
+  }
+  toml::table root;
+  try {
+    root = toml::parse_file((d / kCheckpointFile).string());
+  } catch (const toml::parse_error& e) {
+    throw std::invalid_argument(what + ": " + kCheckpointFile + " is damaged (" +
+                                std::string(e.description()) + "); run without --resume");
+  }
+  const toml::table* run = root["run"].as_table();
+  for (const auto& [field, value] : identity(t)) {
+    const auto saved = run ? (*run)[field].value<std::string>() : std::nullopt;
+    if (saved && *saved == value) continue;
+    const std::string again =
+        "; resume with the settings it was made with (the command printed when it stopped), "
+        "or run without --resume to start again";
+    if (field == "scenario_text" || field == "inputs_text")
+      throw std::invalid_argument(what + ": the checkpoint is from another run: " +
+                                  (field == "scenario_text"
+                                       ? "the text of " + t.scenario_path
+                                       : std::string("a file the scenario reads (.fis, road)")) +
+                                  " changed since it was made" + again);
+    throw std::invalid_argument(what + ": the checkpoint is from another run: its " +
+                                field_label(field) + " is " +
+                                (saved ? "'" + *saved + "'" : std::string("missing")) +
+                                ", this command's is '" + value + "'" + again);
+  }
+  CheckpointFiles c(t, dir);
+  const auto number = [&](const char* key) -> std::uintmax_t {
+    const auto v = root[key].value<std::int64_t>();
+    if (!v || *v < 0)
+      throw std::invalid_argument(what + ": " + kCheckpointFile + " is damaged (no " + key +
+                                  "); run without --resume");
+    return static_cast<std::uintmax_t>(*v);
+  };
+  c.done_ = static_cast<unsigned>(number("generations_done"));
+  c.rows_ = static_cast<std::size_t>(number("evaluation_rows"));
+  c.history_rows_ = c.done_;
+  c.evaluations_bytes_ = number("evaluations_bytes");
+  c.history_bytes_ = number("history_bytes");
+  // drop what a save that did not finish appended beyond what the checkpoint vouches for
+  for (const auto& [name, bytes] : {std::pair{"evaluations.csv", c.evaluations_bytes_},
+                                    std::pair{"history.csv", c.history_bytes_}}) {
+    const fs::path f = d / name;
+    const auto size = fs::file_size(f, ec);
+    if (ec || size < bytes)
+      throw std::invalid_argument(what + ": " + name + " is shorter than " + kCheckpointFile +
+                                  " says; run without --resume");
+    if (size > bytes) fs::resize_file(f, bytes);
+  }
+  std::ifstream in(d / "evaluations.csv", std::ios::binary);
+  std::string line;
+  if (!std::getline(in, line) || line + "\n" != evaluations_header(t))
+    throw std::invalid_argument(what +
+                                ": evaluations.csv has other columns than this command's "
+                                "variables, objectives and constraints; run without --resume");
+  const std::size_t nx = t.variables.size(), nf = t.objectives.size() + 1 + t.constraints.size();
+  while (std::getline(in, line)) {
+    Evaluation e;
+    if (!parse_evaluation(line, nx, nf, e))
+      throw std::invalid_argument(what + ": evaluations.csv row " +
+                                  std::to_string(c.evaluations_.size() + 1) +
+                                  " is damaged; run without --resume");
+    c.evaluations_.push_back(std::move(e));
+  }
+  if (c.evaluations_.size() != c.rows_)
+    throw std::invalid_argument(
+        what + ": evaluations.csv has " + std::to_string(c.evaluations_.size()) + " rows, " +
+        kCheckpointFile + " says " + std::to_string(c.rows_) + "; run without --resume");
+  return c;
+}
+
+void CheckpointFiles::save(const Checkpoint& s) {
+  if (s.generations_done <= done_ && s.evaluations.size() <= rows_) return;
+  const fs::path d(dir_);
+  if (s.evaluations.size() > rows_) {
+    std::string text;
+    for (std::size_t i = rows_; i < s.evaluations.size(); ++i)
+      text += evaluation_row(s.evaluations[i]);
+    append(d / "evaluations.csv", text);
+    evaluations_bytes_ += text.size();
+    rows_ = s.evaluations.size();
+  }
+  if (s.history.size() > history_rows_) {
+    std::string text;
+    for (std::size_t i = history_rows_; i < s.history.size(); ++i)
+      text += history_row(s.history[i]);
+    append(d / "history.csv", text);
+    history_bytes_ += text.size();
+    history_rows_ = s.history.size();
+  }
+  done_ = std::max(done_, s.generations_done);
+  write_toml(false);
+}
+
+void CheckpointFiles::write_toml(bool finished) const {
+  // written beside DIR, then renamed into it: DIR never holds a file its marker does not list
+  fs::path target = fs::absolute(dir_).lexically_normal();
+  while (!target.has_filename() && target.has_parent_path() && target != target.root_path())
+    target = target.parent_path();
+  const fs::path tmp = target.parent_path() / ("." + target.filename().string() + ".checkpoint-" +
+                                               std::to_string(::getpid()) + ".tmp");
+  write_whole(tmp,
+              checkpoint_text(spec_, finished, done_, rows_, evaluations_bytes_, history_bytes_),
+              true);
+  fs::rename(tmp, target / kCheckpointFile);
 }
 
 }  // namespace ridelab::tune

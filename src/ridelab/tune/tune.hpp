@@ -5,6 +5,8 @@
 //   ridelab tune data/tune.toml --controller pid --var kp=0:20000 --var kd=0:5000
 //        --objective "iso2631_aw_m_s2 + 0.1*travel_rms_m" --constraint "travel_margin_m>=0"
 //        --algorithm pso --generations 20 --population 16 --seed 1 --out out/tune-pid
+#include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -74,30 +76,106 @@ struct TuneSpec {
   Options options;
 };
 
+/// A constraint the best point does not meet.
+struct Violation {
+  std::string constraint;  ///< as given, e.g. "aw<=-1"
+  std::string metric;      ///< its metric's full name
+  double value = 0;        ///< the metric at the point (NaN: the run failed or gave none)
+  double by = 0;           ///< how far beyond the bound (NaN: the run failed)
+};
+
 struct TuneResult {
   Optimum optimum;
   std::vector<scenario::Override> best;  ///< the tuned values as scenario overrides
   std::map<std::string, double> best_metrics;
   std::map<std::string, double> start_metrics;  ///< the controller as the scenario gives it
+  /// The constraints the best point violates; empty when it is feasible. A result with
+  /// violations is not a tuned result: write_tune_results writes no best.toml for it.
+  std::vector<Violation> violations;
+  std::size_t feasible_points = 0;  ///< points tried that met every constraint and ran
+  bool feasible() const noexcept { return violations.empty(); }
+};
+
+struct TuneHooks {
+  std::function<void(const Progress&)> progress;
+  /// Once everything was validated and the starting point ran, before the optimiser's first
+  /// run: the command makes its output folder's partial state here.
+  std::function<void()> started;
+  /// See Hooks in optimise.hpp: the evaluations of an interrupted run to replay (--resume),
+  /// and the checkpoint after each generation.
+  const std::vector<Evaluation>* replay = nullptr;
+  std::function<void(const Checkpoint&)> checkpoint;
 };
 
 /// Validates everything first (the controller exists, each variable is given once and its
 /// bounds give a valid scenario, names in objectives and constraints, every objective is finite
 /// at the starting point, nsga2 has two objectives or more): ScenarioError or
-/// std::invalid_argument.
-/// A candidate whose run diverges gets a penalty, as does a violated constraint
-/// (1e6 + 1e3 x the violation, on every objective).
-TuneResult run_tune(const TuneSpec& spec, const std::function<void(const Progress&)>& progress);
+/// std::invalid_argument. A candidate whose run diverges gets a penalty, as does a violated
+/// constraint (1e6 + 1e3 x the violation, on every objective). Interrupted on Ctrl-C/SIGTERM
+/// (after hooks.checkpoint was given what was finished).
+TuneResult run_tune(const TuneSpec& spec, const TuneHooks& hooks = {});
 
 /// The metrics of one run of a scenario's controller, by name (metric_names()).
 std::map<std::string, double> run_metrics(const scenario::Scenario& s,
                                           const scenario::ControllerSpec& c);
 
-/// Writes DIR/best.toml (the scenario with the tuned values, .fis paths made absolute: `ridelab
-/// simulate DIR/best.toml` runs it), DIR/history.csv, DIR/pareto.csv (nsga2) and
-/// DIR/comparison.csv: every controller of the tuned scenario on the paper's step, a 0.1 m bump
-/// and an ISO 8608 class C road at 72 km/h. DIR is an OutputFolder's temporary folder (the
-/// command renames it into place).
+/// A tune's state in its output folder DIR, from the first generation on:
+///   checkpoint.toml   what was tuned (the fields --resume must match: the scenario's and its
+///                     inputs' text, controller, variables, objectives, constraints, algorithm,
+///                     population, seed, islands), the generations done, and how many rows
+///                     and bytes of the two logs it vouches for;
+///   evaluations.csv   every point tried: generation, the variables, objective_K (what the
+///                     optimiser saw: the objective plus the constraint penalties) and
+///                     violation_K (how far the point is beyond the K-th --constraint, 0 when
+///                     it meets it, nan when the run failed), numbers in their shortest exact
+///                     form;
+///   history.csv       generation,best,mean.
+/// The logs are appended to after each generation and checkpoint.toml is then replaced
+/// (written beside DIR and renamed into it), so a stop at any moment leaves a consistent state:
+/// rows beyond what checkpoint.toml vouches for are dropped when the run is resumed.
+class CheckpointFiles {
+ public:
+  /// The files of a run with no generation done, into `folder` (an OutputFolder's temporary
+  /// folder, which the command then commits as DIR).
+  static void write_empty(const TuneSpec& spec, const std::string& folder);
+  /// DIR's state, to continue writing into it. Throws std::invalid_argument when DIR holds no
+  /// tune checkpoint, one from a run with other settings (naming the setting) or a damaged one.
+  /// Drops log rows that checkpoint.toml does not vouch for.
+  static CheckpointFiles open(const TuneSpec& spec, const std::string& dir);
+
+  /// Appends the new rows to the logs, then replaces checkpoint.toml. Does nothing while
+  /// `state` holds nothing the files do not (a resumed run replaying).
+  void save(const Checkpoint& state);
+
+  unsigned generations_done() const noexcept { return done_; }
+  /// The rows of evaluations.csv it vouches for.
+  std::size_t rows() const noexcept { return rows_; }
+  /// The evaluations of the files, to replay.
+  const std::vector<Evaluation>& evaluations() const noexcept { return evaluations_; }
+  const std::string& dir() const noexcept { return dir_; }
+
+ private:
+  CheckpointFiles(const TuneSpec& spec, std::string dir) : spec_(spec), dir_(std::move(dir)) {}
+  void write_toml(bool finished) const;
+  TuneSpec spec_;
+  std::string dir_;
+  unsigned done_ = 0;
+  std::size_t rows_ = 0, history_rows_ = 0;
+  std::uintmax_t evaluations_bytes_ = 0, history_bytes_ = 0;
+  std::vector<Evaluation> evaluations_;
+};
+
+/// Writes the finished run into DIR (an OutputFolder's temporary folder; the command renames it
+/// into place): history.csv, evaluations.csv (sorted by generation, then x: the same run gives
+/// the same file) and checkpoint.toml (finished: --resume with more --generations continues
+/// it), pareto.csv (nsga2), and
+///   - when the best point is feasible: best.toml (the scenario with the tuned values, .fis
+///     paths made absolute: `ridelab simulate DIR/best.toml` runs it) and comparison.csv: every
+///     controller of the tuned scenario on the paper's step, a 0.1 m bump and an ISO 8608 class
+///     C road at 72 km/h;
+///   - when it is not: best-infeasible.toml, the same scenario under a name that says it
+///     violates the constraints (with a header saying which, and by how much), and no
+///     comparison.
 void write_tune_results(const TuneSpec& spec, const TuneResult& r, const std::string& dir);
 
 }  // namespace ridelab::tune
