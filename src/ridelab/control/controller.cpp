@@ -3,14 +3,20 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "ridelab/field_error.hpp"
+
 namespace ridelab::control {
 
 void PidGains::validate() const {
   for (auto [v, name] : {std::pair{kp, "kp"}, {ki, "ki"}, {kd, "kd"}})
-    if (!std::isfinite(v)) throw std::invalid_argument(std::string(name) + " must be finite");
+    if (!std::isfinite(v))
+      throw FieldError(name, "must be a finite number, got " + shown_number(v));
   if (!std::isfinite(derivative_filter_hz) || derivative_filter_hz < 0)
-    throw std::invalid_argument("derivative_filter_hz must be >= 0 (0 = ideal derivative)");
-  if (!(output_limit_N > 0)) throw std::invalid_argument("output_limit_N must be > 0");
+    throw FieldError("derivative_filter_hz", "must be >= 0 (0 = ideal derivative), got " +
+                                                 shown_number(derivative_filter_hz));
+  if (!(output_limit_N > 0))
+    throw FieldError("output_limit_N",
+                     "must be > 0 (inf = no limit), got " + shown_number(output_limit_N));
 }
 
 Pid::Pid(PidGains g) : g_(g) {
@@ -74,15 +80,21 @@ Signal signal_from_string(const std::string& s) {
 
 Fuzzy::Fuzzy(std::shared_ptr<const fuzzy::Engine> engine, FuzzyMapping mapping)
     : engine_(std::move(engine)), map_(std::move(mapping)), ws_(engine_->make_workspace()) {
-  const std::size_t n = engine_->fis().inputs().size();
+  const fuzzy::Fis& fis = engine_->fis();
+  const std::size_t n = fis.inputs().size();
   if (map_.inputs.size() != n)
-    throw std::invalid_argument("the FIS has " + std::to_string(n) + " inputs but " +
-                                std::to_string(map_.inputs.size()) + " signals are mapped");
+    throw FieldError("inputs", "the FIS has " + std::to_string(n) + " inputs but " +
+                                   std::to_string(map_.inputs.size()) + " signals are mapped");
   if (map_.input_scale.size() != n)
-    throw std::invalid_argument("input_scale needs " + std::to_string(n) + " values");
+    throw FieldError("input_scale", "needs " + std::to_string(n) +
+                                        " values (one per FIS input), got " +
+                                        std::to_string(map_.input_scale.size()));
   for (double s : map_.input_scale)
-    if (!std::isfinite(s)) throw std::invalid_argument("input_scale values must be finite");
-  if (!std::isfinite(map_.output_scale)) throw std::invalid_argument("output_scale must be finite");
+    if (!std::isfinite(s))
+      throw FieldError("input_scale", "values must be finite numbers, got " + shown_number(s));
+  if (!std::isfinite(map_.output_scale))
+    throw FieldError("output_scale",
+                     "must be a finite number, got " + shown_number(map_.output_scale));
   in_.resize(n);
   out_.resize(engine_->fis().outputs().size());
 }
@@ -115,10 +127,14 @@ double Fuzzy::force_N(const Measurement& m, double) {
 
 void ActuatorSpec::validate() const {
   if (!std::isfinite(time_constant_s) || time_constant_s < 0)
-    throw std::invalid_argument("actuator.time_constant_s must be >= 0");
+    throw FieldError("time_constant_s",
+                     "must be >= 0 (0 = no lag), got " + shown_number(time_constant_s));
   if (!(rate_limit_N_per_s > 0))
-    throw std::invalid_argument("actuator.rate_limit_N_per_s must be > 0");
-  if (!(max_force_N > 0)) throw std::invalid_argument("actuator.max_force_N must be > 0");
+    throw FieldError("rate_limit_N_per_s",
+                     "must be > 0 (inf = no limit), got " + shown_number(rate_limit_N_per_s));
+  if (!(max_force_N > 0))
+    throw FieldError("max_force_N",
+                     "must be > 0 (inf = no limit), got " + shown_number(max_force_N));
 }
 
 double Actuator::apply(double demanded, double dt) {

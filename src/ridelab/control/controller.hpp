@@ -53,7 +53,9 @@ struct PidGains {
   double output_limit_N = std::numeric_limits<double>::infinity();
   /// With a limit: stop integrating while the output is saturated in the direction of e.
   bool anti_windup = true;
-  void validate() const;  // throws std::invalid_argument naming the field
+  /// Throws FieldError (field_error.hpp) naming the field: kp, ki, kd, derivative_filter_hz,
+  /// output_limit_N.
+  void validate() const;
 };
 
 class Pid final : public Controller {
@@ -85,7 +87,8 @@ struct FuzzyMapping {
 
 class Fuzzy final : public Controller {
  public:
-  /// Throws std::invalid_argument when the mapping doesn't fit the FIS.
+  /// Throws FieldError when the mapping doesn't fit the FIS: "inputs", "input_scale" or
+  /// "output_scale".
   Fuzzy(std::shared_ptr<const fuzzy::Engine> engine, FuzzyMapping mapping);
   void reset() override {}
   double force_N(const Measurement& m, double dt_s) override;
@@ -107,6 +110,7 @@ struct ActuatorSpec {
   double time_constant_s = 0.0;
   double rate_limit_N_per_s = std::numeric_limits<double>::infinity();
   double max_force_N = std::numeric_limits<double>::infinity();
+  /// Throws FieldError naming the field (time_constant_s, rate_limit_N_per_s, max_force_N).
   void validate() const;
   bool ideal() const noexcept {
     return time_constant_s == 0 && std::isinf(rate_limit_N_per_s) && std::isinf(max_force_N);

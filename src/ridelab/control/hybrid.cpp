@@ -3,13 +3,17 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "ridelab/field_error.hpp"
+
 namespace ridelab::control {
 
 void BlendWeights::validate() const {
-  if (!(small >= 0 && small <= 1)) throw std::invalid_argument("weight_small must be in [0, 1]");
-  if (!(large >= 0 && large <= 1)) throw std::invalid_argument("weight_large must be in [0, 1]");
+  if (!(small >= 0 && small <= 1))
+    throw FieldError("weight_small", "must be in [0, 1], got " + shown_number(small));
+  if (!(large >= 0 && large <= 1))
+    throw FieldError("weight_large", "must be in [0, 1], got " + shown_number(large));
   if (!(schedule_m > 0) || !std::isfinite(schedule_m))
-    throw std::invalid_argument("schedule_m must be > 0");
+    throw FieldError("schedule_m", "must be > 0, got " + shown_number(schedule_m));
 }
 
 Blend::Blend(std::unique_ptr<Fuzzy> fuzzy, std::unique_ptr<Pid> pid, BlendWeights w)
@@ -31,23 +35,28 @@ double Blend::force_N(const Measurement& m, double dt) {
 }
 
 void GainSchedule::validate() const {
-  for (double r : {kp_range, ki_range, kd_range})
-    if (!std::isfinite(r) || r < 0)
-      throw std::invalid_argument("kp_range, ki_range and kd_range must be >= 0");
-  if (input_scale.size() != 2 || !std::isfinite(input_scale[0]) || !std::isfinite(input_scale[1]))
-    throw std::invalid_argument("input_scale needs 2 finite values (e, de/dt)");
+  for (auto [r, name] :
+       {std::pair{kp_range, "kp_range"}, {ki_range, "ki_range"}, {kd_range, "kd_range"}})
+    if (!std::isfinite(r) || r < 0) throw FieldError(name, "must be >= 0, got " + shown_number(r));
+  if (input_scale.size() != 2)
+    throw FieldError("input_scale",
+                     "needs 2 values (e, de/dt), got " + std::to_string(input_scale.size()));
+  for (double v : input_scale)
+    if (!std::isfinite(v))
+      throw FieldError("input_scale", "values must be finite numbers, got " + shown_number(v));
 }
 
 FuzzyPid::FuzzyPid(std::shared_ptr<const fuzzy::Engine> schedule, PidGains base, GainSchedule s)
     : engine_(std::move(schedule)), base_(base), s_(std::move(s)), ws_(engine_->make_workspace()) {
   base_.validate();
   s_.validate();
-  if (engine_->fis().inputs().size() != 2 || engine_->fis().outputs().size() != 3)
-    throw std::invalid_argument(
-        "a gain-scheduling FIS needs 2 inputs (e, de/dt) and 3 outputs (Kp, Ki, Kd); this one "
-        "has " +
-        std::to_string(engine_->fis().inputs().size()) + " and " +
-        std::to_string(engine_->fis().outputs().size()));
+  const fuzzy::Fis& fis = engine_->fis();
+  if (fis.inputs().size() != 2 || fis.outputs().size() != 3)
+    throw FieldError("fis",
+                     "a gain-scheduling FIS needs 2 inputs (e, de/dt) and 3 outputs (Kp, Ki, Kd); "
+                     "this one has " +
+                         std::to_string(fis.inputs().size()) + " and " +
+                         std::to_string(fis.outputs().size()));
 }
 
 void FuzzyPid::reset() {

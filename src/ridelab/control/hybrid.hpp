@@ -15,7 +15,8 @@ struct BlendWeights {
   double small = 0.5;
   double large = 0.5;
   double schedule_m = 0.05;
-  void validate() const;  // throws std::invalid_argument naming the field
+  /// Throws FieldError naming the scenario key: weight_small, weight_large, schedule_m.
+  void validate() const;
 };
 
 /// u = w u_fuzzy + (1 - w) u_pid.
@@ -38,6 +39,7 @@ class Blend final : public Controller {
 struct GainSchedule {
   double kp_range = 0.5, ki_range = 0.5, kd_range = 0.5;
   std::vector<double> input_scale = {20.0, 1.0};  // e [m], de/dt [m/s]
+  /// Throws FieldError naming the field: kp_range, ki_range, kd_range, input_scale.
   void validate() const;
 };
 
@@ -45,7 +47,8 @@ struct GainSchedule {
 /// and Isaka 1993): e = -(x1 - x2), de/dt = -(v1 - v2), trapezoidal integral.
 class FuzzyPid final : public Controller {
  public:
-  /// Throws std::invalid_argument unless the FIS has 2 inputs and 3 outputs.
+  /// Throws FieldError: the base gains' or the schedule's field, or "fis" unless the FIS has
+  /// 2 inputs and 3 outputs.
   FuzzyPid(std::shared_ptr<const fuzzy::Engine> schedule, PidGains base, GainSchedule s);
   void reset() override;
   double force_N(const Measurement& m, double dt_s) override;

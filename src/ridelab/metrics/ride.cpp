@@ -5,19 +5,21 @@
 #include <limits>
 #include <stdexcept>
 
+#include "ridelab/field_error.hpp"
 #include "ridelab/metrics/spectrum.hpp"
 
 namespace ridelab::metrics {
 
 void RideConfig::validate() const {
-  const auto require = [](bool ok, const char* what) {
-    if (!ok) throw std::invalid_argument(what);
-  };
-  require(std::isfinite(bump_stop_m) && bump_stop_m > 0, "metrics.bump_stop_m must be > 0");
-  require(std::isfinite(fragility_g) && fragility_g > 0, "metrics.fragility_g must be > 0");
-  require(std::isfinite(grms_low_hz) && grms_low_hz >= 0 && std::isfinite(grms_high_hz) &&
-              grms_high_hz > grms_low_hz,
-          "metrics.grms_band_hz must be [low, high] with 0 <= low < high");
+  if (!(std::isfinite(bump_stop_m) && bump_stop_m > 0))
+    throw FieldError("bump_stop_m", "must be > 0, got " + shown_number(bump_stop_m));
+  if (!(std::isfinite(fragility_g) && fragility_g > 0))
+    throw FieldError("fragility_g", "must be > 0, got " + shown_number(fragility_g));
+  if (!(std::isfinite(grms_low_hz) && grms_low_hz >= 0 && std::isfinite(grms_high_hz) &&
+        grms_high_hz > grms_low_hz))
+    throw FieldError("grms_band_hz", "must be [low, high] with 0 <= low < high, got [" +
+                                         shown_number(grms_low_hz) + ", " +
+                                         shown_number(grms_high_hz) + "]");
 }
 
 double settling_time(std::span<const double> t, std::span<const double> x, double fraction) {
@@ -47,7 +49,9 @@ double settling_time(std::span<const double> t, std::span<const double> x, doubl
 RideMetrics ride_metrics(const sim::Trace& tr, const model::QuarterCarParams& vehicle,
                          const RideConfig& cfg) {
   const std::size_t n = tr.size();
-  if (n < 8) throw std::invalid_argument("the trace is too short for metrics (< 8 samples)");
+  if (n < kMinTraceSamples)
+    throw std::invalid_argument("the trace is too short for metrics (" + std::to_string(n) +
+                                " samples, fewer than " + std::to_string(kMinTraceSamples) + ")");
   const double dt = tr.t_s[1] - tr.t_s[0];
   const double fs = 1.0 / dt;
   RideMetrics m;

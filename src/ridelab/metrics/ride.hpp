@@ -20,7 +20,8 @@ struct RideConfig {
   double fragility_g = 1.0;   ///< the goods' limit on the floor acceleration
   double grms_low_hz = 1.0;   ///< the band of Grms (clipped to the Nyquist frequency)
   double grms_high_hz = 200.0;
-  /// Throws std::invalid_argument naming the bad field ("metrics.bump_stop_m must be ...").
+  /// Throws FieldError naming the scenario key: bump_stop_m, fragility_g, grms_band_hz (for
+  /// grms_low_hz and grms_high_hz).
   void validate() const;
 };
 
@@ -44,7 +45,12 @@ struct RideMetrics {
   double force_peak_N = 0, force_rms_N = 0, power_peak_W = 0, energy_J = 0;
 };
 
-/// Throws std::invalid_argument for a trace of fewer than 8 samples.
+/// The fewest samples a trace needs for ride_metrics. A scenario asks for more: at least this
+/// many controller samples after t = 0 (duration_s * controller_rate_hz >= 8), checked when it
+/// is read.
+inline constexpr std::size_t kMinTraceSamples = 8;
+
+/// Throws std::invalid_argument for a trace of fewer than kMinTraceSamples samples.
 RideMetrics ride_metrics(const sim::Trace& trace, const model::QuarterCarParams& vehicle,
                          const RideConfig& config);
 

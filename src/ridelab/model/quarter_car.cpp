@@ -4,14 +4,16 @@
 #include <stdexcept>
 #include <string>
 
+#include "ridelab/field_error.hpp"
+
 namespace ridelab::model {
 
 void QuarterCarParams::validate() const {
   const auto check = [](double v, const char* name, bool strictly_positive) {
     if (!std::isfinite(v) || v < 0 || (strictly_positive && v == 0))
-      throw std::invalid_argument(std::string(name) + " must be a " +
-                                  (strictly_positive ? "positive" : "non-negative") +
-                                  " finite number, got " + std::to_string(v));
+      throw FieldError(name, std::string("must be a ") +
+                                 (strictly_positive ? "positive" : "non-negative") +
+                                 " finite number, got " + shown_number(v));
   };
   check(body_mass_kg, "body_mass_kg", true);
   check(wheel_mass_kg, "wheel_mass_kg", true);

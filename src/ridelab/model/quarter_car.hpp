@@ -18,8 +18,8 @@ struct QuarterCarParams {
   double damping_N_s_per_m = 370.0;        // b1
   double tyre_damping_N_s_per_m = 8620.0;  // b2
 
-  /// Throws std::invalid_argument naming the first parameter that is not a positive finite
-  /// number (masses and the tyre rate must be > 0, the others >= 0).
+  /// Throws FieldError (an std::invalid_argument) naming the first parameter that is not a
+  /// finite number in range (masses and the tyre rate must be > 0, the others >= 0).
   void validate() const;
 };
 

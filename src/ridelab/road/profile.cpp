@@ -7,14 +7,13 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "ridelab/field_error.hpp"
+
 namespace ridelab::road {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-void require(bool ok, const std::string& what) {
-  if (!ok) throw std::invalid_argument(what);
-}
 bool finite(double v) {
   return std::isfinite(v);
 }
@@ -42,47 +41,55 @@ model::RoadInput plateau(double height, double length, double edge, double s, do
 }  // namespace
 
 void validate(const Profile& p) {
+  // the fields as a scenario's [road] spells them; each message shows the value it got
+  const auto any = [](const char* field, double v) {
+    if (!finite(v)) throw FieldError(field, "must be a finite number, got " + shown_number(v));
+  };
+  const auto positive = [](const char* field, double v) {
+    if (!finite(v) || !(v > 0)) throw FieldError(field, "must be > 0, got " + shown_number(v));
+  };
+  const auto edge = [](const char* field, double v, double length) {
+    if (!finite(v) || !(v > 0) || 2 * v > length)
+      throw FieldError(field, "must be > 0 and at most half of length_m (" + shown_number(length) +
+                                  "), got " + shown_number(v));
+  };
   std::visit(
-      [](const auto& r) {
+      [&](const auto& r) {
         using T = std::decay_t<decltype(r)>;
-        if constexpr (std::is_same_v<T, Step>) {
-          require(finite(r.height_m), "road.height_m must be a finite number");
-          require(finite(r.start_s) && r.start_s >= 0, "road.start_s must be >= 0");
-        } else if constexpr (std::is_same_v<T, Ramp>) {
-          require(finite(r.height_m), "road.height_m must be a finite number");
-          require(finite(r.start_s) && r.start_s >= 0, "road.start_s must be >= 0");
-          require(finite(r.duration_s) && r.duration_s > 0, "road.duration_s must be > 0");
+        if constexpr (std::is_same_v<T, Step> || std::is_same_v<T, Ramp>) {
+          any("height_m", r.height_m);
+          if (!finite(r.start_s) || r.start_s < 0)
+            throw FieldError("start_s", "must be >= 0, got " + shown_number(r.start_s));
+          if constexpr (std::is_same_v<T, Ramp>) positive("duration_s", r.duration_s);
         } else if constexpr (std::is_same_v<T, Bump>) {
-          require(finite(r.height_m), "road.height_m must be a finite number");
-          require(finite(r.length_m) && r.length_m > 0, "road.length_m must be > 0");
-          require(finite(r.start_m), "road.start_m must be a finite number");
-          require(finite(r.speed_m_per_s) && r.speed_m_per_s > 0, "road.speed_m_per_s must be > 0");
+          any("height_m", r.height_m);
+          positive("length_m", r.length_m);
+          any("start_m", r.start_m);
+          positive("speed_m_per_s", r.speed_m_per_s);
         } else if constexpr (std::is_same_v<T, Pothole>) {
-          require(finite(r.depth_m) && r.depth_m > 0, "road.depth_m must be > 0");
-          require(finite(r.length_m) && r.length_m > 0, "road.length_m must be > 0");
-          require(finite(r.edge_m) && r.edge_m > 0 && 2 * r.edge_m <= r.length_m,
-                  "road.edge_m must be > 0 and at most half of road.length_m");
-          require(finite(r.start_m), "road.start_m must be a finite number");
-          require(finite(r.speed_m_per_s) && r.speed_m_per_s > 0, "road.speed_m_per_s must be > 0");
+          positive("depth_m", r.depth_m);
+          positive("length_m", r.length_m);
+          edge("edge_m", r.edge_m, r.length_m);
+          any("start_m", r.start_m);
+          positive("speed_m_per_s", r.speed_m_per_s);
         } else if constexpr (std::is_same_v<T, Sine>) {
-          require(finite(r.amplitude_m), "road.amplitude_m must be a finite number");
-          require(finite(r.frequency_hz) && r.frequency_hz > 0, "road.frequency_hz must be > 0");
-          require(finite(r.phase_rad), "road.phase_rad must be a finite number");
+          any("amplitude_m", r.amplitude_m);
+          positive("frequency_hz", r.frequency_hz);
+          any("phase_rad", r.phase_rad);
         } else if constexpr (std::is_same_v<T, SpeedBump>) {
-          require(finite(r.height_m), "road.height_m must be a finite number");
-          require(finite(r.length_m) && r.length_m > 0, "road.length_m must be > 0");
-          require(finite(r.ramp_m) && r.ramp_m > 0 && 2 * r.ramp_m <= r.length_m,
-                  "road.ramp_m must be > 0 and at most half of road.length_m");
-          require(finite(r.start_m), "road.start_m must be a finite number");
-          require(finite(r.speed_m_per_s) && r.speed_m_per_s > 0, "road.speed_m_per_s must be > 0");
+          any("height_m", r.height_m);
+          positive("length_m", r.length_m);
+          edge("ramp_m", r.ramp_m, r.length_m);
+          any("start_m", r.start_m);
+          positive("speed_m_per_s", r.speed_m_per_s);
         } else if constexpr (std::is_same_v<T, Iso8608Road>) {
-          require(finite(r.speed_m_per_s) && r.speed_m_per_s > 0, "road.speed_m_per_s must be > 0");
-          require(r.profile != nullptr, "road: the ISO 8608 profile was not generated");
+          positive("speed_m_per_s", r.speed_m_per_s);
+          if (!r.profile) throw FieldError("class", "the ISO 8608 profile was not generated");
         } else {
-          require(r.abscissa.size() >= 2 && r.abscissa.size() == r.height_m.size(),
-                  "road table needs at least two rows");
-          require(!r.spatial || (finite(r.speed_m_per_s) && r.speed_m_per_s > 0),
-                  "road.speed_m_per_s must be > 0");
+          if (r.abscissa.size() < 2 || r.abscissa.size() != r.height_m.size())
+            throw FieldError("file", "a road table needs at least two rows, got " +
+                                         std::to_string(r.abscissa.size()));
+          if (r.spatial) positive("speed_m_per_s", r.speed_m_per_s);
         }
       },
       p);

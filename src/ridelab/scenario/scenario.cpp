@@ -2,16 +2,24 @@
 
 #include <toml++/toml.h>
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <set>
 #include <sstream>
 
+#include "ridelab/field_error.hpp"
 #include "ridelab/fuzzy/error.hpp"
 #include "ridelab/fuzzy/fis_io.hpp"
+#include "ridelab/text.hpp"
 
 namespace ridelab::scenario {
 namespace {
+
+// Aliases of a FieldError's field: {field, key} pairs for a value the file may give under
+// another key (a blend's `weight` sets weight_small and weight_large).
+using Aliases = std::vector<std::pair<std::string, std::string>>;
 
 // Reads one TOML table, remembering the keys it took; finish() rejects the rest.
 class TableReader {
@@ -19,15 +27,18 @@ class TableReader {
   TableReader(const toml::table& t, std::string path, std::string file)
       : t_(t), path_(std::move(path)), file_(std::move(file)) {}
 
+  // At the key's line, else (absent key, "" = the table itself) at the table's line.
   [[noreturn]] void fail(const toml::node* n, const std::string& key,
                          const std::string& msg) const {
-    if (n && n->source().begin.line == 0)  // a value set by an override has no line
-      throw ScenarioError(file_ + ": " + qualified(key) + " (as overridden): " + msg);
+    const bool overridden = n && n->source().begin.line == 0;  // an override's value has no line
     const std::size_t line = n ? n->source().begin.line : t_.source().begin.line;
-    throw ScenarioError(file_ + ":" + (line ? std::to_string(line) + ":" : "") + " " +
-                        qualified(key) + ": " + msg);
+    throw ScenarioError(file_, line, qualified(key), msg, overridden);
+  }
+  [[noreturn]] void fail(const std::string& key, const std::string& msg) const {
+    fail(key.empty() ? nullptr : t_.get(key), key, msg);
   }
   std::string qualified(const std::string& key) const {
+    if (key.empty()) return path_;
     return path_.empty() ? key : path_ + "." + key;
   }
   const toml::node* node(const std::string& key) {
@@ -45,7 +56,7 @@ class TableReader {
   double positive(const std::string& key, double fallback) {
     const double v = number(key, fallback);
     if (!(v > 0) || !std::isfinite(v))
-      fail(t_.get(key), key, "expected a positive number, got " + std::to_string(v));
+      fail(key, "expected a positive number, got " + shown_number(v));
     return v;
   }
   std::string string(const std::string& key, const std::string& fallback) {
@@ -89,13 +100,23 @@ class TableReader {
     }
     return out;
   }
+  // Runs a domain check (a validate(), a constructor). A FieldError becomes a ScenarioError at
+  // the key it names (through `aliases` when the file gave the value under another key); any
+  // other std::invalid_argument at `key` ("" = the table).
   template <class F>
-  auto guard(const std::string& key, F&& f) {
+  auto check(F&& f, const std::string& key = "", const Aliases& aliases = {}) {
     try {
       return f();
+    } catch (const FieldError& e) {
+      fail(key_of(e.field(), aliases), e.message());
     } catch (const std::invalid_argument& e) {
-      fail(t_.get(key), key, e.what());
+      fail(key, e.what());
     }
+  }
+  std::string key_of(const std::string& field, const Aliases& aliases) const {
+    for (const auto& [from, to] : aliases)
+      if (from == field && has(to)) return to;
+    return field;
   }
   void finish(const std::vector<std::string>& allowed) const {
     for (const auto& [k, v] : t_) {
@@ -124,9 +145,9 @@ const toml::table& sub_table(TableReader& parent, const std::string& key,
 }
 
 // Sets `o.key` in `root` to `o.value`, creating tables on the way.
-void apply_override(toml::table& root, const Override& o) {
+void apply_override(toml::table& root, const Override& o, const std::string& path) {
   const auto fail = [&](const std::string& msg) {
-    throw ScenarioError("override " + o.key + "=" + o.value + ": " + msg);
+    throw ScenarioError(path, 0, o.key, "cannot set it to " + excerpt(o.value) + ": " + msg, true);
   };
   std::vector<std::string> parts;
   for (std::size_t b = 0;;) {
@@ -153,7 +174,7 @@ void apply_override(toml::table& root, const Override& o) {
         names += (names.empty() ? "" : ", ") + name;
         if (name == which || std::to_string(k) == which) found = c;
       }
-      if (!found) fail("no controller '" + which + "'; the scenario has " + names);
+      if (!found) fail("no controller " + excerpt(which) + "; the scenario has " + names);
       t = found;
       continue;
     }
@@ -162,7 +183,7 @@ void apply_override(toml::table& root, const Override& o) {
       t->insert(part, toml::table{});
       n = t->get(part);
     }
-    if (!n->is_table()) fail("'" + part + "' is not a table");
+    if (!n->is_table()) fail(excerpt(part) + " is not a table");
     t = n->as_table();
   }
   // the value as TOML, else as a string
@@ -196,15 +217,86 @@ void apply_override(toml::table& root, const Override& o) {
   put(*parsed.get("v"), nullptr);
 }
 
-// A road message names its field ("road.height_m must be ..."): point at the field's line.
-[[noreturn]] void road_error(const toml::table& root, const std::string& path,
-                             const std::string& msg) {
-  std::string key = "kind";
-  if (msg.rfind("road.", 0) == 0) key = msg.substr(5, msg.find(' ') - 5);
-  const toml::node* bad = root["road"][key].node();
-  const toml::node* at = bad ? bad : root["road"].node();
-  const std::size_t line = at ? at->source().begin.line : 0;
-  throw ScenarioError(path + ":" + (line ? std::to_string(line) + ":" : "") + " " + msg);
+// A scenario name, a controller name: a plain file name (they name out/<scenario> and
+// traces/<controller>.csv). "" when `name` is one, else what is wrong with it.
+std::string plain_name_problem(const std::string& name) {
+  if (name.empty()) return "must not be empty";
+  if (name == "." || name == "..") return "must not be '.' or '..'";
+  for (const char ch : name) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (!(std::isalnum(c) && c < 0x80) && c != '-' && c != '_' && c != '.')
+      return "must be a plain file name (letters, digits, '-', '_', '.'), got " + excerpt(name);
+  }
+  return "";
+}
+
+// Larger scenario files are refused unread (a scenario is a page of keys).
+constexpr std::size_t kMaxScenarioBytes = 16u << 20;
+
+// The scenario's text: a directory, a binary file or a file that cannot be read is an error
+// that says so and quotes at most a short escaped excerpt.
+std::string scenario_file_text(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw ScenarioError(path, 0, "", "is a directory, not a scenario file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ScenarioError(path, 0, "", "cannot open the scenario file");
+  std::string text(kMaxScenarioBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  if (in.bad()) throw ScenarioError(path, 0, "", "read error");
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  std::size_t line = 1, line_start = 0;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c == '\n') {
+      ++line;
+      line_start = i + 1;
+    } else if ((c < 0x20 && c != '\t' && c != '\r') || c == 0x7f) {
+      throw ScenarioError(
+          path, line, "",
+          "not a text file (a control character in " +
+              excerpt(std::string_view(text).substr(line_start, i - line_start + 8), 24) +
+              "): expected a TOML scenario");
+    }
+  }
+  if (text.size() > kMaxScenarioBytes)
+    throw ScenarioError(path, 0, "",
+                        "is too large for a scenario file (more than " +
+                            std::to_string(kMaxScenarioBytes >> 20) + " MiB)");
+  return text;
+}
+
+// Iso8608Spec::validate (road/iso8608.cpp) throws a plain std::invalid_argument without the
+// field, so the reader checks each key itself first, to point at its line; validate() stays the
+// last word (an error from it points at the [road] table).
+void check_iso8608(TableReader& r, const road::Iso8608Spec& s) {
+  const auto need = [&](bool ok, const char* key, const std::string& msg, double got) {
+    if (!ok) r.fail(key, msg + ", got " + shown_number(got));
+  };
+  need(std::isfinite(s.n_min) && s.n_min > 0, "n_min", "must be > 0 cycle/m", s.n_min);
+  need(std::isfinite(s.n_max) && s.n_max > s.n_min, "n_max",
+       "must be > n_min = " + shown_number(s.n_min) + " cycle/m", s.n_max);
+  need(std::isfinite(s.step_m) && s.step_m > 0 && s.step_m < 0.5 / s.n_max, "step_m",
+       "must be > 0 and below 1 / (2 n_max) = " + shown_number(0.5 / s.n_max) +
+           " m, to resolve the shortest wavelength",
+       s.step_m);
+  need(std::isfinite(s.length_m) && s.length_m > 0 && s.length_m <= 1e6, "length_m",
+       "must be > 0 and at most 1000 km", s.length_m);
+  need(s.length_m * s.n_min >= 1, "length_m",
+       "must be at least 1 / n_min = " + shown_number(1 / s.n_min) +
+           " m, so that the longest wavelength fits",
+       s.length_m);
+  need(s.length_m / s.step_m <= 1 << 26, r.has("length_m") ? "length_m" : "step_m",
+       "length_m / step_m must be at most 2^26 grid points", s.length_m / s.step_m);
+}
+
+toml::table parse_scenario(const std::string& path) {
+  const std::string text = scenario_file_text(path);
+  try {
+    return toml::parse(text, path);
+  } catch (const toml::parse_error& e) {
+    throw ScenarioError(path, e.source().begin.line, "", std::string(e.description()));
+  }
 }
 
 }  // namespace
@@ -214,14 +306,9 @@ Scenario read_scenario(const std::string& path) {
 }
 
 std::string scenario_text(const std::string& path, const std::vector<Override>& overrides) {
-  toml::table root;
-  try {
-    root = toml::parse_file(path);
-  } catch (const std::exception& e) {
-    throw ScenarioError(path + ": cannot read the scenario: " + e.what());
-  }
+  toml::table root = parse_scenario(path);
   for (const Override& o : overrides)
-    apply_override(root, o);
+    apply_override(root, o, path);
   const std::filesystem::path base = std::filesystem::absolute(path).parent_path();
   auto absolute = [&](toml::table* t, const char* key) {
     if (!t) return;
@@ -238,24 +325,24 @@ std::string scenario_text(const std::string& path, const std::vector<Override>& 
 }
 
 Scenario read_scenario(const std::string& path, const std::vector<Override>& overrides) {
-  toml::table root;
-  try {
-    root = toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    const auto line = e.source().begin.line;
-    throw ScenarioError(path + ":" + (line > 0 ? std::to_string(line) + ": " : " ") +
-                        std::string(e.description()));
-  } catch (const std::exception& e) {
-    throw ScenarioError(path + ": cannot read the scenario: " + e.what());
-  }
+  toml::table root = parse_scenario(path);
   for (const Override& o : overrides)
-    apply_override(root, o);
+    apply_override(root, o, path);
   const std::filesystem::path base = std::filesystem::path(path).parent_path();
   Scenario s;
   s.path = path;
   const toml::table empty;
   TableReader top(root, "", path);
-  s.name = top.string("name", std::filesystem::path(path).stem().string());
+  if (top.has("name")) {
+    s.name = top.string("name", "");
+    if (const std::string bad = plain_name_problem(s.name); !bad.empty()) top.fail("name", bad);
+  } else {
+    s.name = std::filesystem::path(path).stem().string();
+    if (const std::string bad = plain_name_problem(s.name); !bad.empty())
+      top.fail("name", "is not given and the file's name " + excerpt(s.name) +
+                           " is not a plain name (letters, digits, '-', '_', '.'): add name = "
+                           "\"...\"");
+  }
   s.description = top.string("description", "");
 
   {  // [simulation]
@@ -271,10 +358,20 @@ Scenario read_scenario(const std::string& path, const std::vector<Override>& ove
     else if (solver == "dopri5")
       s.sim.solver = sim::Solver::dopri5;
     else
-      r.fail(root["simulation"]["solver"].node(), "solver",
-             "'" + solver + "' is not a solver; expected rk4, rk4-odeint or dopri5");
+      r.fail("solver", excerpt(solver) + " is not a solver; expected rk4, rk4-odeint or dopri5");
     s.sim.dopri5_tolerance = r.positive("dopri5_tolerance", s.sim.dopri5_tolerance);
-    r.guard("controller_rate_hz", [&] { s.sim.validate(); });
+    r.check([&] { s.sim.validate(); });
+    // every metric needs a few samples: a run too short for them is an input error, here
+    if (s.sim.samples() < metrics::kMinTraceSamples)
+      r.fail("duration_s",
+             "the run is too short: it needs at least " +
+                 std::to_string(metrics::kMinTraceSamples) +
+                 " controller samples (duration_s * controller_rate_hz >= " +
+                 std::to_string(metrics::kMinTraceSamples) + "), got " +
+                 shown_number(s.sim.duration_s) + " s * " + shown_number(s.sim.controller_rate_hz) +
+                 " Hz = " + std::to_string(s.sim.samples()) + "; at this rate duration_s >= " +
+                 shown_number(static_cast<double>(metrics::kMinTraceSamples) /
+                              s.sim.controller_rate_hz));
     r.finish({"duration_s", "step_s", "controller_rate_hz", "solver", "dopri5_tolerance"});
   }
   {  // [vehicle]
@@ -288,21 +385,11 @@ Scenario read_scenario(const std::string& path, const std::vector<Override>& ove
         {"damping_N_s_per_m", &v.damping_N_s_per_m},
         {"tyre_damping_N_s_per_m", &v.tyre_damping_N_s_per_m}};
     std::vector<std::string> names;
-    for (const auto& entry : fields) {
-      const char* key = entry.first;  // no structured binding: lambdas below capture these
-      double* field = entry.second;
+    for (const auto& [key, field] : fields) {
       *field = r.number(key, *field);
       names.push_back(key);
-      r.guard(key, [&] {
-        if (!std::isfinite(*field) || *field < 0 ||
-            (*field == 0 && std::string(key).find("mass") != std::string::npos))
-          throw std::invalid_argument(
-              std::string("must be a ") +
-              (std::string(key).find("mass") != std::string::npos ? "positive" : "non-negative") +
-              " number, got " + std::to_string(*field));
-      });
     }
-    r.guard("tyre_rate_N_per_m", [&] { v.validate(); });
+    r.check([&] { v.validate(); });
     r.finish(names);
   }
   {  // [road]
@@ -330,13 +417,11 @@ Scenario read_scenario(const std::string& path, const std::vector<Override>& ove
       const std::string file = r.required_string("file");
       const double speed = num("speed_m_per_s", 10);
       s.road_file = (base / file).string();
-      s.road = r.guard("file", [&] {
-        try {
-          return road::Profile(road::read_table_csv((base / file).string(), speed));
-        } catch (const std::runtime_error& e) {
-          throw std::invalid_argument(e.what());
-        }
-      });
+      try {
+        s.road = road::read_table_csv((base / file).string(), speed);
+      } catch (const std::runtime_error& e) {
+        r.fail("file", e.what());
+      }
     } else if (kind == "speed_bump") {
       s.road = road::SpeedBump{num("height_m", 0.08), num("length_m", 3.0), num("ramp_m", 1.0),
                                num("start_m", 1), num("speed_m_per_s", 5)};
@@ -345,40 +430,33 @@ Scenario read_scenario(const std::string& path, const std::vector<Override>& ove
       road::Iso8608Spec spec;
       const std::string cls = r.string("class", "C");
       if (cls.size() != 1 || cls[0] < 'A' || cls[0] > 'H')
-        r.fail(root["road"]["class"].node(), "class",
-               "'" + cls + "' is not an ISO 8608 class; expected one of A ... H");
+        r.fail("class", excerpt(cls) + " is not an ISO 8608 class; expected one of A ... H");
       spec.road_class = cls[0];
       if (r.has("speed_km_h") && r.has("speed_m_per_s"))
-        r.fail(root["road"]["speed_m_per_s"].node(), "speed_m_per_s",
-               "give speed_km_h or speed_m_per_s, not both");
+        r.fail("speed_m_per_s", "give speed_km_h or speed_m_per_s, not both");
       const double speed = r.has("speed_km_h") ? r.positive("speed_km_h", 72) / 3.6
                                                : r.positive("speed_m_per_s", 20);
       const double seed = r.number("seed", 1);
       if (!(seed >= 0 && seed <= 9007199254740992.0 && seed == std::floor(seed)))
-        r.fail(root["road"]["seed"].node(), "seed", "expected a non-negative whole number");
+        r.fail("seed",
+               "expected a non-negative whole number up to 2^53, got " + shown_number(seed));
       spec.seed = static_cast<std::uint64_t>(seed);
       spec.n_min = num("n_min", spec.n_min);
       spec.n_max = num("n_max", spec.n_max);
       spec.step_m = num("step_m", spec.step_m);
       // default: the distance driven, with a margin, and at least the longest wavelength
       spec.length_m = num("length_m", std::max(speed * s.sim.duration_s + 10.0, 1.0 / spec.n_min));
-      try {
-        spec.validate();
-      } catch (const std::invalid_argument& e) {
-        road_error(root, path, e.what());
-      }
-      s.road = road::Iso8608Road{speed, std::make_shared<const road::Iso8608Profile>(spec)};
+      check_iso8608(r, spec);
+      s.road = r.check([&] {
+        return road::Iso8608Road{speed, std::make_shared<const road::Iso8608Profile>(spec)};
+      });
     } else {
-      r.fail(root["road"]["kind"].node(), "kind",
-             "'" + kind +
-                 "' is not a road kind; expected step, ramp, bump, pothole, speed_bump, sine, "
-                 "iso8608 or csv");
+      r.fail("kind", excerpt(kind) +
+                         " is not a road kind; expected step, ramp, bump, pothole, speed_bump, "
+                         "sine, iso8608 or csv");
     }
-    try {
-      road::validate(s.road);
-    } catch (const std::invalid_argument& e) {
-      road_error(root, path, e.what());
-    }
+    const Aliases speed_in_km_h = {{"speed_m_per_s", "speed_km_h"}};
+    r.check([&] { road::validate(s.road); }, "kind", kind == "iso8608" ? speed_in_km_h : Aliases{});
     r.finish(keys);
   }
   {  // [actuator]
@@ -387,7 +465,7 @@ Scenario read_scenario(const std::string& path, const std::vector<Override>& ove
     a.time_constant_s = r.number("time_constant_s", a.time_constant_s);
     a.rate_limit_N_per_s = r.number("rate_limit_N_per_s", a.rate_limit_N_per_s);
     a.max_force_N = r.number("max_force_N", a.max_force_N);
-    r.guard("max_force_N", [&] { a.validate(); });
+    r.check([&] { a.validate(); });
     r.finish({"time_constant_s", "rate_limit_N_per_s", "max_force_N"});
   }
   {  // [metrics]
@@ -397,16 +475,11 @@ Scenario read_scenario(const std::string& path, const std::vector<Override>& ove
     m.fragility_g = r.number("fragility_g", m.fragility_g);
     const auto band = r.numbers("grms_band_hz", {m.grms_low_hz, m.grms_high_hz});
     if (band.size() != 2)
-      r.fail(root["metrics"]["grms_band_hz"].node(), "grms_band_hz", "expected [low, high] in Hz");
+      r.fail("grms_band_hz",
+             "expected [low, high] in Hz, got " + std::to_string(band.size()) + " numbers");
     m.grms_low_hz = band[0];
     m.grms_high_hz = band[1];
-    try {
-      m.validate();
-    } catch (const std::invalid_argument& e) {
-      const std::string msg = e.what();
-      const std::string key = msg.substr(8, msg.find(' ') - 8);  // "metrics.KEY must ..."
-      r.fail(root["metrics"][key].node(), key, msg.substr(msg.find(' ') + 1));
-    }
+    r.check([&] { m.validate(); });
     r.finish({"bump_stop_m", "fragility_g", "grms_band_hz"});
   }
   {  // [output]
@@ -427,10 +500,9 @@ Scenario read_scenario(const std::string& path, const std::vector<Override>& ove
       TableReader r(*t, "controllers[" + std::to_string(i) + "]", path);
       ControllerSpec c;
       c.name = r.required_string("name");
-      if (c.name.empty() || c.name.find_first_of("/\\ ") != std::string::npos)
-        r.fail(t->get("name"), "name", "must be non-empty, without spaces or slashes");
+      if (const std::string bad = plain_name_problem(c.name); !bad.empty()) r.fail("name", bad);
       if (!names.insert(c.name).second)
-        r.fail(t->get("name"), "name", "duplicate controller name '" + c.name + "'");
+        r.fail("name", "duplicate controller name '" + c.name + "'");
       const std::string kind = r.required_string("kind");
       std::vector<std::string> keys = {"name", "kind"};
       auto read_pid = [&] {
@@ -441,22 +513,23 @@ Scenario read_scenario(const std::string& path, const std::vector<Override>& ove
         g.derivative_filter_hz = r.number("derivative_filter_hz", g.derivative_filter_hz);
         g.output_limit_N = r.number("output_limit_N", g.output_limit_N);
         g.anti_windup = r.boolean("anti_windup", g.anti_windup);
-        r.guard("kp", [&] { g.validate(); });
+        r.check([&] { g.validate(); });
         keys.insert(keys.end(),
                     {"kp", "ki", "kd", "derivative_filter_hz", "output_limit_N", "anti_windup"});
       };
       auto read_eval = [&] {
         const std::string centroid = r.string("centroid", "sampled");
         if (centroid != "sampled" && centroid != "exact")
-          r.fail(t->get("centroid"), "centroid", "expected sampled or exact");
+          r.fail("centroid", "expected sampled or exact, got " + excerpt(centroid));
         c.eval.mode = centroid == "exact" ? fuzzy::DefuzzMode::exact : fuzzy::DefuzzMode::sampled;
         const double points = r.number("points", 101);
-        if (points < 2 || points > 1e7 || points != std::floor(points))
-          r.fail(t->get("points"), "points", "expected a whole number from 2 to 10000000");
+        if (!(points >= 2 && points <= 1e7 && points == std::floor(points)))
+          r.fail("points",
+                 "expected a whole number from 2 to 10000000, got " + shown_number(points));
         c.eval.points = static_cast<std::size_t>(points);
         const std::string oor = r.string("out_of_range", "clamp");
         if (oor != "clamp" && oor != "as-is")
-          r.fail(t->get("out_of_range"), "out_of_range", "expected clamp or as-is");
+          r.fail("out_of_range", "expected clamp or as-is, got " + excerpt(oor));
         c.eval.out_of_range =
             oor == "clamp" ? fuzzy::InputPolicy::clamp : fuzzy::InputPolicy::as_is;
         c.fis_path = (base / r.required_string("fis")).string();
@@ -468,7 +541,7 @@ Scenario read_scenario(const std::string& path, const std::vector<Override>& ove
         c.mapping.inputs.clear();
         for (const auto& sig : signals)
           c.mapping.inputs.push_back(
-              r.guard("inputs", [&] { return control::signal_from_string(sig); }));
+              r.check([&] { return control::signal_from_string(sig); }, "inputs"));
         c.mapping.input_scale = r.numbers("input_scale", std::vector<double>(signals.size(), 1.0));
         c.mapping.output_scale = r.number("output_scale", 1.0);
         if (const toml::node* w = r.node("mf_warp")) {
@@ -478,21 +551,24 @@ Scenario read_scenario(const std::string& path, const std::vector<Override>& ove
             const auto e = v.value<double>();
             if (!e || !(*e > 0) || !std::isfinite(*e))
               r.fail(&v, "mf_warp",
-                     "the exponent of '" + std::string(k.str()) + "' must be a positive number");
+                     "the exponent of " + excerpt(k.str()) + " must be a positive number");
             c.mf_warp.emplace_back(std::string(k.str()), *e);
           }
         }
         keys.insert(keys.end(), {"inputs", "input_scale", "output_scale", "mf_warp"});
       };
-      // the .fis must exist and parse, and the mapping must fit it
+      // the .fis must exist and parse, and it and the mapping must fit the controller
       auto check_builds = [&] {
+        const std::string who = "controller '" + c.name + "': ";
         try {
           (void)make_controller(c);
         } catch (const fuzzy::FisError& e) {
-          r.fail(t->get("fis"), "fis", e.what());
+          r.fail("fis", who + e.what());
+        } catch (const FieldError& e) {
+          r.fail(r.key_of(e.field(), {}),
+                 who + (e.field() == "fis" ? c.fis_path + ": " : "") + e.message());
         } catch (const std::invalid_argument& e) {
-          r.fail(t->get(c.kind == ControllerKind::fuzzy_pid ? "fis" : "inputs"),
-                 c.kind == ControllerKind::fuzzy_pid ? "fis" : "inputs", e.what());
+          r.fail("fis", who + e.what());
         }
       };
       if (kind == "passive") {
@@ -514,12 +590,13 @@ Scenario read_scenario(const std::string& path, const std::vector<Override>& ove
         read_mapping();
         read_pid();
         if (r.has("weight") && (r.has("weight_small") || r.has("weight_large")))
-          r.fail(t->get("weight"), "weight", "give weight, or weight_small and weight_large");
+          r.fail("weight", "give weight, or weight_small and weight_large");
         const double w = r.number("weight", 0.5);
         c.blend.small = r.number("weight_small", w);
         c.blend.large = r.number("weight_large", w);
         c.blend.schedule_m = r.number("schedule_m", c.blend.schedule_m);
-        r.guard("weight_small", [&] { c.blend.validate(); });
+        r.check([&] { c.blend.validate(); }, "",
+                {{"weight_small", "weight"}, {"weight_large", "weight"}});
         keys.insert(keys.end(), {"weight", "weight_small", "weight_large", "schedule_m"});
         r.finish(keys);
         check_builds();
@@ -532,14 +609,14 @@ Scenario read_scenario(const std::string& path, const std::vector<Override>& ove
         g.ki_range = r.number("ki_range", g.ki_range);
         g.kd_range = r.number("kd_range", g.kd_range);
         g.input_scale = r.numbers("input_scale", g.input_scale);
-        r.guard("input_scale", [&] { g.validate(); });
+        r.check([&] { g.validate(); });
         keys.insert(keys.end(), {"kp_range", "ki_range", "kd_range", "input_scale"});
         r.finish(keys);
         check_builds();
       } else {
-        r.fail(t->get("kind"), "kind",
-               "'" + kind +
-                   "' is not a controller kind; expected passive, pid, fuzzy, blend or fuzzy_pid");
+        r.fail("kind", excerpt(kind) +
+                           " is not a controller kind; expected passive, pid, fuzzy, blend or "
+                           "fuzzy_pid");
       }
       s.controllers.push_back(std::move(c));
     }
@@ -564,8 +641,13 @@ fuzzy::Fis warped_fis(const ControllerSpec& c) {
   for (const auto& [name, p] : c.mf_warp) {
     auto it = std::find_if(spec.inputs.begin(), spec.inputs.end(),
                            [&](const fuzzy::Variable& v) { return v.name == name; });
-    if (it == spec.inputs.end())
-      throw fuzzy::FisError(c.fis_path + ": mf_warp: no input variable '" + name + "'");
+    if (it == spec.inputs.end()) {
+      std::string names;
+      for (const auto& v : spec.inputs)
+        names += (names.empty() ? "" : ", ") + excerpt(v.name);
+      throw FieldError("mf_warp", "no input variable " + excerpt(name) + " in " + c.fis_path +
+                                      "; its inputs are " + names);
+    }
     // on the range mapped to [-1, 1]: x -> sign(x) |x|^p, monotone, ends and centre fixed
     const double mid = 0.5 * (it->min + it->max), half = 0.5 * (it->max - it->min);
     const double exponent = p;

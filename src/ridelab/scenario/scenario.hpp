@@ -2,6 +2,7 @@
 // Scenario files (TOML): the vehicle, the road, the controllers to compare, the actuator, the
 // solver, step, duration and controller rate. Read into plain structs; every unknown key or
 // bad value is a ScenarioError naming the file, the line and the key.
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -16,9 +17,45 @@
 
 namespace ridelab::scenario {
 
+/// A scenario that cannot be read. what() is "file:line: field: message": `field` is the
+/// dotted key the error is about ("actuator.time_constant_s", "controllers[1].kp"); an error
+/// about a value set by an override (no line) reads "file: field (as overridden): message".
+/// file(), line() and field() give the parts to callers and tests without parsing.
 class ScenarioError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  /// An error known only by its text (file, line and field empty).
+  explicit ScenarioError(const std::string& what) : std::runtime_error(what) {}
+  /// `line` 0: unknown (a whole-file error, a value or table an override created); `field`
+  /// empty: not about one key (a TOML syntax error).
+  ScenarioError(std::string file, std::size_t line, std::string field, std::string message,
+                bool overridden = false)
+      : std::runtime_error(format(file, line, field, message, overridden)),
+        file_(std::move(file)),
+        field_(std::move(field)),
+        message_(std::move(message)),
+        line_(line),
+        overridden_(overridden) {}
+
+  const std::string& file() const noexcept { return file_; }
+  std::size_t line() const noexcept { return line_; }
+  const std::string& field() const noexcept { return field_; }
+  /// The message without file, line and field.
+  const std::string& message() const noexcept { return message_; }
+  /// The value at fault was set by an override (--vary, --var), not written in the file.
+  bool overridden() const noexcept { return overridden_; }
+
+ private:
+  static std::string format(const std::string& file, std::size_t line, const std::string& field,
+                            const std::string& message, bool overridden) {
+    std::string s = file;
+    if (line > 0) s += ":" + std::to_string(line);
+    s += ": ";
+    if (!field.empty()) s += field + (overridden ? " (as overridden): " : ": ");
+    return s + message;
+  }
+  std::string file_, field_, message_;
+  std::size_t line_ = 0;
+  bool overridden_ = false;
 };
 
 enum class ControllerKind { passive, pid, fuzzy, blend, fuzzy_pid };

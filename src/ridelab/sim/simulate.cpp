@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "ridelab/field_error.hpp"
 #include "ridelab/interrupt.hpp"
 
 #include "ridelab/sim/linear_rk4.hpp"
@@ -23,24 +24,28 @@ std::string to_string(Solver s) {
 }
 
 void SimConfig::validate() const {
-  if (!std::isfinite(duration_s) || duration_s <= 0)
-    throw std::invalid_argument("duration_s must be a positive number");
-  if (!std::isfinite(step_s) || step_s <= 0)
-    throw std::invalid_argument("step_s must be a positive number");
-  if (!std::isfinite(controller_rate_hz) || controller_rate_hz <= 0)
-    throw std::invalid_argument("controller_rate_hz must be a positive number");
-  if (!(dopri5_tolerance > 0)) throw std::invalid_argument("dopri5_tolerance must be > 0");
+  const auto positive = [](double v, const char* name) {
+    if (!std::isfinite(v) || v <= 0)
+      throw FieldError(name, "must be a positive number, got " + shown_number(v));
+  };
+  positive(duration_s, "duration_s");
+  positive(step_s, "step_s");
+  positive(controller_rate_hz, "controller_rate_hz");
+  if (!(dopri5_tolerance > 0))
+    throw FieldError("dopri5_tolerance", "must be > 0, got " + shown_number(dopri5_tolerance));
   const double period = 1.0 / controller_rate_hz;
   if (step_s > period * (1 + 1e-12))
-    throw std::invalid_argument(
-        "step_s must not exceed the controller period 1/controller_rate_hz");
+    throw FieldError("step_s", "must not exceed the controller period 1/controller_rate_hz = " +
+                                   shown_number(period) + " s, got " + shown_number(step_s) + " s");
   const double ratio = period / step_s;
   if (std::fabs(ratio - std::round(ratio)) > 1e-9 * ratio)
-    throw std::invalid_argument(
-        "the controller period (1/controller_rate_hz = " + std::to_string(period) +
-        " s) must be a whole multiple of step_s (" + std::to_string(step_s) + " s)");
+    throw FieldError("step_s",
+                     "the controller period (1/controller_rate_hz = " + shown_number(period) +
+                         " s) must be a whole multiple of step_s (" + shown_number(step_s) + " s)");
   const double n = duration_s * controller_rate_hz;
-  if (n > 1e9) throw std::invalid_argument("duration_s * controller_rate_hz is too large");
+  if (n > 1e9)
+    throw FieldError("duration_s", "duration_s * controller_rate_hz = " + shown_number(n) +
+                                       " controller samples is too many (at most 1e9)");
 }
 
 std::size_t SimConfig::samples() const {
