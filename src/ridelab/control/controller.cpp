@@ -29,6 +29,10 @@ void Pid::reset() {
 }
 
 double Pid::force_N(const Measurement& m, double dt) {
+  return scheduled_force_N(m, dt, g_.kp, g_.ki, g_.kd);
+}
+
+double Pid::scheduled_force_N(const Measurement& m, double dt, double kp, double ki, double kd) {
   const double e = -m.deflection_m;       // e = 0 - (x1 - x2)
   const double de = -m.velocity_m_per_s;  // de/dt, measured
   double derivative = de;
@@ -39,7 +43,7 @@ double Pid::force_N(const Measurement& m, double dt) {
   }
   double next_integral = integral_;
   if (!first_) next_integral += 0.5 * (e + previous_error_) * dt;
-  double u = g_.kp * e + g_.ki * next_integral + g_.kd * derivative;
+  double u = kp * e + ki * next_integral + kd * derivative;
   const bool saturated = std::fabs(u) > g_.output_limit_N;
   if (saturated) {
     const double limited = std::clamp(u, -g_.output_limit_N, g_.output_limit_N);

@@ -63,6 +63,9 @@ class Pid final : public Controller {
   explicit Pid(PidGains g);
   void reset() override;
   double force_N(const Measurement& m, double dt_s) override;
+  /// The same law with this sample's gains in place of gains().kp, ki, kd (a gain schedule):
+  /// the derivative filter, the output limit and the anti-windup of gains() still apply.
+  double scheduled_force_N(const Measurement& m, double dt_s, double kp, double ki, double kd);
   const PidGains& gains() const noexcept { return g_; }
 
  private:

@@ -47,8 +47,7 @@ void GainSchedule::validate() const {
 }
 
 FuzzyPid::FuzzyPid(std::shared_ptr<const fuzzy::Engine> schedule, PidGains base, GainSchedule s)
-    : engine_(std::move(schedule)), base_(base), s_(std::move(s)), ws_(engine_->make_workspace()) {
-  base_.validate();
+    : engine_(std::move(schedule)), pid_(base), s_(std::move(s)), ws_(engine_->make_workspace()) {
   s_.validate();
   const fuzzy::Fis& fis = engine_->fis();
   if (fis.inputs().size() != 2 || fis.outputs().size() != 3)
@@ -60,22 +59,17 @@ FuzzyPid::FuzzyPid(std::shared_ptr<const fuzzy::Engine> schedule, PidGains base,
 }
 
 void FuzzyPid::reset() {
-  integral_ = previous_error_ = 0;
-  first_ = true;
+  pid_.reset();
 }
 
 double FuzzyPid::force_N(const Measurement& m, double dt) {
-  const double e = -m.deflection_m, de = -m.velocity_m_per_s;
-  in_[0] = s_.input_scale[0] * e;
-  in_[1] = s_.input_scale[1] * de;
+  in_[0] = s_.input_scale[0] * -m.deflection_m;      // e
+  in_[1] = s_.input_scale[1] * -m.velocity_m_per_s;  // de/dt
   engine_->evaluate(in_, out_, ws_);
-  const double kp = base_.kp * (1 + s_.kp_range * out_[0]);
-  const double ki = base_.ki * (1 + s_.ki_range * out_[1]);
-  const double kd = base_.kd * (1 + s_.kd_range * out_[2]);
-  if (!first_) integral_ += 0.5 * (e + previous_error_) * dt;
-  previous_error_ = e;
-  first_ = false;
-  return kp * e + ki * integral_ + kd * de;
+  const PidGains& g = pid_.gains();
+  return pid_.scheduled_force_N(m, dt, g.kp * (1 + s_.kp_range * out_[0]),
+                                g.ki * (1 + s_.ki_range * out_[1]),
+                                g.kd * (1 + s_.kd_range * out_[2]));
 }
 
 }  // namespace ridelab::control

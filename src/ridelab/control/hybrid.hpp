@@ -19,7 +19,8 @@ struct BlendWeights {
   void validate() const;
 };
 
-/// u = w u_fuzzy + (1 - w) u_pid.
+/// u = w u_fuzzy + (1 - w) u_pid. Limits belong to the parts: the PID's output_limit_N bounds
+/// u_pid (the actuator's max_force_N bounds the total).
 class Blend final : public Controller {
  public:
   Blend(std::unique_ptr<Fuzzy> fuzzy, std::unique_ptr<Pid> pid, BlendWeights w);
@@ -44,7 +45,8 @@ struct GainSchedule {
 };
 
 /// A PID whose gains a FIS schedules at every sample (adaptive fuzzy-PID, after Zhao, Tomizuka
-/// and Isaka 1993): e = -(x1 - x2), de/dt = -(v1 - v2), trapezoidal integral.
+/// and Isaka 1993): e = -(x1 - x2), de/dt = -(v1 - v2), trapezoidal integral; the base gains'
+/// derivative filter, output limit and anti-windup apply as in Pid.
 class FuzzyPid final : public Controller {
  public:
   /// Throws FieldError: the base gains' or the schedule's field, or "fis" unless the FIS has
@@ -56,12 +58,10 @@ class FuzzyPid final : public Controller {
 
  private:
   std::shared_ptr<const fuzzy::Engine> engine_;
-  PidGains base_;
+  Pid pid_;  // the base gains, their filter, limit and anti-windup; the integral
   GainSchedule s_;
   fuzzy::Workspace ws_;
   double in_[2] = {0, 0}, out_[3] = {0, 0, 0};
-  double integral_ = 0, previous_error_ = 0;
-  bool first_ = true;
 };
 
 }  // namespace ridelab::control
