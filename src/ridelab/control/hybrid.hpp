@@ -15,10 +15,12 @@ struct BlendWeights {
   double small = 0.5;
   double large = 0.5;
   double schedule_m = 0.05;
-  void validate() const;  // throws std::invalid_argument naming the field
+  /// Throws FieldError naming the scenario key: weight_small, weight_large, schedule_m.
+  void validate() const;
 };
 
-/// u = w u_fuzzy + (1 - w) u_pid.
+/// u = w u_fuzzy + (1 - w) u_pid. Limits belong to the parts: the PID's output_limit_N bounds
+/// u_pid (the actuator's max_force_N bounds the total).
 class Blend final : public Controller {
  public:
   Blend(std::unique_ptr<Fuzzy> fuzzy, std::unique_ptr<Pid> pid, BlendWeights w);
@@ -38,14 +40,17 @@ class Blend final : public Controller {
 struct GainSchedule {
   double kp_range = 0.5, ki_range = 0.5, kd_range = 0.5;
   std::vector<double> input_scale = {20.0, 1.0};  // e [m], de/dt [m/s]
+  /// Throws FieldError naming the field: kp_range, ki_range, kd_range, input_scale.
   void validate() const;
 };
 
 /// A PID whose gains a FIS schedules at every sample (adaptive fuzzy-PID, after Zhao, Tomizuka
-/// and Isaka 1993): e = -(x1 - x2), de/dt = -(v1 - v2), trapezoidal integral.
+/// and Isaka 1993): e = -(x1 - x2), de/dt = -(v1 - v2), trapezoidal integral; the base gains'
+/// derivative filter, output limit and anti-windup apply as in Pid.
 class FuzzyPid final : public Controller {
  public:
-  /// Throws std::invalid_argument unless the FIS has 2 inputs and 3 outputs.
+  /// Throws FieldError: the base gains' or the schedule's field, or "fis" unless the FIS has
+  /// 2 inputs and 3 outputs.
   FuzzyPid(std::shared_ptr<const fuzzy::Engine> schedule, PidGains base, GainSchedule s);
   void reset() override;
   double force_N(const Measurement& m, double dt_s) override;
@@ -53,12 +58,10 @@ class FuzzyPid final : public Controller {
 
  private:
   std::shared_ptr<const fuzzy::Engine> engine_;
-  PidGains base_;
+  Pid pid_;  // the base gains, their filter, limit and anti-windup; the integral
   GainSchedule s_;
   fuzzy::Workspace ws_;
   double in_[2] = {0, 0}, out_[3] = {0, 0, 0};
-  double integral_ = 0, previous_error_ = 0;
-  bool first_ = true;
 };
 
 }  // namespace ridelab::control
