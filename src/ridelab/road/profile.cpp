@@ -1,11 +1,17 @@
 #include "ridelab/road/profile.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
+
+#include "ridelab/text.hpp"
 
 namespace ridelab::road {
 namespace {
@@ -133,45 +139,182 @@ model::RoadInput evaluate(const Profile& p, double t) noexcept {
       p);
 }
 
+namespace {
+
+// The next line of `in` without its '\n' (and a '\r' before it); false at the end. A line
+// longer than `max` bytes (a binary file, /dev/zero) stops the read: `too_long` is set.
+bool next_line(std::istream& in, std::string& line, std::size_t max, bool& too_long) {
+  line.clear();
+  too_long = false;
+  std::streambuf* sb = in.rdbuf();
+  bool any = false;
+  for (;;) {
+    const int c = sb->sbumpc();
+    if (c == std::char_traits<char>::eof()) {
+      in.setstate(std::ios::eofbit);
+      break;
+    }
+    any = true;
+    if (c == '\n') break;
+    if (line.size() == max) {
+      too_long = true;
+      return true;
+    }
+    line += static_cast<char>(c);
+  }
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  return any;
+}
+
+std::vector<std::string> split_fields(const std::string& line) {
+  std::vector<std::string> out;
+  std::size_t b = 0;
+  for (;;) {
+    const std::size_t e = line.find(',', b);
+    out.push_back(
+        trim_blanks(std::string_view(line).substr(b, e == std::string::npos ? e : e - b)));
+    if (e == std::string::npos) return out;
+    b = e + 1;
+  }
+}
+
+// A finite number, all of `s` (a leading '+' allowed); underflow to zero is fine.
+bool parse_finite(std::string_view s, double& v) {
+  if (!s.empty() && s.front() == '+') {
+    s.remove_prefix(1);
+    if (!s.empty() && s.front() == '-') return false;
+  }
+  if (s.empty()) return false;
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (r.ptr != s.data() + s.size()) return false;
+  if (r.ec == std::errc::result_out_of_range) {
+    v = std::strtod(std::string(s).c_str(), nullptr);  // 0 or a subnormal, or +-HUGE_VAL
+    return std::isfinite(v);
+  }
+  return r.ec == std::errc() && std::isfinite(v);
+}
+
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(9);
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
 Table read_table_csv(const std::string& path, double speed_m_per_s) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open the road profile");
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw TableError(path + ": is a directory, not a road profile (CSV file)");
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+    throw TableError(path + ": is not a regular file; expected a road profile (CSV file)");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw TableError(path + ": cannot open the road profile");
+  return read_table_csv(in, path, speed_m_per_s);
+}
+
+Table read_table_csv(std::istream& in, const std::string& path, double speed_m_per_s) {
   Table t;
   t.speed_m_per_s = speed_m_per_s;
   std::string line;
   std::size_t n = 0;
-  bool header = false;
-  while (std::getline(in, line)) {
+  bool header = false, too_long = false;
+  std::string names[2];
+  const auto at = [&](std::size_t line_no) { return path + ":" + std::to_string(line_no) + ": "; };
+  while (next_line(in, line, kMaxTableLineBytes, too_long)) {
     ++n;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty() || line[0] == '#') continue;
+    if (too_long)
+      throw TableError(at(n) + "the line is longer than " + std::to_string(kMaxTableLineBytes) +
+                       " bytes: not a road profile (CSV text)");
+    if (n == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // UTF-8 BOM
+    const std::string trimmed = trim_blanks(line);
+    if (trimmed.empty() || trimmed[0] == '#') continue;
+    std::vector<std::string> f = split_fields(line);
     if (!header) {
       header = true;
-      std::string h = line;
-      h.erase(std::remove(h.begin(), h.end(), ' '), h.end());
-      if (h == "t_s,height_m")
-        t.spatial = false;
-      else if (h == "x_m,height_m")
-        t.spatial = true;
-      else
-        throw std::runtime_error(path + ":" + std::to_string(n) +
-                                 ": expected the header 't_s,height_m' or 'x_m,height_m'");
+      for (auto& name : f)
+        if (name.size() >= 2 && name.front() == '"' && name.back() == '"')
+          name = trim_blanks(std::string_view(name).substr(1, name.size() - 2));
+      if (f.size() != 2 || (f[0] != "t_s" && f[0] != "x_m") || f[1] != "height_m")
+        throw TableError(at(n) + "expected the header 't_s,height_m' or 'x_m,height_m', got " +
+                         excerpt(line));
+      t.spatial = f[0] == "x_m";
+      names[0] = f[0];
+      names[1] = f[1];
       continue;
     }
-    std::stringstream ss(line);
-    double a = 0, h = 0;
-    char comma = 0;
-    if (!(ss >> a >> comma >> h) || comma != ',' || !std::isfinite(a) || !std::isfinite(h))
-      throw std::runtime_error(path + ":" + std::to_string(n) + ": expected two numbers 'a,h'");
-    if (!t.abscissa.empty() && !(a > t.abscissa.back()))
-      throw std::runtime_error(path + ":" + std::to_string(n) +
-                               ": the first column must be strictly increasing");
-    t.abscissa.push_back(a);
-    t.height_m.push_back(h);
+    if (f.size() != 2)
+      throw TableError(at(n) + "expected 2 fields (" + names[0] + "," + names[1] + "), got " +
+                       std::to_string(f.size()) + ": " + excerpt(line));
+    double v[2];
+    for (int c = 0; c < 2; ++c)
+      if (!parse_finite(f[c], v[c]))
+        throw TableError(at(n) + names[c] + ": " + excerpt(f[c]) + " is not a finite number");
+    if (!(std::fabs(v[1]) <= kMaxTableHeight_m))
+      throw TableError(at(n) + "height_m: " + num(v[1]) + " is beyond +-" + num(kMaxTableHeight_m) +
+                       " m: not a road height (not in metres?)");
+    if (!t.abscissa.empty() && !(v[0] > t.abscissa.back()))
+      throw TableError(at(n) + names[0] + ": " + num(v[0]) + " after " + num(t.abscissa.back()) +
+                       " on the row before; the first column must be strictly increasing");
+    if (!t.abscissa.empty() &&
+        !std::isfinite((v[1] - t.height_m.back()) / (v[0] - t.abscissa.back())))
+      throw TableError(at(n) + names[0] + ": " + num(v[0]) + " is too close to " +
+                       num(t.abscissa.back()) + " on the row before: the slope is beyond the " +
+                       "range of a double");
+    t.abscissa.push_back(v[0]);
+    t.height_m.push_back(v[1]);
   }
+  if (in.bad()) throw TableError(path + ": read error");
+  if (!header)
+    throw TableError(path + ": the file is empty; expected the header 't_s,height_m' or " +
+                     "'x_m,height_m' and at least two rows");
   if (t.abscissa.size() < 2)
-    throw std::runtime_error(path + ": a road profile needs at least two rows");
+    throw TableError(path + ": " + (t.abscissa.empty() ? "no rows" : "one row") +
+                     " after the header; a road profile needs at least two");
   return t;
+}
+
+void check_covers(const Profile& p, double duration_s) {
+  if (!std::isfinite(duration_s) || duration_s < 0)
+    throw std::invalid_argument("simulation.duration_s must be a finite number >= 0");
+  const double tolerance = 1 - 1e-9;  // a profile written with 9 digits still covers its run
+  if (const auto* t = std::get_if<Table>(&p)) {
+    if (t->abscissa.empty()) return;
+    const double end = t->abscissa.back();
+    if (!t->spatial) {
+      if (end >= duration_s * tolerance) return;
+      throw std::invalid_argument(
+          "road.file: the profile ends at t = " + num(end) +
+          " s but the run lasts until t = " + num(duration_s) +
+          " s, and the last height would be held: extend the profile to t = " + num(duration_s) +
+          " s" +
+          (end > 0 ? " or set simulation.duration_s to at most " + num(end) : std::string()));
+    }
+    const double v = t->speed_m_per_s, driven = v * duration_s;
+    if (!(v > 0) || end >= driven * tolerance) return;  // a bad speed is validate()'s to report
+    throw std::invalid_argument(
+        "road.file: the profile ends at x = " + num(end) + " m (t = " + num(end / v) + " s at " +
+        num(v) + " m/s) but the run lasts until t = " + num(duration_s) + " s (x = " + num(driven) +
+        " m), and the last height would be held: extend the profile to x = " + num(driven) + " m" +
+        (end > 0 ? ", or set simulation.duration_s to at most " + num(end / v) +
+                       " or road.speed_m_per_s to at most " + num(end / duration_s)
+                 : std::string()));
+  }
+  if (const auto* r = std::get_if<Iso8608Road>(&p)) {
+    const double v = r->speed_m_per_s, driven = v * duration_s;
+    if (!r->profile || !(v > 0)) return;
+    const double length = r->profile->spec().length_m;
+    if (length >= driven * tolerance) return;
+    throw std::invalid_argument(
+        "road.length_m: the ISO 8608 profile is " + num(length) +
+        " m long (its end is reached at t = " + num(length / v) + " s at " + num(v) +
+        " m/s) but the run lasts until t = " + num(duration_s) + " s (x = " + num(driven) +
+        " m), and the profile would repeat: set road.length_m to at least " + num(driven) +
+        ", or leave it out (the default is the distance driven plus 10 m), or set "
+        "simulation.duration_s to at most " +
+        num(length / v));
+  }
 }
 
 std::string kind_name(const Profile& p) {

@@ -1,7 +1,9 @@
 #pragma once
 // Road profiles: the height W under the tyre and its rate dW/dt at time t. Spatial profiles
 // (bump, pothole, CSV in x) are driven at a constant speed: x = v t, dW/dt = v dW/dx.
+#include <iosfwd>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <variant>
 #include <vector>
@@ -74,9 +76,34 @@ void validate(const Profile& p);
 
 model::RoadInput evaluate(const Profile& p, double t_s) noexcept;
 
-/// Reads a two-column CSV (header naming t_s or x_m and height_m). Throws std::runtime_error
-/// with file and line on a bad file.
+/// A road profile file that cannot be read: the message names the file, the line (when there
+/// is one), the column and what was expected. Derives from std::runtime_error.
+class TableError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Reads a two-column CSV: a header `t_s,height_m` or `x_m,height_m` (blanks around the names
+/// and a UTF-8 byte-order mark at the start are allowed), then one row of exactly two finite
+/// numbers per line, the first strictly increasing; blank lines and lines starting with '#' are
+/// skipped. At least two rows. Throws TableError naming the file and line: an unreadable file,
+/// a directory or other non-regular file, a wrong header, a row with a missing or an extra
+/// field, a field that is not a finite number, a height beyond kMaxTableHeight_m, a slope
+/// between rows beyond the range of a double, a line longer than kMaxTableLineBytes.
 Table read_table_csv(const std::string& path, double speed_m_per_s);
+/// The same from a stream; `source` names it in messages.
+Table read_table_csv(std::istream& in, const std::string& source, double speed_m_per_s);
+inline constexpr std::size_t kMaxTableLineBytes = 65536;
+/// The largest |height_m| a profile file may hold: 10 km, beyond any road.
+inline constexpr double kMaxTableHeight_m = 1e4;
+
+/// Throws std::invalid_argument when a profile that ends does not cover a run of `duration_s`
+/// from t = 0: a CSV table whose last row comes before the end of the run (the message starts
+/// "road.file: "), or an ISO 8608 road whose length_m is shorter than speed x duration (it
+/// would repeat; "road.length_m: "). The message says where the profile ends, when the run
+/// ends and what to change. Other kinds are defined everywhere. A duration that is not a finite
+/// number >= 0 is an error too.
+void check_covers(const Profile& p, double duration_s);
 
 std::string kind_name(const Profile& p);
 
