@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -92,7 +93,7 @@ TEST(RoadCli, AnalyzeBadInput) {
   const std::string text = write_temp("ridelab_an_text.csv", "t_s,a\n0,0\n0.001,x\n");
   for (const Case& c : std::vector<Case>{
            {"analyze /nonexistent.csv", "/nonexistent.csv: cannot open the file"},
-           {"analyze " + ok + " --column b", ":1: no column 'b'; the header has t_s, a"},
+           {"analyze " + ok + " --column b", ":1: no column 'b'; the header has 't_s', 'a'"},
            {"analyze " + ok + " --column a", "2 rows; at least 8 are needed"},
            {"analyze " + uneven + " --column a", "t_s must increase in equal steps"},
            {"analyze " + text + " --column a", ":3: a: 'x' is not a finite number"}}) {
@@ -101,6 +102,65 @@ TEST(RoadCli, AnalyzeBadInput) {
     EXPECT_TRUE(r.out.empty()) << c.args;
     EXPECT_NE(r.err.find(c.message), std::string::npos) << c.args << ": " << r.err;
   }
+}
+
+// What analyze refuses, each with its file and line; what it accepts.
+TEST(RoadCli, AnalyzeReadsCarefully) {
+  std::string rows;
+  for (int i = 0; i < 2000; ++i)
+    rows +=
+        std::to_string(i * 1e-3) + "," + std::to_string(std::sin(2 * M_PI * 4 * i * 1e-3)) + "\n";
+  const Result bom = run(
+      "analyze " + write_temp("ridelab_an_bom.csv", "\xEF\xBB\xBFt_s,a\n" + rows) + " --column a");
+  ASSERT_EQ(bom.code, 0) << bom.err;
+  EXPECT_NEAR(nlohmann::json::parse(bom.out)["rms_m_s2"].get<double>(), 1 / std::sqrt(2.0), 1e-3);
+  const auto with_row = [&](int at, const std::string& row) {
+    std::string text = "t_s,a\n";
+    std::istringstream in(rows);
+    std::string line;
+    for (int i = 0; std::getline(in, line); ++i)
+      text += (i == at ? row : line) + "\n";
+    return text;
+  };
+  struct Case {
+    std::string name, text, message;
+  };
+  const std::vector<Case> cases = {
+      {"huge", with_row(500, "0.500000,1e308"),
+       ":502: a: 1e+308 m/s^2 is beyond the physical bound of 1e+06 m/s^2"},
+      {"nan", with_row(7, "0.007000,nan"), ":9: a: 'nan' is not a finite number"},
+      {"inf", with_row(7, "0.007000,-inf"), ":9: a: '-inf' is not a finite number"},
+      {"extra", with_row(3, "0.003000,1,2"),
+       ":5: expected 2 fields as in the header (line 1), got 3: '0.003000,1,2'"},
+      {"missing", with_row(3, "0.003000"),
+       ":5: expected 2 fields as in the header (line 1), got 1: '0.003000'"},
+      {"binary", with_row(3, std::string("0.003,\x01\x02\x7f\xff", 10)),
+       ":5: a: '\\x01\\x02\\x7f\\xff' is not a finite number"},
+      {"uneven", with_row(100, "0.1005,0"),
+       ":102: t_s must increase in equal steps (within 1%); from line 101"},
+      {"slow", "t_s,a\n0,0\n1,0\n2,0\n3,0\n4,0\n5,0\n6,0\n7,0\n",
+       ": t_s: the samples are 1 s apart (1 Hz); the Wk weighting needs a sample rate above 25 "
+       "Hz and at most 1e+06 Hz"},
+  };
+  for (const Case& c : cases) {
+    const std::string file = write_temp("ridelab_an_" + c.name + ".csv", c.text);
+    const Result r = run("analyze " + file + " --column a");
+    EXPECT_EQ(r.code, 2) << c.name;
+    EXPECT_TRUE(r.out.empty()) << c.name;
+    EXPECT_NE(r.err.find("ridelab: error: " + file + c.message), std::string::npos)
+        << c.name << ": " << r.err;
+    std::filesystem::remove(file);
+  }
+  const std::string dir = std::filesystem::temp_directory_path().string();
+  const Result d = run("analyze " + dir);
+  EXPECT_EQ(d.code, 2);
+  EXPECT_EQ(d.err, "ridelab: error: " + dir + ": is a directory, not a CSV file\n");
+  // a binary file: its bytes are shown escaped, never raw
+  const Result b = run("analyze " + ridelab::test::ridelab_binary());
+  EXPECT_EQ(b.code, 2);
+  EXPECT_NE(b.err.find("no column 't_s'; the header has '\\x7fELF"), std::string::npos) << b.err;
+  for (char c : b.err)
+    EXPECT_TRUE(c == '\n' || (c >= 0x20 && c < 0x7f)) << static_cast<int>(c);
 }
 
 TEST(RoadCli, IsoAndBumpScenariosRun) {

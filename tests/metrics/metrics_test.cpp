@@ -77,6 +77,68 @@ TEST(Iso2631, SineHasKnownMetrics) {
   EXPECT_FALSE(metrics::WkFilter(200).band_limited());
 }
 
+// Samples of any finite size: a signal beyond 2^200 (or below 2^-200) is scaled by a power of
+// two, so every metric is the unscaled one times that power exactly; one 1e308 sample among
+// ordinary ones still gives finite numbers.
+TEST(Iso2631, HugeAndTinySignalsNeitherOverflowNorUnderflow) {
+  const double fs = 1000;
+  std::vector<double> a(5000);
+  for (std::size_t i = 0; i < a.size(); ++i)
+    a[i] = 2 * std::sin(2 * kPi * 8 * static_cast<double>(i) / fs);
+  const auto m = metrics::acceleration_metrics(a, fs);
+  for (int e : {900, -900}) {
+    std::vector<double> b(a);
+    for (double& v : b)
+      v = std::ldexp(v, e);
+    const auto s = metrics::acceleration_metrics(b, fs);
+    EXPECT_EQ(s.peak, std::ldexp(m.peak, e)) << e;
+    EXPECT_EQ(s.rms, std::ldexp(m.rms, e)) << e;
+    EXPECT_EQ(s.aw, std::ldexp(m.aw, e)) << e;
+    EXPECT_EQ(s.weighted_peak, std::ldexp(m.weighted_peak, e)) << e;
+    EXPECT_NEAR(s.vdv, std::ldexp(m.vdv, e), 1e-15 * std::ldexp(m.vdv, e)) << e;
+    EXPECT_EQ(s.crest_factor, m.crest_factor) << e;
+    EXPECT_EQ(s.weighted_crest_factor, m.weighted_crest_factor) << e;
+  }
+  std::vector<double> spike(a);
+  spike[2500] = 1e308;
+  const auto k = metrics::acceleration_metrics(spike, fs);
+  EXPECT_EQ(k.peak, 1e308);
+  EXPECT_NEAR(k.rms, 1e308 / std::sqrt(5000.0), 1e-9 * k.rms);
+  EXPECT_NEAR(k.crest_factor, std::sqrt(5000.0), 1e-6);
+  EXPECT_TRUE(std::isfinite(k.aw) && k.aw > 1e300) << k.aw;
+  EXPECT_TRUE(std::isfinite(k.vdv) && k.vdv > 1e300) << k.vdv;
+  EXPECT_EQ(k.comfort, "extremely uncomfortable");
+}
+
+// Wk needs its 12.5 Hz corner below Nyquist (fs > 25 Hz); up to 1 MHz it still matches the table.
+TEST(Iso2631, SampleRateBounds) {
+  EXPECT_THROW(metrics::WkFilter(25), std::invalid_argument);
+  EXPECT_THROW(metrics::WkFilter(0), std::invalid_argument);
+  EXPECT_THROW(metrics::WkFilter(1.0001e6), std::invalid_argument);
+  EXPECT_THROW(metrics::WkFilter(std::nan("")), std::invalid_argument);
+  std::vector<double> a(100, 1.0);
+  const auto low = metrics::acceleration_metrics(a, 20);  // the simulator's metrics at 20 Hz
+  EXPECT_TRUE(std::isnan(low.aw));
+  EXPECT_TRUE(std::isnan(low.vdv));
+  EXPECT_EQ(low.comfort, "unknown");
+  EXPECT_EQ(low.rms, 1);
+  EXPECT_EQ(low.peak, 1);
+  for (double fs : {1e5, 1e6}) {
+    const metrics::WkFilter wk(fs);
+    for (double f : {1.0, 4.0, 16.0}) {
+      const std::size_t period = static_cast<std::size_t>(std::llround(fs / f));
+      const std::size_t n = 8 * period;
+      std::vector<double> x(n);
+      for (std::size_t i = 0; i < n; ++i)
+        x[i] = std::sin(2 * kPi * f * static_cast<double>(i) / fs);
+      const std::vector<double> y = wk.apply(x);
+      const double gain =
+          metrics::rms(std::span(y).subspan(n / 2)) / metrics::rms(std::span(x).subspan(n / 2));
+      EXPECT_NEAR(gain, metrics::wk_gain(f), 0.01 * metrics::wk_gain(f)) << f << " Hz at " << fs;
+    }
+  }
+}
+
 // A trace built by hand, every metric known.
 TEST(RideMetrics, HandMadeTraceHasKnownAnswers) {
   const double dt = 1e-3;

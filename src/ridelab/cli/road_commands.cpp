@@ -3,6 +3,7 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "ridelab/cli/commands.hpp"
 #include "ridelab/metrics/iso2631.hpp"
@@ -12,6 +13,13 @@
 
 namespace ridelab::cli {
 namespace {
+
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
 
 int print_iso8608(const road::Iso8608Spec& spec) {
   try {
@@ -41,29 +49,42 @@ int print_iso8608(const road::Iso8608Spec& spec) {
 }
 
 int analyze(const std::string& path, const std::string& column) {
-  const auto cols = scenario::read_csv_columns(path, {"t_s", column});
-  const auto& t = cols[0];
-  const auto& a = cols[1];
-  if (t.size() < 8) {
-    std::cerr << "ridelab: error: " << path << ": " << t.size() << " rows; at least 8 are needed\n";
+  const auto csv = scenario::read_columns(path, {"t_s", column});
+  const auto& t = csv.values[0];
+  const auto& a = csv.values[1];
+  const auto fail = [&](std::size_t line, const std::string& msg) {
+    std::cerr << "ridelab: error: " << path << ":" << (line ? std::to_string(line) + ":" : "")
+              << " " << msg << "\n";
     return kExitBadInput;
-  }
+  };
+  if (t.size() < 8) return fail(0, std::to_string(t.size()) + " rows; at least 8 are needed");
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (std::fabs(a[i]) > metrics::kMaxAcceleration_m_s2)
+      return fail(csv.lines[i], column + ": " + num(a[i]) +
+                                    " m/s^2 is beyond the physical bound of " +
+                                    num(metrics::kMaxAcceleration_m_s2) +
+                                    " m/s^2 (a sensor fault, or not in m/s^2?)");
   const double dt = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
   for (std::size_t i = 1; i < t.size(); ++i) {
     const double d = t[i] - t[i - 1];
-    if (!(d > 0) || std::fabs(d - dt) > 0.01 * dt) {
-      std::cerr << "ridelab: error: " << path << ": t_s must increase in equal steps (within "
-                << "1%); between rows " << i << " and " << i + 1 << " of the data it steps by " << d
-                << " s against " << dt << " s on average: resample the log first\n";
-      return kExitBadInput;
-    }
+    if (!(d > 0) || !std::isfinite(dt) || std::fabs(d - dt) > 0.01 * dt)
+      return fail(csv.lines[i], "t_s must increase in equal steps (within 1%); from line " +
+                                    std::to_string(csv.lines[i - 1]) + " it steps by " + num(d) +
+                                    " s against " + num(dt) +
+                                    " s on average: resample the log first");
   }
-  const auto m = metrics::acceleration_metrics(a, 1.0 / dt);
+  const double fs = 1.0 / dt;
+  if (!(fs > metrics::kWkMinSampleRate_hz && fs <= metrics::kWkMaxSampleRate_hz))
+    return fail(0, "t_s: the samples are " + num(dt) + " s apart (" + num(fs) +
+                       " Hz); the Wk weighting needs a sample rate above " +
+                       num(metrics::kWkMinSampleRate_hz) + " Hz and at most " +
+                       num(metrics::kWkMaxSampleRate_hz) + " Hz");
+  const auto m = metrics::acceleration_metrics(a, fs);
   nlohmann::json j;
   j["file"] = path;
   j["column"] = column;
   j["samples"] = a.size();
-  j["sample_rate_hz"] = 1.0 / dt;
+  j["sample_rate_hz"] = fs;
   j["duration_s"] = t.back() - t.front();
   j["iso2631_aw_m_s2"] = m.aw;
   j["vdv_m_s1_75"] = m.vdv;
@@ -77,7 +98,7 @@ int analyze(const std::string& path, const std::string& column) {
     j["note"] = "weighted crest factor above 9: ISO 2631-1 asks for the VDV, not a_w";
   if (!m.band_limited)
     j["band_limit_note"] = "sampled at or below 250 Hz: the Wk 100 Hz band limit is left out";
-  std::cout << j.dump(2) << "\n";
+  std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   return kExitOk;
 }
 

@@ -64,8 +64,11 @@ double wk_gain(double f) noexcept {
 }
 
 WkFilter::WkFilter(double fs) {
-  if (!(fs > 0) || !std::isfinite(fs))
-    throw std::invalid_argument("the sampling rate must be a positive number");
+  if (!(fs > kWkMinSampleRate_hz && fs <= kWkMaxSampleRate_hz))
+    throw std::invalid_argument(
+        "the sampling rate must be above 25 Hz (twice the 12.5 Hz corner "
+        "of Wk) and at most 1 MHz, got " +
+        std::to_string(fs) + " Hz");
   band_limited_ = fs / 2 > 1.25 * f2;
   for (const Analog& a : sections(band_limited_))
     sections_.push_back(bilinear(a, fs));
@@ -100,22 +103,46 @@ std::string comfort_label(double aw) noexcept {
 
 AccelerationMetrics acceleration_metrics(std::span<const double> a, double fs) {
   if (a.size() < 2) throw std::invalid_argument("at least 2 samples are needed");
+  if (!(fs > 0) || !std::isfinite(fs))
+    throw std::invalid_argument("the sampling rate must be a positive number");
   AccelerationMetrics m;
   for (double v : a)
     m.peak = std::max(m.peak, std::fabs(v));
-  m.rms = rms(a);
+  // Squares and fourth powers of samples beyond 2^200 could overflow (and below 2^-200
+  // underflow): such a signal is scaled by a power of two, which is exact, and the results
+  // scaled back. Every other signal is used as it is, bit for bit.
+  int scale = 0;
+  std::vector<double> scaled;
+  if (std::isfinite(m.peak) && m.peak > 0 && (m.peak > 0x1p200 || m.peak < 0x1p-200)) {
+    std::frexp(m.peak, &scale);
+    scaled.reserve(a.size());
+    for (double v : a)
+      scaled.push_back(std::ldexp(v, -scale));
+    a = scaled;
+  }
+  const auto back = [scale](double v) { return std::ldexp(v, scale); };
+  m.rms = back(rms(a));
   m.crest_factor = m.rms > 0 ? m.peak / m.rms : 0;
+  if (!(fs > kWkMinSampleRate_hz && fs <= kWkMaxSampleRate_hz)) {
+    const double nan = std::nan("");
+    m.aw = m.vdv = m.weighted_peak = m.weighted_crest_factor = nan;
+    m.comfort = comfort_label(nan);
+    m.band_limited = false;
+    return m;
+  }
   const WkFilter wk(fs);
   const std::vector<double> aw = wk.apply(a);
   m.band_limited = wk.band_limited();
-  m.aw = rms(aw);
-  double q = 0;
+  const double aw_rms = rms(aw);
+  double q = 0, wpeak = 0;
   for (double v : aw) {
     q += v * v * v * v;
-    m.weighted_peak = std::max(m.weighted_peak, std::fabs(v));
+    wpeak = std::max(wpeak, std::fabs(v));
   }
-  m.vdv = std::pow(q / fs, 0.25);
-  m.weighted_crest_factor = m.aw > 0 ? m.weighted_peak / m.aw : 0;
+  m.aw = back(aw_rms);
+  m.vdv = back(std::pow(q / fs, 0.25));
+  m.weighted_peak = back(wpeak);
+  m.weighted_crest_factor = aw_rms > 0 ? wpeak / aw_rms : 0;
   m.comfort = comfort_label(m.aw);
   return m;
 }

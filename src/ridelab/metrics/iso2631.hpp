@@ -7,6 +7,16 @@
 
 namespace ridelab::metrics {
 
+/// The largest |acceleration| a recorded trace may hold: 1e6 m/s^2 (about 100 000 g, beyond any
+/// vehicle or shock sensor). `ridelab analyze` rejects a sample beyond it with its line (a
+/// corrupt log, or one not in m/s^2); acceleration_metrics() itself computes without overflow
+/// up to the largest double.
+inline constexpr double kMaxAcceleration_m_s2 = 1e6;
+/// Wk as a digital filter needs its 12.5 Hz corner below the Nyquist frequency: fs > 25 Hz.
+inline constexpr double kWkMinSampleRate_hz = 25;
+/// ... and its 0.4 Hz high pass resolvable in double precision: fs <= 1 MHz.
+inline constexpr double kWkMaxSampleRate_hz = 1e6;
+
 /// |Wk(j 2 pi f)| of the standard's analogue filter: band limiting (high pass 0.4 Hz, low pass
 /// 100 Hz, Butterworth), acceleration-velocity transition (12.5 Hz, Q 0.63) and upward step
 /// (2.37 Hz, Q 0.91 / 3.35 Hz, Q 0.91).
@@ -28,7 +38,8 @@ struct Biquad {
 /// second-order sections by the bilinear transform, prewarped at its own corner frequency
 /// (within 1.2% of the standard's table up to 80 Hz at 1 kHz). When fs / 2 is at or below
 /// 125 Hz the 100 Hz band limit cannot be represented and is left out (the sampling itself
-/// limits the band); `band_limited()` tells.
+/// limits the band); `band_limited()` tells. Throws std::invalid_argument unless
+/// kWkMinSampleRate_hz < fs <= kWkMaxSampleRate_hz.
 class WkFilter {
  public:
   explicit WkFilter(double fs_hz);
@@ -52,7 +63,10 @@ struct AccelerationMetrics {
   std::string comfort;               ///< Annex C label for a_w
   bool band_limited = true;          ///< false when fs was too low for the 100 Hz limit
 };
-/// Throws std::invalid_argument when fewer than 2 samples or fs is not positive.
+/// Throws std::invalid_argument when fewer than 2 samples or fs is not positive. Samples of any
+/// finite size are fine (a signal beyond 2^200 or below 2^-200 is scaled by a power of two, so
+/// that nothing overflows or underflows; in between, nothing is scaled). Outside the rates WkFilter
+/// takes, aw, vdv and the weighted peak and crest factor are NaN and the comfort "unknown".
 AccelerationMetrics acceleration_metrics(std::span<const double> a, double fs_hz);
 
 /// ISO 2631-1 Annex C, the reactions to a_w in public transport. The standard's ranges overlap;

@@ -2,15 +2,20 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
+#include <istream>
+#include <string_view>
 
 #include "ridelab/text.hpp"
 
 namespace ridelab::scenario {
 namespace {
 
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out(1);
+// The fields of a line, blanks trimmed, "quotes" removed; false for an unclosed quote.
+bool split(const std::string& line, std::vector<std::string>& out) {
+  out.assign(1, std::string());
   bool quoted = false;
   for (char c : line) {
     if (c == '"') {
@@ -23,60 +28,128 @@ std::vector<std::string> split(const std::string& line) {
   }
   for (auto& f : out)
     f = trim_blanks(f);
-  return out;
+  return !quoted;
+}
+
+// A finite number, all of `s` (a leading '+' allowed); underflow to zero is fine.
+bool parse_finite(std::string_view s, double& v) {
+  if (!s.empty() && s.front() == '+') {
+    s.remove_prefix(1);
+    if (!s.empty() && s.front() == '-') return false;
+  }
+  if (s.empty()) return false;
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (r.ptr != s.data() + s.size()) return false;
+  if (r.ec == std::errc::result_out_of_range) {
+    v = std::strtod(std::string(s).c_str(), nullptr);  // 0 or a subnormal, or +-HUGE_VAL
+    return std::isfinite(v);
+  }
+  return r.ec == std::errc() && std::isfinite(v);
+}
+
+// The header's names for a message: each through excerpt(), at most 20 of them.
+std::string header_list(const std::vector<std::string>& header) {
+  std::string list;
+  for (std::size_t k = 0; k < header.size() && k < 20; ++k)
+    list += (k ? ", " : "") + excerpt(header[k]);
+  if (header.size() > 20) list += ", ... (" + std::to_string(header.size()) + " columns)";
+  return list;
 }
 
 }  // namespace
 
-std::vector<std::vector<double>> read_csv_columns(const std::string& path,
-                                                  const std::vector<std::string>& names) {
+LineStatus read_text_line(std::istream& in, std::string& line, std::size_t max_bytes) {
+  line.clear();
+  std::streambuf* sb = in.rdbuf();
+  bool any = false;
+  for (;;) {
+    const int c = sb->sbumpc();
+    if (c == std::char_traits<char>::eof()) {
+      in.setstate(std::ios::eofbit);
+      break;
+    }
+    any = true;
+    if (c == '\n') break;
+    if (line.size() == max_bytes) return LineStatus::too_long;
+    line += static_cast<char>(c);
+  }
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  return any ? LineStatus::ok : LineStatus::end;
+}
+
+CsvColumns read_columns(const std::string& path, const std::vector<std::string>& names) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw ScenarioError(path + ": is a directory, not a CSV file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ScenarioError(path + ": cannot open the file");
+  return read_columns(in, path, names);
+}
+
+CsvColumns read_columns(std::istream& in, const std::string& path,
+                        const std::vector<std::string>& names) {
   std::string line;
   std::size_t n = 0;
-  std::vector<std::size_t> index;
-  std::vector<std::string> header;
-  while (std::getline(in, line)) {
-    ++n;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty() || line[0] == '#') continue;
-    header = split(line);
-    break;
+  const auto at = [&](std::size_t line_no) { return path + ":" + std::to_string(line_no) + ": "; };
+  // the next line that is neither blank nor a comment; false at the end
+  const auto next = [&]() {
+    for (;;) {
+      const LineStatus st = read_text_line(in, line);
+      if (st == LineStatus::end) return false;
+      ++n;
+      if (st == LineStatus::too_long)
+        throw ScenarioError(at(n) + "the line is longer than " + std::to_string(kMaxCsvLineBytes) +
+                            " bytes: not a CSV text file");
+      if (n == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // UTF-8 BOM
+      const std::string t = trim_blanks(line);
+      if (!t.empty() && t[0] != '#') return true;
+    }
+  };
+  std::vector<std::string> header, fields;
+  if (!next()) {
+    if (in.bad()) throw ScenarioError(path + ": read error");
+    throw ScenarioError(path + ": the file is empty; expected a header row");
   }
-  if (header.empty()) throw ScenarioError(path + ": the file is empty; expected a header row");
+  const std::size_t header_line = n;
+  if (!split(line, header)) throw ScenarioError(at(n) + "the header has an unclosed quote");
+  std::vector<std::size_t> index;
   for (const auto& name : names) {
     std::size_t k = 0;
     while (k < header.size() && header[k] != name)
       ++k;
-    if (k == header.size()) {
-      std::string list;
-      for (const auto& h : header)
-        list += (list.empty() ? "" : ", ") + h;
-      throw ScenarioError(path + ":" + std::to_string(n) + ": no column '" + name +
-                          "'; the header has " + list);
-    }
+    if (k == header.size())
+      throw ScenarioError(at(n) + "no column " + excerpt(name) + "; the header has " +
+                          header_list(header));
+    for (std::size_t j = k + 1; j < header.size(); ++j)
+      if (header[j] == name)
+        throw ScenarioError(at(n) + "the header names column " + excerpt(name) + " twice (fields " +
+                            std::to_string(k + 1) + " and " + std::to_string(j + 1) + ")");
     index.push_back(k);
   }
-  std::vector<std::vector<double>> cols(names.size());
-  while (std::getline(in, line)) {
-    ++n;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty() || line[0] == '#') continue;
-    const auto fields = split(line);
+  CsvColumns out;
+  out.values.resize(names.size());
+  while (next()) {
+    if (!split(line, fields)) throw ScenarioError(at(n) + "unclosed quote: " + excerpt(line));
+    if (fields.size() != header.size())
+      throw ScenarioError(at(n) + "expected " + std::to_string(header.size()) +
+                          " fields as in the header (line " + std::to_string(header_line) +
+                          "), got " + std::to_string(fields.size()) + ": " + excerpt(line));
     for (std::size_t c = 0; c < names.size(); ++c) {
-      if (index[c] >= fields.size())
-        throw ScenarioError(path + ":" + std::to_string(n) + ": " + names[c] +
-                            ": the row has only " + std::to_string(fields.size()) + " fields");
       const std::string& f = fields[index[c]];
       double v = 0;
-      const auto r = std::from_chars(f.data(), f.data() + f.size(), v);
-      if (r.ec != std::errc() || r.ptr != f.data() + f.size() || !std::isfinite(v))
-        throw ScenarioError(path + ":" + std::to_string(n) + ": " + names[c] + ": '" + f +
-                            "' is not a finite number");
-      cols[c].push_back(v);
+      if (!parse_finite(f, v))
+        throw ScenarioError(at(n) + names[c] + ": " + excerpt(f) + " is not a finite number");
+      out.values[c].push_back(v);
     }
+    out.lines.push_back(n);
   }
-  return cols;
+  if (in.bad()) throw ScenarioError(path + ": read error");
+  return out;
+}
+
+std::vector<std::vector<double>> read_csv_columns(const std::string& path,
+                                                  const std::vector<std::string>& names) {
+  return read_columns(path, names).values;
 }
 
 }  // namespace ridelab::scenario
