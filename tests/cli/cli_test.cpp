@@ -25,13 +25,18 @@ TEST(Cli, EvalPrintsAForce) {
 }
 
 TEST(Cli, EvalRowsCommaOrSpaceAndOptions) {
+  // one output line per input line: the blank line gives an empty line, so rows stay aligned
   const Result r = run("fis eval data/paper.fis --input -", "0.05,0.3,0.02\n\n  -0.2  0.7 -0.05\n");
   EXPECT_EQ(r.code, 0) << r.err;
   std::istringstream lines(r.out);
-  double a, b;
-  lines >> a >> b;
-  EXPECT_DOUBLE_EQ(a, -859.45945945945869);
-  EXPECT_LT(b, 0);
+  std::string first, blank, third, more;
+  ASSERT_TRUE(std::getline(lines, first));
+  ASSERT_TRUE(std::getline(lines, blank));
+  ASSERT_TRUE(std::getline(lines, third));
+  EXPECT_FALSE(std::getline(lines, more)) << r.out;
+  EXPECT_EQ(first, "-859.45945945945869");
+  EXPECT_EQ(blank, "");
+  EXPECT_LT(std::stod(third), 0);
   const Result exact = run("fis eval data/paper.fis --centroid exact", "0.05 0.3 0.02\n");
   EXPECT_EQ(exact.code, 0);
   EXPECT_NE(exact.out, r.out.substr(0, r.out.find('\n') + 1));
@@ -39,6 +44,39 @@ TEST(Cli, EvalRowsCommaOrSpaceAndOptions) {
   EXPECT_EQ(pts.code, 0) << pts.err;
   const std::string file = write_temp("ridelab_rows.txt", "0.05 0.3 0.02\r\n");
   EXPECT_EQ(run("fis eval data/paper.fis --input " + file).out, "-859.45945945945869\n");
+}
+
+// Output line N answers input line N: blank lines, lines of blanks and commas, and comments
+// give empty lines; a last line without its newline still counts.
+TEST(Cli, EvalKeepsRowsAligned) {
+  const std::string row = "0.05 0.3 0.02", value = "-859.45945945945869";
+  const Result r = run("fis eval data/paper.fis",
+                       "# header\n" + row + "\n\n \t, \n" + row + "\r\n\r\n# end\n" + row);
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out, "\n" + value + "\n\n\n" + value + "\n\n\n" + value + "\n");
+  EXPECT_EQ(run("fis eval data/paper.fis", "\n\n").out, "\n\n");
+  EXPECT_EQ(run("fis eval data/paper.fis", "").out, "");
+}
+
+// Binary input is shown escaped, never raw; a directory is named as one.
+TEST(Cli, EvalBadInputIsQuotedSafely) {
+  const Result r = run("fis eval data/paper.fis", std::string("0 0 0\n1 \x01\x7f\xfe\0 2\n", 14));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.out, "");
+  EXPECT_NE(r.err.find("<stdin>:2: '\\x01\\x7f\\xfe\\x00' is not a finite number"),
+            std::string::npos)
+      << r.err;
+  for (char c : r.err)
+    EXPECT_TRUE(c == '\n' || (c >= 0x20 && c < 0x7f)) << static_cast<int>(c);
+  const std::string dir = std::filesystem::temp_directory_path().string();
+  const Result d = run("fis eval data/paper.fis --input " + dir);
+  EXPECT_EQ(d.code, 2);
+  EXPECT_NE(d.err.find(dir + ": is a directory, not a file of input rows"), std::string::npos)
+      << d.err;
+  const Result z = run("fis eval data/paper.fis --input /dev/zero");
+  EXPECT_EQ(z.code, 2);
+  EXPECT_NE(z.err.find("/dev/zero:1: the line is longer than 65536 bytes"), std::string::npos)
+      << z.err;
 }
 
 TEST(Cli, NoRuleFiredIsReportedOnStderr) {

@@ -17,6 +17,8 @@
 #include "ridelab/report/figures.hpp"
 #include "ridelab/report/files.hpp"
 #include "ridelab/report/output_folder.hpp"
+#include "ridelab/scenario/csv_columns.hpp"
+#include "ridelab/text.hpp"
 
 namespace ridelab::cli {
 namespace {
@@ -37,8 +39,7 @@ std::vector<double> parse_row(const std::string& line, const std::string& source
   std::vector<double> v;
   std::string_view bad;
   if (!split_numbers(line, v, bad))
-    throw FisError("'" + std::string(bad.substr(0, 40)) + "' is not a finite number", source,
-                   line_no);
+    throw FisError(excerpt(bad) + " is not a finite number", source, line_no);
   for (std::size_t i = 0; i < v.size(); ++i)
     if (!std::isfinite(v[i]))
       throw FisError("value " + std::to_string(i + 1) + " ('" + format_number(v[i]) +
@@ -59,7 +60,10 @@ int run_eval(const EvalArgs& a) {
   std::istream* in = &std::cin;
   const std::string source = a.input == "-" ? "<stdin>" : a.input;
   if (a.input != "-") {
-    file.open(a.input);
+    std::error_code ec;
+    if (std::filesystem::is_directory(a.input, ec))
+      throw FisError("is a directory, not a file of input rows", a.input);
+    file.open(a.input, std::ios::binary);
     if (!file) throw FisError("cannot open the input file", a.input);
     in = &file;
   }
@@ -71,11 +75,21 @@ int run_eval(const EvalArgs& a) {
   std::size_t line_no = 0;
   std::map<std::size_t, std::size_t> unfired;  // output -> rows with no rule fired
   std::size_t first_unfired_line = 0;
-  while (std::getline(*in, line)) {
+  // one output line per input line, so that rows stay aligned: a blank or comment line gives
+  // an empty line
+  for (;;) {
+    const scenario::LineStatus st = scenario::read_text_line(*in, line);
+    if (st == scenario::LineStatus::end) break;
     ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (st == scenario::LineStatus::too_long)
+      throw FisError("the line is longer than " + std::to_string(scenario::kMaxCsvLineBytes) +
+                         " bytes: not a file of input rows",
+                     source, line_no);
     const auto first = line.find_first_not_of(" \t,");
-    if (first == std::string::npos || line[first] == '#') continue;
+    if (first == std::string::npos || line[first] == '#') {
+      text += '\n';
+      continue;
+    }
     const auto row = parse_row(line, source, line_no);
     if (row.size() != n_in)
       throw FisError("expected " + std::to_string(n_in) + " value" + (n_in == 1 ? "" : "s") +
@@ -114,7 +128,8 @@ void add_fis_commands(CLI::App& app, std::function<int()>& run) {
   CLI::App* eval = fis->add_subcommand(
       "eval",
       "Evaluate a FIS for rows of inputs (one value per FIS input, whitespace or comma "
-      "separated); prints one line per row, one value per output (%.17g)");
+      "separated); prints one line per input line, one value per output (%.17g); a blank or "
+      "comment (#) line gives an empty line, so that output line N answers input line N");
   eval->add_option("fis", eval_args->fis_path, "The .fis file")->required();
   eval->add_option("--input", eval_args->input, "File of input rows; '-' or absent = stdin");
   eval->add_option("--centroid", eval_args->centroid,
