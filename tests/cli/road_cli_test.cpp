@@ -1,10 +1,16 @@
 // `ridelab road iso8608`, `ridelab analyze` and the ISO-road scenarios as a user runs them.
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <fcntl.h>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <thread>
 
 #include "ridelab/scenario/scenario.hpp"
 #include "support/paths.hpp"
@@ -102,6 +108,115 @@ TEST(RoadCli, AnalyzeBadInput) {
     EXPECT_TRUE(r.out.empty()) << c.args;
     EXPECT_NE(r.err.find(c.message), std::string::npos) << c.args << ": " << r.err;
   }
+}
+
+// A seed is a whole number 0 ... 2^64 - 1; anything else is refused, not wrapped or rounded.
+TEST(RoadCli, Iso8608Seeds) {
+  const std::string base = "road iso8608 --length-m 100 --step-m 0.1 --seed ";
+  const Result zero = run(base + "0"), max = run(base + "18446744073709551615");
+  ASSERT_EQ(zero.code, 0) << zero.err;
+  ASSERT_EQ(max.code, 0) << max.err;
+  EXPECT_NE(zero.out, max.out);
+  EXPECT_EQ(run(base + "007").out, run(base + "7").out);
+  for (const char* bad : {"-1", "1e23", "18446744073709551616", "99999999999999999999999", "1.5",
+                          "+5", "0x10", "' 1'", "''", "seven"}) {
+    const Result e = run(base + bad);
+    EXPECT_EQ(e.code, 2) << bad;
+    EXPECT_TRUE(e.out.empty()) << bad;
+    EXPECT_NE(e.err.find("ridelab: error: --seed: "), std::string::npos) << bad << ": " << e.err;
+    EXPECT_NE(e.err.find("is not a seed; expected a whole number 0 ... 18446744073709551615"),
+              std::string::npos)
+        << bad << ": " << e.err;
+  }
+}
+
+// Beyond the grid limit: refused at once, with the size, the memory and what to change.
+TEST(RoadCli, Iso8608RefusesAHugeGrid) {
+  const auto start = std::chrono::steady_clock::now();
+  const Result r = run("road iso8608 --length-m 1e6 --step-m 0.02");
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(5));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(r.out.empty());
+  EXPECT_EQ(r.err,
+            "ridelab: error: --length-m / --step-m = 1e+06 m / 0.02 m needs a grid of 67108864 "
+            "points (rounded up to a power of two), about 4.3 GB of memory to generate; the limit "
+            "is 16777216 points (about 1.1 GB): make --step-m at least 0.0597 m or --length-m at "
+            "most 335000 m\n");
+}
+
+// --out: the same rows as stdout, written atomically; nothing else is left in the folder.
+TEST(RoadCli, Iso8608IntoAFile) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("ridelab_iso_out_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string args = "road iso8608 --class B --length-m 300 --step-m 0.05 --seed 9";
+  const Result to_stdout = run(args);
+  ASSERT_EQ(to_stdout.code, 0) << to_stdout.err;
+  const Result to_file = run(args + " --out " + (dir / "road.csv").string());
+  ASSERT_EQ(to_file.code, 0) << to_file.err;
+  EXPECT_TRUE(to_file.out.empty());
+  EXPECT_TRUE(to_file.err.empty()) << to_file.err;  // small: no progress
+  std::ifstream in(dir / "road.csv", std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_EQ(text.str(), to_stdout.out);
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), {}), 1);
+  const Result into_dir = run(args + " --out " + dir.string());
+  EXPECT_EQ(into_dir.code, 2);
+  EXPECT_NE(into_dir.err.find("--out: " + dir.string() + ": is a directory"), std::string::npos)
+      << into_dir.err;
+  const Result nowhere = run(args + " --out /nonexistent/road.csv");
+  EXPECT_EQ(nowhere.code, 2);
+  EXPECT_NE(nowhere.err.find("--out: /nonexistent/road.csv: cannot write"), std::string::npos)
+      << nowhere.err;
+  std::filesystem::remove_all(dir);
+}
+
+// Ctrl-C during a long generation: exit 130, a note on stderr, and neither the file nor its
+// temporary left behind.
+TEST(RoadCli, Iso8608StopsCleanlyOnCtrlC) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("ridelab_iso_int_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string out = (dir / "road.csv").string(), err = (dir / "err.txt").string();
+  const std::string bin = ridelab::test::ridelab_binary();
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const int fd = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(fd, 2);
+    ::execl(bin.c_str(), bin.c_str(), "road", "iso8608", "--length-m", "335000", "--step-m", "0.02",
+            "--out", out.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // wait for the generation to start (its first progress line), then press Ctrl-C
+  std::string text;
+  for (int i = 0; i < 200 && text.find("generating") == std::string::npos; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    std::ifstream e(err);
+    std::stringstream ss;
+    ss << e.rdbuf();
+    text = ss.str();
+  }
+  EXPECT_NE(text.find("road iso8608: generating 16777216 grid points (about 1.1 GB of memory)"),
+            std::string::npos)
+      << text;
+  ::kill(pid, SIGINT);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  std::ifstream e(err);
+  std::stringstream ss;
+  ss << e.rdbuf();
+  EXPECT_NE(ss.str().find("ridelab: interrupted (Ctrl-C): stopped after "), std::string::npos)
+      << ss.str();
+  EXPECT_NE(ss.str().find(out + " was not written"), std::string::npos) << ss.str();
+  std::filesystem::remove(err);
+  EXPECT_TRUE(std::filesystem::is_empty(dir));  // no road.csv, no .road.csv.part-PID
+  std::filesystem::remove_all(dir);
 }
 
 // What analyze refuses, each with its file and line; what it accepts.

@@ -280,6 +280,61 @@ TEST(Iso8608, RateIsTheTrueDerivativeAndSeedsRepeat) {
   EXPECT_THROW(spec.validate(), std::invalid_argument);
 }
 
+// The generator holds its peak memory to two complex spectra (kIso8608BytesPerPoint): the
+// profile is still the one of the plain form (spectra for heights and slopes side by side),
+// bit for bit; these values come from that form (commit 88df501).
+TEST(Iso8608, SameProfileBitForBit) {
+  road::Iso8608Spec spec;
+  spec.road_class = 'E';
+  spec.length_m = 300;
+  spec.step_m = 0.05;
+  spec.seed = 42;
+  const road::Iso8608Profile p(spec);
+  const double expected[][3] = {
+      {0, -0.047568627539890836, -0.05234715848581762},
+      {17.3, -0.011932160852115275, -0.10163385804195937},
+      {123.456, 0.081752600470646558, -0.024466111015503715},
+      {299.99, -0.023995297378677602, -0.05198718524875573},
+  };
+  for (const auto& [x, h, d] : expected) {
+    double hh = 0, dd = 0;
+    p.at(x, hh, dd);
+    EXPECT_EQ(hh, h) << x;
+    EXPECT_EQ(dd, d) << x;
+  }
+  double sum = 0;
+  for (double v : p.heights())
+    sum += v * v;
+  EXPECT_EQ(p.heights().size(), 8192u);
+  EXPECT_EQ(sum, 30.299862474956583);
+}
+
+// Beyond kIso8608MaxGridPoints the spec is refused with the size, the memory and what to change.
+TEST(Iso8608, GridLimit) {
+  road::Iso8608Spec spec;
+  spec.length_m = 1e6;
+  spec.step_m = 0.02;
+  EXPECT_EQ(spec.grid_points(), 67108864.0);
+  try {
+    spec.validate();
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "road.length_m / road.step_m = 1e+06 m / 0.02 m needs a grid of 67108864 points "
+              "(rounded up to a power of two), about 4.3 GB of memory to generate; the limit is "
+              "16777216 points (about 1.1 GB): make road.step_m at least 0.0597 m or "
+              "road.length_m at most 335000 m");
+  }
+  spec.step_m = 0.0597;  // the suggestions are within the limit
+  EXPECT_NO_THROW(spec.validate());
+  spec.step_m = 0.02;
+  spec.length_m = 335000;
+  EXPECT_NO_THROW(spec.validate());
+  EXPECT_EQ(spec.grid_points(), 16777216.0);
+  spec.length_m = 335545;
+  EXPECT_THROW(spec.validate(), std::invalid_argument);
+}
+
 // Passive quarter car on a class C road at 20 m/s: the RMS body acceleration over one period of
 // the profile against the stationary covariance of the Lyapunov equation. In road-relative
 // coordinates r = (x1 - W, x1', x2 - W, x2') the car is driven by W' alone, white for an n^-2

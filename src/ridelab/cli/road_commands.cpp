@@ -1,15 +1,26 @@
 // `ridelab road iso8608` and `ridelab analyze`.
+#include <unistd.h>
+
+#include <cctype>
+#include <cerrno>
+#include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "ridelab/cli/commands.hpp"
+#include "ridelab/cli/progress.hpp"
+#include "ridelab/interrupt.hpp"
 #include "ridelab/metrics/iso2631.hpp"
 #include "ridelab/report/files.hpp"
 #include "ridelab/road/iso8608.hpp"
 #include "ridelab/scenario/csv_columns.hpp"
+#include "ridelab/text.hpp"
 
 namespace ridelab::cli {
 namespace {
@@ -21,31 +32,171 @@ std::string num(double v) {
   return s.str();
 }
 
-int print_iso8608(const road::Iso8608Spec& spec) {
+// "road.step_m must ... road.length_m ..." -> "--step-m must ... --length-m ...": the spec's
+// messages name scenario keys; here they are options.
+std::string as_options(std::string msg) {
+  for (std::size_t p = msg.find("road."); p != std::string::npos; p = msg.find("road.", p)) {
+    std::size_t e = p + 5;
+    while (e < msg.size() && (std::isalnum(static_cast<unsigned char>(msg[e])) || msg[e] == '_'))
+      ++e;
+    std::string opt = msg.substr(p + 5, e - p - 5);
+    for (char& c : opt)
+      if (c == '_') c = '-';
+    msg.replace(p, e - p, "--" + opt);
+  }
+  return msg;
+}
+
+// A seed: a whole number 0 ... 2^64 - 1 in decimal digits, nothing else.
+bool parse_seed(const std::string& s, std::uint64_t& seed) {
+  if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos) return false;
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), seed);
+  return r.ec == std::errc() && r.ptr == s.data() + s.size();
+}
+
+// Where the rows go: stdout, or a temporary file beside `path` renamed into place by commit()
+// and removed when the object dies uncommitted (error, Ctrl-C).
+class RowSink {
+ public:
+  explicit RowSink(const std::string& path) : path_(path) {
+    if (path.empty()) {
+      file_ = stdout;
+      return;
+    }
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (fs::is_directory(path, ec)) throw std::runtime_error(path + ": is a directory");
+    tmp_ = (fs::path(path).parent_path() /
+            ("." + fs::path(path).filename().string() + ".part-" + std::to_string(::getpid())))
+               .string();
+    file_ = std::fopen(tmp_.c_str(), "wb");
+    if (!file_) throw std::runtime_error(path + ": cannot write: " + std::strerror(errno));
+  }
+  RowSink(const RowSink&) = delete;
+  RowSink& operator=(const RowSink&) = delete;
+  ~RowSink() {
+    if (!tmp_.empty() && file_) {
+      std::fclose(file_);
+      std::remove(tmp_.c_str());
+    }
+  }
+  void write(const std::string& text) {
+    if (std::fwrite(text.data(), 1, text.size(), file_) != text.size())
+      throw std::runtime_error((path_.empty() ? "stdout" : path_) +
+                               ": cannot write: " + std::strerror(errno));
+  }
+  void commit() {
+    if (std::fflush(file_) != 0)
+      throw std::runtime_error((path_.empty() ? "stdout" : path_) +
+                               ": cannot write: " + std::strerror(errno));
+    if (tmp_.empty()) return;
+    const int closed = std::fclose(file_);
+    file_ = nullptr;
+    if (closed != 0 || std::rename(tmp_.c_str(), path_.c_str()) != 0) {
+      const std::string why = std::strerror(errno);
+      std::remove(tmp_.c_str());
+      throw std::runtime_error(path_ + ": cannot write: " + why);
+    }
+  }
+
+ private:
+  std::string path_, tmp_;
+  std::FILE* file_ = nullptr;
+};
+
+struct IsoArgs {
+  road::Iso8608Spec spec;
+  std::string road_class = "C";
+  std::string seed = "1";
+  std::string out;  // "" = stdout
+};
+
+// Streams the profile: rows are formatted into a buffer of about 1 MiB at a time, so that the
+// memory is the profile's own (kIso8608BytesPerPoint per grid point) and no more.
+int print_iso8608(IsoArgs& a) {
+  if (a.road_class.size() != 1 || a.road_class[0] < 'A' || a.road_class[0] > 'H') {
+    std::cerr << "ridelab: error: --class: " << excerpt(a.road_class) << " is not one of A ... H\n";
+    return kExitBadInput;
+  }
+  a.spec.road_class = a.road_class[0];
+  if (!parse_seed(a.seed, a.spec.seed)) {
+    std::cerr << "ridelab: error: --seed: " << excerpt(a.seed)
+              << " is not a seed; expected a whole number 0 ... 18446744073709551615 (2^64 - 1)\n";
+    return kExitBadInput;
+  }
+  const road::Iso8608Spec& spec = a.spec;
   try {
     spec.validate();
   } catch (const std::invalid_argument& e) {
-    std::string msg = e.what();  // "road.step_m must ..." -> "--step-m must ..."
-    if (msg.rfind("road.", 0) == 0) {
-      std::string opt = msg.substr(5, msg.find(' ') - 5);
-      for (char& c : opt)
-        if (c == '_') c = '-';
-      msg = "--" + opt + msg.substr(msg.find(' '));
-    }
-    std::cerr << "ridelab: error: " << msg << "\n";
+    std::cerr << "ridelab: error: " << as_options(e.what()) << "\n";
     return kExitBadInput;
   }
-  const road::Iso8608Profile profile(spec);
-  std::string out = "x_m,height_m\n";
-  const auto rows = static_cast<std::size_t>(std::floor(spec.length_m / spec.step_m + 1e-9));
-  for (std::size_t k = 0; k <= rows; ++k) {
-    const double x = static_cast<double>(k) * spec.step_m;
-    double h = 0, slope = 0;
-    profile.at(x, h, slope);
-    out += report::csv_number(x) + "," + report::csv_number(h) + "\n";
+  const auto rows = static_cast<std::size_t>(std::floor(spec.length_m / spec.step_m + 1e-9)) + 1;
+  ProgressLine progress;
+  bool shown = false;  // progress only for a generation that takes a while
+  const auto show = [&](const std::string& text, bool last) {
+    if (!shown && (last || progress.elapsed_s() < 1)) return;
+    shown = true;
+    progress.show("road iso8608: " + text, last);
+  };
+  std::size_t written = 0;  // rows handed to the sink
+  try {
+    std::unique_ptr<RowSink> sink;
+    try {
+      sink = std::make_unique<RowSink>(a.out);
+    } catch (const std::runtime_error& e) {
+      std::cerr << "ridelab: error: --out: " << e.what() << "\n";
+      return kExitBadInput;
+    }
+    if (const double points = spec.grid_points(); points >= 1 << 22) {
+      shown = true;
+      progress.show("road iso8608: generating " + std::to_string(static_cast<long long>(points)) +
+                        " grid points (about " +
+                        num(std::ceil(points * road::kIso8608BytesPerPoint / 1e8) / 10) +
+                        " GB of memory)",
+                    false);
+    }
+    const road::Iso8608Profile profile(spec);
+    std::string buf = "x_m,height_m\n";
+    buf.reserve(1 << 20);
+    for (std::size_t k = 0; k < rows; ++k) {
+      const double x = static_cast<double>(k) * spec.step_m;
+      double h = 0, slope = 0;
+      profile.at(x, h, slope);
+      buf += report::csv_number(x);
+      buf += ',';
+      buf += report::csv_number(h);
+      buf += '\n';
+      if (buf.size() >= (1 << 20) - 64) {
+        throw_if_interrupted();
+        sink->write(buf);
+        buf.clear();
+        written = k + 1;
+        char line[120];
+        std::snprintf(line, sizeof line, "row %zu of %zu (%zu%%), %.1f s", k + 1, rows,
+                      100 * (k + 1) / rows, progress.elapsed_s());
+        show(line, false);
+      }
+    }
+    sink->write(buf);
+    sink->commit();
+    char line[80];
+    std::snprintf(line, sizeof line, "%zu rows in %.1f s", rows, progress.elapsed_s());
+    show(line, true);
+  } catch (const Interrupted& e) {
+    // nothing is left of --out; on stdout, what was written stays: say so
+    std::cerr << "\nridelab: " << e.what() << ": stopped after " << written << " of " << rows
+              << " rows";
+    if (a.out.empty())
+      std::cerr << "; the profile on stdout is incomplete\n";
+    else
+      std::cerr << "; " << a.out << " was not written\n";
+    return e.exit_code();
+  } catch (const std::runtime_error& e) {
+    std::cerr << "ridelab: error: " << e.what() << "\n";
+    return kExitBadInput;
   }
-  std::cout << out;
-  return std::cout.good() ? kExitOk : kExitInternal;
+  return kExitOk;
 }
 
 int analyze(const std::string& path, const std::string& column) {
@@ -107,30 +258,28 @@ int analyze(const std::string& path, const std::string& column) {
 void add_road_commands(CLI::App& app, std::function<int()>& run) {
   CLI::App* road = app.add_subcommand("road", "Generate road profiles");
   road->require_subcommand(1);
-  auto spec = std::make_shared<road::Iso8608Spec>();
-  auto cls = std::make_shared<std::string>("C");
+  auto args = std::make_shared<IsoArgs>();
   CLI::App* iso = road->add_subcommand(
       "iso8608",
       "A random ISO 8608 road profile of class A-H (Gd(n) = Gd(0.1) (n/0.1)^-2, sum of "
-      "sinusoids from a seed) as CSV x_m,height_m on stdout");
-  iso->add_option("--class", *cls, "Road class A ... H")->capture_default_str();
-  iso->add_option("--length-m", spec->length_m, "Length [m]")->capture_default_str();
-  iso->add_option("--step-m", spec->step_m, "Step between rows [m]")->capture_default_str();
-  iso->add_option("--seed", spec->seed, "Seed of the random phases")->capture_default_str();
-  iso->add_option("--n-min", spec->n_min, "Lowest spatial frequency [cycle/m]")
+      "sinusoids from a seed) as CSV x_m,height_m on stdout or into --out, written as it is "
+      "generated (progress on stderr when it takes a while); at most " +
+          std::to_string(road::kIso8608MaxGridPoints) +
+          " grid points (length / step rounded up to a power of two)");
+  auto& spec = args->spec;
+  iso->add_option("--class", args->road_class, "Road class A ... H")->capture_default_str();
+  iso->add_option("--length-m", spec.length_m, "Length [m]")->capture_default_str();
+  iso->add_option("--step-m", spec.step_m, "Step between rows [m]")->capture_default_str();
+  iso->add_option("--seed", args->seed, "Seed of the random phases: a whole number 0 ... 2^64 - 1")
       ->capture_default_str();
-  iso->add_option("--n-max", spec->n_max, "Highest spatial frequency [cycle/m]")
+  iso->add_option("--n-min", spec.n_min, "Lowest spatial frequency [cycle/m]")
       ->capture_default_str();
-  iso->callback([&run, spec, cls] {
-    run = [spec, cls] {
-      if (cls->size() != 1 || (*cls)[0] < 'A' || (*cls)[0] > 'H') {
-        std::cerr << "ridelab: error: --class: '" << *cls << "' is not one of A ... H\n";
-        return kExitBadInput;
-      }
-      spec->road_class = (*cls)[0];
-      return print_iso8608(*spec);
-    };
-  });
+  iso->add_option("--n-max", spec.n_max, "Highest spatial frequency [cycle/m]")
+      ->capture_default_str();
+  iso->add_option("--out", args->out,
+                  "Write the CSV to this file (atomically: nothing is left on error or Ctrl-C) "
+                  "instead of stdout");
+  iso->callback([&run, args] { run = [args] { return print_iso8608(*args); }; });
 
   auto file = std::make_shared<std::string>();
   auto column = std::make_shared<std::string>("body_accel_m_s2");

@@ -6,12 +6,19 @@
 // grid of step dx by inverse FFT with its exact slope, and read between the grid points by
 // cubic Hermite interpolation: a C1 profile whose dh/dx is the true derivative of the road
 // that is driven.
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
 
 namespace ridelab::road {
+
+/// The largest grid a profile may have (2^24 points: 335 km at the default 0.02 m step). The
+/// generator holds about kIso8608BytesPerPoint bytes per grid point at its peak (two complex
+/// spectra and the height and slope grids), so this bounds it to about 1.1 GB.
+inline constexpr std::size_t kIso8608MaxGridPoints = std::size_t{1} << 24;
+inline constexpr double kIso8608BytesPerPoint = 64;
 
 struct Iso8608Spec {
   char road_class = 'C';   ///< A ... H
@@ -20,8 +27,12 @@ struct Iso8608Spec {
   std::uint64_t seed = 1;
   double n_min = 0.011;  ///< cycle/m, ISO 8608's range
   double n_max = 2.83;
-  /// Throws std::invalid_argument naming the bad field.
+  /// Throws std::invalid_argument naming the bad field ("road.step_m must ..."); a grid beyond
+  /// kIso8608MaxGridPoints is refused with its size and the memory it would take.
   void validate() const;
+  /// The number of grid points: length_m / step_m rounded up to a power of two (at least 2).
+  /// The profile's period is grid_points() * step_m.
+  double grid_points() const noexcept;
 };
 
 /// Gd(n0) of a class [m^3]: 16e-6 for A, x4 per class.
@@ -32,6 +43,8 @@ double iso8608_psd(char road_class, double n);
 /// The generated profile: heights and slopes on a grid, periodic.
 class Iso8608Profile {
  public:
+  /// Validates `spec` (std::invalid_argument) and generates the profile; throws Interrupted
+  /// (interrupt.hpp) between its two transforms when Ctrl-C was pressed.
   explicit Iso8608Profile(const Iso8608Spec& spec);
   const Iso8608Spec& spec() const noexcept { return spec_; }
   double period_m() const noexcept { return dx_ * static_cast<double>(h_.size()); }
