@@ -1,9 +1,16 @@
 // `ridelab road iso8608`, `ridelab analyze` and the ISO-road scenarios as a user runs them.
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <fcntl.h>
+#include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <thread>
 
 #include "ridelab/scenario/scenario.hpp"
 #include "support/paths.hpp"
@@ -92,7 +99,7 @@ TEST(RoadCli, AnalyzeBadInput) {
   const std::string text = write_temp("ridelab_an_text.csv", "t_s,a\n0,0\n0.001,x\n");
   for (const Case& c : std::vector<Case>{
            {"analyze /nonexistent.csv", "/nonexistent.csv: cannot open the file"},
-           {"analyze " + ok + " --column b", ":1: no column 'b'; the header has t_s, a"},
+           {"analyze " + ok + " --column b", ":1: no column 'b'; the header has 't_s', 'a'"},
            {"analyze " + ok + " --column a", "2 rows; at least 8 are needed"},
            {"analyze " + uneven + " --column a", "t_s must increase in equal steps"},
            {"analyze " + text + " --column a", ":3: a: 'x' is not a finite number"}}) {
@@ -101,6 +108,180 @@ TEST(RoadCli, AnalyzeBadInput) {
     EXPECT_TRUE(r.out.empty()) << c.args;
     EXPECT_NE(r.err.find(c.message), std::string::npos) << c.args << ": " << r.err;
   }
+}
+
+// A seed is a whole number 0 ... 2^64 - 1; anything else is refused, not wrapped or rounded.
+TEST(RoadCli, Iso8608Seeds) {
+  const std::string base = "road iso8608 --length-m 100 --step-m 0.1 --seed ";
+  const Result zero = run(base + "0"), max = run(base + "18446744073709551615");
+  ASSERT_EQ(zero.code, 0) << zero.err;
+  ASSERT_EQ(max.code, 0) << max.err;
+  EXPECT_NE(zero.out, max.out);
+  EXPECT_EQ(run(base + "007").out, run(base + "7").out);
+  for (const char* bad : {"-1", "1e23", "18446744073709551616", "99999999999999999999999", "1.5",
+                          "+5", "0x10", "' 1'", "''", "seven"}) {
+    const Result e = run(base + bad);
+    EXPECT_EQ(e.code, 2) << bad;
+    EXPECT_TRUE(e.out.empty()) << bad;
+    EXPECT_NE(e.err.find("ridelab: error: --seed: "), std::string::npos) << bad << ": " << e.err;
+    EXPECT_NE(e.err.find("is not a seed; expected a whole number 0 ... 18446744073709551615"),
+              std::string::npos)
+        << bad << ": " << e.err;
+  }
+}
+
+// Beyond the grid limit: refused at once, with the size, the memory and what to change.
+TEST(RoadCli, Iso8608RefusesAHugeGrid) {
+  const auto start = std::chrono::steady_clock::now();
+  const Result r = run("road iso8608 --length-m 1e6 --step-m 0.02");
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(5));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(r.out.empty());
+  EXPECT_EQ(r.err,
+            "ridelab: error: --length-m / --step-m = 1e+06 m / 0.02 m needs a grid of 67108864 "
+            "points (rounded up to a power of two), about 4.3 GB of memory to generate; the limit "
+            "is 16777216 points (about 1.1 GB): make --step-m at least 0.0597 m or --length-m at "
+            "most 335000 m\n");
+}
+
+// --out: the same rows as stdout, written atomically; nothing else is left in the folder.
+TEST(RoadCli, Iso8608IntoAFile) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("ridelab_iso_out_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string args = "road iso8608 --class B --length-m 300 --step-m 0.05 --seed 9";
+  const Result to_stdout = run(args);
+  ASSERT_EQ(to_stdout.code, 0) << to_stdout.err;
+  const Result to_file = run(args + " --out " + (dir / "road.csv").string());
+  ASSERT_EQ(to_file.code, 0) << to_file.err;
+  EXPECT_TRUE(to_file.out.empty());
+  EXPECT_TRUE(to_file.err.empty()) << to_file.err;  // small: no progress
+  std::ifstream in(dir / "road.csv", std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_EQ(text.str(), to_stdout.out);
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), {}), 1);
+  const Result into_dir = run(args + " --out " + dir.string());
+  EXPECT_EQ(into_dir.code, 2);
+  EXPECT_NE(into_dir.err.find("--out: " + dir.string() + ": is a directory"), std::string::npos)
+      << into_dir.err;
+  const Result nowhere = run(args + " --out /nonexistent/road.csv");
+  EXPECT_EQ(nowhere.code, 2);
+  EXPECT_NE(nowhere.err.find("--out: /nonexistent/road.csv: cannot write"), std::string::npos)
+      << nowhere.err;
+  std::filesystem::remove_all(dir);
+}
+
+// Ctrl-C during a long generation: exit 130, a note on stderr, and neither the file nor its
+// temporary left behind.
+TEST(RoadCli, Iso8608StopsCleanlyOnCtrlC) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("ridelab_iso_int_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string out = (dir / "road.csv").string(), err = (dir / "err.txt").string();
+  const std::string bin = ridelab::test::ridelab_binary();
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const int fd = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(fd, 2);
+    ::execl(bin.c_str(), bin.c_str(), "road", "iso8608", "--length-m", "335000", "--step-m", "0.02",
+            "--out", out.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // wait for the generation to start (its first progress line), then press Ctrl-C
+  std::string text;
+  for (int i = 0; i < 200 && text.find("generating") == std::string::npos; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    std::ifstream e(err);
+    std::stringstream ss;
+    ss << e.rdbuf();
+    text = ss.str();
+  }
+  EXPECT_NE(text.find("road iso8608: generating 16777216 grid points (about 1.1 GB of memory)"),
+            std::string::npos)
+      << text;
+  ::kill(pid, SIGINT);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  std::ifstream e(err);
+  std::stringstream ss;
+  ss << e.rdbuf();
+  EXPECT_NE(ss.str().find("ridelab: interrupted (Ctrl-C): stopped after "), std::string::npos)
+      << ss.str();
+  EXPECT_NE(ss.str().find(out + " was not written"), std::string::npos) << ss.str();
+  std::filesystem::remove(err);
+  EXPECT_TRUE(std::filesystem::is_empty(dir));  // no road.csv, no .road.csv.part-PID
+  std::filesystem::remove_all(dir);
+}
+
+// What analyze refuses, each with its file and line; what it accepts.
+TEST(RoadCli, AnalyzeReadsCarefully) {
+  std::string rows;
+  for (int i = 0; i < 2000; ++i)
+    rows +=
+        std::to_string(i * 1e-3) + "," + std::to_string(std::sin(2 * M_PI * 4 * i * 1e-3)) + "\n";
+  const Result bom = run(
+      "analyze " + write_temp("ridelab_an_bom.csv", "\xEF\xBB\xBFt_s,a\n" + rows) + " --column a");
+  ASSERT_EQ(bom.code, 0) << bom.err;
+  EXPECT_NEAR(nlohmann::json::parse(bom.out)["rms_m_s2"].get<double>(), 1 / std::sqrt(2.0), 1e-3);
+  const auto with_row = [&](int at, const std::string& row) {
+    std::string text = "t_s,a\n";
+    std::istringstream in(rows);
+    std::string line;
+    for (int i = 0; std::getline(in, line); ++i)
+      text += (i == at ? row : line) + "\n";
+    return text;
+  };
+  struct Case {
+    std::string name, text, message;
+  };
+  const std::vector<Case> cases = {
+      {"huge", with_row(500, "0.500000,1e308"),
+       ":502: a: 1e+308 m/s^2 is beyond the physical bound of 1e+06 m/s^2"},
+      {"nan", with_row(7, "0.007000,nan"), ":9: a: 'nan' is not a finite number"},
+      {"inf", with_row(7, "0.007000,-inf"), ":9: a: '-inf' is not a finite number"},
+      {"extra", with_row(3, "0.003000,1,2"),
+       ":5: expected 2 fields as in the header (line 1), got 3: '0.003000,1,2'"},
+      {"missing", with_row(3, "0.003000"),
+       ":5: expected 2 fields as in the header (line 1), got 1: '0.003000'"},
+      {"binary", with_row(3, std::string("0.003,\x01\x02\x7f\xff", 10)),
+       ":5: a: '\\x01\\x02\\x7f\\xff' is not a finite number"},
+      {"uneven", with_row(100, "0.1005,0"),
+       ":102: t_s must increase in equal steps (within 1%); from line 101"},
+      {"slow", "t_s,a\n0,0\n1,0\n2,0\n3,0\n4,0\n5,0\n6,0\n7,0\n",
+       ": t_s: the samples are 1 s apart (1 Hz); the Wk weighting needs a sample rate above 25 "
+       "Hz and at most 1e+06 Hz"},
+  };
+  for (const Case& c : cases) {
+    const std::string file = write_temp("ridelab_an_" + c.name + ".csv", c.text);
+    const Result r = run("analyze " + file + " --column a");
+    EXPECT_EQ(r.code, 2) << c.name;
+    EXPECT_TRUE(r.out.empty()) << c.name;
+    EXPECT_NE(r.err.find("ridelab: error: " + file + c.message), std::string::npos)
+        << c.name << ": " << r.err;
+    std::filesystem::remove(file);
+  }
+  const std::string dir = std::filesystem::temp_directory_path().string();
+  const Result d = run("analyze " + dir);
+  EXPECT_EQ(d.code, 2);
+  EXPECT_EQ(d.err, "ridelab: error: " + dir + ": is a directory, not a CSV file\n");
+  // a binary file: its bytes are shown escaped, never raw
+  // (fixed bytes: the start of an ELF file, then bytes of every kind, no quote, no comma)
+  std::string elf("\x7f" "ELF\x02\x01\x01\x00\x00\x00\x00\x00\x00\x00\x00\x00\x03\x00>\x00", 20);
+  for (int c = 1; c < 256; ++c)
+    if (c != '"' && c != ',' && c != '\n' && c != '\r') elf += static_cast<char>(c);
+  const std::string bin = ridelab::test::write_temp("ridelab_binary.bin", elf + "\n");
+  const Result b = run("analyze " + bin);
+  std::filesystem::remove(bin);
+  EXPECT_EQ(b.code, 2);
+  EXPECT_NE(b.err.find("no column 't_s'; the header has '\\x7fELF"), std::string::npos) << b.err;
+  for (char c : b.err)
+    EXPECT_TRUE(c == '\n' || (c >= 0x20 && c < 0x7f)) << static_cast<int>(c);
 }
 
 TEST(RoadCli, IsoAndBumpScenariosRun) {
