@@ -24,7 +24,8 @@ add_executable(ridelab_tests
   cli/tune_cli_test.cpp
   cli/scenario_cli_test.cpp
   road/table_csv_test.cpp
-  scenario/csv_columns_test.cpp)
+  scenario/csv_columns_test.cpp
+  scenario/road_covers_test.cpp)
 target_link_libraries(ridelab_tests PRIVATE ridelab::core GTest::gtest GTest::gtest_main
                       ridelab_warnings)
 target_include_directories(ridelab_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

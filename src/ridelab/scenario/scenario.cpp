@@ -457,6 +457,18 @@ Scenario read_scenario(const std::string& path, const std::vector<Override>& ove
     }
     const Aliases speed_in_km_h = {{"speed_m_per_s", "speed_km_h"}};
     r.check([&] { road::validate(s.road); }, "kind", kind == "iso8608" ? speed_in_km_h : Aliases{});
+    // a profile that ends before the run would hold its last height (or repeat): refused
+    if (kind == "csv" || kind == "iso8608") {
+      const std::string key = kind == "csv" ? "file" : "length_m";
+      try {
+        road::check_covers(s.road, s.sim.duration_s);
+      } catch (const std::invalid_argument& e) {
+        std::string msg = e.what();
+        const std::string prefix = "road." + key + ": ";
+        if (msg.rfind(prefix, 0) == 0) msg = msg.substr(prefix.size());
+        r.fail(key, msg);
+      }
+    }
     r.finish(keys);
   }
   {  // [actuator]
