@@ -103,6 +103,12 @@ TEST(ScenarioCli, DirectoriesAndBinaryFilesAreSaidSo) {
       << fis.err;
   EXPECT_TRUE(printable(fis.err)) << fis.err;
   EXPECT_LT(fis.err.size(), 300u) << fis.err;
+  // bytes that are not ASCII, without control characters: escaped too
+  std::ofstream(root / "high.fis", std::ios::binary) << "[System]\nName='\x9b\xff'\nType='\xe9'\n";
+  const auto high = run("fis show " + (root / "high.fis").string());
+  EXPECT_EQ(high.code, 2);
+  EXPECT_NE(high.err.find("high.fis:3: Type '\\xe9' is not valid"), std::string::npos) << high.err;
+  EXPECT_TRUE(printable(high.err)) << high.err;
   EXPECT_FALSE(fs::exists(root / "out"));
   fs::remove_all(root);
 }

@@ -62,7 +62,7 @@ std::vector<Case> cases() {
       {"misnumbered section", replace(kGood, "[Output1]", "[Output2]"), 17,
        "[Output2] but no [Output1]"},
       {"bad section name", replace(kGood, "[Output1]", "[Outputs]"), 17,
-       "section [outputs]: expected a number"},
+       "section '[outputs]': expected a number"},
       {"unknown section", replace(kGood, "[Output1]", "[Options]"), 17, "unknown section"},
       {"no system", replace(kGood, "[System]", "% none"), 2, "section header"},
       {"missing output section",

@@ -138,5 +138,118 @@ TEST(FisIo, PaperFisIsTable1) {
   }
 }
 
+// Two inputs, two outputs; line numbers in the comments.
+const std::string kTwoByTwo =
+    "[System]\n"                  // 1
+    "Type='mamdani'\n"            // 2
+    "NumInputs=2\n"               // 3
+    "NumOutputs=2\n"              // 4
+    "[Input1]\n"                  // 5
+    "Name='x'\n"                  // 6
+    "Range=[0 1]\n"               // 7
+    "NumMFs=2\n"                  // 8
+    "MF1='lo':'trimf',[0 0 1]\n"  // 9
+    "MF2='hi':'trimf',[0 1 1]\n"  // 10
+    "[Input2]\n"                  // 11
+    "Name='v'\n"                  // 12
+    "Range=[0 1]\n"               // 13
+    "NumMFs=1\n"                  // 14
+    "MF1='lo':'trimf',[0 0 1]\n"  // 15
+    "[Output1]\n"                 // 16
+    "Name='y'\n"                  // 17
+    "Range=[0 1]\n"               // 18
+    "NumMFs=1\n"                  // 19
+    "MF1='lo':'trimf',[0 0 1]\n"  // 20
+    "[Output2]\n"                 // 21
+    "Name='z'\n"                  // 22
+    "Range=[0 1]\n"               // 23
+    "NumMFs=1\n"                  // 24
+    "MF1='lo':'trimf',[0 0 1]\n"  // 25
+    "[Rules]\n"                   // 26
+    "1 1, 1 1 (1) : 1\n";         // 27
+
+std::string edited(std::string s, const std::string& from, const std::string& to) {
+  const auto p = s.find(from);
+  EXPECT_NE(p, std::string::npos) << from;
+  if (p != std::string::npos) s.replace(p, from.size(), to);
+  return s;
+}
+
+TEST(FisIo, RepeatedNamesAreErrorsAtTheirLine) {
+  EXPECT_NO_THROW(parse_fis(kTwoByTwo));
+  // an input and an output may share a name, and so may terms of different variables
+  EXPECT_NO_THROW(parse_fis(edited(kTwoByTwo, "Name='y'", "Name='x'")));
+  struct Case {
+    std::string text;
+    std::size_t line;
+    const char* needle;
+  };
+  const Case cases[] = {
+      {edited(kTwoByTwo, "Name='v'", "Name='x'"), 12,
+       "Input2 Name 'x' is Input1's already; variable names must differ"},
+      {edited(kTwoByTwo, "Name='z'", "Name='y'"), 22,
+       "Output2 Name 'y' is Output1's already; variable names must differ"},
+      {edited(kTwoByTwo, "MF2='hi'", "MF2='lo'"), 10,
+       "Input1 MF2: the term name 'lo' is MF1's already; term names must differ within a "
+       "variable"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.needle);
+    try {
+      parse_fis(c.text, "dup.fis");
+      ADD_FAILURE() << "accepted";
+    } catch (const FisError& e) {
+      EXPECT_EQ(e.file(), "dup.fis");
+      EXPECT_EQ(e.line(), c.line) << e.what();
+      EXPECT_NE(e.message().find(c.needle), std::string::npos) << e.what();
+    }
+  }
+  // MF lines out of order: the repeated name is reported on the higher-numbered term's line
+  const std::string swapped = edited(
+      edited(kTwoByTwo, "MF1='lo':'trimf',[0 0 1]\nMF2='hi'", "MF2='lo':'trimf',[0 1 1]\nMF1='lo'"),
+      "MF1='lo':'trimf',[0 1 1]", "MF1='lo':'trimf',[0 0 1]");
+  try {
+    parse_fis(swapped, "dup.fis");
+    ADD_FAILURE() << "accepted";
+  } catch (const FisError& e) {
+    EXPECT_EQ(e.line(), 9u) << e.what();
+    EXPECT_NE(e.message().find("MF2: the term name 'lo' is MF1's already"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(FisIo, MessagesEscapeTheFileAndShowShortNumbers) {
+  try {
+    parse_fis("[System]\nType='\xe9\x1b'\n", "t.fis");
+    ADD_FAILURE();
+  } catch (const FisError& e) {
+    EXPECT_EQ(e.line(), 2u);
+    EXPECT_NE(e.message().find("unexpected control character"), std::string::npos) << e.what();
+  }
+  try {
+    parse_fis(edited(kTwoByTwo, "Type='mamdani'", "Type='mam\xe9'"), "t.fis");
+    ADD_FAILURE();
+  } catch (const FisError& e) {
+    EXPECT_EQ(e.line(), 2u);
+    EXPECT_EQ(e.message(), "Type 'mam\\xe9' is not valid; expected mamdani or sugeno");
+  }
+  try {
+    parse_fis(edited(kTwoByTwo, "Range=[0 1]", "Range=[0.30000000000000004 -1e300]"), "t.fis");
+    ADD_FAILURE();
+  } catch (const FisError& e) {
+    EXPECT_EQ(e.line(), 7u);
+    EXPECT_EQ(e.message(), "Input1 Range [0.3 -1e+300] is empty or inverted: expected min < max");
+  }
+  try {
+    parse_fis(edited(kTwoByTwo, "1 1, 1 1 (1) : 1", "1 12345678901.5, 1 1 (1) : 1"), "t.fis");
+    ADD_FAILURE();
+  } catch (const FisError& e) {
+    EXPECT_EQ(e.line(), 27u);
+    EXPECT_NE(e.message().find("rule 1, input 2: 1.23457e+10 is not a term index"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace ridelab::fuzzy

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <vector>
 
+#include "ridelab/fuzzy/fis_io.hpp"
 #include "ridelab/scenario/scenario.hpp"
 #include "support/paths.hpp"
 
@@ -341,6 +342,52 @@ TEST(Scenario, AnOverriddenValueIsNamedWithoutALine) {
     EXPECT_EQ(
         std::string(e.what()),
         path + ": actuator.time_constant_s (as overridden): must be >= 0 (0 = no lag), got -1");
+  }
+}
+
+// A force controller (fuzzy, blend) takes its force from a FIS with one output; a FIS without
+// rules would answer a constant: both are errors naming the controller and the .fis.
+TEST(Scenario, AFisThatCannotDriveTheControllerIsAnError) {
+  const auto dir = std::filesystem::path(scenario_file(kBase)).parent_path();
+  const auto without_rules = [&](const char* from, const char* to) {
+    fuzzy::FisSpec spec = fuzzy::read_fis_file(test::source_path(from)).spec();
+    spec.rules.clear();
+    const std::string path = (dir / to).string();
+    fuzzy::write_fis_file(fuzzy::Fis(spec), path);
+    EXPECT_NO_THROW(fuzzy::read_fis_file(path));  // a valid FIS (MATLAB's evalfis takes it)
+    return path;
+  };
+  const std::string no_rules = without_rules("data/paper.fis", "no-rules.fis");
+  const std::string no_schedule = without_rules("data/gain-schedule.fis", "no-schedule.fis");
+  const std::string three = test::source_path("data/gain-schedule.fis");
+  struct Case {
+    std::string kind, fis, extra, needle;
+  };
+  const Case cases[] = {
+      {"fuzzy", three, "inputs = [\"deflection\", \"velocity\"]\n",
+       "the FIS has 3 outputs; a force controller needs exactly 1 (the force)"},
+      {"blend", three, "inputs = [\"deflection\", \"velocity\"]\n",
+       "the FIS has 3 outputs; a force controller needs exactly 1 (the force)"},
+      {"fuzzy", no_rules, "",
+       "the FIS has no rules: it would give the midpoint of its output range at every sample"},
+      {"blend", no_rules, "", "the FIS has no rules"},
+      {"fuzzy_pid", no_schedule, "",
+       "the FIS has no rules: it would schedule the midpoints of its output ranges"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.kind + " " + c.fis);
+    // the controller at lines 18-21: [[controllers]], name, kind, fis
+    const std::string path = scenario_file(kBase + "[[controllers]]\nname = \"mine\"\nkind = \"" +
+                                           c.kind + "\"\nfis = \"" + c.fis + "\"\n" + c.extra);
+    try {
+      read_scenario(path);
+      ADD_FAILURE() << "accepted";
+    } catch (const ScenarioError& e) {
+      EXPECT_EQ(e.field(), "controllers[2].fis") << e.what();
+      EXPECT_EQ(e.line(), 21u) << e.what();
+      EXPECT_EQ(e.message().rfind("controller 'mine': " + c.fis + ": " + c.needle, 0), 0u)
+          << e.what();
+    }
   }
 }
 

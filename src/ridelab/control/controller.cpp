@@ -86,6 +86,13 @@ Fuzzy::Fuzzy(std::shared_ptr<const fuzzy::Engine> engine, FuzzyMapping mapping)
     : engine_(std::move(engine)), map_(std::move(mapping)), ws_(engine_->make_workspace()) {
   const fuzzy::Fis& fis = engine_->fis();
   const std::size_t n = fis.inputs().size();
+  if (fis.outputs().size() != 1)
+    throw FieldError("fis", "the FIS has " + std::to_string(fis.outputs().size()) +
+                                " outputs; a force controller needs exactly 1 (the force)");
+  if (fis.rules().empty())
+    throw FieldError("fis",
+                     "the FIS has no rules: it would give the midpoint of its output range at "
+                     "every sample");
   if (map_.inputs.size() != n)
     throw FieldError("inputs", "the FIS has " + std::to_string(n) + " inputs but " +
                                    std::to_string(map_.inputs.size()) + " signals are mapped");

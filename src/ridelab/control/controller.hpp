@@ -90,8 +90,8 @@ struct FuzzyMapping {
 
 class Fuzzy final : public Controller {
  public:
-  /// Throws FieldError when the mapping doesn't fit the FIS: "inputs", "input_scale" or
-  /// "output_scale".
+  /// Throws FieldError when the FIS or the mapping doesn't fit: field "fis" for a FIS without
+  /// exactly one output or without rules, "inputs", "input_scale" or "output_scale" otherwise.
   Fuzzy(std::shared_ptr<const fuzzy::Engine> engine, FuzzyMapping mapping);
   void reset() override {}
   double force_N(const Measurement& m, double dt_s) override;

@@ -56,6 +56,10 @@ FuzzyPid::FuzzyPid(std::shared_ptr<const fuzzy::Engine> schedule, PidGains base,
                      "this one has " +
                          std::to_string(fis.inputs().size()) + " and " +
                          std::to_string(fis.outputs().size()));
+  if (fis.rules().empty())
+    throw FieldError("fis",
+                     "the FIS has no rules: it would schedule the midpoints of its output ranges "
+                     "at every sample");
 }
 
 void FuzzyPid::reset() {

@@ -50,7 +50,7 @@ struct GainSchedule {
 class FuzzyPid final : public Controller {
  public:
   /// Throws FieldError: the base gains' or the schedule's field, or "fis" unless the FIS has
-  /// 2 inputs and 3 outputs.
+  /// 2 inputs, 3 outputs and at least one rule.
   FuzzyPid(std::shared_ptr<const fuzzy::Engine> schedule, PidGains base, GainSchedule s);
   void reset() override;
   double force_N(const Measurement& m, double dt_s) override;

@@ -2,7 +2,9 @@
 
 #include <cmath>
 
+#include "ridelab/field_error.hpp"
 #include "ridelab/fuzzy/error.hpp"
+#include "ridelab/text.hpp"
 
 namespace ridelab::fuzzy {
 namespace {
@@ -90,7 +92,7 @@ void validate_variable(const Variable& v, bool is_output, FisType type, std::siz
   if (!std::isfinite(v.min) || !std::isfinite(v.max))
     throw FisError(ctx + "range must be finite numbers");
   if (!(v.min < v.max))
-    throw FisError(ctx + "range [" + std::to_string(v.min) + " " + std::to_string(v.max) +
+    throw FisError(ctx + "range [" + shown_number(v.min) + " " + shown_number(v.max) +
                    "] is empty or inverted: expected min < max");
   if (v.terms.size() > kMaxTermsPerVariable)
     throw FisError(ctx + "too many terms (" + std::to_string(v.terms.size()) + ", at most " +
@@ -98,11 +100,11 @@ void validate_variable(const Variable& v, bool is_output, FisType type, std::siz
   const bool sugeno_output = is_output && type == FisType::sugeno;
   for (const auto& t : v.terms) {
     if (is_sugeno_shape(t.shape) != sugeno_output) {
-      throw FisError(ctx + "term '" + t.name + "': " + std::string(to_string(t.shape)) +
+      throw FisError(ctx + "term " + excerpt(t.name) + ": " + std::string(to_string(t.shape)) +
                      " is not allowed here; expected one of " + shape_names(sugeno_output));
     }
     if (t.name.empty()) throw FisError(ctx + "a term has an empty name");
-    check_name(t.name, ctx + "term name '" + t.name + "'");
+    check_name(t.name, ctx + "term name " + excerpt(t.name));
     validate_term(t, num_inputs, ctx);
   }
 }
@@ -162,10 +164,11 @@ Fis::Fis(FisSpec spec) : spec_(std::move(spec)) {
                    defuzz_names(s.type));
   for (std::size_t i = 0; i < s.inputs.size(); ++i)
     validate_variable(s.inputs[i], false, s.type, s.inputs.size(),
-                      "input " + std::to_string(i + 1) + " ('" + s.inputs[i].name + "'): ");
+                      "input " + std::to_string(i + 1) + " (" + excerpt(s.inputs[i].name) + "): ");
   for (std::size_t i = 0; i < s.outputs.size(); ++i)
-    validate_variable(s.outputs[i], true, s.type, s.inputs.size(),
-                      "output " + std::to_string(i + 1) + " ('" + s.outputs[i].name + "'): ");
+    validate_variable(
+        s.outputs[i], true, s.type, s.inputs.size(),
+        "output " + std::to_string(i + 1) + " (" + excerpt(s.outputs[i].name) + "): ");
   for (std::size_t r = 0; r < s.rules.size(); ++r)
     validate_rule(s, s.rules[r], r + 1);
 }

@@ -11,7 +11,9 @@
 #include <optional>
 #include <sstream>
 
+#include "ridelab/field_error.hpp"
 #include "ridelab/fuzzy/error.hpp"
+#include "ridelab/text.hpp"
 
 namespace ridelab::fuzzy {
 namespace {
@@ -28,14 +30,6 @@ std::string lower(std::string_view s) {
   std::string r(s);
   for (char& c : r)
     c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return r;
-}
-
-std::string shown(std::string_view s) {
-  std::string r;
-  for (char c : s.substr(0, 40))
-    r += std::isprint(static_cast<unsigned char>(c)) ? c : '?';
-  if (s.size() > 40) r += "...";
   return r;
 }
 
@@ -91,7 +85,7 @@ class Parser {
     std::vector<double> out;
     std::string_view bad;
     if (s.size() > 4 * kMaxFisFileBytes) fail(line, what + ": too long");
-    if (!split_numbers(s, out, bad)) fail(line, what + ": '" + shown(bad) + "' is not a number");
+    if (!split_numbers(s, out, bad)) fail(line, what + ": " + excerpt(bad) + " is not a number");
     return out;
   }
 
@@ -99,7 +93,7 @@ class Parser {
                                    const std::string& what) const {
     v = trim(v);
     if (v.size() < 2 || v.front() != '[' || v.back() != ']')
-      fail(line, what + ": expected a vector in brackets like [0 1], got '" + shown(v) + "'");
+      fail(line, what + ": expected a vector in brackets like [0 1], got " + excerpt(v));
     return numbers(v.substr(1, v.size() - 2), line, what);
   }
 
@@ -107,7 +101,7 @@ class Parser {
   std::string quoted(std::string_view& v, std::size_t line, const std::string& what) const {
     v = trim(v);
     if (v.empty() || (v.front() != '\'' && v.front() != '"'))
-      fail(line, what + ": expected a quoted string like 'name', got '" + shown(v) + "'");
+      fail(line, what + ": expected a quoted string like 'name', got " + excerpt(v));
     const char q = v.front();
     const auto end = v.find(q, 1);
     if (end == std::string_view::npos) fail(line, what + ": missing closing quote");
@@ -130,8 +124,8 @@ class Parser {
   std::size_t count_value(const Located& v, const std::string& what) const {
     const auto n = number(v.value);
     if (!n || *n < 0 || *n != std::floor(*n))
-      fail(v.line, what + ": expected a whole number >= 0, got '" + shown(v.value) + "'");
-    if (*n > 1e9) fail(v.line, what + "=" + shown(v.value) + " is absurdly large");
+      fail(v.line, what + ": expected a whole number >= 0, got " + excerpt(v.value));
+    if (*n > 1e9) fail(v.line, what + "=" + excerpt(v.value) + " is absurdly large");
     return static_cast<std::size_t>(*n);
   }
 
@@ -167,14 +161,14 @@ class Parser {
     const auto w = number(s.substr(open + 1, close - open - 1));
     if (!w)
       fail(line,
-           "rule weight: '" + shown(s.substr(open + 1, close - open - 1)) + "' is not a number");
+           "rule weight: " + excerpt(s.substr(open + 1, close - open - 1)) + " is not a number");
     r.weight = *w;
     if (!trim(s.substr(close + 1, colon - close - 1)).empty())
       fail(line, "rule: unexpected text between ')' and ':'");
     const auto c = number(s.substr(colon + 1));
     if (!c)
-      fail(line, "rule connection: expected 1 (AND) or 2 (OR), got '" +
-                     shown(trim(s.substr(colon + 1))) + "'");
+      fail(line, "rule connection: expected 1 (AND) or 2 (OR), got " +
+                     excerpt(trim(s.substr(colon + 1))));
     r.connection = *c;
     return r;
   }
@@ -223,7 +217,7 @@ Fis Parser::parse() {
       auto section_index = [&](std::string_view prefix) -> std::size_t {
         const auto v = number(std::string_view(name).substr(prefix.size()));
         if (!v || *v < 1 || *v != std::floor(*v) || *v > static_cast<double>(kMaxVariables))
-          fail(line_no, "section [" + shown(name) + "]: expected a number from 1 to " +
+          fail(line_no, "section " + excerpt("[" + name + "]") + ": expected a number from 1 to " +
                             std::to_string(kMaxVariables) + " after '" + std::string(prefix) + "'");
         return static_cast<std::size_t>(*v);
       };
@@ -247,24 +241,23 @@ Fis Parser::parse() {
         current->header_line = line_no;
         kind = is_in ? Kind::input : Kind::output;
       } else {
-        fail(line_no, "unknown section [" + shown(name) +
-                          "]; expected [System], [InputN], [OutputN] or [Rules]");
+        fail(line_no, "unknown section " + excerpt("[" + name + "]") +
+                          "; expected [System], [InputN], [OutputN] or [Rules]");
       }
     } else if (kind == Kind::none) {
-      fail(line_no, "expected a section header such as [System], got '" + shown(line) + "'");
+      fail(line_no, "expected a section header such as [System], got " + excerpt(line));
     } else if (kind == Kind::rules) {
       if (rules.size() >= kMaxRules) fail(line_no, "too many rules");
       rules.push_back(rule_line(line, line_no));
     } else {
       const auto eq = line.find('=');
-      if (eq == std::string_view::npos)
-        fail(line_no, "expected 'Key=Value', got '" + shown(line) + "'");
+      if (eq == std::string_view::npos) fail(line_no, "expected 'Key=Value', got " + excerpt(line));
       const std::string key = lower(trim(line.substr(0, eq)));
       const std::string_view value = trim(line.substr(eq + 1));
       if (kind == Kind::system) {
         if (std::find(std::begin(kSystemKeys), std::end(kSystemKeys), key) == std::end(kSystemKeys))
-          fail(line_no, "unknown key '" + shown(trim(line.substr(0, eq))) +
-                            "' in [System]; expected Name, Type, Version, NumInputs, "
+          fail(line_no, "unknown key " + excerpt(trim(line.substr(0, eq))) +
+                            " in [System]; expected Name, Type, Version, NumInputs, "
                             "NumOutputs, NumRules, AndMethod, OrMethod, ImpMethod, AggMethod, "
                             "DefuzzMethod");
         if (system.count(key)) fail(line_no, "duplicate key '" + key + "' in [System]");
@@ -274,7 +267,7 @@ Fis Parser::parse() {
         const auto idx = number(std::string_view(key).substr(2));
         if (!idx || *idx < 1 || *idx != std::floor(*idx) ||
             *idx > static_cast<double>(kMaxTermsPerVariable))
-          fail(line_no, "bad membership function key '" + shown(key) + "'");
+          fail(line_no, "bad membership function key " + excerpt(key));
         const auto i = static_cast<std::size_t>(*idx);
         for (const auto& m : current->mfs)
           if (m.index == i) fail(line_no, "duplicate MF" + std::to_string(i));
@@ -284,8 +277,8 @@ Fis Parser::parse() {
         if (current->keys.count(key)) fail(line_no, "duplicate key '" + key + "'");
         current->keys[key] = Located{std::string(value), line_no};
       } else {
-        fail(line_no, "unknown key '" + shown(trim(line.substr(0, eq))) +
-                          "' in a variable section; expected Name, Range, NumMFs or MF1, MF2, ...");
+        fail(line_no, "unknown key " + excerpt(trim(line.substr(0, eq))) +
+                          " in a variable section; expected Name, Range, NumMFs or MF1, MF2, ...");
       }
     }
     if (nl == text_.size()) break;
@@ -304,7 +297,7 @@ Fis Parser::parse() {
     const Located& t = need("type", "Type");
     const std::string type = lower(string_value(t.value, t.line, "Type"));
     const auto ft = fis_type_from_string(type);
-    if (!ft) fail(t.line, "Type '" + shown(type) + "' is not valid; expected mamdani or sugeno");
+    if (!ft) fail(t.line, "Type " + excerpt(type) + " is not valid; expected mamdani or sugeno");
     spec.type = *ft;
   }
   if (spec.type == FisType::sugeno) {  // MATLAB's defaults for a Sugeno FIS
@@ -327,8 +320,8 @@ Fis Parser::parse() {
         lower(string_value(it->second.value, it->second.line, std::string(to_string(role))));
     const auto op = op_from_string(name);
     if (!op || !op_allowed(role, *op))
-      fail(it->second.line, std::string(to_string(role)) + " '" + shown(name) +
-                                "' is not valid; expected one of " + op_names(role));
+      fail(it->second.line, std::string(to_string(role)) + " " + excerpt(name) +
+                                " is not valid; expected one of " + op_names(role));
     switch (role) {
       case OpRole::and_method:
         spec.and_method = *op;
@@ -348,7 +341,7 @@ Fis Parser::parse() {
     const std::string name = lower(string_value(it->second.value, it->second.line, "DefuzzMethod"));
     const auto d = defuzz_from_string(name);
     if (!d || !defuzz_allowed(spec.type, *d))
-      fail(it->second.line, "DefuzzMethod '" + shown(name) + "' is not valid for a " +
+      fail(it->second.line, "DefuzzMethod " + excerpt(name) + " is not valid for a " +
                                 std::string(to_string(spec.type)) + " FIS; expected one of " +
                                 defuzz_names(spec.type));
     spec.defuzz = *d;
@@ -392,7 +385,7 @@ Fis Parser::parse() {
     if (!std::isfinite(r[0]) || !std::isfinite(r[1]))
       fail(range.line, what + " Range: must be finite numbers");
     if (!(r[0] < r[1]))
-      fail(range.line, what + " Range [" + format_number(r[0]) + " " + format_number(r[1]) +
+      fail(range.line, what + " Range [" + shown_number(r[0]) + " " + shown_number(r[1]) +
                            "] is empty or inverted: expected min < max");
     v.min = r[0];
     v.max = r[1];
@@ -409,13 +402,21 @@ Fis Parser::parse() {
       order[m.index - 1] = &m;
     }
     for (const MfLine* m : order) {
+      // rules name terms by number, but people and `fis show` by name: one name, one term
+      for (const MfLine* earlier : order) {
+        if (earlier == m) break;
+        if (earlier->name == m->name)
+          fail(m->line, what + " MF" + std::to_string(m->index) + ": the term name " +
+                            excerpt(m->name) + " is MF" + std::to_string(earlier->index) +
+                            "'s already; term names must differ within a variable");
+      }
       Term t;
       t.name = m->name;
       const auto shape = shape_from_string(lower(m->type));
       const bool sugeno_out = is_output && spec.type == FisType::sugeno;
       if (!shape || is_sugeno_shape(*shape) != sugeno_out)
-        fail(m->line, what + " MF" + std::to_string(m->index) + ": unknown membership function '" +
-                          shown(m->type) + "'; expected one of " + shape_names(sugeno_out));
+        fail(m->line, what + " MF" + std::to_string(m->index) + ": unknown membership function " +
+                          excerpt(m->type) + "; expected one of " + shape_names(sugeno_out));
       t.shape = *shape;
       t.params = m->params;
       try {
@@ -434,10 +435,20 @@ Fis Parser::parse() {
     }
     return v;
   };
-  for (const auto& [idx, sec] : inputs)
-    spec.inputs.push_back(build_var(sec, "Input" + std::to_string(idx), false));
-  for (const auto& [idx, sec] : outputs)
-    spec.outputs.push_back(build_var(sec, "Output" + std::to_string(idx), true));
+  const auto build_all = [&](const std::map<std::size_t, VarSection>& sections, const char* section,
+                             bool is_output, std::vector<Variable>& into) {
+    for (const auto& [idx, sec] : sections) {
+      Variable v = build_var(sec, section + std::to_string(idx), is_output);
+      for (std::size_t k = 0; k < into.size(); ++k)
+        if (into[k].name == v.name)
+          fail(sec.keys.at("name").line,
+               std::string(section) + std::to_string(idx) + " Name " + excerpt(v.name) + " is " +
+                   section + std::to_string(k + 1) + "'s already; variable names must differ");
+      into.push_back(std::move(v));
+    }
+  };
+  build_all(inputs, "Input", false, spec.inputs);
+  build_all(outputs, "Output", true, spec.outputs);
 
   if (auto it = system.find("numrules"); it != system.end()) {
     const std::size_t n = count_value(it->second, "NumRules");
@@ -457,8 +468,8 @@ Fis Parser::parse() {
       const auto c = Clause::from_fis_number(v);
       if (!c)
         fail(rl.line, "rule " + std::to_string(k + 1) + ", " + side + " " +
-                          std::to_string(col + 1) + ": '" + format_number(v) +
-                          "' is not a term index (0 = unused, k = term k, -k = NOT term k)");
+                          std::to_string(col + 1) + ": " + shown_number(v) +
+                          " is not a term index (0 = unused, k = term k, -k = NOT term k)");
       return *c;
     };
     for (std::size_t i = 0; i < rl.in.size(); ++i)
@@ -469,7 +480,7 @@ Fis Parser::parse() {
     if (rl.connection != 1 && rl.connection != 2)
       fail(rl.line, "rule " + std::to_string(k + 1) +
                         ": connection must be 1 (AND) or 2 (OR), got " +
-                        format_number(rl.connection));
+                        shown_number(rl.connection));
     r.connection = rl.connection == 1 ? Connection::and_ : Connection::or_;
     try {
       validate_rule(spec, r, k + 1);

@@ -14,13 +14,18 @@ namespace ridelab::fuzzy {
 /// Files larger than this are rejected before parsing.
 inline constexpr std::size_t kMaxFisFileBytes = 64u << 20;
 
-/// Parses .fis text. `source` names it in error messages. Throws FisError with the line.
+/// Parses .fis text. `source` names it in error messages. Throws FisError with the line; besides
+/// what Fis checks, two inputs (or two outputs) with the same name, or two terms of a variable
+/// with the same name, are errors (rules number them, but people and `fis show` name them). An
+/// input and an output may share a name, as may terms of different variables. Quoted text from
+/// the file is escaped (text.hpp's excerpt), numbers in messages are %.6g.
 Fis parse_fis(std::string_view text, const std::string& source = "<fis>");
 
 /// Reads and parses a .fis file. Throws FisError naming the file and line.
 Fis read_fis_file(const std::string& path);
 
-/// The .fis text of a FIS; parse_fis(write_fis(f)) == f.
+/// The .fis text of a FIS; parse_fis(write_fis(f)) == f when f's names are distinct as above
+/// (a Fis built in code may repeat them; its text is then refused by parse_fis).
 std::string write_fis(const Fis& fis);
 
 /// Writes a .fis file atomically (temporary file in the same folder, then rename).
