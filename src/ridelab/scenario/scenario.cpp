@@ -2,6 +2,7 @@
 
 #include <toml++/toml.h>
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -224,7 +225,7 @@ std::string plain_name_problem(const std::string& name) {
   if (name == "." || name == "..") return "must not be '.' or '..'";
   for (const char ch : name) {
     const auto c = static_cast<unsigned char>(ch);
-    if (!(std::isalnum(c) && c < 0x80) && c != '-' && c != '_' && c != '.')
+    if (!(c < 0x80 && std::isalnum(c)) && c != '-' && c != '_' && c != '.')
       return "must be a plain file name (letters, digits, '-', '_', '.'), got " + excerpt(name);
   }
   return "";

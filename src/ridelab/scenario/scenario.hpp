@@ -116,11 +116,13 @@ Scenario read_scenario(const std::string& path, const std::vector<Override>& ove
 /// road CSV) made absolute, so that the text runs from any folder. Comments are not kept.
 std::string scenario_text(const std::string& path, const std::vector<Override>& overrides);
 
-/// Builds the controller a spec describes (reads its .fis).
+/// Builds the controller a spec describes (reads its .fis). Throws FisError for a bad .fis and
+/// FieldError when the .fis or a value does not fit the controller (read_scenario has checked
+/// both for the specs it returns).
 std::unique_ptr<control::Controller> make_controller(const ControllerSpec& spec);
 
-/// The FIS of a fuzzy or blend spec with its mf_warp applied (throws FisError naming an
-/// unknown variable).
+/// The FIS of a fuzzy or blend spec with its mf_warp applied (throws FisError for a bad .fis,
+/// FieldError "mf_warp" naming an unknown variable).
 fuzzy::Fis warped_fis(const ControllerSpec& spec);
 
 }  // namespace ridelab::scenario
