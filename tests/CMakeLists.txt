@@ -17,7 +17,8 @@ add_executable(ridelab_tests
   metrics/metrics_test.cpp
   tune/tune_test.cpp
   cli/reproduce_test.cpp
-  cli/road_cli_test.cpp)
+  cli/road_cli_test.cpp
+  cli/sweep_cli_test.cpp)
 target_link_libraries(ridelab_tests PRIVATE ridelab::core GTest::gtest GTest::gtest_main
                       ridelab_warnings)
 target_include_directories(ridelab_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,9 +1,14 @@
-// Parameter sweeps: expansion, validation before any run, results independent of the threads.
+// Parameter sweeps: expansion, validation before any run, results independent of the threads,
+// streamed rows, interrupts that keep what was finished, and resuming.
 #include <gtest/gtest.h>
 
+#include <csignal>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
+
+#include "ridelab/interrupt.hpp"
 
 #include "ridelab/metrics/peaks.hpp"
 #include "ridelab/sweep/sweep.hpp"
@@ -56,7 +61,7 @@ TEST(Sweep, ResultsDoNotDependOnThreadsAndMatchASingleRun) {
   for (auto& c : cases)
     c.scenario.sim.duration_s = 1.0;
   std::size_t calls = 0;
-  const auto one = sweep::run(cases, axes, 1, [&](std::size_t, std::size_t) { ++calls; });
+  const auto one = sweep::run(cases, axes, 1, [&](const sweep::Progress&) { ++calls; });
   const auto two = sweep::run(cases, axes, 2);
   EXPECT_GE(calls, 1u);
   ASSERT_EQ(one.rows.size(), 18u);
@@ -119,6 +124,262 @@ TEST(Sweep, CommandWritesOneCsv) {
   EXPECT_NE(bad.err.find("vehicle.mass (as overridden): unknown key"), std::string::npos)
       << bad.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "bad"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Sweep, DuplicateKeysAreAnError) {
+  const std::string paper = test::source_path("data/paper.toml");
+  try {
+    sweep::Plan(paper, {sweep::parse_axis("vehicle.body_mass_kg=400,500"),
+                        sweep::parse_axis("vehicle.body_mass_kg=600,700")});
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("vehicle.body_mass_kg is varied twice"), std::string::npos)
+        << e.what();
+  }
+  // the same controller by name and by position (the paper's PID is controller 2)
+  try {
+    sweep::Plan(paper, {sweep::parse_axis("controllers.pid.kp=400,500"),
+                        sweep::parse_axis("controllers.2.kp=600,700")});
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(
+                  "controllers.pid.kp and controllers.2.kp are the same key (controller 2 is "
+                  "'pid')"),
+              std::string::npos)
+        << e.what();
+  }
+  // other keys of that controller, or the same key of another one, are fine
+  EXPECT_EQ(sweep::Plan(paper, {sweep::parse_axis("controllers.pid.kp=1,2"),
+                                sweep::parse_axis("controllers.2.kd=3,4"),
+                                sweep::parse_axis("controllers.1.output_scale=5,6,7")})
+                .size(),
+            12u);
+  EXPECT_THROW(sweep::expand(paper, {sweep::parse_axis("road.height_m=-0.1"),
+                                     sweep::parse_axis("road.height_m=-0.2")}),
+               std::invalid_argument);
+}
+
+TEST(Sweep, PlanComputesEachCaseFromItsIndex) {
+  const std::vector<sweep::Axis> axes = {sweep::parse_axis("vehicle.body_mass_kg=400,600"),
+                                         sweep::parse_axis("controllers.pid.kp=100,200,300")};
+  const sweep::Plan plan(test::source_path("data/paper.toml"), axes);
+  const auto cases = sweep::expand(test::source_path("data/paper.toml"), axes);
+  ASSERT_EQ(plan.size(), cases.size());
+  for (std::size_t c = 0; c < plan.size(); ++c)
+    EXPECT_EQ(plan.values(c), cases[c].values) << c;
+  EXPECT_EQ(plan.label(4), "vehicle.body_mass_kg=600, controllers.pid.kp=200");
+  EXPECT_EQ(plan.read(4).controllers[2].pid.kp, 200);
+  EXPECT_EQ(plan.controller_names(), (std::vector<std::string>{"passive", "fuzzy", "pid"}));
+  EXPECT_THROW(sweep::Plan(test::source_path("data/paper.toml"),
+                           {sweep::parse_axis("a.b=1,2,3"), sweep::parse_axis("c.d=1,2")}, 5),
+               std::invalid_argument);
+}
+
+TEST(Sweep, CheckReadsEveryValueOnceAndNamesTheFirstBadCase) {
+  const std::string paper = test::source_path("data/paper.toml");
+  std::vector<sweep::Progress> seen;
+  const auto keep = [&](const sweep::Progress& p) { seen.push_back(p); };
+  // 1 + (3 - 1) + (4 - 1) scenarios for 12 combinations
+  sweep::check(sweep::Plan(paper, {sweep::parse_axis("vehicle.body_mass_kg=400,500,600"),
+                                   sweep::parse_axis("controllers.pid.kp=1,2,3,4")}),
+               2, keep);
+  ASSERT_FALSE(seen.empty());
+  EXPECT_EQ(seen.back().stage, sweep::Progress::Stage::checking);
+  EXPECT_EQ(seen.back().done, 6u);
+  EXPECT_EQ(seen.back().total, 6u);
+  // the bad value 0 is the second of axis 0: case 1 x 4 = 4, named with its combination
+  try {
+    sweep::check(sweep::Plan(paper, {sweep::parse_axis("vehicle.body_mass_kg=400,0,-1"),
+                                     sweep::parse_axis("controllers.pid.kp=1,2,3,-4")}),
+                 2);
+    FAIL() << "no error";
+  } catch (const scenario::ScenarioError& e) {
+    EXPECT_NE(
+        std::string(e.what()).find("(sweep case 4: vehicle.body_mass_kg=0, controllers.pid.kp=1)"),
+        std::string::npos)
+        << e.what();
+  }
+}
+
+// A sweep into a folder, as `ridelab sweep` runs it.
+sweep::Outcome run_folder(const sweep::Plan& plan, const std::filesystem::path& dir,
+                          const sweep::Prior* prior, std::size_t threads,
+                          const sweep::ProgressFn& progress = {}) {
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const sweep::Identity id = sweep::identify(plan, plan.read(0));
+  return sweep::run_into(plan, id, dir.string(), prior, threads, "resume me", progress);
+}
+
+std::string file_text(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::filesystem::path temp_dir(const std::string& name) {
+  return std::filesystem::temp_directory_path() /
+         ("ridelab_sweep_" + name + "_" + std::to_string(::getpid()));
+}
+
+TEST(Sweep, StreamedRowsMatchTheInMemoryRun) {
+  const std::vector<sweep::Axis> axes = {sweep::parse_axis("controllers.pid.kp=600,2400,1e12"),
+                                         sweep::parse_axis("road.height_m=-0.05,-0.1"),
+                                         sweep::parse_axis("simulation.duration_s=0.3")};
+  const sweep::Plan plan(test::source_path("data/paper.toml"), axes);
+  const auto mem = sweep::run(sweep::expand(plan.path(), axes), axes, 2);
+  std::vector<sweep::Row> streamed;
+  std::size_t last = 0;
+  bool ordered = true;
+  const auto st = sweep::run(plan, 2, {}, [&](std::size_t c, std::vector<sweep::Row>&& rows) {
+    ordered = ordered && (streamed.empty() || c == last + 1);
+    last = c;
+    for (auto& r : rows)
+      streamed.push_back(std::move(r));
+  });
+  EXPECT_TRUE(ordered);
+  EXPECT_EQ(st.signal, 0);
+  EXPECT_EQ(st.cases_run, 6u);
+  EXPECT_EQ(st.failed_runs, 2u);  // kp 1e12 diverges, at both heights
+  ASSERT_EQ(streamed.size(), mem.rows.size());
+  for (std::size_t i = 0; i < streamed.size(); ++i) {
+    EXPECT_EQ(streamed[i].case_index, mem.rows[i].case_index);
+    EXPECT_EQ(streamed[i].status, mem.rows[i].status);
+    ASSERT_EQ(streamed[i].values.size(), mem.rows[i].values.size());
+    for (std::size_t k = 0; k < streamed[i].values.size(); ++k)
+      EXPECT_EQ(std::memcmp(&streamed[i].values[k], &mem.rows[i].values[k], sizeof(double)), 0);
+  }
+  // skipped cases are neither run nor given to the sink
+  std::vector<std::size_t> got;
+  const std::vector<bool> skip = {true, false, true, true, false, true};
+  const auto st2 = sweep::run(plan, 2, skip,
+                              [&](std::size_t c, std::vector<sweep::Row>&&) { got.push_back(c); });
+  EXPECT_EQ(got, (std::vector<std::size_t>{1, 4}));
+  EXPECT_EQ(st2.cases_run, 2u);
+}
+
+TEST(Sweep, ACombinationBadOnlyAsAWholeIsReportedInItsRows) {
+  // each step fits each rate alone, but 5e-4 s exceeds the period of 2500 Hz
+  const sweep::Plan plan(test::source_path("data/paper.toml"),
+                         {sweep::parse_axis("simulation.step_s=1e-4,5e-4"),
+                          sweep::parse_axis("simulation.controller_rate_hz=1000,2500"),
+                          sweep::parse_axis("simulation.duration_s=0.2")});
+  EXPECT_NO_THROW(sweep::check(plan, 2));
+  std::vector<std::vector<sweep::Row>> cases;
+  sweep::run(plan, 2, {},
+             [&](std::size_t, std::vector<sweep::Row>&& rows) { cases.push_back(rows); });
+  ASSERT_EQ(cases.size(), 4u);
+  EXPECT_EQ(cases[2][1].status, "ok");
+  ASSERT_EQ(cases[3].size(), 3u);
+  for (const auto& row : cases[3]) {
+    EXPECT_NE(row.status.find("step_s must not exceed the controller period"), std::string::npos)
+        << row.status;
+    EXPECT_TRUE(row.values.empty());
+  }
+  EXPECT_EQ(cases[3][2].controller, "pid");
+}
+
+TEST(Sweep, AnInterruptKeepsTheFinishedCasesAndAResumeCompletesThem) {
+  const sweep::Plan plan(test::source_path("data/paper.toml"),
+                         {sweep::parse_axis("controllers.pid.kp=" +
+                                            [] {
+                                              std::string v;
+                                              for (int k = 1; k <= 100; ++k)
+                                                v += (k > 1 ? "," : "") + std::to_string(100 * k);
+                                              return v;
+                                            }()),
+                          sweep::parse_axis("road.height_m=-0.05,-0.1"),
+                          sweep::parse_axis("simulation.duration_s=0.3")});
+  const auto whole = temp_dir("whole"), part = temp_dir("part"), rest = temp_dir("rest");
+  const sweep::Outcome full = run_folder(plan, whole, nullptr, 2);
+  ASSERT_EQ(full.stats.signal, 0);
+  EXPECT_EQ(full.table, "sweep.csv");
+  EXPECT_EQ(full.cases_done, 200u);
+
+  // Ctrl-C as soon as a case has finished, from the progress callback (the calling thread)
+  clear_interrupt();
+  const auto stop_early = [](const sweep::Progress& p) {
+    if (p.done > p.before) request_interrupt(SIGINT);
+  };
+  const sweep::Outcome cut = run_folder(plan, part, nullptr, 2, stop_early);
+  clear_interrupt();
+  EXPECT_EQ(cut.stats.signal, SIGINT);
+  EXPECT_EQ(cut.table, "sweep.partial.csv");
+  ASSERT_GE(cut.cases_done, 1u);
+  ASSERT_LT(cut.cases_done, 200u) << "the sweep finished before the interrupt; make it longer";
+  EXPECT_FALSE(std::filesystem::exists(part / "sweep.csv"));
+  EXPECT_NE(file_text(part / "sweep.json").find("\"complete\": false"), std::string::npos);
+  // the partial rows are exactly rows of the whole table
+  {
+    std::istringstream lines(file_text(part / "sweep.partial.csv"));
+    const std::string all = file_text(whole / "sweep.csv");
+    std::string line;
+    std::size_t n = 0;
+    while (std::getline(lines, line)) {
+      EXPECT_NE(all.find(line + "\n"), std::string::npos) << line;
+      ++n;
+    }
+    EXPECT_EQ(n, 1 + 3 * cut.cases_done);
+  }
+
+  const sweep::Identity id = sweep::identify(plan, plan.read(0));
+  const sweep::Prior prior = sweep::read_prior(part.string(), id);
+  EXPECT_FALSE(prior.complete);
+  EXPECT_EQ(prior.cases_done, cut.cases_done);
+  std::size_t calls = 0;
+  const sweep::Outcome done = run_folder(plan, rest, &prior, 2, [&](const sweep::Progress& p) {
+    EXPECT_EQ(p.before, cut.cases_done);
+    ++calls;
+  });
+  EXPECT_GE(calls, 1u);
+  EXPECT_EQ(done.stats.signal, 0);
+  EXPECT_EQ(done.stats.cases_run, 200u - cut.cases_done);
+  EXPECT_EQ(done.table, "sweep.csv");
+  EXPECT_EQ(file_text(rest / "sweep.csv"), file_text(whole / "sweep.csv"));  // byte for byte
+  const sweep::Prior finished = sweep::read_prior(rest.string(), id);
+  EXPECT_TRUE(finished.complete);
+  for (const auto& d : {whole, part, rest})
+    std::filesystem::remove_all(d);
+}
+
+TEST(Sweep, AResumeChecksThatItIsTheSameSweep) {
+  const std::vector<sweep::Axis> axes = {
+      sweep::parse_axis("controllers.pid.kp=600,700,800,900,1000,1100,1200,1300,1400,1500"),
+      sweep::parse_axis("simulation.duration_s=0.2")};
+  const sweep::Plan plan(test::source_path("data/paper.toml"), axes);
+  const auto dir = temp_dir("same");
+  clear_interrupt();
+  const auto cut = run_folder(plan, dir, nullptr, 1, [](const sweep::Progress& p) {
+    if (p.stage == sweep::Progress::Stage::running) request_interrupt(SIGTERM);
+  });
+  clear_interrupt();
+  EXPECT_EQ(cut.stats.signal, SIGTERM);
+  const sweep::Identity id = sweep::identify(plan, plan.read(0));
+  EXPECT_NO_THROW(sweep::read_prior(dir.string(), id));
+  const auto message = [&](const sweep::Identity& other, const std::string& where) {
+    try {
+      sweep::read_prior(where, other);
+    } catch (const sweep::ResumeError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  sweep::Identity other_axes = id;
+  other_axes.axes[0].values = {"600", "1300"};
+  EXPECT_NE(message(other_axes, dir.string()).find("holds another sweep: it varied "),
+            std::string::npos)
+      << message(other_axes, dir.string());
+  sweep::Identity edited = id;
+  edited.inputs_hash = "fnv1a64:0000000000000000";
+  EXPECT_NE(message(edited, dir.string()).find("a file it reads has changed"), std::string::npos);
+  sweep::Identity moved = id;
+  moved.scenario = "/elsewhere/paper.toml";
+  EXPECT_NE(message(moved, dir.string()).find("it swept "), std::string::npos);
+  EXPECT_NE(message(id, (dir / "nowhere").string()).find("is not a folder"), std::string::npos);
+  std::filesystem::remove(dir / "sweep.json");
+  EXPECT_NE(message(id, dir.string()).find("holds no sweep.json"), std::string::npos);
   std::filesystem::remove_all(dir);
 }
 

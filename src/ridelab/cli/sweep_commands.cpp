@@ -1,12 +1,16 @@
 // `ridelab sweep`.
-#include <algorithm>
+#include <unistd.h>
+
+#include <cerrno>  // program_invocation_name (glibc)
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "ridelab/cli/commands.hpp"
 #include "ridelab/cli/progress.hpp"
+#include "ridelab/interrupt.hpp"
 #include "ridelab/report/output_folder.hpp"
 #include "ridelab/scenario/scenario.hpp"
 #include "ridelab/sweep/sweep.hpp"
@@ -18,8 +22,74 @@ struct SweepArgs {
   std::string scenario, out;
   std::vector<std::string> vary;
   std::size_t threads = 0;
-  bool force = false;
+  bool force = false, resume = false;
 };
+
+// `s` as one word for a POSIX shell.
+std::string shell_word(const std::string& s) {
+  const char* plain = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_./=,:+-@%";
+  if (!s.empty() && s.find_first_not_of(plain) == std::string::npos) return s;
+  std::string q = "'";
+  for (const char c : s)
+    q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+// The command that resumes this sweep, as the user would type it (the program as invoked).
+std::string resume_command(const SweepArgs& a, const std::string& out) {
+  std::string cmd = shell_word(program_invocation_name) + " sweep " + shell_word(a.scenario);
+  for (const auto& v : a.vary)
+    cmd += " --vary " + shell_word(v);
+  if (a.threads != 0) cmd += " --threads " + std::to_string(a.threads);
+  return cmd + " --out " + shell_word(out) + " --resume";
+}
+
+std::string path_in(const std::string& dir, const std::string& file) {
+  return (std::filesystem::path(dir) / file).string();
+}
+
+// The progress of both stages on stderr, one ProgressLine each.
+class SweepProgress {
+ public:
+  void operator()(const sweep::Progress& p) {
+    char buf[200];
+    const bool last = p.done == p.total;
+    if (p.stage == sweep::Progress::Stage::checking) {
+      if (!checking_) checking_.emplace();
+      std::snprintf(buf, sizeof buf, "sweep: checking every value: %zu/%zu scenarios read, %.1f s",
+                    p.done, p.total, checking_->elapsed_s());
+      checking_->show(buf, last);
+      return;
+    }
+    if (!running_) running_.emplace();
+    const double el = running_->elapsed_s();
+    std::snprintf(buf, sizeof buf, "sweep: %zu/%zu cases", p.done, p.total);
+    std::string text = buf;
+    if (p.before > 0) {
+      std::snprintf(buf, sizeof buf, " (%zu from the interrupted run)", p.before);
+      text += buf;
+    }
+    std::snprintf(buf, sizeof buf, ", %.1f s elapsed", el);
+    text += buf;
+    if (p.done > p.before && !last) {
+      std::snprintf(
+          buf, sizeof buf, ", ~%.1f s left",
+          el * static_cast<double>(p.total - p.done) / static_cast<double>(p.done - p.before));
+      text += buf;
+    }
+    running_->show(text, last);
+  }
+
+ private:
+  std::optional<ProgressLine> checking_, running_;
+};
+
+// After Ctrl-C or SIGTERM: one line on stderr saying what was kept and how to resume.
+void say_interrupted(const Interrupted& why, const std::string& kept) {
+  std::cout.flush();
+  std::cerr << (isatty(fileno(stderr)) ? "\n" : "") << "ridelab: " << why.what() << ": " << kept
+            << "\n";
+}
 
 int run_sweep(const SweepArgs& a) {
   std::vector<sweep::Axis> axes;
@@ -31,40 +101,68 @@ int run_sweep(const SweepArgs& a) {
       return kExitBadInput;
     }
   }
-  std::vector<sweep::Case> cases;
+  std::optional<sweep::Plan> plan;
   try {
-    cases = sweep::expand(a.scenario, axes);
+    plan.emplace(a.scenario, axes);
   } catch (const std::invalid_argument& e) {
     std::cerr << "ridelab: error: --vary: " << e.what() << "\n";
     return kExitBadInput;
   }
-  const std::string out = a.out.empty() ? "out/" + cases.front().scenario.name + "-sweep" : a.out;
-  report::OutputFolder folder(out, scenario::input_files(cases.front().scenario), a.force, "sweep");
-  ProgressLine line;
-  auto progress = [&](std::size_t done, std::size_t total) {
-    const double el = line.elapsed_s();
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "sweep: %zu/%zu cases, %.1f s elapsed", done, total, el);
-    std::string text = buf;
-    if (done > 0 && done < total) {
-      std::snprintf(buf, sizeof buf, ", ~%.1f s left",
-                    el * static_cast<double>(total - done) / static_cast<double>(done));
-      text += buf;
+  const scenario::Scenario first = plan->read(0);  // a ScenarioError ends here (exit 2)
+  const std::string out = a.out.empty() ? "out/" + first.name + "-sweep" : a.out;
+  const sweep::Identity id = sweep::identify(*plan, first);
+  const std::string resume = resume_command(a, out);
+  std::optional<sweep::Prior> prior;
+  if (a.resume) {
+    try {
+      prior = sweep::read_prior(out, id);
+    } catch (const sweep::ResumeError& e) {
+      std::cerr << "ridelab: error: --resume: " << e.what() << "\n";
+      return kExitBadInput;
     }
-    line.show(text, done == total);
+    if (prior->complete) {
+      std::printf("ridelab: %s already holds this sweep, finished (%zu cases); nothing to resume\n",
+                  path_in(out, "sweep.csv").c_str(), id.cases);
+      return kExitOk;
+    }
+  }
+  report::OutputFolder folder(out, scenario::input_files(first), a.force, "sweep");
+  SweepProgress progress;
+  const auto unchanged = [&] {
+    return prior ? path_in(out, "sweep.partial.csv") + " is unchanged (" +
+                       std::to_string(prior->cases_done) + " of " + std::to_string(id.cases) +
+                       " cases); resume with: " + resume
+                 : std::string("nothing was written");
   };
-  const sweep::Result r = sweep::run(std::move(cases), axes, a.threads, progress);
-  sweep::write_csv(r, (std::filesystem::path(folder.path()) / "sweep.csv").string());
+  try {
+    sweep::check(*plan, a.threads, std::ref(progress));
+  } catch (const Interrupted& e) {
+    say_interrupted(e, "stopped while checking the values; " + unchanged());
+    return e.exit_code();
+  }
+  const sweep::Outcome o = sweep::run_into(*plan, id, folder.path(), prior ? &*prior : nullptr,
+                                           a.threads, resume, std::ref(progress));
+  if (o.stats.signal != 0) {
+    const Interrupted why(o.stats.signal);
+    if (o.stats.cases_run == 0) {
+      say_interrupted(why, "no further case finished; " + unchanged());
+    } else {
+      folder.commit();
+      say_interrupted(why, "kept " + std::to_string(o.cases_done) + " of " +
+                               std::to_string(o.cases) + " cases in " +
+                               path_in(out, "sweep.partial.csv") + "; resume with: " + resume);
+    }
+    return why.exit_code();
+  }
   folder.commit();
-  const std::string csv = (std::filesystem::path(out) / "sweep.csv").string();
-  std::size_t failed = 0;
-  for (const auto& row : r.rows)
-    failed += row.status != "ok";
-  std::printf("ridelab: sweep of %s: %zu cases x %zu controllers on %zu threads in %.3f s\n",
-              a.scenario.c_str(), r.cases.size(),
-              r.rows.size() / std::max<std::size_t>(1, r.cases.size()), r.threads, r.seconds);
-  if (failed) std::printf("%zu runs failed (status column)\n", failed);
-  std::printf("wrote %s\n", csv.c_str());
+  const std::size_t before = prior ? prior->cases_done : 0;
+  std::printf("ridelab: sweep of %s: %zu cases x %zu controllers", a.scenario.c_str(), o.cases,
+              first.controllers.size());
+  if (before > 0) std::printf(", %zu of them from the interrupted run,", before);
+  std::printf(" %s %zu thread%s in %.3f s\n", before > 0 ? "the rest on" : "on", o.stats.threads,
+              o.stats.threads == 1 ? "" : "s", o.stats.seconds);
+  if (o.failed_runs) std::printf("%zu runs failed (status column)\n", o.failed_runs);
+  std::printf("wrote %s\n", path_in(out, "sweep.csv").c_str());
   return kExitOk;
 }
 
@@ -79,10 +177,13 @@ void add_sweep_commands(CLI::App& app, std::function<int()>& run) {
   swc->add_option("scenario", sw->scenario, "Scenario file (.toml)")->required();
   swc->add_option("--vary", sw->vary,
                   "KEY=V1,V2,...: a dotted scenario key (vehicle.body_mass_kg, road.height_m, "
-                  "controllers.pid.kp, ...) and its values; repeat for more keys")
+                  "controllers.pid.kp, ...) and its values; repeat for more keys (each once)")
       ->required();
   add_threads_option(swc, sw->threads, "Worker threads");
   swc->add_option("--out", sw->out, "Output folder (default: out/<scenario name>-sweep)");
+  swc->add_flag("--resume", sw->resume,
+                "Finish the sweep interrupted into --out (Ctrl-C kept its finished cases in "
+                "sweep.partial.csv): run only the missing cases, then write sweep.csv");
   add_force_flag(swc, sw->force);
   swc->callback([&run, sw] { run = [sw] { return run_sweep(*sw); }; });
 }

@@ -1,32 +1,45 @@
 #include "ridelab/sweep/sweep.hpp"
 
-#include <atomic>
+#include <toml++/toml.h>
+
+#include <algorithm>
 #include <chrono>
+#include <condition_variable>
+#include <csignal>
+#include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <map>
 #include <mutex>
-#include <stdexcept>
+#include <nlohmann/json.hpp>
+#include <sstream>
 #include <thread>
 
 #include "ridelab/fuzzy/error.hpp"
+#include "ridelab/interrupt.hpp"
 #include "ridelab/metrics/peaks.hpp"
 #include "ridelab/metrics/ride.hpp"
 #include "ridelab/report/files.hpp"
 #include "ridelab/sim/simulate.hpp"
 #include "ridelab/text.hpp"
+#include "ridelab/version.hpp"
 
 namespace ridelab::sweep {
+namespace fs = std::filesystem;
 namespace {
 
-// The metrics of one run: the paper's peaks, then what the cargo feels (metrics::named_values).
-std::vector<std::string> metric_names() {
-  std::vector<std::string> n;
-  for (const char* sig : {"deflection_m", "velocity_m_per_s", "acceleration_m_per_s2"})
-    for (const char* stat : {"max", "min", "width"})
-      n.push_back(std::string(sig) + "_" + stat);
-  for (const auto& [name, value] : metrics::named_values(metrics::RideMetrics{}))
-    n.push_back(name);
-  return n;
+using Clock = std::chrono::steady_clock;
+constexpr auto kProgressEvery = std::chrono::milliseconds(200);
+// How far ahead of the oldest unfinished case the workers may go: bounds the rows held back
+// (a slow case does not let the others pile up) and keeps every worker busy.
+constexpr std::size_t kWindowPerThread = 64;
+constexpr const char* kFormat = "ridelab sweep 1";
+
+std::size_t worker_count(std::size_t threads, std::size_t work) {
+  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+  return std::max<std::size_t>(1, std::min(threads, work));
 }
 
 std::vector<double> metric_values(const sim::Trace& t, const scenario::Scenario& s) {
@@ -41,12 +54,326 @@ std::vector<double> metric_values(const sim::Trace& t, const scenario::Scenario&
   return v;
 }
 
+// The rows of one case; a run that fails gets the reason in its status. Interrupted and
+// internal errors propagate.
+std::vector<Row> run_case(std::size_t c, const scenario::Scenario& s, sim::Trace& trace) {
+  std::vector<Row> rows;
+  rows.reserve(s.controllers.size());
+  for (const auto& spec : s.controllers) {
+    Row row;
+    row.case_index = c;
+    row.controller = spec.name;
+    try {
+      auto ctl = scenario::make_controller(spec);
+      sim::simulate_into(trace, s.vehicle, s.road, *ctl, s.actuator, s.sim);
+      row.values = metric_values(trace, s);
+    } catch (const sim::SimulationError& e) {
+      row.status = e.what();
+    } catch (const fuzzy::FisError& e) {
+      row.status = e.what();
+    } catch (const std::invalid_argument& e) {
+      row.status = e.what();
+    }
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+// The cases [0, total) not in `skip`, handed out in order to a pool of workers, finished in
+// any order and given to `sink` in order on the calling thread. `one` computes a case.
+using CaseFn = std::function<std::vector<Row>(std::size_t, sim::Trace&)>;
+
+Stats run_cases(std::size_t total, const std::vector<bool>& skip, std::size_t threads,
+                const CaseFn& one, const Sink& sink, const ProgressFn& progress) {
+  const auto skipped = [&](std::size_t c) { return c < skip.size() && skip[c]; };
+  std::size_t before = 0;
+  for (std::size_t c = 0; c < total; ++c)
+    before += skipped(c);
+  Stats st;
+  st.threads = worker_count(threads, total - before);
+  const std::size_t window = kWindowPerThread * st.threads;
+
+  std::mutex m;  // guards everything below up to `error`
+  std::condition_variable room, finished_cv;
+  std::size_t next = 0;   // the next case to hand out
+  std::size_t front = 0;  // the oldest case not yet given to the sink
+  std::map<std::size_t, std::vector<Row>> finished;
+  bool stop = false;
+  std::exception_ptr error;
+  const auto skip_ahead = [&](std::size_t& i) {
+    while (i < total && skipped(i))
+      ++i;
+  };
+  skip_ahead(next);
+
+  const auto worker = [&] {
+    sim::Trace trace;  // reused: no allocation after the first run
+    for (;;) {
+      std::size_t c = 0;
+      {
+        std::unique_lock lock(m);
+        room.wait(lock, [&] { return stop || next >= total || next < front + window; });
+        if (stop || next >= total) return;
+        c = next++;
+        skip_ahead(next);
+      }
+      try {
+        throw_if_interrupted();
+        std::vector<Row> rows = one(c, trace);
+        std::lock_guard lock(m);
+        finished.emplace(c, std::move(rows));
+      } catch (const Interrupted&) {
+        std::lock_guard lock(m);
+        stop = true;
+      } catch (...) {
+        std::lock_guard lock(m);
+        if (!error) error = std::current_exception();
+        stop = true;
+      }
+      finished_cv.notify_one();
+      room.notify_all();  // the others stop too when this one set `stop`
+    }
+  };
+
+  const auto t0 = Clock::now();
+  std::vector<std::thread> pool;
+  const auto stop_and_join = [&] {
+    {
+      std::lock_guard lock(m);
+      stop = true;
+    }
+    room.notify_all();
+    for (auto& t : pool)
+      t.join();
+    pool.clear();
+  };
+  const auto account = [&](std::vector<Row>& rows) {
+    ++st.cases_run;
+    for (const Row& r : rows)
+      st.failed_runs += r.status != "ok";
+  };
+  bool all = false;
+  try {
+    if (before < total)
+      for (std::size_t i = 0; i < st.threads; ++i)
+        pool.emplace_back(worker);
+    if (progress) progress({Progress::Stage::running, before, total, before});
+    auto last = Clock::now();
+    for (;;) {
+      std::vector<std::pair<std::size_t, std::vector<Row>>> ready;
+      bool stopping = false;
+      {
+        std::unique_lock lock(m);
+        const auto take_ready = [&] {
+          for (skip_ahead(front); front < total; skip_ahead(front)) {
+            const auto it = finished.find(front);
+            if (it == finished.end()) break;
+            ready.emplace_back(front++, std::move(it->second));
+            finished.erase(it);
+          }
+          return stop || front >= total || !ready.empty();
+        };
+        finished_cv.wait_for(lock, kProgressEvery, take_ready);
+        stopping = stop;
+        all = front >= total;
+      }
+      room.notify_all();
+      for (auto& [c, rows] : ready) {
+        account(rows);
+        sink(c, std::move(rows));
+      }
+      if (all || stopping) break;
+      if (interrupted()) break;
+      const auto now = Clock::now();
+      if (progress && (!ready.empty() || now - last >= kProgressEvery)) {
+        progress({Progress::Stage::running, before + st.cases_run, total, before});
+        last = now;
+      }
+      if (interrupted()) break;  // e.g. asked for by the progress callback
+    }
+    stop_and_join();
+  } catch (...) {
+    stop_and_join();
+    throw;
+  }
+  st.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  if (error) std::rethrow_exception(error);
+  if (!all) {  // interrupted: the cases finished after the oldest unfinished one are kept too
+    for (auto& [c, rows] : finished) {
+      account(rows);
+      sink(c, std::move(rows));
+    }
+    st.signal = interrupt_signal();
+    if (st.signal == 0) st.signal = SIGINT;  // cannot happen: only an interrupt stops early
+    return st;
+  }
+  if (progress) progress({Progress::Stage::running, total, total, before});
+  return st;
+}
+
+// The place a key names: a controller given by name is written by index ("controllers.#2.kp"),
+// found as scenario::apply_override finds it (the last one whose name or index matches).
+// Controller names changed by another axis are not followed.
+std::string place_of(const std::string& key, const std::vector<std::string>& names,
+                     std::size_t* controller) {
+  const std::string prefix = "controllers.";
+  if (key.rfind(prefix, 0) != 0) return key;
+  const auto dot = key.find('.', prefix.size());
+  if (dot == std::string::npos) return key;
+  const std::string which = key.substr(prefix.size(), dot - prefix.size());
+  std::size_t found = names.size();
+  for (std::size_t k = 0; k < names.size(); ++k)
+    if (names[k] == which || std::to_string(k) == which) found = k;
+  if (found == names.size()) return key;
+  *controller = found;
+  return prefix + "#" + std::to_string(found) + key.substr(dot);
+}
+
+// The names of the [[controllers]] of a scenario file, by position ("" for an entry without
+// one); nothing when the file cannot be read (Plan::read reports that).
+std::vector<std::string> controller_names_in(const std::string& path) {
+  std::vector<std::string> names;
+  try {
+    const toml::table root = toml::parse_file(path);
+    if (const toml::array* arr = root["controllers"].as_array())
+      for (const auto& c : *arr)
+        names.push_back(c.is_table() ? (*c.as_table())["name"].value_or(std::string())
+                                     : std::string());
+  } catch (const std::exception&) {
+    names.clear();
+  }
+  return names;
+}
+
 std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
   std::string q = "\"";
   for (char c : s)
     q += c == '"' ? std::string("\"\"") : std::string(1, c);
   return q + "\"";
+}
+
+void append_rows(std::string& out, const std::vector<std::string>& values,
+                 const std::vector<Row>& rows, std::size_t n_metrics) {
+  for (const Row& row : rows) {
+    out += std::to_string(row.case_index);
+    for (const auto& v : values)
+      out += "," + csv_field(v);
+    out += "," + csv_field(row.controller) + "," + csv_field(row.status);
+    for (std::size_t m = 0; m < n_metrics; ++m)
+      out += "," + (m < row.values.size() ? report::csv_number(row.values[m]) : std::string());
+    out += "\n";
+  }
+}
+
+// CSV records, each with its "\n"; a quoted field may hold line breaks.
+bool next_record(std::istream& in, std::string& rec) {
+  rec.clear();
+  std::string line;
+  bool quoted = false;
+  while (std::getline(in, line)) {
+    rec += line;
+    rec += '\n';
+    for (const char ch : line)
+      quoted = quoted != (ch == '"');
+    if (!quoted) return true;
+  }
+  return !rec.empty();
+}
+
+// Field `k` of a record, unquoted.
+std::string field(const std::string& rec, std::size_t k) {
+  std::string f;
+  bool quoted = false;
+  std::size_t at = 0;
+  for (std::size_t i = 0; i < rec.size(); ++i) {
+    const char ch = rec[i];
+    if (quoted) {
+      if (ch == '"' && i + 1 < rec.size() && rec[i + 1] == '"') {
+        if (at == k) f += '"';
+        ++i;
+      } else if (ch == '"') {
+        quoted = false;
+      } else if (at == k) {
+        f += ch;
+      }
+    } else if (ch == '"') {
+      quoted = true;
+    } else if (ch == ',' || ch == '\n') {
+      if (at == k) return f;
+      ++at;
+    } else if (at == k) {
+      f += ch;
+    }
+  }
+  return f;
+}
+
+// The case number of a record, or npos when it does not start with one.
+std::size_t case_of(const std::string& rec) {
+  std::size_t c = 0, i = 0;
+  for (; i < rec.size() && rec[i] >= '0' && rec[i] <= '9' && i < 19; ++i)
+    c = c * 10 + static_cast<std::size_t>(rec[i] - '0');
+  return i > 0 && i < rec.size() && rec[i] == ',' ? c : std::string::npos;
+}
+
+// The rows of a partial table, copied into a new one in case order between the new cases.
+class PriorRows {
+ public:
+  PriorRows(const std::string& path, std::size_t status_field) : status_field_(status_field) {
+    if (path.empty()) return;
+    in_.open(path, std::ios::binary);
+    if (!in_) throw std::runtime_error(path + ": cannot read the partial sweep table");
+    std::string header;
+    std::getline(in_, header);
+    advance();
+  }
+  // Copies the rows of every case before `c`.
+  void copy_before(std::size_t c, std::ostream& out) {
+    while (has_ && case_of(rec_) < c) {
+      out << rec_;
+      failed_ += field(rec_, status_field_) != "ok";
+      advance();
+    }
+  }
+  std::size_t failed() const { return failed_; }
+
+ private:
+  void advance() { has_ = in_.is_open() && next_record(in_, rec_); }
+  std::ifstream in_;
+  std::string rec_;
+  bool has_ = false;
+  std::size_t status_field_, failed_ = 0;
+};
+
+std::string describe(const std::vector<Axis>& axes) {
+  std::string s;
+  for (const Axis& a : axes) {
+    s += (s.empty() ? "" : " ") + a.key + "=";
+    for (std::size_t i = 0; i < a.values.size(); ++i)
+      s += (i ? "," : "") + a.values[i];
+  }
+  return s.empty() ? "nothing" : s;
+}
+
+void write_json(const fs::path& p, const Identity& id, bool complete, std::size_t done,
+                const std::string& resume_command) {
+  nlohmann::json j;
+  j["format"] = kFormat;
+  j["ridelab"] = kVersion;
+  j["complete"] = complete;
+  j["scenario"] = id.scenario;
+  j["inputs_hash"] = id.inputs_hash;
+  j["axes"] = nlohmann::json::array();
+  for (const Axis& a : id.axes)
+    j["axes"].push_back({{"key", a.key}, {"values", a.values}});
+  j["cases"] = id.cases;
+  j["cases_done"] = done;
+  j["header"] = id.header;
+  if (!complete) j["resume"] = resume_command;
+  std::ofstream f(p, std::ios::binary);
+  f << j.dump(2) << "\n";
+  if (!f.flush()) throw std::runtime_error(p.string() + ": cannot write the sweep's description");
 }
 
 }  // namespace
@@ -81,127 +408,221 @@ Axis parse_axis(const std::string& text) {
   return a;
 }
 
-std::vector<Case> expand(const std::string& path, const std::vector<Axis>& axes,
-                         std::size_t max_cases) {
-  std::size_t total = 1;
-  for (const Axis& a : axes) {
+Plan::Plan(std::string path, std::vector<Axis> axes, std::size_t max_cases)
+    : path_(std::move(path)), axes_(std::move(axes)), names_(controller_names_in(path_)) {
+  std::map<std::string, std::size_t> seen;  // place -> axis
+  for (std::size_t i = 0; i < axes_.size(); ++i) {
+    const Axis& a = axes_[i];
     if (a.values.empty()) throw std::invalid_argument(a.key + ": no values");
-    if (total > max_cases / a.values.size())
+    std::size_t controller = 0;
+    const auto [it, fresh] = seen.emplace(place_of(a.key, names_, &controller), i);
+    if (fresh) continue;
+    const std::string& other = axes_[it->second].key;
+    if (other == a.key)
+      throw std::invalid_argument(a.key + " is varied twice; give all its values in one list " +
+                                  "(" + a.key + "=V1,V2,...)");
+    throw std::invalid_argument(other + " and " + a.key + " are the same key (controller " +
+                                std::to_string(controller) + " is '" + names_[controller] +
+                                "'); vary it once");
+  }
+  for (const Axis& a : axes_) {
+    if (size_ > max_cases / a.values.size())
       throw std::invalid_argument("the sweep would have more than " + std::to_string(max_cases) +
                                   " combinations");
-    total *= a.values.size();
+    size_ *= a.values.size();
   }
+  strides_.assign(axes_.size(), 1);
+  for (std::size_t i = axes_.size(); i-- > 1;)
+    strides_[i - 1] = strides_[i] * axes_[i].values.size();
+}
+
+std::vector<std::string> Plan::values(std::size_t c) const {
+  std::vector<std::string> v;
+  v.reserve(axes_.size());
+  for (std::size_t i = 0; i < axes_.size(); ++i)
+    v.push_back(axes_[i].values[(c / strides_[i]) % axes_[i].values.size()]);
+  return v;
+}
+
+std::vector<scenario::Override> Plan::overrides(std::size_t c) const {
+  std::vector<scenario::Override> ov;
+  const auto v = values(c);
+  for (std::size_t i = 0; i < axes_.size(); ++i)
+    ov.push_back({axes_[i].key, v[i]});
+  return ov;
+}
+
+std::string Plan::label(std::size_t c) const {
+  std::string label;
+  const auto v = values(c);
+  for (std::size_t i = 0; i < axes_.size(); ++i)
+    label += (label.empty() ? "" : ", ") + axes_[i].key + "=" + v[i];
+  return label;
+}
+
+scenario::Scenario Plan::read(std::size_t c) const {
+  try {
+    return scenario::read_scenario(path_, overrides(c));
+  } catch (const scenario::ScenarioError& e) {
+    throw scenario::ScenarioError(std::string(e.what()) + " (sweep case " + std::to_string(c) +
+                                  ": " + label(c) + ")");
+  }
+}
+
+void check(const Plan& plan, std::size_t threads, const ProgressFn& progress) {
+  // case 0, then each further value of each axis with the others at their first
+  std::vector<std::size_t> todo = {0};
+  const auto& axes = plan.axes();
+  for (std::size_t i = 0, stride = plan.size(); i < axes.size(); ++i) {
+    stride /= axes[i].values.size();
+    for (std::size_t j = 1; j < axes[i].values.size(); ++j)
+      todo.push_back(j * stride);
+  }
+  const std::size_t n = todo.size();
+  std::mutex m;  // guards the counters and `error`
+  std::condition_variable cv;
+  std::size_t next = 0, done = 0, first_bad = n, active = worker_count(threads, n);
+  bool stop = false;
+  std::exception_ptr error;
+  // Tasks are taken in order and none after a bad one, so the error kept is the first in order.
+  const auto worker = [&] {
+    for (;;) {
+      std::size_t k = 0;
+      {
+        std::lock_guard lock(m);
+        if (stop || next >= std::min(n, first_bad)) break;
+        k = next++;
+      }
+      std::exception_ptr bad;
+      try {
+        (void)plan.read(todo[k]);
+      } catch (...) {
+        bad = std::current_exception();
+      }
+      std::lock_guard lock(m);
+      ++done;
+      if (bad && k < first_bad) first_bad = k, error = bad;
+      cv.notify_all();
+    }
+    std::lock_guard lock(m);
+    --active;
+    cv.notify_all();
+  };
+  std::vector<std::thread> pool;
+  const auto stop_and_join = [&] {
+    {
+      std::lock_guard lock(m);
+      stop = true;
+    }
+    for (auto& t : pool)
+      t.join();
+    pool.clear();
+  };
+  try {
+    for (std::size_t i = 0, w = active; i < w; ++i)
+      pool.emplace_back(worker);
+    if (progress) progress({Progress::Stage::checking, 0, n, 0});
+    for (;;) {
+      std::size_t d = 0;
+      bool finished = false;
+      {
+        std::unique_lock lock(m);
+        cv.wait_for(lock, kProgressEvery, [&] { return active == 0; });
+        d = done;
+        finished = active == 0;
+      }
+      if (finished) break;
+      if (progress) progress({Progress::Stage::checking, d, n, 0});
+      if (interrupted()) break;
+    }
+    stop_and_join();
+  } catch (...) {
+    stop_and_join();
+    throw;
+  }
+  if (error) std::rethrow_exception(error);
+  throw_if_interrupted();
+  if (progress) progress({Progress::Stage::checking, n, n, 0});
+}
+
+std::vector<Case> expand(const std::string& path, const std::vector<Axis>& axes,
+                         std::size_t max_cases) {
+  const Plan plan(path, axes, max_cases);
   std::vector<Case> cases;
-  cases.reserve(total);
-  std::vector<std::size_t> idx(axes.size(), 0);
-  for (std::size_t c = 0; c < total; ++c) {
-    std::vector<scenario::Override> ov;
-    Case k;
-    std::string label;
-    for (std::size_t i = 0; i < axes.size(); ++i) {
-      ov.push_back({axes[i].key, axes[i].values[idx[i]]});
-      k.values.push_back(axes[i].values[idx[i]]);
-      label += (label.empty() ? "" : ", ") + axes[i].key + "=" + axes[i].values[idx[i]];
-    }
-    try {
-      k.scenario = scenario::read_scenario(path, ov);
-    } catch (const scenario::ScenarioError& e) {
-      throw scenario::ScenarioError(std::string(e.what()) + " (sweep case " + std::to_string(c) +
-                                    ": " + label + ")");
-    }
-    cases.push_back(std::move(k));
-    for (std::size_t i = axes.size(); i-- > 0;) {  // odometer, last axis fastest
-      if (++idx[i] < axes[i].values.size()) break;
-      idx[i] = 0;
-    }
-  }
+  cases.reserve(plan.size());
+  for (std::size_t c = 0; c < plan.size(); ++c)
+    cases.push_back({plan.values(c), plan.read(c)});
   return cases;
 }
 
+std::vector<std::string> metric_names() {
+  std::vector<std::string> n;
+  for (const char* sig : {"deflection_m", "velocity_m_per_s", "acceleration_m_per_s2"})
+    for (const char* stat : {"max", "min", "width"})
+      n.push_back(std::string(sig) + "_" + stat);
+  for (const auto& [name, value] : metrics::named_values(metrics::RideMetrics{}))
+    n.push_back(name);
+  return n;
+}
+
+Stats run(const Plan& plan, std::size_t threads, const std::vector<bool>& skip, const Sink& sink,
+          const ProgressFn& progress) {
+  const auto one = [&plan](std::size_t c, sim::Trace& trace) {
+    scenario::Scenario s;
+    try {
+      s = scenario::read_scenario(plan.path(), plan.overrides(c));
+    } catch (const scenario::ScenarioError& e) {  // a combination bad only as a whole
+      std::vector<Row> rows;
+      for (const auto& name : plan.controller_names())
+        rows.push_back({c, name, e.what(), {}});
+      if (rows.empty()) rows.push_back({c, "", e.what(), {}});
+      return rows;
+    }
+    return run_case(c, s, trace);
+  };
+  return run_cases(plan.size(), skip, threads, one, sink, progress);
+}
+
 Result run(std::vector<Case> cases, std::vector<Axis> axes, std::size_t threads,
-           const std::function<void(std::size_t, std::size_t)>& progress) {
+           const ProgressFn& progress) {
   Result r;
   r.axes = std::move(axes);
   r.cases = std::move(cases);
   r.metric_names = metric_names();
-  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
-  threads = std::min(threads, std::max<std::size_t>(1, r.cases.size()));
-  r.threads = threads;
-  std::vector<std::vector<Row>> per_case(r.cases.size());
-  std::atomic<std::size_t> next{0}, done{0};
-  std::atomic<bool> failed{false};
-  std::mutex error_mutex;
-  std::exception_ptr internal;
-  auto worker = [&] {
-    sim::Trace trace;  // reused: no allocation after the first run
-    for (;;) {
-      const std::size_t c = next.fetch_add(1);
-      if (c >= r.cases.size()) return;
-      const scenario::Scenario& s = r.cases[c].scenario;
-      for (const auto& spec : s.controllers) {
-        Row row;
-        row.case_index = c;
-        row.controller = spec.name;
-        try {
-          auto ctl = scenario::make_controller(spec);
-          sim::simulate_into(trace, s.vehicle, s.road, *ctl, s.actuator, s.sim);
-          row.values = metric_values(trace, s);
-        } catch (const sim::SimulationError& e) {
-          row.status = e.what();
-        } catch (const fuzzy::FisError& e) {
-          row.status = e.what();
-        } catch (const std::invalid_argument& e) {
-          row.status = e.what();
-        } catch (...) {
-          std::lock_guard<std::mutex> lock(error_mutex);
-          if (!internal) internal = std::current_exception();
-          failed = true;
-          next = r.cases.size();  // the other workers stop after their current case
-        }
-        per_case[c].push_back(std::move(row));
-      }
-      done.fetch_add(1);
-    }
+  const auto one = [&r](std::size_t c, sim::Trace& trace) {
+    return run_case(c, r.cases[c].scenario, trace);
   };
-  const auto t0 = std::chrono::steady_clock::now();
-  std::vector<std::thread> pool;
-  for (std::size_t i = 0; i < threads; ++i)
-    pool.emplace_back(worker);
-  if (progress) {
-    while (done.load() < r.cases.size() && !failed.load()) {
-      progress(done.load(), r.cases.size());
-      for (int i = 0; i < 20 && done.load() < r.cases.size() && !failed.load(); ++i)
-        std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-  }
-  for (auto& t : pool)
-    t.join();
-  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (internal) std::rethrow_exception(internal);
-  if (progress) progress(done.load(), r.cases.size());
-  for (auto& rows : per_case)
+  const auto keep = [&r](std::size_t, std::vector<Row>&& rows) {
     for (auto& row : rows)
       r.rows.push_back(std::move(row));
+  };
+  const Stats st = run_cases(r.cases.size(), {}, threads, one, keep, progress);
+  if (st.signal) throw Interrupted(st.signal);
+  r.threads = st.threads;
+  r.seconds = st.seconds;
   return r;
 }
 
-void write_csv(const Result& r, const std::string& path) {
-  namespace fs = std::filesystem;
+std::string csv_header(const std::vector<Axis>& axes) {
   std::string out = "case";
-  for (const Axis& a : r.axes)
+  for (const Axis& a : axes)
     out += "," + csv_field(a.key);
   out += ",controller,status";
-  for (const auto& m : r.metric_names)
+  for (const auto& m : metric_names())
     out += "," + m;
-  out += "\n";
-  for (const Row& row : r.rows) {
-    out += std::to_string(row.case_index);
-    for (const auto& v : r.cases[row.case_index].values)
-      out += "," + csv_field(v);
-    out += "," + csv_field(row.controller) + "," + csv_field(row.status);
-    for (std::size_t m = 0; m < r.metric_names.size(); ++m)
-      out += "," + (m < row.values.size() ? report::csv_number(row.values[m]) : std::string());
-    out += "\n";
+  return out + "\n";
+}
+
+void write_csv(const Result& r, const std::string& path) {
+  std::string out = csv_header(r.axes);
+  for (std::size_t i = 0; i < r.rows.size();) {  // the rows of one case at a time
+    std::size_t j = i;
+    while (j < r.rows.size() && r.rows[j].case_index == r.rows[i].case_index)
+      ++j;
+    const std::vector<Row> rows(r.rows.begin() + static_cast<std::ptrdiff_t>(i),
+                                r.rows.begin() + static_cast<std::ptrdiff_t>(j));
+    append_rows(out, r.cases[r.rows[i].case_index].values, rows, r.metric_names.size());
+    i = j;
   }
   const fs::path target(path);
   if (target.has_parent_path()) fs::create_directories(target.parent_path());
@@ -212,6 +633,147 @@ void write_csv(const Result& r, const std::string& path) {
     if (!f.flush()) throw std::runtime_error(path + ": cannot write the sweep table");
   }
   fs::rename(tmp, target);
+}
+
+Identity identify(const Plan& plan, const scenario::Scenario& first) {
+  Identity id;
+  std::error_code ec;
+  const fs::path abs = fs::absolute(plan.path()).lexically_normal();
+  const fs::path canonical = fs::weakly_canonical(abs, ec);
+  id.scenario = (ec ? abs : canonical).string();
+  std::uint64_t h = 14695981039346656037ull;  // FNV-1a, 64 bits
+  const auto mix = [&h](std::string_view bytes) {
+    for (const char ch : bytes) {
+      h ^= static_cast<unsigned char>(ch);
+      h *= 1099511628211ull;
+    }
+  };
+  for (const auto& f : scenario::input_files(first)) {
+    std::ifstream in(f, std::ios::binary);
+    if (!in.is_open()) throw scenario::ScenarioError(f + ": cannot read it");
+    std::ostringstream text;
+    text << in.rdbuf();
+    const std::string t = text.str();
+    mix(std::to_string(t.size()) + ":");  // so that moving bytes between files changes it
+    mix(t);
+  }
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "fnv1a64:%016llx", static_cast<unsigned long long>(h));
+  id.inputs_hash = buf;
+  id.axes = plan.axes();
+  id.cases = plan.size();
+  id.header = csv_header(plan.axes());
+  return id;
+}
+
+Prior read_prior(const std::string& dir, const Identity& id) {
+  const fs::path d(dir);
+  const std::string where = "'" + dir + "'";
+  std::error_code ec;
+  if (!fs::is_directory(d, ec))
+    throw ResumeError(where +
+                      " is not a folder: there is no interrupted sweep there to resume (run the "
+                      "sweep without --resume, or give the --out of the interrupted one)");
+  std::ifstream in(d / "sweep.json", std::ios::binary);
+  if (!in)
+    throw ResumeError(where +
+                      " holds no sweep.json: it is not a sweep that ridelab can resume (run the "
+                      "sweep without --resume, or give the --out of the interrupted one)");
+  const auto damaged = [&](const std::string& why) {
+    return ResumeError(where + " holds a damaged sweep (" + why +
+                       "); run the sweep again without --resume");
+  };
+  const auto differs = [&](const std::string& what) {
+    return ResumeError(where + " holds another sweep: " + what +
+                       "; resume with the same scenario and --vary options, or choose another "
+                       "--out");
+  };
+  Prior p;
+  std::size_t recorded_done = 0;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    if (j.at("format").get<std::string>() != kFormat)
+      throw damaged("sweep.json: unknown format '" + j.at("format").get<std::string>() + "'");
+    const auto scenario = j.at("scenario").get<std::string>();
+    if (scenario != id.scenario) throw differs("it swept " + scenario + ", not " + id.scenario);
+    if (j.at("inputs_hash").get<std::string>() != id.inputs_hash)
+      throw differs("the scenario or a file it reads has changed since it ran");
+    std::vector<Axis> axes;
+    for (const auto& a : j.at("axes"))
+      axes.push_back(
+          {a.at("key").get<std::string>(), a.at("values").get<std::vector<std::string>>()});
+    if (axes != id.axes)
+      throw differs("it varied " + describe(axes) + ", not " + describe(id.axes));
+    if (j.at("header").get<std::string>() != id.header ||
+        j.at("cases").get<std::size_t>() != id.cases)
+      throw differs("its table has other columns (written by another version of ridelab)");
+    p.complete = j.at("complete").get<bool>();
+    recorded_done = j.at("cases_done").get<std::size_t>();
+  } catch (const nlohmann::json::exception& e) {
+    throw damaged(std::string("sweep.json: ") + e.what());
+  }
+  if (p.complete) {
+    if (!fs::is_regular_file(d / "sweep.csv", ec)) throw damaged("sweep.csv is missing");
+    p.cases_done = id.cases;
+    return p;
+  }
+  p.partial_csv = (d / "sweep.partial.csv").string();
+  std::ifstream t(p.partial_csv, std::ios::binary);
+  if (!t) throw damaged("sweep.partial.csv is missing");
+  std::string header;
+  if (!std::getline(t, header) || header + "\n" != id.header)
+    throw damaged("sweep.partial.csv has another header");
+  p.done.assign(id.cases, false);
+  std::string rec;
+  std::size_t last = std::string::npos, n = 1;
+  while (next_record(t, rec)) {
+    ++n;
+    const std::size_t c = case_of(rec);
+    if (c >= id.cases || (last != std::string::npos && c < last))
+      throw damaged("sweep.partial.csv: record " + std::to_string(n) +
+                    " has no case number in order");
+    if (c != last) p.done[c] = true, ++p.cases_done;
+    last = c;
+  }
+  if (p.cases_done != recorded_done)
+    throw damaged("sweep.partial.csv holds " + std::to_string(p.cases_done) +
+                  " cases, sweep.json says " + std::to_string(recorded_done));
+  return p;
+}
+
+Outcome run_into(const Plan& plan, const Identity& id, const std::string& folder,
+                 const Prior* prior, std::size_t threads, const std::string& resume_command,
+                 const ProgressFn& progress) {
+  const fs::path dir(folder);
+  const fs::path table = dir / "sweep.csv";
+  std::ofstream out(table, std::ios::binary);
+  if (!out) throw std::runtime_error(table.string() + ": cannot write the sweep table");
+  out << id.header;
+  // status: after case, the axes and controller
+  PriorRows old(prior && !prior->complete ? prior->partial_csv : "", 2 + plan.axes().size());
+  const std::size_t n_metrics = metric_names().size();
+  std::string text;
+  const auto sink = [&](std::size_t c, std::vector<Row>&& rows) {
+    old.copy_before(c, out);
+    text.clear();
+    append_rows(text, plan.values(c), rows, n_metrics);
+    out << text;
+  };
+  Outcome o;
+  o.cases = plan.size();
+  const std::vector<bool> none;
+  o.stats = run(plan, threads, prior && !prior->complete ? prior->done : none, sink, progress);
+  old.copy_before(std::numeric_limits<std::size_t>::max(), out);
+  out.flush();
+  if (!out) throw std::runtime_error(table.string() + ": cannot write the sweep table");
+  out.close();
+  o.cases_done = (prior && !prior->complete ? prior->cases_done : 0) + o.stats.cases_run;
+  o.failed_runs = old.failed() + o.stats.failed_runs;
+  const bool complete = o.cases_done == o.cases;
+  o.table = complete ? "sweep.csv" : "sweep.partial.csv";
+  if (!complete) fs::rename(table, dir / o.table);
+  write_json(dir / "sweep.json", id, complete, o.cases_done, resume_command);
+  return o;
 }
 
 }  // namespace ridelab::sweep

@@ -1,14 +1,26 @@
 #pragma once
 // Parameter sweeps: every combination of the values given for some scenario keys, one
-// simulation of every controller each, on all cores; the metrics gathered into one table.
+// simulation of every controller each, on all cores; the metrics streamed, in case order, into
+// one table. Nothing is kept per case but its row while it waits for the cases before it, so a
+// sweep of 10^6 combinations needs little memory and starts at once.
 //
-//   auto axes = {sweep::parse_axis("vehicle.body_mass_kg=400,500,600"),
-//                sweep::parse_axis("road.height_m=-0.05,-0.1")};
-//   auto cases = sweep::expand("data/paper.toml", axes);   // 6 cases, each validated
-//   sweep::Result r = sweep::run(cases, 2, on_progress);
-//   sweep::write_csv(r, "out/sweep/sweep.csv");
+//   const sweep::Plan plan("data/paper.toml", {sweep::parse_axis("vehicle.body_mass_kg=400,500"),
+//                                              sweep::parse_axis("road.height_m=-0.05,-0.1")});
+//   const scenario::Scenario first = plan.read(0);   // ScenarioError naming the case
+//   sweep::check(plan, 0, on_progress);              // every value once, before any run
+//   const sweep::Identity id = sweep::identify(plan, first);
+//   sweep::Outcome o = sweep::run_into(plan, id, folder, nullptr, 0, resume_cmd, on_progress);
+//   // o.stats.signal != 0: interrupted; folder holds sweep.partial.csv (+ sweep.json), and
+//   // run_into(plan, id, folder2, &prior, ...) with prior = read_prior(folder, id) finishes it.
+//
+// A case is read (scenario::read_scenario with its overrides) by the worker that runs it.
+// check() reads each axis value once beforehand (the other axes at their first value), so a
+// bad key or value stops the sweep before any simulation; a combination that is bad only
+// together with another value (e.g. a step and a controller rate that do not divide) is found
+// when its case runs and reported in the status column of its rows, like a diverging run.
 #include <cstddef>
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -20,28 +32,100 @@ namespace ridelab::sweep {
 struct Axis {
   std::string key;
   std::vector<std::string> values;
+  bool operator==(const Axis&) const = default;
 };
 /// Throws std::invalid_argument on a malformed text (no '=', empty key or value).
 Axis parse_axis(const std::string& text);
 
-/// One combination: the value of each axis, and the scenario it gives.
+/// The combinations of some axes over one scenario file, the last axis varying fastest. Case
+/// `c` is computed from its index (nothing is stored per case).
+class Plan {
+ public:
+  /// Checks the axes: each has values, no two name the same key (also `controllers.NAME.KEY`
+  /// against `controllers.INDEX.KEY` for the same controller of the file), and there are at
+  /// most `max_cases` combinations; std::invalid_argument naming the key otherwise. Reads the
+  /// file's controller names for that (a file that cannot be read is reported by read()).
+  Plan(std::string path, std::vector<Axis> axes, std::size_t max_cases = 1'000'000);
+
+  const std::string& path() const noexcept { return path_; }
+  const std::vector<Axis>& axes() const noexcept { return axes_; }
+  std::size_t size() const noexcept { return size_; }
+  /// The controllers' names in the file, in order (the rows of a case that cannot be read).
+  const std::vector<std::string>& controller_names() const noexcept { return names_; }
+
+  /// The value of each axis in case `c`.
+  std::vector<std::string> values(std::size_t c) const;
+  std::vector<scenario::Override> overrides(std::size_t c) const;
+  /// "KEY=V, KEY=V" of case `c`, for messages.
+  std::string label(std::size_t c) const;
+  /// Reads and validates case `c`; a ScenarioError ends with "(sweep case C: KEY=V, ...)".
+  scenario::Scenario read(std::size_t c) const;
+
+ private:
+  std::string path_;
+  std::vector<Axis> axes_;
+  std::vector<std::size_t> strides_;
+  std::vector<std::string> names_;
+  std::size_t size_ = 1;
+};
+
+/// Where a stage of a sweep is: `done` of `total`; `before` cases were finished by an earlier,
+/// interrupted run (a resumed sweep; counted in `done`).
+struct Progress {
+  enum class Stage { checking, running };
+  Stage stage = Stage::running;
+  std::size_t done = 0, total = 0, before = 0;
+};
+/// Called from the calling thread when a stage starts, as cases finish, at least five times a
+/// second while it waits, and once at the end of the stage (unless interrupted).
+using ProgressFn = std::function<void(const Progress&)>;
+
+/// Reads every axis value once, the other axes at their first value (1 + sum of (values - 1)
+/// scenarios), on `threads` threads (0: all cores). Throws the ScenarioError of the first bad
+/// case in that order (named as in Plan::read), Interrupted on Ctrl-C.
+void check(const Plan& plan, std::size_t threads, const ProgressFn& progress = {});
+
+/// Every combination, read and validated (a ScenarioError names the first bad one). For small
+/// sweeps held in memory; Plan and run() stream instead.
 struct Case {
   std::vector<std::string> values;
   scenario::Scenario scenario;
 };
-/// Every combination, the last axis varying fastest. Each is read and validated first, so that
-/// a bad key or value stops the sweep before any simulation (ScenarioError naming the
-/// combination). Throws std::invalid_argument when there would be more than `max_cases`.
 std::vector<Case> expand(const std::string& path, const std::vector<Axis>& axes,
                          std::size_t max_cases = 1'000'000);
 
 struct Row {
   std::size_t case_index = 0;
   std::string controller;
-  std::string status = "ok";   ///< "ok", or why the run failed (diverged, ...)
-  std::vector<double> values;  ///< per Result::metric_names; empty when the run failed
+  std::string status = "ok";   ///< "ok", or why the run failed (diverged, a bad combination)
+  std::vector<double> values;  ///< per metric_names(); empty when the run failed
 };
 
+/// The metric columns of every row: the paper's peaks, then what the cargo feels.
+std::vector<std::string> metric_names();
+
+/// What one run() did.
+struct Stats {
+  std::size_t threads = 1;
+  std::size_t cases_run = 0;    ///< cases finished by this call
+  std::size_t failed_runs = 0;  ///< rows among them whose status is not "ok"
+  double seconds = 0.0;         ///< wall time of the simulations
+  int signal = 0;  ///< SIGINT or SIGTERM when interrupted (Interrupted is not thrown), else 0
+};
+
+/// Receives the rows of one case (by controller, in the scenario's order), in increasing case
+/// order, on the calling thread.
+using Sink = std::function<void(std::size_t case_index, std::vector<Row>&& rows)>;
+
+/// Runs the cases of `plan` not marked in `skip` (empty: none) on `threads` threads (0: all
+/// cores), each read by the worker that runs it. Every finished case goes to `sink`; on Ctrl-C
+/// or SIGTERM the workers stop within one simulation step, the cases finished by then (also
+/// those after a gap) go to the sink, and Stats::signal says so. The rows do not depend on the
+/// number of threads. At most 64 cases per thread wait for an earlier one, whatever the size.
+Stats run(const Plan& plan, std::size_t threads, const std::vector<bool>& skip, const Sink& sink,
+          const ProgressFn& progress = {});
+
+/// All rows of a sweep held in memory (small sweeps, benchmarks).
 struct Result {
   std::vector<Axis> axes;
   std::vector<Case> cases;
@@ -50,15 +134,69 @@ struct Result {
   std::size_t threads = 1;
   double seconds = 0.0;  ///< wall time of the simulations
 };
-
-/// Runs every case on `threads` threads (0: all cores). `progress(done, total)` is called from
-/// the calling thread while the workers run, and once at the end. The rows do not depend on the
-/// number of threads.
+/// Runs every case of `cases` (from expand()); throws Interrupted on Ctrl-C.
 Result run(std::vector<Case> cases, std::vector<Axis> axes, std::size_t threads,
-           const std::function<void(std::size_t, std::size_t)>& progress = {});
+           const ProgressFn& progress = {});
 
 /// case,<axis keys...>,controller,status,<metrics...>: written to a temporary file beside
 /// `path` and renamed. Throws std::runtime_error on I/O failure.
 void write_csv(const Result& r, const std::string& path);
+/// The header line of that table (with its "\n").
+std::string csv_header(const std::vector<Axis>& axes);
+
+// ---- Keeping what was finished, and resuming ----------------------------------------------
+//
+// A folder written by run_into() holds, besides ridelab's marker:
+//   finished:    sweep.csv          every row, in case order
+//                sweep.json         the sweep's identity, "complete": true
+//   interrupted: sweep.partial.csv  the rows of the finished cases, in case order, with gaps
+//                sweep.json         the identity, "complete": false, the cases done and the
+//                                   command that resumes
+// Both tables have the same header and the same rows, byte for byte, as an uninterrupted run.
+
+/// What makes two sweeps the same: the scenario file (absolute), a hash of its text and of
+/// every file it reads (.fis, road profile), the axes, and the table's header (its metrics).
+struct Identity {
+  std::string scenario;
+  std::string inputs_hash;  ///< "fnv1a64:<16 hex digits>"
+  std::vector<Axis> axes;
+  std::size_t cases = 0;
+  std::string header;
+};
+/// Throws ScenarioError when an input cannot be read.
+Identity identify(const Plan& plan, const scenario::Scenario& first);
+
+/// An output folder that cannot be resumed from (missing, another sweep, damaged).
+class ResumeError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// The earlier result in a folder, checked against `id`.
+struct Prior {
+  bool complete = false;  ///< sweep.csv: nothing left to run
+  std::size_t cases_done = 0;
+  std::vector<bool> done;   ///< by case (partial only)
+  std::string partial_csv;  ///< DIR/sweep.partial.csv (partial only)
+};
+/// Reads DIR/sweep.json (and the partial table's case numbers). ResumeError when DIR holds no
+/// sweep written by run_into(), a sweep with another identity (the message says what differs),
+/// or a damaged one.
+Prior read_prior(const std::string& dir, const Identity& id);
+
+struct Outcome {
+  Stats stats;                  ///< this run (stats.signal: interrupted)
+  std::size_t cases = 0;        ///< of the sweep
+  std::size_t cases_done = 0;   ///< finished in all, the prior result's included
+  std::size_t failed_runs = 0;  ///< rows in the table whose status is not "ok"
+  std::string table;            ///< "sweep.csv" or "sweep.partial.csv"
+};
+/// Runs the cases of `plan` that `prior` (may be null) has not finished, writing into `folder`
+/// (a temporary folder, e.g. report::OutputFolder::path()) the prior rows merged with the new
+/// ones: sweep.csv when every case is done, else sweep.partial.csv, and sweep.json recording
+/// `id` and `resume_command`. Throws std::runtime_error on I/O failure.
+Outcome run_into(const Plan& plan, const Identity& id, const std::string& folder,
+                 const Prior* prior, std::size_t threads, const std::string& resume_command,
+                 const ProgressFn& progress = {});
 
 }  // namespace ridelab::sweep
