@@ -114,6 +114,10 @@ int run_sweep(const SweepArgs& a) {
   const std::string resume = resume_command(a, out);
   std::optional<sweep::Prior> prior;
   if (a.resume) {
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(path_in(out, "sweep.partial.csv"), ec))
+      std::fprintf(stderr, "sweep: reading the cases kept in %s\n",
+                   path_in(out, "sweep.partial.csv").c_str());  // a large one takes seconds
     try {
       prior = sweep::read_prior(out, id);
     } catch (const sweep::ResumeError& e) {

@@ -268,17 +268,16 @@ void append_rows(std::string& out, const std::vector<std::string>& values,
 
 // CSV records, each with its "\n"; a quoted field may hold line breaks.
 bool next_record(std::istream& in, std::string& rec) {
-  rec.clear();
-  std::string line;
-  bool quoted = false;
-  while (std::getline(in, line)) {
+  if (!std::getline(in, rec)) return false;
+  rec += '\n';
+  const auto odd = [](const std::string& s) { return std::count(s.begin(), s.end(), '"') % 2; };
+  bool quoted = odd(rec) != 0;
+  for (std::string line; quoted && std::getline(in, line);) {
     rec += line;
     rec += '\n';
-    for (const char ch : line)
-      quoted = quoted != (ch == '"');
-    if (!quoted) return true;
+    quoted = quoted != (odd(line) != 0);
   }
-  return !rec.empty();
+  return true;
 }
 
 // Field `k` of a record, unquoted.
@@ -335,6 +334,13 @@ class PriorRows {
       failed_ += field(rec_, status_field_) != "ok";
       advance();
     }
+  }
+  // Copies the rest as it is (fast: an interrupted run ends promptly); not counted.
+  void copy_rest(std::ostream& out) {
+    if (!has_) return;
+    out << rec_;
+    has_ = false;
+    if (in_.peek() != std::char_traits<char>::eof()) out << in_.rdbuf();
   }
   std::size_t failed() const { return failed_; }
 
@@ -763,13 +769,18 @@ Outcome run_into(const Plan& plan, const Identity& id, const std::string& folder
   o.cases = plan.size();
   const std::vector<bool> none;
   o.stats = run(plan, threads, prior && !prior->complete ? prior->done : none, sink, progress);
-  old.copy_before(std::numeric_limits<std::size_t>::max(), out);
+  o.cases_done = (prior && !prior->complete ? prior->cases_done : 0) + o.stats.cases_run;
+  const bool complete = o.cases_done == o.cases;
+  if (complete) {
+    old.copy_before(std::numeric_limits<std::size_t>::max(), out);
+    o.failed_runs = old.failed() + o.stats.failed_runs;
+  } else {
+    old.copy_rest(out);
+    o.failed_runs = o.stats.failed_runs;
+  }
   out.flush();
   if (!out) throw std::runtime_error(table.string() + ": cannot write the sweep table");
   out.close();
-  o.cases_done = (prior && !prior->complete ? prior->cases_done : 0) + o.stats.cases_run;
-  o.failed_runs = old.failed() + o.stats.failed_runs;
-  const bool complete = o.cases_done == o.cases;
   o.table = complete ? "sweep.csv" : "sweep.partial.csv";
   if (!complete) fs::rename(table, dir / o.table);
   write_json(dir / "sweep.json", id, complete, o.cases_done, resume_command);

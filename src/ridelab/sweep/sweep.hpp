@@ -188,7 +188,8 @@ struct Outcome {
   Stats stats;                  ///< this run (stats.signal: interrupted)
   std::size_t cases = 0;        ///< of the sweep
   std::size_t cases_done = 0;   ///< finished in all, the prior result's included
-  std::size_t failed_runs = 0;  ///< rows in the table whose status is not "ok"
+  std::size_t failed_runs = 0;  ///< rows whose status is not "ok": in the whole table when it
+                                ///< is complete, else in this run's cases
   std::string table;            ///< "sweep.csv" or "sweep.partial.csv"
 };
 /// Runs the cases of `plan` that `prior` (may be null) has not finished, writing into `folder`
