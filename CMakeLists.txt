@@ -33,6 +33,16 @@ if(RIDELAB_SANITIZE)
   # allocated (cmaes), so both sides must agree: keep glibc's, as the library does.
   add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
+# ThreadSanitizer (the tsan preset: sweep and tune tests). Debian's libpagmo and TBB are not
+# instrumented; tests/tsan.supp says which of their reports are suppressed, and why.
+option(RIDELAB_TSAN "Build with ThreadSanitizer" OFF)
+if(RIDELAB_TSAN)
+  if(RIDELAB_SANITIZE)
+    message(FATAL_ERROR "RIDELAB_TSAN and RIDELAB_SANITIZE (ASan) cannot be combined")
+  endif()
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+endif()
 
 find_package(Boost 1.74 REQUIRED)
 find_package(CLI11 REQUIRED)

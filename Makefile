@@ -1,5 +1,6 @@
 # ridelab: the two commands of the README, and a few helpers.
 #   make test       install missing Debian packages, build (warnings as errors), run every test
+#                   (also the sweep and tune tests under ThreadSanitizer: make tsan)
 #   make build      release build; the executable lands at build/ridelab
 #   make reproduce  install, build, and reproduce the paper into out/paper
 SHELL := /bin/bash
@@ -7,7 +8,7 @@ JOBS ?= $(shell nproc)
 FUZZ_SECONDS ?= 60
 FUZZ_SEED ?= 1
 
-.PHONY: deps build test unit-test fuzz golden format clean reproduce
+.PHONY: deps build test unit-test tsan fuzz golden format clean reproduce
 
 deps:
 	@scripts/install-deps
@@ -24,6 +25,13 @@ unit-test: deps
 	cmake --build --preset ci -j $(JOBS)
 	ctest --preset ci -j $(JOBS)
 
+# ThreadSanitizer on the tests with worker threads (sweep, tune): only the test binary and the
+# ridelab it runs are built (no benchmarks); tests/tsan.supp covers the uninstrumented libpagmo/TBB.
+tsan: deps
+	cmake --preset tsan
+	cmake --build --preset tsan -j $(JOBS) --target ridelab_tests
+	ctest --preset tsan -j $(JOBS) -R 'Sweep|Tune'
+
 # libFuzzer on the .fis reader for a bounded time under ASan/UBSan; saved crashers in
 # fuzz/regressions are replayed by the unit tests as well.
 fuzz: deps
@@ -31,7 +39,7 @@ fuzz: deps
 	cmake --build --preset fuzz -j $(JOBS) --target fuzz_fis_reader
 	scripts/run-fuzz build-fuzz/fuzz_fis_reader $(FUZZ_SECONDS) $(FUZZ_SEED)
 
-test: unit-test fuzz
+test: unit-test tsan fuzz
 
 # Regenerates tests/golden with GNU Octave (not needed to run the tests).
 golden:
@@ -42,4 +50,4 @@ format:
 	clang-format -i $$(git ls-files '*.cpp' '*.hpp')
 
 clean:
-	rm -rf build build-dev build-asan build-fuzz
+	rm -rf build build-dev build-asan build-tsan build-fuzz
