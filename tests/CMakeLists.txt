@@ -1,6 +1,13 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# Under ThreadSanitizer (the tsan preset) only the tests with worker threads are built: sweep and
+# tune, at the library level and through the command line; the rest gains nothing from it.
+set(RIDELAB_THREADED_TESTS sim/sweep_test.cpp tune/tune_test.cpp cli/sweep_cli_test.cpp
+    cli/tune_cli_test.cpp)
+if(RIDELAB_TSAN)
+  add_executable(ridelab_tests ${RIDELAB_THREADED_TESTS})
+else()
 add_executable(ridelab_tests
   fuzzy/term_test.cpp
   fuzzy/operators_test.cpp
@@ -12,20 +19,19 @@ add_executable(ridelab_tests
   cli/cli_test.cpp
   sim/sim_test.cpp
   sim/scenario_test.cpp
-  sim/sweep_test.cpp
   sim/hybrid_test.cpp
   metrics/metrics_test.cpp
-  tune/tune_test.cpp
   cli/reproduce_test.cpp
   cli/road_cli_test.cpp
   cli/safety_cli_test.cpp
   report/output_folder_test.cpp
   model/mechanical_test.cpp
-  cli/tune_cli_test.cpp
   cli/scenario_cli_test.cpp
   road/table_csv_test.cpp
   scenario/csv_columns_test.cpp
-  scenario/road_covers_test.cpp)
+  scenario/road_covers_test.cpp
+  ${RIDELAB_THREADED_TESTS})
+endif()
 target_link_libraries(ridelab_tests PRIVATE ridelab::core GTest::gtest GTest::gtest_main
                       ridelab_warnings)
 target_include_directories(ridelab_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

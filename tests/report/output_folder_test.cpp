@@ -245,14 +245,21 @@ TEST_F(OutputFolderTest, AnInputReachedThroughALinkProtectsTheFolderOfTheLink) {
   EXPECT_NE(output_refusal(at("real"), {at("work/paper.toml")}, true), "");
 }
 
-TEST_F(OutputFolderTest, AnInterruptBeforeTheCommitLeavesTheEarlierResult) {
+TEST_F(OutputFolderTest, AnInterruptedRunThatDoesNotCommitLeavesTheEarlierResult) {
   make_result("out", "1\n");
-  OutputFolder f(at("out"), {}, false, "test");
-  std::ofstream(fs::path(f.path()) / "table.csv") << "2\n";
   ridelab::request_interrupt(SIGINT);
-  EXPECT_THROW(f.commit(), ridelab::Interrupted);
+  try {
+    OutputFolder f(at("out"), {}, false, "test");
+    std::ofstream(fs::path(f.path()) / "table.csv") << "2\n";
+    ridelab::throw_if_interrupted();  // what an all-or-nothing command does before commit()
+    f.commit();
+    ADD_FAILURE() << "committed";
+  } catch (const ridelab::Interrupted&) {
+  }
   ridelab::clear_interrupt();
   EXPECT_EQ(read("out/table.csv"), "1\n");
+  for (const auto& e : fs::directory_iterator(root_))
+    EXPECT_EQ(e.path().filename(), "out");
 }
 
 TEST_F(OutputFolderTest, WhatAKilledRunLeftBehindIsRemovedByTheNextOne) {

@@ -14,6 +14,7 @@
 #include "ridelab/fuzzy/engine.hpp"
 #include "ridelab/fuzzy/error.hpp"
 #include "ridelab/fuzzy/fis_io.hpp"
+#include "ridelab/interrupt.hpp"
 #include "ridelab/report/figures.hpp"
 #include "ridelab/report/files.hpp"
 #include "ridelab/report/output_folder.hpp"
@@ -164,7 +165,9 @@ void add_fis_commands(CLI::App& app, std::function<int()>& run) {
           report::membership_figures(engine.fis(), folder.path(), "");
       for (auto& f : report::surface_figures(engine, folder.path(), ""))
         figs.push_back(f);
-      folder.commit();
+      throw_if_interrupted();  // all or nothing
+      if (const std::string w = folder.commit(); !w.empty())
+        std::cerr << "ridelab: warning: " << w << "\n";
       for (const auto& f : figs) {
         if (f.drawn) {
           std::cout << *plot_out << "/" << f.name << ".svg\n";

@@ -7,6 +7,7 @@
 
 #include "ridelab/cli/commands.hpp"
 #include "ridelab/cli/progress.hpp"
+#include "ridelab/interrupt.hpp"
 #include "ridelab/report/files.hpp"
 #include "ridelab/report/output_folder.hpp"
 #include "ridelab/report/paper.hpp"
@@ -50,6 +51,7 @@ int run_scenario(const std::string& path, std::string out, bool paper, bool figu
   std::vector<report::ComparisonRow> rows;
   if (paper) rows = report::compare_with_paper(r);
   const auto missing = report::write_results(r, paper ? &rows : nullptr, folder.path(), figures);
+  throw_if_interrupted();  // all or nothing: an interrupt until here leaves DIR as it was
   const std::string warning = folder.commit();
   std::cout << "ridelab: " << s.name << " (" << path << ")\n\n"
             << report::summary_text(r, paper ? &rows : nullptr) << "\nwrote " << out

@@ -221,7 +221,6 @@ OutputFolder::~OutputFolder() {
 }
 
 std::string OutputFolder::commit() {
-  throw_if_interrupted();  // an interrupt before this point leaves DIR as it was
   const fs::path tmp(tmp_);
   std::error_code ec;
   fs::remove(tmp / kOwnerFile, ec);

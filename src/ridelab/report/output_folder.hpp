@@ -53,9 +53,10 @@ class OutputFolder {
 
   /// Writes the marker (every file under path()), checks DIR again, and swaps the result into
   /// place in one step (renameat2 RENAME_EXCHANGE; DIR is never missing, and of two runs on
-  /// one DIR the last wins); an earlier result there is replaced only now. Throws Interrupted
-  /// when a signal came before (DIR is then as it was). When DIR was changed meanwhile into
-  /// something that may not be replaced, throws OutputError and keeps the finished result in
+  /// one DIR the last wins); an earlier result there is replaced only now. (It commits even
+  /// after an interrupt, so that sweep and tune can keep what they finished: a command whose
+  /// result is all or nothing calls throw_if_interrupted() first.) When DIR was changed meanwhile
+  /// into something that may not be replaced, throws OutputError and keeps the finished result in
   /// the temporary folder, whose path the message gives. Returns a warning for the user (the
   /// earlier result could not be removed completely), or "".
   std::string commit();
