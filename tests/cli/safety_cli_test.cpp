@@ -167,6 +167,18 @@ TEST_F(Safety, TheCurrentFolderASymlinkAndTheOutputDirKeyAreCheckedToo) {
   EXPECT_EQ(listing(), before);
 }
 
+TEST_F(Safety, ASweepProtectsTheFilesItsAxesVary) {
+  fs::create_directories(at("fisB"));
+  fs::copy_file(at("sandbox/paper.fis"), at("fisB/my.fis"));
+  const std::string before = listing();
+  const Result r =
+      run("sweep " + at("sandbox/base.toml") + " --vary 'controllers.fuzzy.fis=\"paper.fis\",\"" +
+          at("fisB/my.fis") + "\"' --out " + at("fisB") + " --force");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("holds the input"), std::string::npos) << r.err;
+  EXPECT_EQ(listing(), before);
+}
+
 TEST_F(Safety, AnUnwritableOutputFailsBeforeTheWork) {
   const auto t0 = std::chrono::steady_clock::now();
   const Result r =

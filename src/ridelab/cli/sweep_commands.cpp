@@ -130,7 +130,20 @@ int run_sweep(const SweepArgs& a) {
       return kExitOk;
     }
   }
-  report::OutputFolder folder(out, scenario::input_files(first), a.force, "sweep");
+  // the inputs of every case: the first case's, and every file an axis varies (a .fis, a road)
+  std::vector<std::string> inputs = scenario::input_files(first);
+  const std::filesystem::path base = std::filesystem::path(a.scenario).parent_path();
+  for (const auto& axis : axes) {
+    const bool file_key =
+        axis.key == "road.file" || (axis.key.size() > 4 && axis.key.ends_with(".fis"));
+    for (std::string v : file_key ? axis.values : std::vector<std::string>{}) {
+      if (v.size() >= 2 && (v.front() == '"' || v.front() == '\'') && v.back() == v.front())
+        v = v.substr(1, v.size() - 2);
+      if (!v.empty())
+        inputs.push_back(std::filesystem::path(v).is_absolute() ? v : (base / v).string());
+    }
+  }
+  report::OutputFolder folder(out, inputs, a.force, "sweep");
   SweepProgress progress;
   const auto unchanged = [&] {
     return prior ? path_in(out, "sweep.partial.csv") + " is unchanged (" +
