@@ -24,12 +24,17 @@ unit-test: deps
 	cmake --build --preset ci -j $(JOBS)
 	ctest --preset ci -j $(JOBS)
 
-# libFuzzer on the .fis reader for a bounded time under ASan/UBSan; saved crashers in
+# libFuzzer on the four readers (.fis, scenario TOML, road profile CSV, analyze trace CSV) under
+# ASan/UBSan, FUZZ_SECONDS split evenly between them, each from FUZZ_SEED; saved crashers in
 # fuzz/regressions are replayed by the unit tests as well.
+FUZZ_TARGETS := fis_reader scenario_reader road_csv_reader trace_csv_reader
 fuzz: deps
 	cmake --preset fuzz
-	cmake --build --preset fuzz -j $(JOBS) --target fuzz_fis_reader
-	scripts/run-fuzz build-fuzz/fuzz_fis_reader $(FUZZ_SECONDS) $(FUZZ_SEED)
+	cmake --build --preset fuzz -j $(JOBS) --target $(addprefix fuzz_,$(FUZZ_TARGETS))
+	@each=$$(( $(FUZZ_SECONDS) / $(words $(FUZZ_TARGETS)) )); [ $$each -ge 1 ] || each=1; \
+	failed=""; for t in $(FUZZ_TARGETS); do \
+	  scripts/run-fuzz $$t $$each $(FUZZ_SEED) || failed="$$failed $$t"; done; \
+	if [ -n "$$failed" ]; then echo "fuzz: FAILED:$$failed"; exit 1; fi
 
 test: unit-test fuzz
 

@@ -19,7 +19,8 @@ add_executable(ridelab_tests
   cli/reproduce_test.cpp
   cli/road_cli_test.cpp
   road/table_csv_test.cpp
-  scenario/csv_columns_test.cpp)
+  scenario/csv_columns_test.cpp
+  fuzz/reader_regressions_test.cpp)
 target_link_libraries(ridelab_tests PRIVATE ridelab::core GTest::gtest GTest::gtest_main
                       ridelab_warnings)
 target_include_directories(ridelab_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,0 +1,142 @@
+#pragma once
+// What the reader fuzz targets hold every input to, shared with the test that replays the
+// inputs they found (tests/fuzz/reader_regressions_test.cpp). Each check returns "" or what
+// went wrong; the reader's documented error is the only exception it catches, so any other one
+// reaches the caller (libFuzzer reports it as a crash, the test as a failure).
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <string_view>
+
+#include "ridelab/metrics/iso2631.hpp"
+#include "ridelab/road/profile.hpp"
+#include "ridelab/scenario/csv_columns.hpp"
+#include "ridelab/scenario/scenario.hpp"
+
+namespace ridelab::fuzz {
+
+/// Road profile CSV (road::read_table_csv): road::TableError, or a table that validates, whose
+/// first column is finite and strictly increasing and whose heights are finite; evaluate() is
+/// finite everywhere and check_covers() throws nothing but std::invalid_argument.
+inline std::string check_road_csv(std::string_view text) {
+  std::istringstream in{std::string(text)};
+  road::Table t;
+  try {
+    t = road::read_table_csv(in, "fuzz.csv", 10.0);
+  } catch (const road::TableError&) {
+    return "";
+  }
+  if (t.abscissa.size() < 2 || t.abscissa.size() != t.height_m.size()) return "sizes";
+  for (std::size_t i = 0; i < t.abscissa.size(); ++i) {
+    if (!std::isfinite(t.abscissa[i]) || !std::isfinite(t.height_m[i])) return "not finite";
+    if (i && !(t.abscissa[i] > t.abscissa[i - 1])) return "not increasing";
+  }
+  const road::Profile p = t;
+  road::validate(p);  // std::invalid_argument would be a bug: the reader's table is valid
+  const double span = t.abscissa.back() - t.abscissa.front();
+  for (double u : {-0.5, 0.0, 0.25, 0.5, 1.0, 1.5}) {
+    const double s = t.abscissa.front() + u * span;
+    const double time = t.spatial ? s / t.speed_m_per_s : s;
+    const model::RoadInput r = road::evaluate(p, time);
+    // a finite table can still have a slope beyond the double range (1e300 over 1e-300)
+    if (!std::isfinite(r.height_m) || std::isnan(r.rate_m_per_s)) return "evaluate";
+  }
+  for (double d : {0.0, 1.0, t.abscissa.back(), 1e300}) {
+    if (!(d >= 0)) continue;
+    try {
+      road::check_covers(p, d);
+    } catch (const std::invalid_argument& e) {
+      if (std::string_view(e.what()).substr(0, 11) != "road.file: ") return "check_covers";
+    }
+  }
+  return "";
+}
+
+/// Trace CSV of `ridelab analyze` (scenario::read_columns): ScenarioError, or columns of equal
+/// length, finite, with increasing line numbers; and the acceleration metrics of a column that
+/// analyze would take (8 rows or more, within kMaxAcceleration_m_s2) are finite.
+inline std::string check_trace_csv(std::string_view text) {
+  std::istringstream in{std::string(text)};
+  scenario::CsvColumns c;
+  try {
+    c = scenario::read_columns(in, "fuzz.csv", {"t_s", "body_accel_m_s2"});
+  } catch (const scenario::ScenarioError&) {
+    return "";
+  }
+  if (c.values.size() != 2) return "columns";
+  for (const auto& col : c.values) {
+    if (col.size() != c.lines.size()) return "sizes";
+    for (double v : col)
+      if (!std::isfinite(v)) return "not finite";
+  }
+  for (std::size_t i = 1; i < c.lines.size(); ++i)
+    if (!(c.lines[i] > c.lines[i - 1])) return "lines";
+  const auto& a = c.values[1];
+  if (a.size() < 8) return "";
+  for (double v : a)
+    if (std::fabs(v) > metrics::kMaxAcceleration_m_s2) return "";
+  const auto m = metrics::acceleration_metrics(a, 1000.0);
+  for (double v :
+       {m.peak, m.rms, m.crest_factor, m.aw, m.vdv, m.weighted_peak, m.weighted_crest_factor})
+    if (!std::isfinite(v)) return "metrics";
+  return "";
+}
+
+/// A private folder for the scenario reader's inputs, holding the .fis files and a road profile
+/// that the seeds name (paper.fis, gain-schedule.fis, road.csv). Removed by the destructor.
+class ScenarioFolder {
+ public:
+  explicit ScenarioFolder(const std::string& source_dir) {
+    namespace fs = std::filesystem;
+    const fs::path base = fs::exists("/dev/shm") ? fs::path("/dev/shm") : fs::temp_directory_path();
+    dir_ = base / ("ridelab-fuzz-scenario-" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+    for (const char* f : {"paper.fis", "gain-schedule.fis"})
+      fs::copy_file(fs::path(source_dir) / "data" / f, dir_ / f,
+                    fs::copy_options::overwrite_existing);
+    std::ofstream(dir_ / "road.csv") << "x_m,height_m\n0,0\n1,0.05\n2,0\n50,0\n";
+  }
+  ScenarioFolder(const ScenarioFolder&) = delete;
+  ScenarioFolder& operator=(const ScenarioFolder&) = delete;
+  ~ScenarioFolder() {
+    std::error_code ec;
+    std::filesystem::remove_all(dir_, ec);
+  }
+  std::string scenario_path() const { return (dir_ / "scenario.toml").string(); }
+
+ private:
+  std::filesystem::path dir_;
+};
+
+/// Scenario TOML (scenario::read_scenario): ScenarioError, or a scenario whose road, simulation
+/// settings and controllers are valid and whose road is finite over the run.
+inline std::string check_scenario(std::string_view text, const ScenarioFolder& folder) {
+  const std::string path = folder.scenario_path();
+  {
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out.write(text.data(), static_cast<std::streamsize>(text.size()));
+    if (!out) return "cannot write " + path;
+  }
+  scenario::Scenario s;
+  try {
+    s = scenario::read_scenario(path);
+  } catch (const scenario::ScenarioError&) {
+    return "";
+  }
+  road::validate(s.road);  // std::invalid_argument would be a bug: the reader validated these
+  s.sim.validate();
+  if (s.controllers.empty()) return "no controllers";
+  for (const auto& c : s.controllers)
+    if (!scenario::make_controller(c)) return "controller " + c.name;
+  for (double u : {0.0, 0.3, 0.5, 1.0}) {
+    const model::RoadInput r = road::evaluate(s.road, u * s.sim.duration_s);
+    if (!std::isfinite(r.height_m) || std::isnan(r.rate_m_per_s)) return "road";
+  }
+  return "";
+}
+
+}  // namespace ridelab::fuzz
