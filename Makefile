@@ -26,18 +26,24 @@ unit-test: deps
 	ctest --preset ci -j $(JOBS)
 
 # ThreadSanitizer on the tests with worker threads (sweep, tune): only those tests and the
-# ridelab they run are built (no benchmarks; tests/CMakeLists.txt); tests/tsan.supp covers the uninstrumented libpagmo/TBB.
+# ridelab they run are built (no benchmarks; tests/CMakeLists.txt); tests/tsan.supp covers the
+# uninstrumented libpagmo/TBB.
 tsan: deps
 	cmake --preset tsan
 	cmake --build --preset tsan -j $(JOBS) --target ridelab_tests
 	ctest --preset tsan -j $(JOBS) -R 'Sweep|Tune|Optimise'
 
-# libFuzzer on the .fis reader for a bounded time under ASan/UBSan; saved crashers in
+# libFuzzer on the four readers (.fis, scenario TOML, road profile CSV, analyze trace CSV) under
+# ASan/UBSan, FUZZ_SECONDS split evenly between them, each from FUZZ_SEED; saved crashers in
 # fuzz/regressions are replayed by the unit tests as well.
+FUZZ_TARGETS := fis_reader scenario_reader road_csv_reader trace_csv_reader
 fuzz: deps
 	cmake --preset fuzz
-	cmake --build --preset fuzz -j $(JOBS) --target fuzz_fis_reader
-	scripts/run-fuzz build-fuzz/fuzz_fis_reader $(FUZZ_SECONDS) $(FUZZ_SEED)
+	cmake --build --preset fuzz -j $(JOBS) --target $(addprefix fuzz_,$(FUZZ_TARGETS))
+	@each=$$(( $(FUZZ_SECONDS) / $(words $(FUZZ_TARGETS)) )); [ $$each -ge 1 ] || each=1; \
+	failed=""; for t in $(FUZZ_TARGETS); do \
+	  scripts/run-fuzz $$t $$each $(FUZZ_SEED) || failed="$$failed $$t"; done; \
+	if [ -n "$$failed" ]; then echo "fuzz: FAILED:$$failed"; exit 1; fi
 
 test: unit-test tsan fuzz
 
