@@ -5,9 +5,11 @@
 
 namespace ridelab::cli {
 
-/// Exit codes: 0 success, 2 bad input (file, option or data), 1 internal failure.
+/// Exit codes: 0 success, 2 bad input (file, option, data or output path), 3 tune ran but found
+/// no feasible point, 1 internal failure; 128 + the signal when interrupted (interrupt.hpp).
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitBadInput = 2;
+inline constexpr int kExitNoFeasiblePoint = 3;
 inline constexpr int kExitInternal = 1;
 
 /// --threads N: 1 ... kMaxThreads (limits.hpp), 0 for all cores; anything else is a clear error.

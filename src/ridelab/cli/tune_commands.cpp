@@ -18,8 +18,6 @@
 namespace ridelab::cli {
 namespace {
 
-/// The run finished, but its best point violates a constraint: no tuned result (docs/tuning.md).
-constexpr int kExitNoFeasiblePoint = 3;
 
 struct TuneArgs {
   std::string scenario, controller, algorithm = "pso", out;
