@@ -18,7 +18,6 @@
 namespace ridelab::cli {
 namespace {
 
-
 struct TuneArgs {
   std::string scenario, controller, algorithm = "pso", out;
   std::vector<std::string> vars, objectives, constraints;
