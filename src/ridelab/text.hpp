@@ -1,7 +1,11 @@
 #pragma once
 // Small text helpers shared by the readers of command-line values and CSV fields.
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
 #include <string>
 #include <string_view>
+#include <system_error>
 
 namespace ridelab {
 
@@ -11,6 +15,23 @@ inline std::string trim_blanks(std::string_view s) {
   if (b == std::string_view::npos) return {};
   const auto e = s.find_last_not_of(" \t");
   return std::string(s.substr(b, e - b + 1));
+}
+
+/// A finite number, all of `s` (a leading '+' allowed; underflow to zero is fine), into `v`;
+/// false for anything else (text, an infinity, NaN, an overflow). The CSV readers share it.
+inline bool parse_finite(std::string_view s, double& v) {
+  if (!s.empty() && s.front() == '+') {
+    s.remove_prefix(1);
+    if (!s.empty() && s.front() == '-') return false;
+  }
+  if (s.empty()) return false;
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (r.ptr != s.data() + s.size()) return false;
+  if (r.ec == std::errc::result_out_of_range) {
+    v = std::strtod(std::string(s).c_str(), nullptr);  // 0 or a subnormal, or +-HUGE_VAL
+    return std::isfinite(v);
+  }
+  return r.ec == std::errc() && std::isfinite(v);
 }
 
 /// At most `max` characters of `s` for an error message, quoted, with control characters and

@@ -185,22 +185,6 @@ std::vector<std::string> split_fields(const std::string& line) {
   }
 }
 
-// A finite number, all of `s` (a leading '+' allowed); underflow to zero is fine.
-bool parse_finite(std::string_view s, double& v) {
-  if (!s.empty() && s.front() == '+') {
-    s.remove_prefix(1);
-    if (!s.empty() && s.front() == '-') return false;
-  }
-  if (s.empty()) return false;
-  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (r.ptr != s.data() + s.size()) return false;
-  if (r.ec == std::errc::result_out_of_range) {
-    v = std::strtod(std::string(s).c_str(), nullptr);  // 0 or a subnormal, or +-HUGE_VAL
-    return std::isfinite(v);
-  }
-  return r.ec == std::errc() && std::isfinite(v);
-}
-
 std::string num(double v) {
   std::ostringstream s;
   s.precision(9);

@@ -31,22 +31,6 @@ bool split(const std::string& line, std::vector<std::string>& out) {
   return !quoted;
 }
 
-// A finite number, all of `s` (a leading '+' allowed); underflow to zero is fine.
-bool parse_finite(std::string_view s, double& v) {
-  if (!s.empty() && s.front() == '+') {
-    s.remove_prefix(1);
-    if (!s.empty() && s.front() == '-') return false;
-  }
-  if (s.empty()) return false;
-  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (r.ptr != s.data() + s.size()) return false;
-  if (r.ec == std::errc::result_out_of_range) {
-    v = std::strtod(std::string(s).c_str(), nullptr);  // 0 or a subnormal, or +-HUGE_VAL
-    return std::isfinite(v);
-  }
-  return r.ec == std::errc() && std::isfinite(v);
-}
-
 // The header's names for a message: each through excerpt(), at most 20 of them.
 std::string header_list(const std::vector<std::string>& header) {
   std::string list;
