@@ -25,13 +25,14 @@ unit-test: deps
 	cmake --build --preset ci -j $(JOBS)
 	ctest --preset ci -j $(JOBS)
 
-# ThreadSanitizer on the tests with worker threads (sweep, tune): only those tests and the
+# ThreadSanitizer on the library tests with worker threads (sweep, tune; the CLI ones take
+# minutes under TSan and add no thread the library tests do not run): only those tests and the
 # ridelab they run are built (no benchmarks; tests/CMakeLists.txt); tests/tsan.supp covers the
 # uninstrumented libpagmo/TBB.
 tsan: deps
 	cmake --preset tsan
 	cmake --build --preset tsan -j $(JOBS) --target ridelab_tests
-	ctest --preset tsan -j $(JOBS) -R 'Sweep|Tune|Optimise'
+	ctest --preset tsan -j $(JOBS) -R '^(Sweep|Tune|Optimise)\.'
 
 # libFuzzer on the four readers (.fis, scenario TOML, road profile CSV, analyze trace CSV) under
 # ASan/UBSan, FUZZ_SECONDS split evenly between them, each from FUZZ_SEED; saved crashers in
