@@ -1,6 +1,6 @@
 # ridelab: the two commands of the README, and a few helpers.
 #   make test       install missing Debian packages, build (warnings as errors), run every test
-#                   (also the sweep and tune tests under ThreadSanitizer: make tsan)
+#                   (also the sweep and tune library tests under ThreadSanitizer: make tsan)
 #   make build      release build; the executable lands at build/ridelab
 #   make reproduce  install, build, and reproduce the paper into out/paper
 SHELL := /bin/bash
