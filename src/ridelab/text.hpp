@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <istream>
 #include <string>
 #include <string_view>
 #include <system_error>
@@ -15,6 +16,30 @@ inline std::string trim_blanks(std::string_view s) {
   if (b == std::string_view::npos) return {};
   const auto e = s.find_last_not_of(" \t");
   return std::string(s.substr(b, e - b + 1));
+}
+
+enum class LineStatus { ok, end, too_long };
+/// The next line of `in` into `line`, without its '\n' (and a '\r' before it). `too_long` when
+/// it has more than `max_bytes` (then `line` holds the first `max_bytes`; the stream is left
+/// inside the line); `end` when nothing is left. Every text reader (road profiles, traces,
+/// `fis eval` rows) reads through it, so that a binary file cannot exhaust the memory.
+inline LineStatus read_text_line(std::istream& in, std::string& line, std::size_t max_bytes) {
+  line.clear();
+  std::streambuf* sb = in.rdbuf();
+  bool any = false;
+  for (;;) {
+    const int c = sb->sbumpc();
+    if (c == std::char_traits<char>::eof()) {
+      in.setstate(std::ios::eofbit);
+      break;
+    }
+    any = true;
+    if (c == '\n') break;
+    if (line.size() == max_bytes) return LineStatus::too_long;
+    line += static_cast<char>(c);
+  }
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  return any ? LineStatus::ok : LineStatus::end;
 }
 
 /// A finite number, all of `s` (a leading '+' allowed; underflow to zero is fine), into `v`;

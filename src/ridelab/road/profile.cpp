@@ -148,31 +148,6 @@ model::RoadInput evaluate(const Profile& p, double t) noexcept {
 
 namespace {
 
-// The next line of `in` without its '\n' (and a '\r' before it); false at the end. A line
-// longer than `max` bytes (a binary file, /dev/zero) stops the read: `too_long` is set.
-bool next_line(std::istream& in, std::string& line, std::size_t max, bool& too_long) {
-  line.clear();
-  too_long = false;
-  std::streambuf* sb = in.rdbuf();
-  bool any = false;
-  for (;;) {
-    const int c = sb->sbumpc();
-    if (c == std::char_traits<char>::eof()) {
-      in.setstate(std::ios::eofbit);
-      break;
-    }
-    any = true;
-    if (c == '\n') break;
-    if (line.size() == max) {
-      too_long = true;
-      return true;
-    }
-    line += static_cast<char>(c);
-  }
-  if (!line.empty() && line.back() == '\r') line.pop_back();
-  return any;
-}
-
 std::vector<std::string> split_fields(const std::string& line) {
   std::vector<std::string> out;
   std::size_t b = 0;
@@ -210,12 +185,12 @@ Table read_table_csv(std::istream& in, const std::string& path, double speed_m_p
   t.speed_m_per_s = speed_m_per_s;
   std::string line;
   std::size_t n = 0;
-  bool header = false, too_long = false;
+  bool header = false;
   std::string names[2];
   const auto at = [&](std::size_t line_no) { return path + ":" + std::to_string(line_no) + ": "; };
-  while (next_line(in, line, kMaxTableLineBytes, too_long)) {
+  for (LineStatus st; (st = read_text_line(in, line, kMaxTableLineBytes)) != LineStatus::end;) {
     ++n;
-    if (too_long)
+    if (st == LineStatus::too_long)
       throw TableError(at(n) + "the line is longer than " + std::to_string(kMaxTableLineBytes) +
                        " bytes: not a road profile (CSV text)");
     if (n == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // UTF-8 BOM

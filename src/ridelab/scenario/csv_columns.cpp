@@ -42,25 +42,6 @@ std::string header_list(const std::vector<std::string>& header) {
 
 }  // namespace
 
-LineStatus read_text_line(std::istream& in, std::string& line, std::size_t max_bytes) {
-  line.clear();
-  std::streambuf* sb = in.rdbuf();
-  bool any = false;
-  for (;;) {
-    const int c = sb->sbumpc();
-    if (c == std::char_traits<char>::eof()) {
-      in.setstate(std::ios::eofbit);
-      break;
-    }
-    any = true;
-    if (c == '\n') break;
-    if (line.size() == max_bytes) return LineStatus::too_long;
-    line += static_cast<char>(c);
-  }
-  if (!line.empty() && line.back() == '\r') line.pop_back();
-  return any ? LineStatus::ok : LineStatus::end;
-}
-
 CsvColumns read_columns(const std::string& path, const std::vector<std::string>& names) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "ridelab/scenario/scenario.hpp"
+#include "ridelab/text.hpp"
 
 namespace ridelab::scenario {
 
@@ -14,12 +15,12 @@ namespace ridelab::scenario {
 /// machine out of memory.
 inline constexpr std::size_t kMaxCsvLineBytes = 65536;
 
-enum class LineStatus { ok, end, too_long };
-/// The next line of `in` into `line`, without its '\n' (and a '\r' before it). `too_long` when
-/// it has more than `max_bytes` (then `line` holds the first `max_bytes`; the stream is left
-/// inside the line); `end` when nothing is left.
-LineStatus read_text_line(std::istream& in, std::string& line,
-                          std::size_t max_bytes = kMaxCsvLineBytes);
+using ridelab::LineStatus;
+/// ridelab::read_text_line (text.hpp) with the CSV readers' bound.
+inline LineStatus read_text_line(std::istream& in, std::string& line,
+                                 std::size_t max_bytes = kMaxCsvLineBytes) {
+  return ridelab::read_text_line(in, line, max_bytes);
+}
 
 /// Named columns of a CSV file and the line each row came from.
 struct CsvColumns {
