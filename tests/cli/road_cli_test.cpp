@@ -162,6 +162,22 @@ TEST(RoadCli, Iso8608IntoAFile) {
   text << in.rdbuf();
   EXPECT_EQ(text.str(), to_stdout.out);
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), {}), 1);
+  // an existing file is the user's: refused, untouched; --force replaces it
+  { std::ofstream(dir / "mine.csv") << "precious"; }
+  const Result over = run(args + " --out " + (dir / "mine.csv").string());
+  EXPECT_EQ(over.code, 2);
+  EXPECT_NE(over.err.find("exists; ridelab does not replace"), std::string::npos) << over.err;
+  {
+    std::ifstream mine(dir / "mine.csv");
+    EXPECT_EQ(std::string(std::istreambuf_iterator<char>(mine), {}), "precious");
+  }
+  const Result forced = run(args + " --out " + (dir / "mine.csv").string() + " --force");
+  EXPECT_EQ(forced.code, 0) << forced.err;
+  {
+    std::ifstream mine(dir / "mine.csv", std::ios::binary);
+    EXPECT_EQ(std::string(std::istreambuf_iterator<char>(mine), {}), to_stdout.out);
+  }
+  std::filesystem::remove(dir / "mine.csv");
   const Result into_dir = run(args + " --out " + dir.string());
   EXPECT_EQ(into_dir.code, 2);
   EXPECT_NE(into_dir.err.find("--out: " + dir.string() + ": is a directory"), std::string::npos)
@@ -272,7 +288,10 @@ TEST(RoadCli, AnalyzeReadsCarefully) {
   EXPECT_EQ(d.err, "ridelab: error: " + dir + ": is a directory, not a CSV file\n");
   // a binary file: its bytes are shown escaped, never raw
   // (fixed bytes: the start of an ELF file, then bytes of every kind, no quote, no comma)
-  std::string elf("\x7f" "ELF\x02\x01\x01\x00\x00\x00\x00\x00\x00\x00\x00\x00\x03\x00>\x00", 20);
+  std::string elf(
+      "\x7f"
+      "ELF\x02\x01\x01\x00\x00\x00\x00\x00\x00\x00\x00\x00\x03\x00>\x00",
+      20);
   for (int c = 1; c < 256; ++c)
     if (c != '"' && c != ',' && c != '\n' && c != '\r') elf += static_cast<char>(c);
   const std::string bin = ridelab::test::write_temp("ridelab_binary.bin", elf + "\n");

@@ -1,4 +1,6 @@
 // `ridelab road iso8608` and `ridelab analyze`.
+#include <fcntl.h>
+#include <stdio.h>
 #include <unistd.h>
 
 #include <cctype>
@@ -55,10 +57,11 @@ bool parse_seed(const std::string& s, std::uint64_t& seed) {
 }
 
 // Where the rows go: stdout, or a temporary file beside `path` renamed into place by commit()
-// and removed when the object dies uncommitted (error, Ctrl-C).
+// and removed when the object dies uncommitted (error, Ctrl-C). An existing `path` is the
+// user's: refused unless `force`, and even then only a regular file is replaced.
 class RowSink {
  public:
-  explicit RowSink(const std::string& path) : path_(path) {
+  RowSink(const std::string& path, bool force) : path_(path), force_(force) {
     if (path.empty()) {
       file_ = stdout;
       return;
@@ -66,6 +69,15 @@ class RowSink {
     namespace fs = std::filesystem;
     std::error_code ec;
     if (fs::is_directory(path, ec)) throw std::runtime_error(path + ": is a directory");
+    const auto st = fs::symlink_status(path, ec);
+    if (fs::exists(st) && !fs::is_regular_file(st))
+      throw std::runtime_error(path +
+                               ": exists and is not a regular file; ridelab does not "
+                               "replace it");
+    if (fs::exists(st) && !force)
+      throw std::runtime_error(path +
+                               ": exists; ridelab does not replace a file it may not "
+                               "have written (pass --force to replace it)");
     tmp_ = (fs::path(path).parent_path() /
             ("." + fs::path(path).filename().string() + ".part-" + std::to_string(::getpid())))
                .string();
@@ -92,7 +104,9 @@ class RowSink {
     if (tmp_.empty()) return;
     const int closed = std::fclose(file_);
     file_ = nullptr;
-    if (closed != 0 || std::rename(tmp_.c_str(), path_.c_str()) != 0) {
+    // without --force, a file that appeared meanwhile is not replaced either
+    const unsigned flags = force_ ? 0 : RENAME_NOREPLACE;
+    if (closed != 0 || renameat2(AT_FDCWD, tmp_.c_str(), AT_FDCWD, path_.c_str(), flags) != 0) {
       const std::string why = std::strerror(errno);
       std::remove(tmp_.c_str());
       throw std::runtime_error(path_ + ": cannot write: " + why);
@@ -101,6 +115,7 @@ class RowSink {
 
  private:
   std::string path_, tmp_;
+  bool force_ = false;
   std::FILE* file_ = nullptr;
 };
 
@@ -109,6 +124,7 @@ struct IsoArgs {
   std::string road_class = "C";
   std::string seed = "1";
   std::string out;  // "" = stdout
+  bool force = false;
 };
 
 // Streams the profile: rows are formatted into a buffer of about 1 MiB at a time, so that the
@@ -143,7 +159,7 @@ int print_iso8608(IsoArgs& a) {
   try {
     std::unique_ptr<RowSink> sink;
     try {
-      sink = std::make_unique<RowSink>(a.out);
+      sink = std::make_unique<RowSink>(a.out, a.force);
     } catch (const std::runtime_error& e) {
       std::cerr << "ridelab: error: --out: " << e.what() << "\n";
       return kExitBadInput;
@@ -278,7 +294,8 @@ void add_road_commands(CLI::App& app, std::function<int()>& run) {
       ->capture_default_str();
   iso->add_option("--out", args->out,
                   "Write the CSV to this file (atomically: nothing is left on error or Ctrl-C) "
-                  "instead of stdout");
+                  "instead of stdout; an existing file is not replaced");
+  iso->add_flag("--force", args->force, "With --out: replace an existing regular file");
   iso->callback([&run, args] { run = [args] { return print_iso8608(*args); }; });
 
   auto file = std::make_shared<std::string>();
