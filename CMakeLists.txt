@@ -1,10 +1,13 @@
 cmake_minimum_required(VERSION 3.25)
-project(ridelab VERSION 0.1.0 LANGUAGES CXX
+project(ridelab VERSION 0.1.0 LANGUAGES CXX C
         DESCRIPTION "Design, simulate and compare active vehicle suspension controllers")
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_C_STANDARD 99)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(RIDELAB_WERROR "Treat warnings as errors" OFF)
@@ -84,6 +87,48 @@ add_library(ridelab_fuzzy
 add_library(ridelab::fuzzy ALIAS ridelab_fuzzy)
 target_include_directories(ridelab_fuzzy PUBLIC src ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(ridelab_fuzzy PUBLIC Boost::headers PRIVATE ridelab_warnings)
+
+# codegen/: `ridelab fis codegen`, dependency-free C99 for a FIS. Its kernel (kernel_types.h and
+# kernel.h) is written once: embedded as text into what codegen writes, and compiled here for each
+# scalar type (with and without a lookup table) so that codegen can measure its own output.
+file(READ ${PROJECT_SOURCE_DIR}/src/ridelab/codegen/kernel_types.h RIDELAB_KERNEL_TYPES)
+file(READ ${PROJECT_SOURCE_DIR}/src/ridelab/codegen/kernel.h RIDELAB_KERNEL_CODE)
+foreach(text RIDELAB_KERNEL_TYPES RIDELAB_KERNEL_CODE)
+  string(FIND "${${text}}" ")ridelab_kernel\"" clash)
+  if(NOT clash EQUAL -1)
+    message(FATAL_ERROR "the codegen kernel holds the raw-string delimiter )ridelab_kernel\"")
+  endif()
+endforeach()
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+             ${PROJECT_SOURCE_DIR}/src/ridelab/codegen/kernel_types.h
+             ${PROJECT_SOURCE_DIR}/src/ridelab/codegen/kernel.h)
+configure_file(src/ridelab/codegen/kernel_text.hpp.in
+               ${PROJECT_BINARY_DIR}/generated/ridelab/codegen/kernel_text.hpp @ONLY)
+set(RIDELAB_KERNEL_TUS)
+foreach(kind double float q15 q31)
+  string(TOUPPER ${kind} RIDELAB_KIND_UPPER)
+  set(RIDELAB_KIND RL_${RIDELAB_KIND_UPPER})
+  set(RIDELAB_KIND_NAME ${kind})
+  if(kind STREQUAL "double" OR kind STREQUAL "float")
+    set(RIDELAB_EXACT 1)
+  else()
+    set(RIDELAB_EXACT 0)
+  endif()
+  foreach(RIDELAB_TABLE 0 1)
+    if(RIDELAB_TABLE)
+      set(RIDELAB_TABLE_SUFFIX _table)
+    else()
+      set(RIDELAB_TABLE_SUFFIX "")
+    endif()
+    set(tu ${PROJECT_BINARY_DIR}/generated/codegen_kernel_${kind}${RIDELAB_TABLE_SUFFIX}.c)
+    configure_file(src/ridelab/codegen/kernel_tu.c.in ${tu} @ONLY)
+    list(APPEND RIDELAB_KERNEL_TUS ${tu})
+  endforeach()
+endforeach()
+add_library(ridelab_codegen src/ridelab/codegen/codegen.cpp ${RIDELAB_KERNEL_TUS})
+add_library(ridelab::codegen ALIAS ridelab_codegen)
+target_include_directories(ridelab_codegen PUBLIC src ${PROJECT_BINARY_DIR}/generated)
+target_link_libraries(ridelab_codegen PUBLIC ridelab::fuzzy PRIVATE ridelab_warnings m)
 
 # Everything above the fuzzy layer: plants, roads, controllers, the simulator, metrics,
 # scenario files and reports. Data flows one way: scenario -> sim -> signals -> metrics -> report.
@@ -170,7 +215,7 @@ file(COPY_FILE ${PROJECT_BINARY_DIR}/generated/builtin_profiles.cpp.new
 target_sources(ridelab_core PRIVATE ${PROJECT_BINARY_DIR}/generated/builtin_profiles.cpp)
 
 add_library(ridelab::core ALIAS ridelab_core)
-target_link_libraries(ridelab_core PUBLIC ridelab::fuzzy Eigen3::Eigen tomlplusplus::tomlplusplus
+target_link_libraries(ridelab_core PUBLIC ridelab::fuzzy ridelab::codegen Eigen3::Eigen tomlplusplus::tomlplusplus
                       nlohmann_json::nlohmann_json Threads::Threads
                       PRIVATE Pagmo::pagmo ${SLICOT_LIBRARY} LAPACK::LAPACK ridelab_warnings)
 ridelab_precompile(ridelab_core)
@@ -203,7 +248,8 @@ if(RIDELAB_BUILD_PYTHON AND NOT RIDELAB_FUZZ AND NOT RIDELAB_TSAN)
   set(PYBIND11_FINDPYTHON ON)
   find_package(pybind11 2.10 CONFIG QUIET)
   if(pybind11_FOUND)
-    set_target_properties(ridelab_fuzzy ridelab_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    set_target_properties(ridelab_fuzzy ridelab_codegen ridelab_core PROPERTIES
+                          POSITION_INDEPENDENT_CODE ON)
     add_subdirectory(python)
   elseif(DEFINED ENV{CI})
     message(FATAL_ERROR "pybind11 is needed for the Python module (scripts/install-deps)")

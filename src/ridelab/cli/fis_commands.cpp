@@ -1,4 +1,4 @@
-// `ridelab fis eval` and `ridelab fis show`.
+// `ridelab fis eval`, `fis plot`, `fis show` and `fis codegen`.
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -10,6 +10,8 @@
 #include <vector>
 
 #include "ridelab/cli/commands.hpp"
+#include "ridelab/codegen/codegen.hpp"
+#include "ridelab/field_error.hpp"
 #include "ridelab/fuzzy/describe.hpp"
 #include "ridelab/fuzzy/engine.hpp"
 #include "ridelab/fuzzy/error.hpp"
@@ -119,6 +121,66 @@ int run_eval(const EvalArgs& a) {
   return kExitOk;
 }
 
+struct CodegenArgs {
+  std::string fis_path;
+  std::string out;
+  std::string name;
+  std::string centroid = "sampled";
+  std::size_t points = 101;
+  std::string scalar = "double";
+  std::string table;
+  bool force = false;
+};
+
+// "N1,N2,..." of grid sizes
+std::vector<std::size_t> parse_grid(const std::string& text) {
+  std::vector<std::size_t> g;
+  std::size_t at = 0;
+  while (at <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', at), text.size());
+    const std::string item = text.substr(at, comma - at);
+    std::size_t v = 0;
+    const auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), v);
+    if (item.empty() || ec != std::errc{} || end != item.data() + item.size() || v < 2 ||
+        v > 100000000)
+      throw FisError("--table: '" + excerpt(item) +
+                     "' is not a grid size (an integer of at least 2); expected N1,N2,... with "
+                     "one size per FIS input");
+    g.push_back(v);
+    at = comma + 1;
+  }
+  return g;
+}
+
+int run_codegen(const CodegenArgs& a) {
+  codegen::CodegenOptions opt;
+  opt.name = a.name;
+  opt.centroid = a.centroid == "exact" ? DefuzzMode::exact : DefuzzMode::sampled;
+  opt.points = a.points;
+  opt.scalar = codegen::scalar_from_string(a.scalar);
+  if (!a.table.empty()) opt.table = parse_grid(a.table);
+  const Fis fis = read_fis_file(a.fis_path);
+  // the folder is checked before the work, as every command's
+  report::OutputFolder folder(a.out, {a.fis_path}, a.force, "fis codegen");
+  const codegen::Generated g = codegen::generate(fis, opt, a.fis_path);
+  throw_if_interrupted();
+  report::write_file(folder.path() + "/" + g.prefix + ".h", g.header);
+  report::write_file(folder.path() + "/" + g.prefix + ".c", g.source);
+  if (const std::string w = folder.commit(); !w.empty())
+    std::cerr << "ridelab: warning: " << w << "\n";
+  std::cout << a.out << "/" << g.prefix << ".h\n" << a.out << "/" << g.prefix << ".c\n";
+  const auto& acc = g.accuracy;
+  std::cerr << "codegen: " << codegen::to_string(opt.scalar)
+            << (opt.table.empty() ? "" : ", lookup table") << "; constant tables " << g.table_bytes
+            << " bytes; worst path " << acc.worst_ops << " arithmetic operations\n";
+  for (const auto& o : acc.outputs)
+    std::cerr << "codegen: output '" << o.name << "': max error against the engine "
+              << shown_number(o.max_abs) << " (" << shown_number(o.max_rel) << " of its range) on "
+              << acc.checked() << " check inputs, bit-identical on " << o.identical
+              << "; bound stated in the header " << shown_number(o.bound_rel) << " of the range\n";
+  return kExitOk;
+}
+
 }  // namespace
 
 void add_fis_commands(CLI::App& app, std::function<int()>& run) {
@@ -178,6 +240,34 @@ void add_fis_commands(CLI::App& app, std::function<int()>& run) {
       return kExitOk;
     };
   });
+
+  auto cg = std::make_shared<CodegenArgs>();
+  CLI::App* gen = fis->add_subcommand(
+      "codegen",
+      "Write dependency-free C99 for a FIS (DIR/PREFIX.h and DIR/PREFIX.c): double, float or "
+      "integer-only q15/q31, the inference itself or a lookup table; the header states the "
+      "error against the engine measured before writing (docs/codegen.md)");
+  gen->add_option("fis", cg->fis_path, "The .fis file")->required();
+  gen->add_option("--out", cg->out, "Output folder")->required();
+  gen->add_option("--name", cg->name,
+                  "C prefix of the files and the function (default: the FIS name, made a C "
+                  "identifier)");
+  gen->add_option("--centroid", cg->centroid,
+                  "Defuzzification mode: sampled (MATLAB, --points) or exact (closed-form, "
+                  "floating point and piecewise-linear output sets only)")
+      ->check(CLI::IsMember({"sampled", "exact"}))
+      ->capture_default_str();
+  gen->add_option("--points", cg->points, "Sample points for --centroid sampled")
+      ->check(CLI::Range(std::size_t{2}, kMaxPoints))
+      ->capture_default_str();
+  gen->add_option("--scalar", cg->scalar, "Number type: double, float, q15 or q31")
+      ->check(CLI::IsMember({"double", "float", "q15", "q31"}))
+      ->capture_default_str();
+  gen->add_option("--table", cg->table,
+                  "A lookup table instead: grid points per input, N1,N2,... (multilinear "
+                  "interpolation; its measured error and size are printed)");
+  add_force_flag(gen, cg->force);
+  gen->callback([&run, cg] { run = [cg] { return run_codegen(*cg); }; });
 
   auto show_path = std::make_shared<std::string>();
   CLI::App* show =
