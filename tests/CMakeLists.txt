@@ -103,6 +103,54 @@ else()
   message(WARNING "chromium or python3 not found: the browser test of the report is not built")
 endif()
 
+# `ridelab fis codegen` as an embedded engineer uses it (tests/codegen/check_codegen.py): the
+# written C compiled warning-free by gcc and clang (-std=c99 -Wall -Wextra -Wpedantic -Werror
+# -Wconversion -Wdouble-promotion), run on 10^4 random inputs and every knot (fixed point under
+# UBSan) and compared with `ridelab fis eval`; the paper's FIS also cross-compiled for a
+# Cortex-M4F and a Cortex-M0 (sizes printed) and run on 32-bit ARM under qemu-arm. Every
+# committed golden FIS in every variant, split in two tests so that ctest runs them side by side.
+find_program(RIDELAB_ARM_LINUX_GCC arm-linux-gnueabihf-gcc)
+find_program(RIDELAB_ARM_EABI_GCC arm-none-eabi-gcc)
+find_program(RIDELAB_QEMU_ARM qemu-arm)
+find_program(RIDELAB_CLANG_C clang)
+find_program(RIDELAB_GCC_C gcc)
+if(RIDELAB_PYTHON3 AND RIDELAB_CLANG_C AND RIDELAB_GCC_C AND NOT RIDELAB_TSAN)
+  set(cg ${RIDELAB_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/codegen/check_codegen.py
+      --ridelab $<TARGET_FILE:ridelab> --expect-ok-or-refused)
+  set(cg_work ${PROJECT_BINARY_DIR}/codegen-check)
+  if(RIDELAB_ARM_LINUX_GCC AND RIDELAB_ARM_EABI_GCC AND RIDELAB_QEMU_ARM)
+    set(cg_arm --cross --sizes)
+  elseif(DEFINED ENV{CI})
+    message(FATAL_ERROR "gcc-arm-none-eabi, gcc-arm-linux-gnueabihf and qemu-user are needed "
+                        "for the codegen tests on ARM (scripts/install-deps)")
+  else()
+    message(WARNING "no ARM cross compilers or qemu-arm: the codegen tests run on the host only")
+    set(cg_arm)
+  endif()
+  add_test(NAME Codegen.PaperEveryVariant
+           COMMAND ${cg} --work ${cg_work}/paper ${cg_arm} --jobs 1
+                   data/paper.fis data/gain-schedule.fis
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  add_test(NAME Codegen.PaperLookupTables
+           COMMAND ${cg} --work ${cg_work}/tables ${cg_arm} --jobs 1 --table 9,9,5
+                   --centroid sampled data/paper.fis
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  file(GLOB cg_golden ${CMAKE_CURRENT_SOURCE_DIR}/golden/fis/*.fis)
+  list(SORT cg_golden)
+  list(LENGTH cg_golden cg_n)
+  math(EXPR cg_half "${cg_n} / 2")
+  list(SUBLIST cg_golden 0 ${cg_half} cg_golden_a)
+  list(SUBLIST cg_golden ${cg_half} -1 cg_golden_b)
+  add_test(NAME Codegen.GoldenFirstHalf COMMAND ${cg} --work ${cg_work}/golden-a --jobs 1 ${cg_golden_a}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  add_test(NAME Codegen.GoldenSecondHalf COMMAND ${cg} --work ${cg_work}/golden-b --jobs 1 ${cg_golden_b}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Codegen.PaperEveryVariant Codegen.PaperLookupTables
+                       Codegen.GoldenFirstHalf Codegen.GoldenSecondHalf PROPERTIES TIMEOUT 600)
+elseif(DEFINED ENV{CI})
+  message(FATAL_ERROR "python3, gcc and clang are needed for the codegen tests (scripts/install-deps)")
+endif()
+
 # The Python module (python/tests, pytest): one ctest test per file, against the executable and
 # the source tree's data; then the example notebook and script run as a user runs them.
 if(TARGET ridelab_python)

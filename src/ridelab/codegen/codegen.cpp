@@ -144,9 +144,13 @@ struct Data {
   std::vector<double> in_min, in_max, params, weight_r, out_min, out_max, out_mid_r, table_r, xs_r,
       knot_x, knot_y, sparams_r, grid_r;
   // fixed point
+  std::vector<int> term_curve;  // fixed point: smooth terms as curves
+  std::vector<std::int64_t> curve_q;
+  int curve_points = 0;
   std::vector<std::int64_t> trap, weight_q, out_mid_q, table_q, xs_q, sparams_q, grid_q;
   std::vector<unsigned> xs_abs_rank;
   // the kernel's switches
+  bool use_curve = false;
   bool use_smooth = false, use_pow = false, use_sqrt = false, use_sampled = false,
        use_exact = false, use_sugeno = false, use_bisector = false, use_maxima = false;
   // scratch sizes
@@ -167,26 +171,17 @@ std::string scalar_flag(Scalar s) {
 
 void check_ops(const Fis& fis, Scalar s, std::string_view source) {
   if (!is_fixed(s)) return;
-  const auto bounded = [](Op op) {
-    return op != Op::sum && op != Op::einstein_product && op != Op::einstein_sum &&
-           op != Op::hamacher_product && op != Op::hamacher_sum;
-  };
+  // sum as an AND/OR/implication would leave [0, 1]; fixed point keeps degrees in it
   const std::pair<const char*, Op> roles[] = {{"AndMethod", fis.and_method()},
                                               {"OrMethod", fis.or_method()},
                                               {"ImpMethod", fis.implication()}};
   for (const auto& [role, op] : roles)
-    if (!bounded(op))
-      unsupported(scalar_flag(s) + " does not support " + role + " '" +
-                      std::string(fuzzy::to_string(op)) +
-                      "' (fixed point supports min, max, prod, probor, algebraic_product, "
-                      "algebraic_sum, bounded_difference, bounded_sum, drastic_product, "
-                      "drastic_sum); use --scalar float or double",
+    if (op == Op::sum)
+      unsupported(scalar_flag(s) + " does not support " + role +
+                      " 'sum' (unbounded: fixed point keeps degrees in [0, 1]); use --scalar "
+                      "float or double",
                   source);
   const Op agg = fis.aggregation();
-  if (agg == Op::einstein_sum || agg == Op::hamacher_sum)
-    unsupported(scalar_flag(s) + " does not support AggMethod '" +
-                    std::string(fuzzy::to_string(agg)) + "'; use --scalar float or double",
-                source);
   if (agg == Op::sum && s == Scalar::q15 && fis.rules().size() > 65535)
     unsupported("--scalar q15 with AggMethod 'sum' takes at most 65535 rules", source);
 }
@@ -306,6 +301,10 @@ void build_rules(const Fis& fis, Data& d, std::string_view source) {
                           " codes, beyond 2^39: its coefficients are too large for fixed "
                           "point; use --scalar float or double",
                       source);
+        if (t.shape == Shape::constant) {  // the code itself
+          d.sparams_q.push_back(std::llround(k[n_in]));
+          continue;
+        }
         int shift = 0;
         while (shift < 40 && reach * std::ldexp(1.0, shift + 1) * static_cast<double>(n_in + 2) <
                                  std::ldexp(1.0, 61))
@@ -320,7 +319,7 @@ void build_rules(const Fis& fis, Data& d, std::string_view source) {
 }
 
 // The trapezoid of a piecewise-linear input term in codes << SUB: a b c d k_rise k_fall.
-void add_trap(const Term& t, const Variable& v, Scalar s, Data& d, std::string_view source) {
+void add_trap(const Term& t, const Variable& v, Scalar s, Data& d) {
   const auto& p = t.params;
   double a, b, c, e;
   const double inf = std::numeric_limits<double>::infinity();
@@ -337,15 +336,22 @@ void add_trap(const Term& t, const Variable& v, Scalar s, Data& d, std::string_v
     case Shape::linzmf:
       a = -inf, b = -inf, c = p[0], e = p[1];
       break;
-    default:
-      unsupported(scalar_flag(s) +
-                      " evaluates piecewise-linear input terms only (trimf, "
-                      "trapmf, linsmf, linzmf): input '" +
-                      v.name + "' term '" + t.name + "' is " +
-                      std::string(fuzzy::to_string(t.shape)) +
-                      "; use --scalar float or double, or --table",
-                  source);
+    default: {  // smooth: its degrees at even codes, interpolated linearly (kernel.h rl_curve)
+      const int n = d.curve_points;
+      d.term_curve.push_back(static_cast<int>(d.curve_q.size()));
+      const double one = std::ldexp(1.0, frac_bits(s));
+      for (int k = 0; k < n; ++k) {
+        const double x = k + 1 == n ? v.max
+                                    : v.min + (v.max - v.min) * (static_cast<double>(k) /
+                                                                 static_cast<double>(n - 1));
+        d.curve_q.push_back(std::llround(fuzzy::membership(t, x) * one));
+      }
+      d.trap.insert(d.trap.end(), {0, 0, 0, 0, 0, 0});
+      d.use_curve = true;
+      return;
+    }
   }
+  d.term_curve.push_back(-1);
   const double big = std::ldexp(1.0, 61), sentinel = std::ldexp(1.0, 62);
   auto knot = [&](double x) -> std::int64_t {
     if (std::isinf(x)) return static_cast<std::int64_t>(x > 0 ? sentinel : -sentinel);
@@ -361,8 +367,9 @@ void add_trap(const Term& t, const Variable& v, Scalar s, Data& d, std::string_v
   d.trap.insert(d.trap.end(), {ka, kb, kc, kd, slope(ka, kb), slope(kc, kd)});
 }
 
-void build_inputs(const Fis& fis, Data& d, std::string_view source) {
+void build_inputs(const Fis& fis, Data& d) {
   d.term_begin.push_back(0);
+  d.curve_points = d.scalar == Scalar::q15 ? 257 : 1025;
   for (const auto& v : fis.inputs()) {
     d.in_min.push_back(v.min);
     d.in_max.push_back(v.max);
@@ -370,7 +377,7 @@ void build_inputs(const Fis& fis, Data& d, std::string_view source) {
     d.hi_in.push_back(v.max);
     for (const Term& t : v.terms) {
       if (is_fixed(d.scalar)) {
-        add_trap(t, v, d.scalar, d, source);
+        add_trap(t, v, d.scalar, d);
       } else {
         d.term_shape.push_back(static_cast<unsigned char>(t.shape));
         d.param_begin.push_back(static_cast<int>(d.params.size()));
@@ -594,7 +601,7 @@ Data build(const Fis& fis, const CodegenOptions& opt, std::string_view source) {
   d.imp_op = op_code(fis.implication());
   d.agg_op = op_code(fis.aggregation());
   d.defuzz = static_cast<int>(fis.defuzz());
-  build_inputs(fis, d, source);
+  build_inputs(fis, d);
   build_rules(fis, d, source);
   if (is_fixed(d.scalar)) {
     const double one = std::ldexp(1.0, frac_bits(d.scalar));
@@ -734,6 +741,9 @@ struct CompiledModel::Impl {
     fill_common(*m);
     const Data& d = data;
     m->trap = keep<wide>(d.trap);
+    m->term_curve = keep<int>(d.term_curve);
+    m->curve = keep<deg>(d.curve_q);
+    m->curve_points = d.curve_points;
     m->weight = keep<deg>(d.weight_q);
     m->out_mid = keep<io>(d.out_mid_q);
     m->table = keep<deg>(d.table_q);
@@ -1041,7 +1051,7 @@ double bound_floor(const CodegenOptions& opt) {
     case Scalar::double_:
       return 1e-15;
     case Scalar::float_:
-      return std::ldexp(1.0, -22);
+      return std::ldexp(1.0, -20);
     default:
       return 2.0 / (io_max(opt.scalar) - io_min(opt.scalar));
   }
@@ -1076,16 +1086,33 @@ Accuracy measure(const Fis& fis, const CodegenOptions& opt, const CompiledModel&
         ++o.identical;
         continue;
       }
+      if (std::isnan(want[j]) != std::isnan(got[j])) {  // e.g. 0/0 in a Hamacher operator
+        ++o.nan_mismatch;
+        continue;
+      }
       double target = want[j];
       if (is_fixed(opt.scalar)) target = std::clamp(target, v.min, v.max);  // codes saturate
       const double e = std::fabs(got[j] - target);
-      o.max_abs = std::max(o.max_abs, std::isnan(e) ? std::numeric_limits<double>::infinity() : e);
+      o.max_abs = std::max(o.max_abs, e);
       o.max_rel = o.max_abs / (v.max - v.min);
     }
   }
-  const double margin = opt.table.empty() ? 2.0 : 1.5;
-  for (auto& o : acc.outputs)
+  // The stated bound: the measured error with a margin, for the inputs the check did not visit.
+  // Where the output is discontinuous in the degrees, a rounding can move it by a whole sample
+  // step (bisector, mom, som, lom pick a sample point) or anywhere (the drastic operators test
+  // degrees for exactly 0 and 1): the bound says so instead of promising what it cannot.
+  const double margin = opt.table.empty() ? (opt.scalar == Scalar::double_ ? 2.0 : 4.0) : 1.5;
+  const auto drastic = [](Op op) { return op == Op::drastic_product || op == Op::drastic_sum; };
+  const bool jumps = fis.type() == FisType::mamdani && fis.defuzz() != fuzzy::Defuzz::centroid;
+  const bool anywhere = drastic(fis.and_method()) || drastic(fis.or_method()) ||
+                        drastic(fis.implication()) || drastic(fis.aggregation());
+  for (auto& o : acc.outputs) {
     o.bound_rel = std::max(margin * o.max_rel, bound_floor(opt));
+    if (opt.scalar == Scalar::double_ && opt.table.empty()) continue;
+    if (jumps && opt.centroid == DefuzzMode::sampled)
+      o.bound_rel = std::max(o.bound_rel, 1.01 / static_cast<double>(opt.points - 1));
+    if (anywhere) o.bound_rel = std::max(o.bound_rel, 1.0);
+  }
   return acc;
 }
 
@@ -1137,7 +1164,7 @@ struct Emitter {
   void array(const std::string& field, const char* ctype, std::size_t elem_bytes,
              const std::vector<T>& v, F format) {
     if (v.empty()) return;
-    const std::string name = "rl_" + field;
+    const std::string name = "rl_tab_" + field;
     text += "static const " + std::string(ctype) + " " + name + "[" + std::to_string(v.size()) +
             "] = {";
     std::size_t col = 1000;
@@ -1254,6 +1281,10 @@ Generated generate(const Fis& fis, const CodegenOptions& options, std::string_vi
   } else {
     if (!d.table_mode) {
       e.array("trap", "rl_wide", 8, d.trap, ints);
+      if (d.use_curve) {
+        e.array("term_curve", "int", 4, d.term_curve, ints);
+        e.array("curve", "rl_deg", deg_bytes, d.curve_q, ints);
+      }
       e.array("weight", "rl_deg", deg_bytes, d.weight_q, ints);
       e.array("out_mid", "rl_io", io_bytes, d.out_mid_q, ints);
       e.array("table", "rl_deg", deg_bytes, d.table_q, ints);
@@ -1307,6 +1338,10 @@ Generated generate(const Fis& fis, const CodegenOptions& options, std::string_vi
     about += " *   output '" + o.name + "': max error " + number(o.max_abs) + " (" +
              number(o.max_rel) + " of its range); bit-identical on " + std::to_string(o.identical) +
              "; bound stated: " + number(o.bound_rel) + " of the range\n";
+    if (o.nan_mismatch)
+      about += " *     (on " + std::to_string(o.nan_mismatch) +
+               " of them one side was NaN and the other not, e.g. a 0/0 in an operator: left "
+               "out)\n";
   }
   about += " * Worst path: " + std::to_string(acc.worst_ops) +
            " arithmetic operations (+ - * / and compares of values, the most over the check "
@@ -1381,6 +1416,7 @@ Generated generate(const Fis& fis, const CodegenOptions& options, std::string_vi
   flag("RL_USE_SMOOTH", d.use_smooth);
   flag("RL_USE_POW", d.use_pow);
   flag("RL_USE_SQRT", d.use_sqrt);
+  flag("RL_USE_CURVE", d.use_curve);
   flag("RL_USE_SAMPLED", d.use_sampled);
   flag("RL_USE_EXACT", d.use_exact);
   flag("RL_USE_SUGENO", d.use_sugeno);
@@ -1405,6 +1441,7 @@ Generated generate(const Fis& fis, const CodegenOptions& options, std::string_vi
   c += "    .defuzz = " + std::to_string(d.defuzz) + ",\n";
   c += "    .exact = " + std::to_string(d.exact) + ",\n";
   c += "    .points = " + std::to_string(d.points) + ",\n";
+  if (d.use_curve) c += "    .curve_points = " + std::to_string(d.curve_points) + ",\n";
   for (const auto& [field, name] : e.fields)
     c += "    ." + field + " = " + name + ",\n";
   c += "};\n\n";

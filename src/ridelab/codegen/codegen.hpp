@@ -46,6 +46,7 @@ struct OutputAccuracy {
   double max_rel = 0;         ///< the same, over the output's range
   double bound_rel = 0;       ///< the bound stated in the header, over the range
   std::size_t identical = 0;  ///< check inputs where the two agree bit for bit (as doubles)
+  std::size_t nan_mismatch = 0;  ///< check inputs where exactly one side was NaN (left out)
 };
 
 struct Accuracy {

@@ -27,6 +27,10 @@ static RL_NS(rl_wide) RL_NS(rl_div_scaled)(RL_NS(rl_wide) n, RL_NS(rl_wide) d, i
   int neg = n < 0, i;
   RL_NS(rl_wide) q, r;
   if (neg) n = -n;
+  if (n < (((RL_NS(rl_wide))1) << (62 - s))) { /* n * 2^s fits: one division */
+    q = ((n << s) + d / 2) / d;
+    return neg ? -q : q;
+  }
   q = n / d;
   r = n % d;
   for (i = 0; i < s; ++i) {
@@ -46,10 +50,18 @@ static RL_NS(rl_wide) RL_NS(rl_moment)(RL_NS(rl_deg) mu, RL_NS(rl_wide) y) {
 #if RL_MOM_SHIFT == 0
   return (RL_NS(rl_wide))mu * y;
 #else
-  RL_NS(rl_wide) hi = y >> 16, lo = y & 0xFFFF;
-  return (((RL_NS(rl_wide))mu * hi) << (16 - RL_MOM_SHIFT)) +
+  /* y = hi * 2^16 + lo with 0 <= lo < 2^16 (floor division, whatever the sign of y) */
+  const RL_NS(rl_wide) lo = ((y % 65536) + 65536) % 65536, hi = (y - lo) / 65536;
+  return (RL_NS(rl_wide))mu * hi * (((RL_NS(rl_wide))1) << (16 - RL_MOM_SHIFT)) +
          (((RL_NS(rl_wide))mu * lo) >> RL_MOM_SHIFT);
 #endif
+}
+#endif
+#if RL_USE_TABLE || RL_USE_SUGENO
+/* round(v / 2^sh), halves away from zero: no shift of a negative value */
+static RL_NS(rl_wide) RL_NS(rl_shr)(RL_NS(rl_wide) v, int sh) {
+  const RL_NS(rl_wide) half = sh > 0 ? ((RL_NS(rl_wide))1) << (sh - 1) : 0;
+  return v >= 0 ? (v + half) >> sh : -((-v + half) >> sh);
 }
 #endif
 static RL_NS(rl_io) RL_NS(rl_saturate)(RL_NS(rl_wide) v) {
@@ -111,6 +123,23 @@ static RL_NS(rl_deg) RL_NS(rl_apply)(int op, RL_NS(rl_deg) a, RL_NS(rl_deg) b) {
       return (a == 0 && b == 0) ? RL_R(0.0) : (a * b) / (a + b - a * b);
     case RL_HSUM:
       return (a == 1 && b == 1) ? RL_R(1.0) : (a + b - 2 * a * b) / (1 - a * b);
+#else /* the same quotients, rounded, in Q(F) */
+    case RL_EPROD: {
+      const RL_NS(rl_deg) ab = RL_NS(rl_mul)(a, b);
+      return (RL_NS(rl_deg))RL_NS(rl_div_scaled)(ab, 2 * RL_ONE - (a + b - ab), RL_F);
+    }
+    case RL_ESUM:
+      return (RL_NS(rl_deg))RL_NS(rl_div_scaled)(a + b, RL_ONE + RL_NS(rl_mul)(a, b), RL_F);
+    case RL_HPROD: {
+      const RL_NS(rl_deg) ab = RL_NS(rl_mul)(a, b);
+      if (a == 0 && b == 0) return 0;
+      return (RL_NS(rl_deg))RL_NS(rl_div_scaled)(ab, a + b - ab, RL_F);
+    }
+    case RL_HSUM: {
+      const RL_NS(rl_deg) ab = RL_NS(rl_mul)(a, b);
+      if (ab >= RL_ONE) return RL_ONE;
+      return (RL_NS(rl_deg))RL_NS(rl_div_scaled)(a + b - 2 * ab, RL_ONE - ab, RL_F);
+    }
 #endif
     case RL_DPROD:
       return RL_NS(rl_max)(a, b) == RL_ONE ? RL_NS(rl_min)(a, b) : 0;
@@ -317,6 +346,25 @@ static RL_NS(rl_deg) RL_NS(rl_membership)(const RL_NS(rl_wide) * t, RL_NS(rl_wid
   if (down > RL_ONE) down = RL_ONE;
   return up < down ? up : down;
 }
+
+#if RL_USE_CURVE
+/* A smooth term in fixed point: its degrees at curve_points even codes over the range, and
+ * linear interpolation between them. */
+static RL_NS(rl_deg) RL_NS(rl_curve)(const RL_NS(rl_model) * m, int at, RL_NS(rl_io) q,
+                                     RL_NS(rl_scratch) * s) {
+  const RL_NS(rl_wide) span = (RL_NS(rl_wide))RL_IO_MAX - (RL_NS(rl_wide))RL_IO_MIN;
+  const RL_NS(rl_wide) n1 = (RL_NS(rl_wide))m->curve_points - 1;
+  const RL_NS(rl_wide) pos = ((RL_NS(rl_wide))q - RL_IO_MIN) * n1;
+  const RL_NS(rl_deg)* c = m->curve + at;
+  RL_NS(rl_wide) k = pos / span;
+  (void)s;
+  RL_OPS(6);
+  if (k > n1 - 1) k = n1 - 1;
+  return (RL_NS(rl_deg))(c[k] + RL_NS(rl_div_scaled)((RL_NS(rl_wide))(c[k + 1] - c[k]) *
+                                                         (pos - k * span),
+                                                     span, 0));
+}
+#endif
 
 static RL_NS(rl_deg) RL_NS(rl_clause)(RL_NS(rl_deg) mu, int neg, int hedge,
                                       RL_NS(rl_scratch) * s) {
@@ -734,7 +782,7 @@ static RL_NS(rl_io) RL_NS(rl_sugeno)(const RL_NS(rl_model) * m, int j,
           acc += p[i] * (RL_NS(rl_wide))x[i];
         }
         RL_OPS(1);
-        z = shift > 0 ? (acc + (((RL_NS(rl_wide))1) << (shift - 1))) >> shift : acc;
+        z = RL_NS(rl_shr)(acc, shift);
       } else {
         z = p[0];
       }
@@ -836,7 +884,7 @@ static int RL_NS(rl_eval)(const RL_NS(rl_model) * m, const RL_NS(rl_io) * in,
 #if RL_FLOATING
     out[j] = acc;
 #else
-    out[j] = RL_NS(rl_saturate)((acc + RL_HALF) >> RL_F);
+    out[j] = RL_NS(rl_saturate)(RL_NS(rl_shr)(acc, RL_F));
 #endif
   }
   return 0;
@@ -866,8 +914,15 @@ static int RL_NS(rl_eval)(const RL_NS(rl_model) * m, const RL_NS(rl_io) * in,
   const RL_NS(rl_io)* x = in;
   for (i = 0; i < m->num_inputs; ++i) {
     const RL_NS(rl_wide) v = (RL_NS(rl_wide))in[i] * (((RL_NS(rl_wide))1) << RL_SUB);
-    for (t = m->term_begin[i]; t < m->term_begin[i + 1]; ++t)
+    for (t = m->term_begin[i]; t < m->term_begin[i + 1]; ++t) {
+#if RL_USE_CURVE
+      if (m->term_curve[t] >= 0) {
+        s->mu[t] = RL_NS(rl_curve)(m, m->term_curve[t], in[i], s);
+        continue;
+      }
+#endif
       s->mu[t] = RL_NS(rl_membership)(m->trap + (size_t)t * 6u, v, s);
+    }
   }
 #endif
   RL_NS(rl_fire)(m, s);

@@ -95,6 +95,9 @@ typedef struct {
   const RL_NS(rl_real)* params;
 #else
   const RL_NS(rl_wide)* trap; /* per term: a b c d (in codes << RL_SUB), k_rise, k_fall */
+  const int* term_curve;      /* per term: -1, or a smooth term's first degree in curve */
+  const RL_NS(rl_deg)* curve;
+  int curve_points;
 #endif
   /* rules: per rule and input, the clause's term (-1: unused), NOT and hedge code */
   const short* ante_term;
@@ -136,7 +139,8 @@ typedef struct {
   const int* slot_param;     /* per slot: its coefficients c1..cn c0 (or c) in sparams */
   const RL_NS(rl_real)* sparams;
 #else
-  const int* slot_param;     /* per slot: k1..kn k0 (z * 2^shift = k0 + sum ki qi), shift */
+  const int* slot_param;     /* per slot: k1..kn k0 shift (z * 2^shift = k0 + sum ki qi) for a
+                                linear term, z for a constant (z: the output code) */
   const RL_NS(rl_wide)* sparams;
 #endif
   /* table variant: points per input, values (output-major, first input fastest) */
