@@ -149,6 +149,7 @@ add_library(ridelab_core
   src/ridelab/control/add.cpp
   src/ridelab/control/h2.cpp
   src/ridelab/control/lqr.cpp
+  src/ridelab/control/fuzzy_c.cpp
   src/ridelab/analysis/frontier.cpp
   src/ridelab/sim/simulate.cpp
   src/ridelab/sim/linear_rk4.cpp

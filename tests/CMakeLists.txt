@@ -56,6 +56,8 @@ add_executable(ridelab_tests
   linalg/riccati_test.cpp
   control/h2_test.cpp
   control/lqr_test.cpp
+  control/fuzzy_c_test.cpp
+  codegen/codegen_test.cpp
   tune/tune_frontier_test.cpp
   cli/sweep_cli_test.cpp
   cli/tune_cli_test.cpp

@@ -143,8 +143,8 @@ std::vector<std::size_t> parse_grid(const std::string& text) {
     const auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), v);
     if (item.empty() || ec != std::errc{} || end != item.data() + item.size() || v < 2 ||
         v > 100000000)
-      throw FisError("--table: '" + excerpt(item) +
-                     "' is not a grid size (an integer of at least 2); expected N1,N2,... with "
+      throw FisError("--table: " + excerpt(item) +
+                     " is not a grid size (an integer of at least 2); expected N1,N2,... with "
                      "one size per FIS input");
     g.push_back(v);
     at = comma + 1;

@@ -1,12 +1,13 @@
-/* ridelab's fuzzy-inference kernel in C99: its types (kernel.h has the code), written once and used twice:
- *  - `ridelab fis codegen` copies it, with RL_NS(x) replaced by x and the RL_OPS(n) counters
- *    removed, into every generated PREFIX.c, ahead of the FIS's constant tables;
- *  - ridelab compiles it four times (kernel_{double,float,q15,q31}.c) to measure the generated
- *    code's error against the engine and count its operations before writing the files.
+/* ridelab's fuzzy-inference kernel in C99: its types (kernel.h has the code). Written once and
+ * used twice:
+ *  - `ridelab fis codegen` copies it into every generated PREFIX.c, ahead of the FIS's constant
+ *    tables, without ridelab's own name and operation-counting macros;
+ *  - ridelab compiles it four times (one per scalar type) to measure the generated code's error
+ *    against the engine and count its operations before writing the files.
  * No allocation, no recursion, no global mutable state: the caller hands in the scratch.
  *
- * Before it, the including file defines RL_KIND (RL_DOUBLE, RL_FLOAT, RL_Q15, RL_Q31),
- * RL_NS(x), RL_OPS(n), and the RL_USE_* switches of the features the FIS needs. */
+ * Before it, the including file defines RL_KIND (RL_DOUBLE, RL_FLOAT, RL_Q15, RL_Q31), the
+ * RL_USE_* switches of the features the FIS needs, and RL_MAX_INPUTS. */
 #ifndef RL_KIND
 #error "define RL_KIND before including the kernel"
 #endif

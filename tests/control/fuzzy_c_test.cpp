@@ -1,0 +1,1 @@
+// placeholder: filled by the fuzzy_c work
