@@ -130,15 +130,15 @@ if(RIDELAB_PYTHON3 AND RIDELAB_CLANG_C AND RIDELAB_GCC_C AND NOT RIDELAB_TSAN)
     set(cg_arm)
   endif()
   add_test(NAME Codegen.PaperEveryVariant
-           COMMAND ${cg} --work ${cg_work}/paper ${cg_arm} --jobs 1
-                   data/paper.fis data/gain-schedule.fis
+           COMMAND ${cg} --work ${cg_work}/paper ${cg_arm} --jobs 1 data/paper.fis
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   add_test(NAME Codegen.PaperLookupTables
-           COMMAND ${cg} --work ${cg_work}/tables ${cg_arm} --jobs 1 --table 9,9,5
-                   --centroid sampled data/paper.fis
+           COMMAND ${cg} --work ${cg_work}/tables data/paper.fis ${cg_arm} --jobs 1
+                   --table 9,9,5 --centroid sampled
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   file(GLOB cg_golden ${CMAKE_CURRENT_SOURCE_DIR}/golden/fis/*.fis)
   list(SORT cg_golden)
+  list(APPEND cg_golden ${PROJECT_SOURCE_DIR}/data/gain-schedule.fis)
   list(LENGTH cg_golden cg_n)
   math(EXPR cg_half "${cg_n} / 2")
   list(SUBLIST cg_golden 0 ${cg_half} cg_golden_a)

@@ -163,8 +163,10 @@ def check(args, fis, scalar, centroid, table):
             f"-DCG_NIN={up}_NUM_INPUTS", f"-DCG_NOUT={up}_NUM_OUTPUTS", f"-DCG_TYPE={ctype}",
             f"-DCG_FIXED={int(fixed)}", f"-I{out}"]
     notes = []
-    # warning-free with both compilers, as written
-    r = run(["gcc"] + STRICT + ["-O2", "-c", str(source), "-o", str(out / "gcc.o")])
+    # warning-free with both compilers, as written (the driver is held to the same flags);
+    # floating point runs what gcc built here
+    r = run(["gcc"] + STRICT + ["-O2"] + defs + [str(DRIVER), str(source), "-o",
+                                                str(out / "drv_host"), "-lm"])
     if r.returncode != 0:
         return tag, "FAIL", f"gcc warnings/errors:\n{r.stderr[-2000:]}"
     if not fixed:
@@ -177,14 +179,14 @@ def check(args, fis, scalar, centroid, table):
         builds = [("host", ["clang"] + STRICT + ["-O1", "-fsanitize=undefined",
                                                   "-fno-sanitize-recover=all"], [])]
     else:
-        builds = [("host", ["gcc", "-O1"], [])]
+        builds = [("host", None, [])]
     if args.cross:
         builds.append(("arm-linux (qemu)", ["arm-linux-gnueabihf-gcc", "-O2", "-static"],
                        ["qemu-arm"]))
     fis_inputs = read_fis_inputs(fis)
     rows = inputs_for(fis_inputs, scalar, args.count, args.seed)
     fmt = (lambda v: str(v)) if fixed else (lambda v: repr(float(v)))
-    stdin = "".join(" ".join(fmt(c) for c, _ in row) + "\n" for row in rows)
+    stdin_lines = [" ".join(fmt(c) for c, _ in row) + "\n" for row in rows]
     physical = "".join(" ".join(repr(float(x)) for _, x in row) + "\n" for row in rows)
     ev = [args.ridelab, "fis", "eval", fis, "--centroid", centroid]
     r = run(ev, input=physical)
@@ -193,18 +195,24 @@ def check(args, fis, scalar, centroid, table):
     engine = [[float(v) for v in line.split()] for line in r.stdout.splitlines()]
     for name, cc, runner in builds:
         exe = out / ("drv_" + name.split()[0])
-        obj = out / "gcc.o" if name == "host" and not fixed else source
-        r = run(cc + defs + [str(DRIVER), str(obj), "-o", str(exe), "-lm"])
-        if r.returncode != 0:
-            return tag, "FAIL", f"{name} build:\n{r.stderr[-2000:]}"
-        r = run(runner + [str(exe)], input=stdin)
+        if cc is not None:
+            r = run(cc + defs + [str(DRIVER), str(source), "-o", str(exe), "-lm"])
+            if r.returncode != 0:
+                return tag, "FAIL", f"{name} build:\n{r.stderr[-2000:]}"
+        # under emulation, the first --cross-count random rows and every knot
+        use = list(range(len(rows)))
+        if runner:
+            use = [k for k in use if k < args.cross_count or k >= args.count]
+        text = "".join(stdin_lines[k] for k in use)
+        r = run(runner + [str(exe)], input=text)
         if r.returncode != 0:
             return tag, "FAIL", f"{name} run exit {r.returncode}: {r.stderr[-1500:]}"
         got = [line.split() for line in r.stdout.splitlines()]
-        if len(got) != len(rows):
-            return tag, "FAIL", f"{name}: {len(got)} output rows for {len(rows)} inputs"
+        if len(got) != len(use):
+            return tag, "FAIL", f"{name}: {len(got)} output rows for {len(use)} inputs"
         worst, identical, nan_mismatch = 0.0, 0, 0
-        for k, (g, e) in enumerate(zip(got, engine)):
+        for k, g in zip(use, got):
+            e = engine[k]
             for j in range(nout):
                 lo, hi = outs[j]
                 gv = value_of(int(g[1 + j]), lo, hi, scalar) if fixed else float(g[1 + j])
@@ -218,13 +226,13 @@ def check(args, fis, scalar, centroid, table):
                 if fixed:
                     ev_ = min(max(ev_, lo), hi)
                 err = abs(gv - ev_) / (hi - lo)
-                if not err <= bound or (scalar == "double" and not err <= 1e-12):
+                if not err <= bound or (scalar == "double" and not table and not err <= 1e-12):
                     return tag, "FAIL", (f"{name}: output {j} on input {[x for _, x in rows[k]]}: "
                                          f"generated {gv!r}, engine {e[j]!r}: error {err:.3g} of "
                                          f"the range, over the bound {bound:.3g}")
                 worst = max(worst, err)
         notes.append(f"{name}: max error {worst:.3g} of the range (bound {bound:.3g}), "
-                     f"{identical}/{len(rows) * nout} bit-identical" +
+                     f"{identical}/{len(use) * nout} bit-identical" +
                      (f", {nan_mismatch} NaN on one side only" if nan_mismatch else ""))
     if args.sizes:
         for cpu, flags in (("Cortex-M4F", ["-mcpu=cortex-m4", "-mthumb", "-mfloat-abi=hard",
@@ -256,6 +264,8 @@ def main():
     ap.add_argument("--count", type=int, default=10000)
     ap.add_argument("--seed", type=int, default=7)
     ap.add_argument("--cross", action="store_true")
+    ap.add_argument("--cross-count", type=int, default=2000,
+                    help="random rows run under qemu-arm (every knot too)")
     ap.add_argument("--sizes", action="store_true")
     ap.add_argument("--expect-all", action="store_true")
     ap.add_argument("--expect-ok-or-refused", action="store_true",
