@@ -137,6 +137,7 @@ struct Data {
   int num_inputs = 0, num_outputs = 0, num_rules = 0, sugeno = 0;
   int and_op = 0, or_op = 0, imp_op = 0, agg_op = 0, defuzz = 0, exact = 0, points = 0;
   std::vector<int> term_begin, param_begin, slot_begin, knot_begin, slot_param, grid;
+  std::vector<int> support_r, support_q;  // sampled: per slot its nonzero points [i0, i1)
   std::vector<unsigned char> term_shape, ante_not, ante_hedge, rule_or, slot_not, slot_hedge,
       slot_linear;
   std::vector<short> ante_term, cons_slot;
@@ -154,7 +155,7 @@ struct Data {
   bool use_smooth = false, use_pow = false, use_sqrt = false, use_sampled = false,
        use_exact = false, use_sugeno = false, use_bisector = false, use_maxima = false;
   // scratch sizes
-  std::size_t num_terms = 0, max_sets = 1, max_breaks = 2;
+  std::size_t num_terms = 0, max_sets = 1, max_breaks = 2, max_slots = 1;
   // the variables' ranges (fixed point scaling)
   std::vector<double> lo_in, hi_in, lo_out, hi_out;
 };
@@ -260,6 +261,7 @@ void build_rules(const Fis& fis, Data& d, std::string_view source) {
       d.slot_linear.push_back(var.terms[static_cast<std::size_t>(s.term)].shape == Shape::linear);
     }
     d.slot_begin.push_back(d.slot_begin.back() + static_cast<int>(slots[j].size()));
+    d.max_slots = std::max(d.max_slots, slots[j].size());
     d.max_sets = std::max(d.max_sets, std::max(slots[j].size(), rules.size()));
   }
   // the per-output slot details, by kind of FIS
@@ -341,9 +343,10 @@ void add_trap(const Term& t, const Variable& v, Scalar s, Data& d) {
       d.term_curve.push_back(static_cast<int>(d.curve_q.size()));
       const double one = std::ldexp(1.0, frac_bits(s));
       for (int k = 0; k < n; ++k) {
-        const double x = k + 1 == n ? v.max
-                                    : v.min + (v.max - v.min) * (static_cast<double>(k) /
-                                                                 static_cast<double>(n - 1));
+        const double x =
+            k + 1 == n
+                ? v.max
+                : v.min + (v.max - v.min) * (static_cast<double>(k) / static_cast<double>(n - 1));
         d.curve_q.push_back(std::llround(fuzzy::membership(t, x) * one));
       }
       d.trap.insert(d.trap.end(), {0, 0, 0, 0, 0, 0});
@@ -506,6 +509,7 @@ void build_outputs(const Fis& fis, const CodegenOptions& opt, Data& d, std::stri
         if (d.cons_slot[static_cast<std::size_t>(r * d.num_outputs) + j] == g - d.slot_begin[j])
           term = fis.rules()[static_cast<std::size_t>(r)].consequents[j].term;
       const Term& t = v.terms[static_cast<std::size_t>(term)];
+      const std::size_t first_r = d.table_r.size();
       for (double xi : x) {
         const double mu =
             sampled_clause(fuzzy::membership(t, xi), d.slot_not[static_cast<std::size_t>(g)] != 0,
@@ -513,6 +517,18 @@ void build_outputs(const Fis& fis, const CodegenOptions& opt, Data& d, std::stri
         d.table_r.push_back(mu);
         d.table_q.push_back(std::llround(mu * one));
       }
+      // the points outside which the slot's degree is 0 (the engine's support)
+      auto support = [&](const auto& table, std::vector<int>& out) {
+        std::size_t i0 = 0, i1 = x.size();
+        while (i0 < x.size() && table[first_r + i0] == 0)
+          ++i0;
+        while (i1 > i0 && table[first_r + i1 - 1] == 0)
+          --i1;
+        out.push_back(static_cast<int>(i0));
+        out.push_back(static_cast<int>(i1));
+      };
+      support(d.table_r, d.support_r);
+      support(d.table_q, d.support_q);
     }
   }
 }
@@ -711,6 +727,7 @@ struct CompiledModel::Impl {
     m->out_min = keep<real>(d.out_min);
     m->out_max = keep<real>(d.out_max);
     m->table = keep<real>(d.table_r);
+    m->support = keep<int>(d.support_r);
     m->xs = keep<real>(d.xs_r);
     m->knot_begin = keep<int>(d.knot_begin);
     m->knot_x = keep<real>(d.knot_x);
@@ -721,6 +738,8 @@ struct CompiledModel::Impl {
     s->mu = scratch_array<real>(d.num_terms);
     s->w = scratch_array<real>(static_cast<std::size_t>(d.num_rules));
     s->agg = scratch_array<real>(static_cast<std::size_t>(d.points));
+    s->slot_w = scratch_array<real>(d.max_slots);
+    s->fired = scratch_array<int>(static_cast<std::size_t>(d.num_rules));
     s->brk = scratch_array<real>(d.max_breaks);
     s->set_w = scratch_array<real>(d.max_sets);
     s->set_slot = scratch_array<int>(d.max_sets);
@@ -747,6 +766,7 @@ struct CompiledModel::Impl {
     m->weight = keep<deg>(d.weight_q);
     m->out_mid = keep<io>(d.out_mid_q);
     m->table = keep<deg>(d.table_q);
+    m->support = keep<int>(d.support_q);
     m->xs = keep<wide>(d.xs_q);
     m->xs_abs_rank = keep<unsigned>(d.xs_abs_rank);
     m->sparams = keep<wide>(d.sparams_q);
@@ -755,6 +775,8 @@ struct CompiledModel::Impl {
     s->mu = scratch_array<deg>(d.num_terms);
     s->w = scratch_array<deg>(static_cast<std::size_t>(d.num_rules));
     s->agg = scratch_array<deg>(static_cast<std::size_t>(d.points));
+    s->slot_w = scratch_array<deg>(d.max_slots);
+    s->fired = scratch_array<int>(static_cast<std::size_t>(d.num_rules));
     s->ops = 0;
     ops = &s->ops;
     model = m;
@@ -1271,6 +1293,7 @@ Generated generate(const Fis& fis, const CodegenOptions& options, std::string_vi
       e.array("out_min", "rl_real", real_bytes, d.out_min, reals);
       e.array("out_max", "rl_real", real_bytes, d.out_max, reals);
       e.array("table", "rl_real", real_bytes, d.table_r, reals);
+      e.array("support", "int", 4, d.support_r, ints);
       e.array("xs", "rl_real", real_bytes, d.xs_r, reals);
       e.array("knot_begin", "int", 4, d.knot_begin, ints);
       e.array("knot_x", "rl_real", real_bytes, d.knot_x, reals);
@@ -1288,6 +1311,7 @@ Generated generate(const Fis& fis, const CodegenOptions& options, std::string_vi
       e.array("weight", "rl_deg", deg_bytes, d.weight_q, ints);
       e.array("out_mid", "rl_io", io_bytes, d.out_mid_q, ints);
       e.array("table", "rl_deg", deg_bytes, d.table_q, ints);
+      e.array("support", "int", 4, d.support_q, ints);
       e.array("xs", "rl_wide", 8, d.xs_q, ints);
       e.array("xs_abs_rank", "unsigned int", 4, d.xs_abs_rank, ints);
       e.array("sparams", "rl_wide", 8, d.sparams_q, ints);
@@ -1448,21 +1472,27 @@ Generated generate(const Fis& fis, const CodegenOptions& options, std::string_vi
   auto size = [](std::size_t n) { return std::to_string(std::max<std::size_t>(n, 1)); };
   c += signature + " {\n";
   if (d.table_mode) {
-    c += "  rl_scratch s;\n  s.mu = NULL;\n  s.w = NULL;\n  s.agg = NULL;\n";
+    c += "  rl_scratch s;\n  s.mu = NULL;\n  s.w = NULL;\n  s.agg = NULL;\n  s.slot_w = NULL;\n"
+         "  s.fired = NULL;\n";
     if (!fixed)
       c += "  s.brk = NULL;\n  s.set_w = NULL;\n  s.set_slot = NULL;\n  s.ga = NULL;\n  s.gb = "
            "NULL;\n";
   } else {
     c += "  rl_deg mu[" + size(d.num_terms) + "];\n";
     c += "  rl_deg w[" + size(static_cast<std::size_t>(d.num_rules)) + "];\n";
-    if (d.use_sampled) c += "  rl_deg agg[" + size(static_cast<std::size_t>(d.points)) + "];\n";
+    if (d.use_sampled) {
+      c += "  rl_deg agg[" + size(static_cast<std::size_t>(d.points)) + "], slot_w[" +
+           size(d.max_slots) + "];\n";
+      c += "  int fired[" + size(static_cast<std::size_t>(d.num_rules)) + "];\n";
+    }
     if (d.use_exact) {
       c += "  rl_real brk[" + size(d.max_breaks) + "], set_w[" + size(d.max_sets) + "], ga[" +
            size(d.max_sets) + "], gb[" + size(d.max_sets) + "];\n";
       c += "  int set_slot[" + size(d.max_sets) + "];\n";
     }
     c += "  rl_scratch s;\n  s.mu = mu;\n  s.w = w;\n";
-    c += d.use_sampled ? "  s.agg = agg;\n" : "  s.agg = NULL;\n";
+    c += d.use_sampled ? "  s.agg = agg;\n  s.slot_w = slot_w;\n  s.fired = fired;\n"
+                       : "  s.agg = NULL;\n  s.slot_w = NULL;\n  s.fired = NULL;\n";
     if (!fixed) {
       if (d.use_exact)
         c += "  s.brk = brk;\n  s.set_w = set_w;\n  s.set_slot = set_slot;\n  s.ga = ga;\n  s.gb = "

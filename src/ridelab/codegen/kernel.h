@@ -440,23 +440,69 @@ static RL_NS(rl_io) RL_NS(rl_sampled)(const RL_NS(rl_model) * m, int j, RL_NS(rl
   const RL_NS(rl_wide)* x = m->xs + (size_t)j * (size_t)n;
   RL_NS(rl_wide) total = 0, moment = 0;
 #endif
-  for (i = 0; i < n; ++i) {
-    RL_NS(rl_fold) f;
-    RL_NS(rl_fold_start)(m->agg_op, &f);
+  int lo = n, hi = 0; /* mu is zero outside [lo, hi) */
+  const int nslots = m->slot_begin[j + 1] - base;
+  if (m->agg_op == RL_MAX &&
+      (m->imp_op == RL_MIN || m->imp_op == RL_PROD || m->imp_op == RL_APROD)) {
+    /* max_r T(w_r, mu_s(y)) = T(max_r w_r, mu_s(y)) over the rules sharing a consequent slot,
+     * exactly for min and prod (both monotone in w): fold the rules onto their slots, then
+     * visit each active slot's support only (the engine's order of operations) */
+    RL_NS(rl_deg)* sw = s->slot_w;
+    for (i = 0; i < n; ++i) mu[i] = 0;
+    for (i = 0; i < nslots; ++i) sw[i] = 0;
     for (r = 0; r < m->num_rules; ++r) {
-      const RL_NS(rl_deg) w = s->w[r];
       const int sl = m->cons_slot[r * m->num_outputs + j];
-      RL_NS(rl_deg) v = 0;
-      if (w != 0 && sl >= 0) {
-        RL_OPS(1);
-        v = RL_NS(rl_apply)(m->imp_op, w, m->table[(size_t)(base + sl) * (size_t)n + (size_t)i]);
-      }
       RL_OPS(1);
-      RL_NS(rl_fold_step)(m->agg_op, &f, v);
+      if (sl >= 0 && s->w[r] > sw[sl]) sw[sl] = s->w[r];
     }
-    mu[i] = RL_NS(rl_fold_finish)(m->agg_op, &f);
+    for (r = 0; r < nslots; ++r) {
+      const RL_NS(rl_deg) w = sw[r];
+      const RL_NS(rl_deg)* row = m->table + (size_t)(base + r) * (size_t)n;
+      const int i0 = m->support[2 * (base + r)], i1 = m->support[2 * (base + r) + 1];
+      if (w == 0) continue;
+      if (i0 < lo) lo = i0;
+      if (i1 > hi) hi = i1;
+      for (i = i0; i < i1; ++i) {
+        const RL_NS(rl_deg) v = m->imp_op == RL_MIN ? (row[i] < w ? row[i] : w)
+#if RL_FLOATING
+                                                    : w * row[i];
+#else
+                                                    : RL_NS(rl_mul)(w, row[i]);
+#endif
+        RL_OPS(2);
+        if (v > mu[i]) mu[i] = v;
+      }
+    }
+  } else {
+    /* Octave: aggregate every rule's implied set; a rule that did not fire adds a 0, which
+     * changes no s-norm's fold but the drastic sum's (it looks at the smallest value) */
+    int* fired = s->fired;
+    int nf = 0;
+    for (r = 0; r < m->num_rules; ++r)
+      if (m->cons_slot[r * m->num_outputs + j] >= 0 && (s->w[r] != 0 || m->agg_op == RL_DSUM))
+        fired[nf++] = r;
+    lo = 0;
+    hi = n;
+    for (i = 0; i < n; ++i) {
+      RL_NS(rl_fold) f;
+      int k;
+      RL_NS(rl_fold_start)(m->agg_op, &f);
+      if (m->agg_op == RL_DSUM && nf < m->num_rules) RL_NS(rl_fold_step)(m->agg_op, &f, 0);
+      for (k = 0; k < nf; ++k) {
+        const int rr = fired[k], sl = m->cons_slot[rr * m->num_outputs + j];
+        const RL_NS(rl_deg) w = s->w[rr];
+        RL_NS(rl_deg) v = 0;
+        if (w != 0) {
+          RL_OPS(1);
+          v = RL_NS(rl_apply)(m->imp_op, w, m->table[(size_t)(base + sl) * (size_t)n + (size_t)i]);
+        }
+        RL_OPS(1);
+        RL_NS(rl_fold_step)(m->agg_op, &f, v);
+      }
+      mu[i] = RL_NS(rl_fold_finish)(m->agg_op, &f);
+    }
   }
-  for (i = 0; i < n; ++i) { /* MATLAB's order: sum(mu), sum(mu .* x) */
+  for (i = lo; i < hi; ++i) { /* MATLAB's order: sum(mu), sum(mu .* x); zeros add nothing */
     RL_OPS(3);
     total += mu[i];
 #if RL_FLOATING

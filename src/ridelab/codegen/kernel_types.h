@@ -120,6 +120,7 @@ typedef struct {
 #endif
   /* Mamdani sampled: per slot `points` degrees (NOT and hedge applied), per output the points */
   const RL_NS(rl_deg)* table;
+  const int* support;        /* per slot: the points [i0, i1) outside which its degree is 0 */
 #if RL_FLOATING
   const RL_NS(rl_real)* xs;
 #else
@@ -153,6 +154,8 @@ typedef struct {
   RL_NS(rl_deg)* mu;  /* per input term */
   RL_NS(rl_deg)* w;   /* per rule */
   RL_NS(rl_deg)* agg; /* sampled: per point */
+  RL_NS(rl_deg)* slot_w; /* sampled: per slot of an output, its folded strength */
+  int* fired;            /* sampled: the rules that fired */
 #if RL_FLOATING
   RL_NS(rl_real)* brk;    /* exact: breakpoints */
   RL_NS(rl_real)* set_w;  /* exact: per set its clipping strength */
