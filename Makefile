@@ -60,7 +60,7 @@ tsan: deps
 # packaging analyses of what it reads, shaker test profile TOML) under
 # ASan/UBSan, FUZZ_SECONDS split evenly between them, each from FUZZ_SEED; saved crashers in
 # fuzz/regressions are replayed by the unit tests as well.
-FUZZ_TARGETS := fis_reader scenario_reader road_csv_reader trace_csv_reader profile_reader
+FUZZ_TARGETS := fis_reader scenario_reader road_csv_reader trace_csv_reader profile_reader codegen
 fuzz: deps
 	cmake --preset fuzz
 	cmake --build --preset fuzz -j $(JOBS) --target $(addprefix fuzz_,$(FUZZ_TARGETS))

@@ -25,9 +25,16 @@ target_compile_options(fuzz_profile_reader PRIVATE ${RIDELAB_FUZZ_FLAGS})
 target_link_options(fuzz_profile_reader PRIVATE ${RIDELAB_FUZZ_FLAGS})
 set_target_properties(fuzz_profile_reader PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
+# `ridelab fis codegen`'s model (codegen/codegen.hpp): what the generated C computes
+add_executable(fuzz_codegen codegen_fuzz.cpp)
+target_link_libraries(fuzz_codegen PRIVATE ridelab::codegen)
+target_compile_options(fuzz_codegen PRIVATE ${RIDELAB_FUZZ_FLAGS})
+target_link_options(fuzz_codegen PRIVATE ${RIDELAB_FUZZ_FLAGS})
+set_target_properties(fuzz_codegen PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
 # The libraries themselves are instrumented too, so that coverage guides the fuzzers into the
 # readers; whatever links them (the ridelab executable of this build too) links the sanitizers.
-foreach(lib ridelab_fuzzy ridelab_core)
+foreach(lib ridelab_fuzzy ridelab_codegen ridelab_core)
   target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link,address,undefined
                          -fno-sanitize-recover=undefined)
   target_link_options(${lib} INTERFACE -fsanitize=address,undefined)
