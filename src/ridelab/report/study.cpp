@@ -1,5 +1,6 @@
 #include "ridelab/report/study.hpp"
 
+#include "ridelab/control/fuzzy_c.hpp"
 #include "ridelab/control/hybrid.hpp"
 #include "ridelab/field_error.hpp"
 #include "ridelab/scenario/run.hpp"
@@ -59,6 +60,10 @@ StudyResult run_study(const scenario::Scenario& s, const StudyProgress& progress
         r.engine = b->fuzzy().engine();
       } else if (auto* g = dynamic_cast<control::FuzzyPid*>(controller.get())) {
         r.engine = g->engine();
+      } else if (auto* c = dynamic_cast<control::FuzzyC*>(controller.get())) {
+        // no engine: the generated code is what it evaluated, and the engine's surfaces are not
+        // the code's (fixed point, a table)
+        r.unfired += c->unfired_samples();
       }
     }
     out.plant = std::move(run.plant);

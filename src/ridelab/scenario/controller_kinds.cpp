@@ -110,6 +110,34 @@ ControllerParams read_fuzzy_pid(TableReader& r, Base base) {
   return c;
 }
 
+ControllerParams read_fuzzy_c(TableReader& r, Base base) {
+  FuzzyCSpec c;
+  c.fuzzy = read_fuzzy_part(r, base);
+  if (c.fuzzy.eval.out_of_range != fuzzy::InputPolicy::clamp)
+    r.fail("out_of_range", "the generated code clamps every input to its range: expected clamp");
+  const std::string scalar = r.string("scalar", "q15");
+  bool known = false;
+  for (codegen::Scalar s : {codegen::Scalar::double_, codegen::Scalar::float_, codegen::Scalar::q15,
+                            codegen::Scalar::q31})
+    if (codegen::to_string(s) == scalar) {
+      c.scalar = s;
+      known = true;
+    }
+  if (!known) r.fail("scalar", "expected double, float, q15 or q31, got " + excerpt(scalar));
+  if (r.has("table")) {
+    const std::vector<double> grid = r.numbers("table", {});
+    if (grid.empty()) r.fail("table", "expected one grid size per FIS input, got none");
+    for (double n : grid) {
+      if (!(n >= 2 && n <= 1e7 && n == std::floor(n)))
+        r.fail("table",
+               "expected whole numbers from 2 to 10000000 (grid points per FIS input), got " +
+                   shown_number(n));
+      c.table.push_back(static_cast<std::size_t>(n));
+    }
+  }
+  return c;
+}
+
 ControllerParams read_skyhook(TableReader& r, Base) {
   SkyhookSpec c;
   auto& g = c.gains;
@@ -187,6 +215,17 @@ Built build_fuzzy_pid(const ControllerParams& p, const BuildContext&) {
   return std::make_unique<control::FuzzyPid>(std::move(engine), c.pid, c.schedule);
 }
 
+Built build_fuzzy_c(const ControllerParams& p, const BuildContext&) {
+  const auto& c = std::get<FuzzyCSpec>(p);
+  codegen::CodegenOptions code;
+  code.scalar = c.scalar;
+  code.centroid = c.fuzzy.eval.mode;
+  code.points = c.fuzzy.eval.points;
+  code.table = c.table;
+  return std::make_unique<control::FuzzyC>(warped_fis(c.fuzzy), code, c.fuzzy.mapping,
+                                           c.fuzzy.fis_path);
+}
+
 Built build_skyhook(const ControllerParams& p, const BuildContext&) {
   return std::make_unique<control::Skyhook>(std::get<SkyhookSpec>(p).gains);
 }
@@ -224,6 +263,7 @@ constexpr ControllerKindEntry kKinds[] = {
     {"skyhook", read_skyhook, build_skyhook},
     {"add", read_add, build_add},
     {"lqr", read_lqr, build_lqr},
+    {"fuzzy_c", read_fuzzy_c, build_fuzzy_c},
 };
 static_assert(std::size(kKinds) == std::variant_size_v<ControllerParams>,
               "one entry per ControllerParams alternative");
@@ -248,6 +288,7 @@ std::string fis_path(const ControllerSpec& spec) {
   if (const auto* f = std::get_if<FuzzySpec>(&spec.params)) return f->fis_path;
   if (const auto* b = std::get_if<BlendSpec>(&spec.params)) return b->fuzzy.fis_path;
   if (const auto* g = std::get_if<FuzzyPidSpec>(&spec.params)) return g->fis_path;
+  if (const auto* c = std::get_if<FuzzyCSpec>(&spec.params)) return c->fuzzy.fis_path;
   return "";
 }
 
@@ -255,6 +296,7 @@ const std::vector<double>* input_scale(const ControllerSpec& spec) {
   if (const auto* f = std::get_if<FuzzySpec>(&spec.params)) return &f->mapping.input_scale;
   if (const auto* b = std::get_if<BlendSpec>(&spec.params)) return &b->fuzzy.mapping.input_scale;
   if (const auto* g = std::get_if<FuzzyPidSpec>(&spec.params)) return &g->schedule.input_scale;
+  if (const auto* c = std::get_if<FuzzyCSpec>(&spec.params)) return &c->fuzzy.mapping.input_scale;
   return nullptr;
 }
 

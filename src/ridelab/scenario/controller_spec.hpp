@@ -9,8 +9,10 @@
 #include <variant>
 #include <vector>
 
+#include "ridelab/codegen/codegen.hpp"
 #include "ridelab/control/add.hpp"
 #include "ridelab/control/controller.hpp"
+#include "ridelab/control/fuzzy_c.hpp"
 #include "ridelab/control/hybrid.hpp"
 #include "ridelab/control/lqr.hpp"
 #include "ridelab/control/skyhook.hpp"
@@ -72,10 +74,20 @@ struct LqrSpec {
   control::LqrSpec design;
 };
 
+/// kind = "fuzzy_c": the fuzzy keys (out_of_range "clamp" only: the generated code clamps), scalar
+/// ("double", "float", "q15" or "q31"; default "q15") and table ([N1, N2, ...], one grid size
+/// >= 2 per FIS input; absent = the inference itself): the warped FIS evaluated by the C code
+/// `ridelab fis codegen` writes for these options (control/fuzzy_c.hpp).
+struct FuzzyCSpec {
+  FuzzySpec fuzzy;
+  codegen::Scalar scalar = codegen::Scalar::q15;
+  std::vector<std::size_t> table;  ///< grid points per FIS input; empty = the inference itself
+};
+
 /// In the order of ControllerParams' alternatives.
-enum class ControllerKind { passive, pid, fuzzy, blend, fuzzy_pid, skyhook, add, lqr };
+enum class ControllerKind { passive, pid, fuzzy, blend, fuzzy_pid, skyhook, add, lqr, fuzzy_c };
 using ControllerParams = std::variant<PassiveSpec, PidSpec, FuzzySpec, BlendSpec, FuzzyPidSpec,
-                                      SkyhookSpec, AddSpec, LqrSpec>;
+                                      SkyhookSpec, AddSpec, LqrSpec, FuzzyCSpec>;
 
 struct ControllerSpec {
   std::string name;
@@ -87,9 +99,9 @@ struct ControllerSpec {
 const std::vector<std::string>& controller_kinds();
 std::string kind_name(ControllerKind k);
 
-/// The .fis file a spec reads ("" for passive and pid).
+/// The .fis file a spec reads ("" for the kinds without one).
 std::string fis_path(const ControllerSpec& spec);
-/// The input_scale array of a fuzzy, blend or fuzzy_pid spec (nullptr for the others).
+/// The input_scale array of a fuzzy, blend, fuzzy_pid or fuzzy_c spec (nullptr for the others).
 const std::vector<double>* input_scale(const ControllerSpec& spec);
 
 /// Builds the controller a spec describes (reads its .fis). Throws FisError for a bad .fis and
@@ -114,8 +126,8 @@ std::unique_ptr<control::Controller> make_controller(const ControllerSpec& spec,
 /// estimator takes as process noise.
 double design_road_intensity(const road::Profile& road, double speed_m_per_s);
 
-/// The FIS of a fuzzy (or blend's fuzzy) spec with its mf_warp applied (throws FisError for a
-/// bad .fis, FieldError "mf_warp" naming an unknown variable).
+/// The FIS of a fuzzy (or blend's or fuzzy_c's) spec with its mf_warp applied (throws FisError for
+/// a bad .fis, FieldError "mf_warp" naming an unknown variable).
 fuzzy::Fis warped_fis(const FuzzySpec& spec);
 
 }  // namespace ridelab::scenario
