@@ -226,7 +226,10 @@ def check(args, fis, scalar, centroid, table):
                 if fixed:
                     ev_ = min(max(ev_, lo), hi)
                 err = abs(gv - ev_) / (hi - lo)
-                if not err <= bound or (scalar == "double" and not table and not err <= 1e-12):
+                # double: 1e-12 of the range, or 4 ulps of the range's ends where that is more
+                ulps = 4 * max(abs(lo), abs(hi)) * 2.0 ** -52 / (hi - lo)
+                if not err <= bound or (scalar == "double" and not table and
+                                        not err <= max(1e-12, ulps)):
                     return tag, "FAIL", (f"{name}: output {j} on input {[x for _, x in rows[k]]}: "
                                          f"generated {gv!r}, engine {e[j]!r}: error {err:.3g} of "
                                          f"the range, over the bound {bound:.3g}")

@@ -144,8 +144,8 @@ std::vector<std::size_t> parse_grid(const std::string& text) {
     if (item.empty() || ec != std::errc{} || end != item.data() + item.size() || v < 2 ||
         v > 100000000)
       throw FisError("--table: " + excerpt(item) +
-                     " is not a grid size (an integer of at least 2); expected N1,N2,... with "
-                     "one size per FIS input");
+                     " is not a grid size (an integer from 2 to 100000000); expected N1,N2,... "
+                     "with one size per FIS input");
     g.push_back(v);
     at = comma + 1;
   }
@@ -173,6 +173,13 @@ int run_codegen(const CodegenArgs& a) {
   std::cerr << "codegen: " << codegen::to_string(opt.scalar)
             << (opt.table.empty() ? "" : ", lookup table") << "; constant tables " << g.table_bytes
             << " bytes; worst path " << acc.worst_ops << " arithmetic operations\n";
+  for (const auto& o : acc.outputs)
+    if (o.bound_rel > 0.01)
+      std::cerr << "ridelab: warning: output '" << o.name << "': the bound stated is "
+                << shown_number(o.bound_rel)
+                << " of its range: this variant is of little use for this FIS (a discontinuous "
+                   "defuzzifier or operator, too few points, or a range the scalar barely "
+                   "resolves; see the header and docs/codegen.md)\n";
   for (const auto& o : acc.outputs)
     std::cerr << "codegen: output '" << o.name << "': max error against the engine "
               << shown_number(o.max_abs) << " (" << shown_number(o.max_rel) << " of its range) on "

@@ -164,6 +164,32 @@ struct Data {
   throw FisError("codegen: " + what, std::string(source));
 }
 
+std::string number(double v) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
+// Text for a C comment: no "*/" or "/*" (which would end it or nest one), printable ASCII only.
+std::string comment_safe(std::string_view t) {
+  std::string out;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const char c = t[i];
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '\n') {
+      out += c;
+    } else if (u < 0x20 || u >= 0x7f) {
+      out += '?';
+    } else if ((c == '*' || c == '/') && i + 1 < t.size() && t[i + 1] == (c == '*' ? '/' : '*')) {
+      out += c;
+      out += ' ';
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
 std::string scalar_flag(Scalar s) {
   return "--scalar " + std::string(to_string(s));
 }
@@ -299,7 +325,7 @@ void build_rules(const Fis& fis, Data& d, std::string_view source) {
           reach += std::fabs(k[i]) * std::ldexp(1.0, io_bits(sc) - 1);
         if (!(reach < std::ldexp(1.0, 39)))
           unsupported(scalar_flag(sc) + ": output '" + var.name + "' term '" + t.name +
-                          "' reaches " + std::to_string(reach) +
+                          "' reaches " + number(reach) +
                           " codes, beyond 2^39: its coefficients are too large for fixed "
                           "point; use --scalar float or double",
                       source);
@@ -475,10 +501,22 @@ void build_outputs(const Fis& fis, const CodegenOptions& opt, Data& d, std::stri
     return;
   }
   // sampled
-  if (is_fixed(s) && opt.points > kMaxFixedPoints)
-    unsupported(scalar_flag(s) + " takes at most " + std::to_string(kMaxFixedPoints) +
-                    " --points (got " + std::to_string(opt.points) + ")",
+  if (opt.points > kMaxFixedPoints)
+    unsupported("codegen takes at most " + std::to_string(kMaxFixedPoints) + " --points (got " +
+                    std::to_string(opt.points) +
+                    "): the generated tables hold every point of every consequent set",
                 source);
+  {
+    const double bytes = static_cast<double>(opt.points) *
+                         static_cast<double>(std::max(d.slot_begin.back(), 1)) *
+                         (s == Scalar::double_ || s == Scalar::q31 ? 8.0 : 4.0);
+    if (bytes > static_cast<double>(kMaxTableBytes))
+      unsupported("--points " + std::to_string(opt.points) + " needs " +
+                      std::to_string(static_cast<long long>(bytes)) +
+                      " bytes of sampled sets (estimated), over the cap of " +
+                      std::to_string(kMaxTableBytes) + " bytes",
+                  source);
+  }
   d.use_sampled = true;
   d.points = static_cast<int>(opt.points);
   const fuzzy::Defuzz df = fis.defuzz();
@@ -601,6 +639,53 @@ void build_table(const Fis& fis, const CodegenOptions& opt, Data& d, std::string
   }
 }
 
+// Every number the files hold must be a literal of the scalar type: finite, within float's
+// range for float; and each variable's range must be resolvable in it.
+void check_numbers(const Fis& fis, const Data& d, std::string_view source) {
+  const Scalar s = d.scalar;
+  const double flt_max = static_cast<double>(std::numeric_limits<float>::max());
+  auto range = [&](const Variable& v, const char* what) {
+    const double w = v.max - v.min;
+    const std::string name = std::string(what) + " '" + v.name + "'";
+    if (!std::isfinite(w))
+      unsupported("the range of " + name + " is wider than a double holds (" + number(v.min) +
+                      " to " + number(v.max) + ")",
+                  source);
+    if (s == Scalar::float_) {
+      const double mag = std::max(std::fabs(v.min), std::fabs(v.max));
+      if (mag > flt_max)
+        unsupported("--scalar float: the range of " + name + " (" + number(v.min) + " to " +
+                        number(v.max) + ") is beyond float's; use --scalar double",
+                    source);
+      if (w < std::ldexp(mag, -12))
+        unsupported("--scalar float cannot resolve the range of " + name + " (" + number(v.min) +
+                        " to " + number(v.max) +
+                        "): its width is below 1/4096 of its magnitude; use --scalar double",
+                    source);
+    }
+  };
+  for (const auto& v : fis.inputs())
+    range(v, "input");
+  for (const auto& v : fis.outputs())
+    range(v, "output");
+  if (is_fixed(s)) return;
+  const std::pair<const char*, const std::vector<double>*> arrays[] = {
+      {"a term parameter", &d.params},
+      {"a rule weight", &d.weight_r},
+      {"a sampled degree", &d.table_r},
+      {"a sample point", &d.xs_r},
+      {"a knot", &d.knot_x},
+      {"a Sugeno coefficient", &d.sparams_r},
+      {"a table value", &d.grid_r}};
+  for (const auto& [what, values] : arrays)
+    for (double v : *values)
+      if (!std::isfinite(v) || (s == Scalar::float_ && std::fabs(v) > flt_max))
+        unsupported(scalar_flag(s) + ": " + what + " (" + number(v) + ") is not a finite " +
+                        std::string(to_string(s)) +
+                        (s == Scalar::float_ ? "; use --scalar double" : ""),
+                    source);
+}
+
 Data build(const Fis& fis, const CodegenOptions& opt, std::string_view source) {
   Data d;
   d.scalar = opt.scalar;
@@ -625,6 +710,7 @@ Data build(const Fis& fis, const CodegenOptions& opt, std::string_view source) {
       d.weight_q.push_back(std::llround(w * one));
   }
   build_outputs(fis, opt, d, source);
+  check_numbers(fis, d, source);
   return d;
 }
 
@@ -923,7 +1009,9 @@ bool is_c_identifier(std::string_view s) noexcept {
       "inline",   "int",    "long",   "register", "restrict",  "return",   "short",    "signed",
       "sizeof",   "static", "struct", "switch",   "typedef",   "union",    "unsigned", "void",
       "volatile", "while",  "_Bool",  "_Complex", "_Imaginary"};
-  if (s.empty() || s.size() > 63) return false;
+  if (s.empty() || s.size() > kMaxPrefix) return false;
+  // reserved for the implementation (C99 7.1.3): __x and _X
+  if (s[0] == '_' && s.size() > 1 && (s[1] == '_' || (s[1] >= 'A' && s[1] <= 'Z'))) return false;
   const auto alpha = [](char c) {
     return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_';
   };
@@ -947,7 +1035,7 @@ std::string c_identifier(std::string_view name) {
     s.pop_back();
   if (s.empty() || s == "_") s = "fis";
   if (s[0] >= '0' && s[0] <= '9') s = "fis_" + s;
-  if (s.size() > 48) s.resize(48);
+  if (s.size() > kMaxPrefix - 4) s.resize(kMaxPrefix - 4);
   if (!is_c_identifier(s)) s = "fis_" + s;
   return s;
 }
@@ -1087,7 +1175,15 @@ Accuracy measure(const Fis& fis, const CodegenOptions& opt, const CompiledModel&
   eo.points = opt.points;
   const Engine engine(fis, eo);
   auto ws = engine.make_workspace();
-  const CheckSet cs = check_inputs(fis, opt, cm, 20261221, 10000);
+  // 10^4 random inputs; fewer (at least 10^3) where each evaluation visits a great many
+  // sampled points, so that the check stays within seconds
+  std::size_t random = 10000;
+  if (fis.type() == FisType::mamdani && opt.centroid == DefuzzMode::sampled && opt.table.empty()) {
+    const double work = static_cast<double>(opt.points) *
+                        static_cast<double>(std::max<std::size_t>(fis.rules().size(), 1));
+    random = static_cast<std::size_t>(std::clamp(5e8 / work, 1000.0, 10000.0));
+  }
+  const CheckSet cs = check_inputs(fis, opt, cm, 20261221, random);
   Accuracy acc;
   acc.random_inputs = cs.random;
   acc.knot_inputs = cs.knots;
@@ -1104,7 +1200,11 @@ Accuracy measure(const Fis& fis, const CodegenOptions& opt, const CompiledModel&
     for (std::size_t j = 0; j < m; ++j) {
       auto& o = acc.outputs[j];
       const auto& v = fis.outputs()[j];
-      if (want[j] == got[j] || (std::isnan(want[j]) && std::isnan(got[j]))) {
+      if (std::isnan(want[j]) && std::isnan(got[j])) {  // the engine's NaN: no agreement
+        ++o.nan_both;
+        continue;
+      }
+      if (want[j] == got[j]) {
         ++o.identical;
         continue;
       }
@@ -1128,8 +1228,15 @@ Accuracy measure(const Fis& fis, const CodegenOptions& opt, const CompiledModel&
   const bool jumps = fis.type() == FisType::mamdani && fis.defuzz() != fuzzy::Defuzz::centroid;
   const bool anywhere = drastic(fis.and_method()) || drastic(fis.or_method()) ||
                         drastic(fis.implication()) || drastic(fis.aggregation());
-  for (auto& o : acc.outputs) {
-    o.bound_rel = std::max(margin * o.max_rel, bound_floor(opt));
+  for (std::size_t j = 0; j < acc.outputs.size(); ++j) {
+    auto& o = acc.outputs[j];
+    const auto& v = fis.outputs()[j];
+    // a floating-point answer cannot be nearer than a few ulps of its own size
+    const double mag = std::max(std::fabs(v.min), std::fabs(v.max));
+    const double ulps =
+        4 * (opt.scalar == Scalar::float_ ? std::ldexp(mag, -23) : std::ldexp(mag, -52)) /
+        (v.max - v.min);
+    o.bound_rel = std::max({margin * o.max_rel, bound_floor(opt), is_fixed(opt.scalar) ? 0 : ulps});
     if (opt.scalar == Scalar::double_ && opt.table.empty()) continue;
     if (jumps && opt.centroid == DefuzzMode::sampled)
       o.bound_rel = std::max(o.bound_rel, 1.01 / static_cast<double>(opt.points - 1));
@@ -1218,12 +1325,6 @@ std::string options_text(const CodegenOptions& opt, const std::string& prefix) {
   return s;
 }
 
-std::string number(double v) {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.3g", v);
-  return buf;
-}
-
 std::string io_ctype(Scalar s) {
   switch (s) {
     case Scalar::double_:
@@ -1245,14 +1346,25 @@ Generated generate(const Fis& fis, const CodegenOptions& options, std::string_vi
   g.prefix = options.name.empty() ? c_identifier(fis.name()) : options.name;
   if (!is_c_identifier(g.prefix))
     throw FisError("codegen: --name '" + g.prefix +
-                       "' is not a valid C identifier (letters, digits and '_', not starting "
-                       "with a digit, not a C keyword, not starting with rl_, at most 63 "
-                       "characters)",
+                       "' is not a valid C identifier for the prefix (letters, digits and '_', "
+                       "not starting with a digit, not a C keyword, not reserved (__x, _X), not "
+                       "starting with rl_, at most " +
+                       std::to_string(kMaxPrefix) +
+                       " characters: PREFIX_evaluate must stay within C99's 31 significant "
+                       "characters of an external name)",
                    std::string(source));
   if (options.centroid == DefuzzMode::sampled && options.points < 2)
     throw FisError("codegen: --points must be at least 2", std::string(source));
   const CompiledModel cm(fis, options, source);
   g.accuracy = measure(fis, options, cm);
+  for (const auto& o : g.accuracy.outputs)
+    if (!std::isfinite(o.bound_rel) || !std::isfinite(o.max_abs))
+      throw FisError("codegen: output '" + o.name +
+                         "': the error against the engine is not "
+                         "finite (" +
+                         number(o.max_abs) + "): " + std::string(to_string(options.scalar)) +
+                         " cannot represent this FIS; try --scalar double",
+                     std::string(source));
   const Data& d = cm.impl_->data;
   const Scalar s = options.scalar;
   const bool fixed = is_fixed(s), as_float = s == Scalar::float_;
@@ -1287,7 +1399,11 @@ Generated generate(const Fis& fis, const CodegenOptions& options, std::string_vi
     if (!d.table_mode) {
       e.array("term_shape", "unsigned char", 1, d.term_shape, ints);
       e.array("param_begin", "int", 4, d.param_begin, ints);
-      e.array("params", "rl_real", real_bytes, d.params, reals);
+      // padded: gcc 12 -O2 -Warray-bounds reads the switch's other shapes' p[3] into a
+      // one-term FIS's three parameters
+      std::vector<double> padded = d.params;
+      padded.insert(padded.end(), 4, 0.0);
+      e.array("params", "rl_real", real_bytes, padded, reals);
       e.array("weight", "rl_real", real_bytes, d.weight_r, reals);
       e.array("out_mid", "rl_real", real_bytes, d.out_mid_r, reals);
       e.array("out_min", "rl_real", real_bytes, d.out_min, reals);
@@ -1362,6 +1478,9 @@ Generated generate(const Fis& fis, const CodegenOptions& options, std::string_vi
     about += " *   output '" + o.name + "': max error " + number(o.max_abs) + " (" +
              number(o.max_rel) + " of its range); bit-identical on " + std::to_string(o.identical) +
              "; bound stated: " + number(o.bound_rel) + " of the range\n";
+    if (o.nan_both)
+      about += " *     (on " + std::to_string(o.nan_both) +
+               " of them the engine gives NaN, and so does the code: left out)\n";
     if (o.nan_mismatch)
       about += " *     (on " + std::to_string(o.nan_mismatch) +
                " of them one side was NaN and the other not, e.g. a 0/0 in an operator: left "
@@ -1371,6 +1490,7 @@ Generated generate(const Fis& fis, const CodegenOptions& options, std::string_vi
            " arithmetic operations (+ - * / and compares of values, the most over the check "
            "inputs).\n";
   about += " * Constant tables: " + std::to_string(g.table_bytes) + " bytes.\n";
+  about = comment_safe(about);
   double bound = 0;
   for (const auto& o : acc.outputs)
     bound = std::max(bound, o.bound_rel);
@@ -1384,7 +1504,7 @@ Generated generate(const Fis& fis, const CodegenOptions& options, std::string_vi
   h += "#define " + PU + "_NUM_OUTPUTS " + std::to_string(fis.outputs().size()) + "\n";
   for (std::size_t i = 0; i < fis.inputs().size(); ++i) {
     const auto& v = fis.inputs()[i];
-    h += "/* input " + std::to_string(i) + ": '" + v.name + "' */\n";
+    h += "/* input " + std::to_string(i) + ": '" + comment_safe(v.name) + "' */\n";
     h += "#define " + PU + "_INPUT" + std::to_string(i) + "_MIN (" + real_literal(v.min, false) +
          ")\n";
     h += "#define " + PU + "_INPUT" + std::to_string(i) + "_MAX (" + real_literal(v.max, false) +
@@ -1392,7 +1512,7 @@ Generated generate(const Fis& fis, const CodegenOptions& options, std::string_vi
   }
   for (std::size_t j = 0; j < fis.outputs().size(); ++j) {
     const auto& v = fis.outputs()[j];
-    h += "/* output " + std::to_string(j) + ": '" + v.name + "' */\n";
+    h += "/* output " + std::to_string(j) + ": '" + comment_safe(v.name) + "' */\n";
     h += "#define " + PU + "_OUTPUT" + std::to_string(j) + "_MIN (" + real_literal(v.min, false) +
          ")\n";
     h += "#define " + PU + "_OUTPUT" + std::to_string(j) + "_MAX (" + real_literal(v.max, false) +
@@ -1469,7 +1589,8 @@ Generated generate(const Fis& fis, const CodegenOptions& options, std::string_vi
   for (const auto& [field, name] : e.fields)
     c += "    ." + field + " = " + name + ",\n";
   c += "};\n\n";
-  auto size = [](std::size_t n) { return std::to_string(std::max<std::size_t>(n, 1)); };
+  // at least 2: gcc 12 -O2 -Warray-bounds misreads loops from 1 over one-element arrays
+  auto size = [](std::size_t n) { return std::to_string(std::max<std::size_t>(n, 2)); };
   c += signature + " {\n";
   if (d.table_mode) {
     c += "  rl_scratch s;\n  s.mu = NULL;\n  s.w = NULL;\n  s.agg = NULL;\n  s.slot_w = NULL;\n"

@@ -37,16 +37,21 @@ struct CodegenOptions {
 /// Caps: a table larger than this is refused (estimated size in the message).
 inline constexpr std::size_t kMaxTableBytes = std::size_t{16} << 20;
 inline constexpr std::size_t kMaxTableInputs = 16;
-/// Fixed point: sample points at most (the moment sums stay within 64 bits).
+/// The longest --name: PREFIX_evaluate keeps within C99's 31 significant characters of an
+/// external identifier.
+inline constexpr std::size_t kMaxPrefix = 22;
+/// Sample points at most (fixed point: the moment sums stay within 64 bits; every scalar: the
+/// tables hold every point of every consequent set).
 inline constexpr std::size_t kMaxFixedPoints = 65536;
 
 struct OutputAccuracy {
   std::string name;
-  double max_abs = 0;         ///< max |generated - engine|, in the output's units
-  double max_rel = 0;         ///< the same, over the output's range
-  double bound_rel = 0;       ///< the bound stated in the header, over the range
-  std::size_t identical = 0;  ///< check inputs where the two agree bit for bit (as doubles)
+  double max_abs = 0;            ///< max |generated - engine|, in the output's units
+  double max_rel = 0;            ///< the same, over the output's range
+  double bound_rel = 0;          ///< the bound stated in the header, over the range
+  std::size_t identical = 0;     ///< check inputs where the two agree bit for bit (as doubles)
   std::size_t nan_mismatch = 0;  ///< check inputs where exactly one side was NaN (left out)
+  std::size_t nan_both = 0;      ///< check inputs where the engine (and the code) gave NaN
 };
 
 struct Accuracy {
