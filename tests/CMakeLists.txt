@@ -147,6 +147,11 @@ if(RIDELAB_PYTHON3 AND RIDELAB_CLANG_C AND RIDELAB_GCC_C AND NOT RIDELAB_TSAN)
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   add_test(NAME Codegen.GoldenSecondHalf COMMAND ${cg} --work ${cg_work}/golden-b --jobs 1 ${cg_golden_b}
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  if(cg_arm)
+    add_test(NAME Codegen.DocsExampleAsWritten
+             COMMAND ${RIDELAB_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/codegen/docs_example.py
+                     $<TARGET_FILE:ridelab> ${PROJECT_SOURCE_DIR})
+  endif()
   set_tests_properties(Codegen.PaperEveryVariant Codegen.PaperLookupTables
                        Codegen.GoldenFirstHalf Codegen.GoldenSecondHalf PROPERTIES TIMEOUT 600)
 elseif(DEFINED ENV{CI})
