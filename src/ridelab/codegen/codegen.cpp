@@ -473,7 +473,7 @@ void build_outputs(const Fis& fis, const CodegenOptions& opt, Data& d, std::stri
         fuzzy::Knot k[4];
         const std::size_t n = fuzzy::piecewise_linear_knots(t.shape, t.params, k);
         for (std::size_t i = 0; i < n; ++i) {
-          d.knot_x.push_back(k[i].x);
+          d.knot_x.push_back(k[i].x - v.min);  // from the range's lower end (kernel.h)
           d.knot_y.push_back(d.slot_not[static_cast<std::size_t>(g)] ? 1.0 - k[i].y : k[i].y);
         }
         d.knot_begin.push_back(static_cast<int>(d.knot_x.size()));

@@ -626,7 +626,9 @@ static void RL_NS(rl_integrate)(RL_NS(rl_real) p, RL_NS(rl_real) q, RL_NS(rl_rea
 
 static RL_NS(rl_io) RL_NS(rl_exact)(const RL_NS(rl_model) * m, int j, RL_NS(rl_scratch) * s,
                                     int* status) {
-  const RL_NS(rl_real) lo = m->out_min[j], hi = m->out_max[j], ref = (lo + hi) / 2;
+  /* positions from the range's lower end (the knots are stored so): an offset range such as
+   * [1e9, 1e9 + 1] keeps its resolution */
+  const RL_NS(rl_real) lo = 0, hi = m->out_max[j] - m->out_min[j], ref = hi / 2;
   const int base = m->slot_begin[j], nslots = m->slot_begin[j + 1] - base;
   const int maxagg = m->agg_op == RL_MAX;
   RL_NS(rl_real) area = 0, moment = 0;
@@ -755,8 +757,8 @@ static RL_NS(rl_io) RL_NS(rl_exact)(const RL_NS(rl_model) * m, int j, RL_NS(rl_s
     *status = 1;
     return m->out_mid[j];
   }
-  RL_OPS(2);
-  return ref + moment / area;
+  RL_OPS(3);
+  return m->out_min[j] + (ref + moment / area);
 }
 #endif
 

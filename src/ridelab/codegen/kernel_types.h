@@ -128,7 +128,8 @@ typedef struct {
   const unsigned int* xs_abs_rank; /* som/lom: rank of |x| (physical), equal ranks for ties */
 #endif
 #if RL_FLOATING
-  /* Mamdani exact: per slot its knots (NOT applied), knot_begin[slot]..knot_begin[slot+1] */
+  /* Mamdani exact: per slot its knots (NOT applied; x from the output range's lower end),
+   * knot_begin[slot]..knot_begin[slot+1] */
   const int* knot_begin;
   const RL_NS(rl_real)* knot_x;
   const RL_NS(rl_real)* knot_y;
