@@ -156,6 +156,9 @@ elseif(RIDELAB_PYTHON3 AND RIDELAB_CLANG_C AND RIDELAB_GCC_C)
   endif()
   set_tests_properties(Codegen.PaperEveryVariant Codegen.PaperLookupTables
                        Codegen.GoldenFirstHalf Codegen.GoldenSecondHalf PROPERTIES TIMEOUT 600)
+  # the longest tests first, so that ctest -j2 runs the rest beside them
+  set_tests_properties(Codegen.GoldenFirstHalf Codegen.GoldenSecondHalf PROPERTIES COST 10000)
+  set_tests_properties(Codegen.PaperEveryVariant PROPERTIES COST 5000)
 elseif(DEFINED ENV{CI})
   message(FATAL_ERROR "python3, gcc and clang are needed for the codegen tests (scripts/install-deps)")
 endif()
