@@ -58,6 +58,7 @@ add_executable(ridelab_tests
   control/lqr_test.cpp
   control/fuzzy_c_test.cpp
   codegen/codegen_test.cpp
+  cli/fis_rules_test.cpp
   tune/tune_frontier_test.cpp
   cli/sweep_cli_test.cpp
   cli/tune_cli_test.cpp

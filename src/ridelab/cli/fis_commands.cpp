@@ -5,9 +5,13 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "ridelab/cli/commands.hpp"
 #include "ridelab/codegen/codegen.hpp"
@@ -34,6 +38,161 @@ struct EvalArgs {
   std::string centroid = "sampled";
   std::size_t points = 101;
   std::string out_of_range = "clamp";
+  bool rules = false;
+  std::string format = "text";
+};
+
+// CSV field: quoted when it holds a comma, a quote or a line break
+std::string csv_field(const std::string& v) {
+  if (v.find_first_of(",\"\n\r") == std::string::npos) return v;
+  std::string q = "\"";
+  for (char c : v)
+    q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+std::string g17(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+// `fis eval --rules`: per rule its firing strength (weight included) and, for a Mamdani FIS,
+// the height of its implied consequent per output: implication(strength, the clause's peak).
+struct RuleView {
+  const Engine& engine;
+  std::vector<std::vector<double>>
+      peak;  // [rule][output]: the consequent clause's maximum; NaN: none
+  std::string text, csv;
+  nlohmann::json json = nlohmann::json::array();
+  std::size_t row = 0;
+
+  explicit RuleView(const Engine& e) : engine(e) {
+    const Fis& fis = e.fis();
+    for (const auto& rule : fis.rules()) {
+      std::vector<double> p;
+      for (std::size_t j = 0; j < fis.outputs().size(); ++j) {
+        const Clause& c = rule.consequents[j];
+        if (!c.used() || fis.type() != FisType::mamdani) {
+          p.push_back(std::numeric_limits<double>::quiet_NaN());
+          continue;
+        }
+        const auto& v = fis.outputs()[j];
+        const Term& t = v.terms[static_cast<std::size_t>(c.term)];
+        double top = 0;
+        for (int k = 0; k <= 2000; ++k) {  // the clause on a fine grid, and at its parameters
+          double y = v.min + (v.max - v.min) * k / 2000.0;
+          double mu = membership(t, y);
+          if (c.hedge_code != 0) mu = std::pow(mu, c.hedge_exponent());
+          top = std::max(top, c.negated ? 1 - mu : mu);
+        }
+        for (double y : t.params)
+          if (y >= v.min && y <= v.max) {
+            double mu = membership(t, y);
+            if (c.hedge_code != 0) mu = std::pow(mu, c.hedge_exponent());
+            top = std::max(top, c.negated ? 1 - mu : mu);
+          }
+        p.push_back(top);
+      }
+      peak.push_back(std::move(p));
+    }
+  }
+
+  void add(const std::vector<double>& in, const std::vector<double>& out, const Workspace& ws,
+           std::size_t line, const std::string& format) {
+    const Fis& fis = engine.fis();
+    ++row;
+    const auto w = ws.rule_strengths();
+    const bool mamdani = fis.type() == FisType::mamdani;
+    auto height = [&](std::size_t r, std::size_t j) {
+      const double p = peak[r][j];
+      return std::isnan(p) ? p : apply(fis.implication(), w[r], p);
+    };
+    if (format == "csv") {
+      if (row == 1) {
+        csv += "row,line,rule,strength";
+        if (mamdani)
+          for (const auto& v : fis.outputs())
+            csv += "," + csv_field("height:" + v.name);
+        csv += "\n";
+      }
+      for (std::size_t r = 0; r < w.size(); ++r) {
+        csv += std::to_string(row) + "," + std::to_string(line) + "," + std::to_string(r + 1) +
+               "," + g17(w[r]);
+        if (mamdani)
+          for (std::size_t j = 0; j < fis.outputs().size(); ++j) {
+            const double h = height(r, j);
+            csv += "," + (std::isnan(h) ? std::string() : g17(h));
+          }
+        csv += "\n";
+      }
+    } else if (format == "json") {
+      nlohmann::json rules = nlohmann::json::array();
+      for (std::size_t r = 0; r < w.size(); ++r) {
+        nlohmann::json o = {{"rule", r + 1}, {"strength", w[r]}, {"text", rule_text(fis, r)}};
+        if (mamdani) {
+          nlohmann::json hs = nlohmann::json::object();
+          for (std::size_t j = 0; j < fis.outputs().size(); ++j)
+            if (!std::isnan(height(r, j))) hs[fis.outputs()[j].name] = height(r, j);
+          o["heights"] = hs;
+        }
+        rules.push_back(o);
+      }
+      nlohmann::json ins = nlohmann::json::object(), outs = nlohmann::json::object();
+      for (std::size_t i = 0; i < in.size(); ++i)
+        ins[fis.inputs()[i].name] = in[i];
+      for (std::size_t j = 0; j < out.size(); ++j)
+        outs[fis.outputs()[j].name] = out[j];
+      json.push_back(
+          {{"row", row}, {"line", line}, {"inputs", ins}, {"outputs", outs}, {"rules", rules}});
+    } else {
+      // a table a person reads: the row, then one line per rule, fired rules marked
+      text += "row " + std::to_string(row) + " (line " + std::to_string(line) + "):";
+      for (std::size_t i = 0; i < in.size(); ++i)
+        text += " " + fis.inputs()[i].name + " = " + shown_number(in[i]) +
+                (i + 1 < in.size() ? "," : "");
+      text += "  ->";
+      for (std::size_t j = 0; j < out.size(); ++j)
+        text += " " + fis.outputs()[j].name + " = " + shown_number(out[j]) +
+                (j + 1 < out.size() ? "," : "");
+      text += "\n";
+      char head[160];
+      std::snprintf(head, sizeof head, "  %5s  %9s", "rule", "strength");
+      text += head;
+      if (mamdani)
+        for (const auto& v : fis.outputs()) {
+          std::snprintf(head, sizeof head, "  %12.12s", ("height:" + v.name).c_str());
+          text += head;
+        }
+      text += "  if ... then ...\n";
+      std::size_t fired = 0;
+      for (std::size_t r = 0; r < w.size(); ++r) {
+        char cell[64];
+        std::snprintf(cell, sizeof cell, "%s %4zu  %9.4f", w[r] > 0 ? "*" : " ", r + 1, w[r]);
+        text += " ";
+        text += cell;
+        if (mamdani)
+          for (std::size_t j = 0; j < fis.outputs().size(); ++j) {
+            const double h = height(r, j);
+            if (std::isnan(h))
+              std::snprintf(cell, sizeof cell, "  %12s", "-");
+            else
+              std::snprintf(cell, sizeof cell, "  %12.4f", h);
+            text += cell;
+          }
+        text += "  " + rule_text(fis, r) + "\n";
+        fired += w[r] > 0;
+      }
+      text +=
+          "  " + std::to_string(fired) + " of " + std::to_string(w.size()) + " rules fired (*)\n\n";
+    }
+  }
+
+  std::string result(const std::string& format) const {
+    if (format == "csv") return csv;
+    if (format == "json") return json.dump(2) + "\n";
+    return text;
+  }
 };
 
 // A row of finite numbers, whitespace or comma separated.
@@ -56,8 +215,12 @@ int run_eval(const EvalArgs& a) {
   opt.mode = a.centroid == "exact" ? DefuzzMode::exact : DefuzzMode::sampled;
   opt.points = a.points;
   opt.out_of_range = a.out_of_range == "as-is" ? InputPolicy::as_is : InputPolicy::clamp;
+  if (a.format != "text" && !a.rules)
+    throw FisError("--format " + a.format + " is the form of the --rules table: add --rules");
   const Engine engine(read_fis_file(a.fis_path), opt);
   Workspace ws = engine.make_workspace();
+  std::optional<RuleView> view;
+  if (a.rules) view.emplace(engine);
 
   std::ifstream file;
   std::istream* in = &std::cin;
@@ -90,7 +253,7 @@ int run_eval(const EvalArgs& a) {
                      source, line_no);
     const auto first = line.find_first_not_of(" \t,");
     if (first == std::string::npos || line[first] == '#') {
-      text += '\n';
+      if (!view) text += '\n';
       continue;
     }
     const auto row = parse_row(line, source, line_no);
@@ -99,19 +262,20 @@ int run_eval(const EvalArgs& a) {
                          " (one per FIS input), got " + std::to_string(row.size()),
                      source, line_no);
     engine.evaluate(row, out, ws);
+    if (view) view->add(row, out, ws, line_no, a.format);
     for (std::size_t j = 0; j < n_out; ++j) {
       if (ws.statuses()[j] == Status::no_rule_fired) {
         if (unfired.empty()) first_unfired_line = line_no;
         ++unfired[j];
       }
-      char buf[40];
-      std::snprintf(buf, sizeof buf, "%.17g", out[j]);
+      if (view) continue;
       if (j) text += ' ';
-      text += buf;
+      text += g17(out[j]);
     }
-    text += '\n';
+    if (!view) text += '\n';
   }
   if (in->bad()) throw FisError("read error", source);
+  if (view) text = view->result(a.format);
   std::fwrite(text.data(), 1, text.size(), stdout);
   for (const auto& [j, count] : unfired)
     std::cerr << "ridelab: note: no rule fired for output '" << engine.fis().outputs()[j].name
@@ -213,6 +377,14 @@ void add_fis_commands(CLI::App& app, std::function<int()>& run) {
   eval->add_option("--out-of-range", eval_args->out_of_range,
                    "Inputs outside a variable's range: clamp to the range (default) or as-is")
       ->check(CLI::IsMember({"clamp", "as-is"}))
+      ->capture_default_str();
+  eval->add_flag("--rules", eval_args->rules,
+                 "Per input row, each rule's firing strength (weight included) and, for a "
+                 "Mamdani FIS, the height of its implied consequent per output (MATLAB's rule "
+                 "viewer, as a table); fired rules are marked *");
+  eval->add_option("--format", eval_args->format,
+                   "The --rules table as text (for a person), csv or json")
+      ->check(CLI::IsMember({"text", "csv", "json"}))
       ->capture_default_str();
   eval->callback([&run, eval_args] { run = [eval_args] { return run_eval(*eval_args); }; });
 
