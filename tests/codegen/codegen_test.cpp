@@ -27,7 +27,9 @@ using codegen::Scalar;
 using ridelab::test::run;
 using ridelab::test::source_path;
 
-fuzzy::Fis paper() { return fuzzy::read_fis_file(source_path("data/paper.fis")); }
+fuzzy::Fis paper() {
+  return fuzzy::read_fis_file(source_path("data/paper.fis"));
+}
 
 std::string message_of(const std::function<void()>& f) {
   try {
@@ -148,7 +150,8 @@ TEST(Codegen, TheFilesKeepTheirContract) {
     EXPECT_EQ(g.source.find("RL_OPS("), std::string::npos);
     EXPECT_EQ(g.source.find("malloc"), std::string::npos);
     // no global mutable state: every object at file scope is const
-    const std::regex global(R"(^static (?!const)[a-z_ ]+ rl_\w+\s*(\[|=|;))", std::regex::multiline);
+    const std::regex global(R"(^static (?!const)[a-z_ ]+ rl_\w+\s*(\[|=|;))",
+                            std::regex::multiline);
     EXPECT_FALSE(std::regex_search(g.source, global));
     EXPECT_NE(g.header.find("#define PAPER_ERROR_BOUND "), std::string::npos);
     EXPECT_NE(g.header.find("Worst path: "), std::string::npos);
@@ -186,18 +189,21 @@ TEST(Codegen, RefusalsNameWhatIsNotSupported) {
   CodegenOptions exact_q15;
   exact_q15.scalar = Scalar::q15;
   exact_q15.centroid = fuzzy::DefuzzMode::exact;
-  EXPECT_NE(message_of([&] { CompiledModel(fis, exact_q15, "p.fis"); })
-                .find("p.fis: codegen: --centroid exact needs floating point"),
+  EXPECT_NE(message_of([&] {
+              CompiledModel(fis, exact_q15, "p.fis");
+            }).find("p.fis: codegen: --centroid exact needs floating point"),
             std::string::npos);
   CodegenOptions name;
   name.name = "int";
-  EXPECT_NE(message_of([&] { codegen::generate(fis, name, "p.fis"); })
-                .find("--name 'int' is not a valid C identifier"),
+  EXPECT_NE(message_of([&] {
+              codegen::generate(fis, name, "p.fis");
+            }).find("--name 'int' is not a valid C identifier"),
             std::string::npos);
   CodegenOptions count;
   count.table = {9, 9};
-  EXPECT_NE(message_of([&] { codegen::generate(fis, count, "p.fis"); })
-                .find("--table needs one grid size per input (3), got 2"),
+  EXPECT_NE(message_of([&] {
+              codegen::generate(fis, count, "p.fis");
+            }).find("--table needs one grid size per input (3), got 2"),
             std::string::npos);
   CodegenOptions big;
   big.table = {1000, 1000, 1000};
@@ -209,15 +215,25 @@ TEST(Codegen, RefusalsNameWhatIsNotSupported) {
   spec.or_method = fuzzy::Op::sum;
   CodegenOptions q31;
   q31.scalar = Scalar::q31;
-  EXPECT_NE(message_of([&] { CompiledModel(fuzzy::Fis(spec), q31, "p.fis"); })
-                .find("--scalar q31 does not support OrMethod 'sum'"),
+  EXPECT_NE(message_of([&] {
+              CompiledModel(fuzzy::Fis(spec), q31, "p.fis");
+            }).find("--scalar q31 does not support OrMethod 'sum'"),
             std::string::npos);
-  // a hedge exponent fixed point does not evaluate
+  // a hedge with no closed form in fixed point (mu^1.5, mu^2.5) is evaluated as a curve
   spec = fis.spec();
-  spec.rules[0].antecedents[0].hedge_code = 15;
-  EXPECT_NE(message_of([&] { CompiledModel(fuzzy::Fis(spec), q31, "p.fis"); })
-                .find("rule 1 (input 'deflection') has the hedge exponent 1.5"),
-            std::string::npos);
+  for (auto& rule : spec.rules) {
+    rule.antecedents[0].hedge_code = 15;
+    rule.antecedents[1].hedge_code = 25;
+  }
+  const fuzzy::Fis hedged(spec);
+  for (Scalar s : {Scalar::q15, Scalar::q31}) {
+    CodegenOptions o;
+    o.scalar = s;
+    const auto g = codegen::generate(hedged, o, "p.fis");
+    EXPECT_NE(g.source.find("rl_tab_hedge_curve["), std::string::npos);
+    EXPECT_LT(g.accuracy.outputs[0].max_rel, s == Scalar::q15 ? 1e-3 : 1e-5);
+    EXPECT_GT(g.accuracy.outputs[0].max_rel, 0);
+  }
   EXPECT_THROW(codegen::scalar_from_string("q16"), fuzzy::FisError);
 }
 
@@ -272,8 +288,7 @@ TEST(CodegenCli, WritesTheFilesAndSaysWhatItMeasured) {
   const auto r = run("fis codegen data/paper.fis --out " + out + " --scalar q15");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.out, out + "/paper.h\n" + out + "/paper.c\n");
-  EXPECT_NE(r.err.find("codegen: output 'force': max error against the engine"),
-            std::string::npos)
+  EXPECT_NE(r.err.find("codegen: output 'force': max error against the engine"), std::string::npos)
       << r.err;
   EXPECT_TRUE(std::filesystem::exists(out + "/paper.c"));
   EXPECT_TRUE(std::filesystem::exists(out + "/.ridelab-output"));

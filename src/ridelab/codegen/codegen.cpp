@@ -141,6 +141,9 @@ struct Data {
   std::vector<unsigned char> term_shape, ante_not, ante_hedge, rule_or, slot_not, slot_hedge,
       slot_linear;
   std::vector<short> ante_term, cons_slot;
+  std::vector<short> ante_power, hedge_key;  // fixed point: hedges as curves
+  std::vector<std::int64_t> hedge_curve_q;
+  int hedge_points = 0;
   // floating point
   std::vector<double> in_min, in_max, params, weight_r, out_min, out_max, out_mid_r, table_r, xs_r,
       knot_x, knot_y, sparams_r, grid_r;
@@ -151,7 +154,7 @@ struct Data {
   std::vector<std::int64_t> trap, weight_q, out_mid_q, table_q, xs_q, sparams_q, grid_q;
   std::vector<unsigned> xs_abs_rank;
   // the kernel's switches
-  bool use_curve = false;
+  bool use_curve = false, use_power_curve = false;
   bool use_smooth = false, use_pow = false, use_sqrt = false, use_sampled = false,
        use_exact = false, use_sugeno = false, use_bisector = false, use_maxima = false;
   // scratch sizes
@@ -213,20 +216,24 @@ void check_ops(const Fis& fis, Scalar s, std::string_view source) {
     unsupported("--scalar q15 with AggMethod 'sum' takes at most 65535 rules", source);
 }
 
-void check_hedge(int hedge, bool antecedent, Scalar s, const std::string& where,
-                 std::string_view source) {
-  if (!is_fixed(s) || hedge == 0 || hedge == 10) return;
-  const bool ok = antecedent ? (hedge == 5 || hedge == 20 || hedge == 30 || hedge == 40)
-                             : (hedge == 5 || hedge == 20);
-  if (!ok) {
-    char e[32];
-    std::snprintf(e, sizeof e, "%g", hedge / 10.0);
-    unsupported(scalar_flag(s) + ": " + where + " has the hedge exponent " + e +
-                    ", which fixed point does not evaluate (it does 0.5, 2, 3 and 4 in "
-                    "antecedents, 0.5 and 2 on Sugeno consequents); use --scalar float or "
-                    "double",
-                source);
-  }
+// Fixed point evaluates these hedges in closed form: antecedents mu^0.5 (isqrt), mu^2, mu^3,
+// mu^4; a Sugeno consequent's h^(1/e) for e = 0.5 (h^2) and 2 (isqrt). 0 and 10 are no hedge.
+bool has_closed_form(int hedge, bool antecedent) {
+  if (hedge == 0 || hedge == 10) return true;
+  return antecedent ? (hedge == 5 || hedge == 20 || hedge == 30 || hedge == 40)
+                    : (hedge == 5 || hedge == 20);
+}
+
+// The curve of k^e at even degrees k (kernel.h rl_power), once per key.
+void add_power_curve(Data& d, int key, double exponent) {
+  if (std::find(d.hedge_key.begin(), d.hedge_key.end(), key) != d.hedge_key.end()) return;
+  const double one = std::ldexp(1.0, frac_bits(d.scalar));
+  d.hedge_points = d.scalar == Scalar::q15 ? 257 : 1025;
+  d.hedge_key.push_back(static_cast<short>(key));
+  for (int k = 0; k < d.hedge_points; ++k)
+    d.hedge_curve_q.push_back(
+        std::llround(std::pow(static_cast<double>(k) / (d.hedge_points - 1), exponent) * one));
+  d.use_power_curve = true;
 }
 
 void build_rules(const Fis& fis, Data& d, std::string_view source) {
@@ -248,12 +255,15 @@ void build_rules(const Fis& fis, Data& d, std::string_view source) {
       d.ante_term.push_back(c.used() ? static_cast<short>(offset[i] + c.term) : short{-1});
       d.ante_not.push_back(c.negated ? 1 : 0);
       d.ante_hedge.push_back(static_cast<unsigned char>(c.used() ? c.hedge_code : 0));
+      d.ante_power.push_back(0);
       if (c.used()) {
         if (c.hedge_code > 255)
           unsupported("a hedge code above 255 (rule " + std::to_string(r + 1) + ")", source);
-        check_hedge(c.hedge_code, true, d.scalar,
-                    "rule " + std::to_string(r + 1) + " (input '" + fis.inputs()[i].name + "')",
-                    source);
+        if (is_fixed(d.scalar) && !has_closed_form(c.hedge_code, true)) {
+          d.ante_hedge.back() = 255;  // the power as a curve (kernel.h rl_power)
+          d.ante_power.back() = static_cast<short>(c.hedge_code);
+          add_power_curve(d, c.hedge_code, c.hedge_code / 10.0);
+        }
         if (c.hedge_code != 0 && c.hedge_code != 10 && !is_fixed(d.scalar)) d.use_pow = true;
         if (c.hedge_code == 5 && is_fixed(d.scalar)) d.use_sqrt = true;
       }
@@ -296,8 +306,8 @@ void build_rules(const Fis& fis, Data& d, std::string_view source) {
     for (const Slot& s : slots[j]) {
       const Term& t = var.terms[static_cast<std::size_t>(s.term)];
       if (fis.type() == FisType::sugeno) {
-        check_hedge(s.hedge, false, d.scalar, "output '" + var.name + "' term '" + t.name + "'",
-                    source);
+        if (is_fixed(d.scalar) && !has_closed_form(s.hedge, false))
+          add_power_curve(d, 256 + s.hedge, 10.0 / s.hedge);  // Octave: h^(1/e)
         if (s.hedge != 0 && !is_fixed(d.scalar)) d.use_pow = true;
         if (s.hedge == 20 && is_fixed(d.scalar)) d.use_sqrt = true;
         d.slot_param.push_back(
@@ -847,6 +857,11 @@ struct CompiledModel::Impl {
     const Data& d = data;
     m->trap = keep<wide>(d.trap);
     m->term_curve = keep<int>(d.term_curve);
+    m->ante_power = keep<short>(d.ante_power);
+    m->hedge_key = keep<short>(d.hedge_key);
+    m->hedge_curve = keep<deg>(d.hedge_curve_q);
+    m->hedge_n = static_cast<int>(d.hedge_key.size());
+    m->hedge_points = d.hedge_points;
     m->curve = keep<deg>(d.curve_q);
     m->curve_points = d.curve_points;
     m->weight = keep<deg>(d.weight_q);
@@ -1420,6 +1435,11 @@ Generated generate(const Fis& fis, const CodegenOptions& options, std::string_vi
   } else {
     if (!d.table_mode) {
       e.array("trap", "rl_wide", 8, d.trap, ints);
+      if (d.use_power_curve) {
+        e.array("ante_power", "short", 2, d.ante_power, ints);
+        e.array("hedge_key", "short", 2, d.hedge_key, ints);
+        e.array("hedge_curve", "rl_deg", deg_bytes, d.hedge_curve_q, ints);
+      }
       if (d.use_curve) {
         e.array("term_curve", "int", 4, d.term_curve, ints);
         e.array("curve", "rl_deg", deg_bytes, d.curve_q, ints);
@@ -1561,6 +1581,7 @@ Generated generate(const Fis& fis, const CodegenOptions& options, std::string_vi
   flag("RL_USE_POW", d.use_pow);
   flag("RL_USE_SQRT", d.use_sqrt);
   flag("RL_USE_CURVE", d.use_curve);
+  flag("RL_USE_POWER_CURVE", d.use_power_curve);
   flag("RL_USE_SAMPLED", d.use_sampled);
   flag("RL_USE_EXACT", d.use_exact);
   flag("RL_USE_SUGENO", d.use_sugeno);
@@ -1586,6 +1607,9 @@ Generated generate(const Fis& fis, const CodegenOptions& options, std::string_vi
   c += "    .exact = " + std::to_string(d.exact) + ",\n";
   c += "    .points = " + std::to_string(d.points) + ",\n";
   if (d.use_curve) c += "    .curve_points = " + std::to_string(d.curve_points) + ",\n";
+  if (d.use_power_curve)
+    c += "    .hedge_n = " + std::to_string(d.hedge_key.size()) +
+         ",\n    .hedge_points = " + std::to_string(d.hedge_points) + ",\n";
   for (const auto& [field, name] : e.fields)
     c += "    ." + field + " = " + name + ",\n";
   c += "};\n\n";

@@ -57,7 +57,7 @@ static RL_NS(rl_wide) RL_NS(rl_moment)(RL_NS(rl_deg) mu, RL_NS(rl_wide) y) {
 #endif
 }
 #endif
-#if RL_USE_TABLE || RL_USE_SUGENO
+#if RL_USE_TABLE || RL_USE_SUGENO || RL_USE_POWER_CURVE
 /* round(v / 2^sh), halves away from zero: no shift of a negative value */
 static RL_NS(rl_wide) RL_NS(rl_shr)(RL_NS(rl_wide) v, int sh) {
   const RL_NS(rl_wide) half = sh > 0 ? ((RL_NS(rl_wide))1) << (sh - 1) : 0;
@@ -402,6 +402,27 @@ static RL_NS(rl_deg) RL_NS(rl_clause)(RL_NS(rl_deg) mu, int neg, int hedge,
 }
 #endif
 
+#if !RL_FLOATING && RL_USE_POWER_CURVE
+/* mu^e for a hedge fixed point has no closed form for (1.5, 2.5, ... and a Sugeno consequent's
+ * 1/e): the curve of k^e at hedge_points even degrees, linearly interpolated */
+static RL_NS(rl_deg) RL_NS(rl_power)(const RL_NS(rl_model) * m, int key, RL_NS(rl_deg) mu,
+                                     RL_NS(rl_scratch) * s) {
+  const RL_NS(rl_wide) n1 = (RL_NS(rl_wide))m->hedge_points - 1;
+  const RL_NS(rl_wide) pos = (RL_NS(rl_wide))mu * n1;
+  RL_NS(rl_wide) k = pos >> RL_F;
+  const RL_NS(rl_deg)* c;
+  int q = 0;
+  (void)s;
+  RL_OPS(5);
+  while (q + 1 < m->hedge_n && m->hedge_key[q] != key) ++q;
+  c = m->hedge_curve + (size_t)q * (size_t)m->hedge_points;
+  if (k > n1 - 1) k = n1 - 1;
+  return (RL_NS(rl_deg))(c[k] + RL_NS(rl_shr)((RL_NS(rl_wide))(c[k + 1] - c[k]) *
+                                                   (pos - (k << RL_F)),
+                                               RL_F));
+}
+#endif
+
 /* ---- rules ------------------------------------------------------------------------------ */
 static void RL_NS(rl_fire)(const RL_NS(rl_model) * m, RL_NS(rl_scratch) * s) {
   int r, i;
@@ -414,6 +435,15 @@ static void RL_NS(rl_fire)(const RL_NS(rl_model) * m, RL_NS(rl_scratch) * s) {
       const int k = r * n + i, t = m->ante_term[k];
       if (t < 0) continue;
       RL_OPS(1);
+#if !RL_FLOATING && RL_USE_POWER_CURVE
+      if (m->ante_hedge[k] == 255) { /* the hedge's power as a curve (key: its code) */
+        RL_NS(rl_fold_step)
+        (op, &f,
+         RL_NS(rl_clause)(RL_NS(rl_power)(m, m->ante_power[k], s->mu[t], s), m->ante_not[k], 0,
+                          s));
+        continue;
+      }
+#endif
       RL_NS(rl_fold_step)
       (op, &f, RL_NS(rl_clause)(s->mu[t], m->ante_not[k], m->ante_hedge[k], s));
     }
@@ -816,6 +846,11 @@ static RL_NS(rl_io) RL_NS(rl_sugeno)(const RL_NS(rl_model) * m, int j,
     else if (m->slot_hedge[g] == 20) { /* 1/2: sqrt */
       RL_OPS(32);
       h = (RL_NS(rl_deg))RL_NS(rl_isqrt)((RL_NS(rl_wide))h << RL_F);
+    }
+#endif
+#if RL_USE_POWER_CURVE
+    else if (m->slot_hedge[g] != 0 && m->slot_hedge[g] != 10) { /* h^(1/e) as a curve */
+      h = RL_NS(rl_power)(m, 256 + m->slot_hedge[g], h, s);
     }
 #endif
     if (m->slot_not[g]) h = RL_ONE - h;

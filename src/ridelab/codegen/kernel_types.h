@@ -105,6 +105,14 @@ typedef struct {
   const unsigned char* ante_not;
   const unsigned char* ante_hedge;
   const unsigned char* rule_or;
+#if !RL_FLOATING
+  /* fixed point, a hedge with no closed form: ante_hedge is 255 and ante_power its code; the
+   * curves of mu^e (key: the code; a Sugeno consequent's h^(1/e): 256 + the code) */
+  const short* ante_power;
+  const short* hedge_key;
+  const RL_NS(rl_deg)* hedge_curve;
+  int hedge_n, hedge_points;
+#endif
 #if RL_FLOATING
   const RL_NS(rl_real)* weight;
 #else
