@@ -2,6 +2,8 @@
 // engine's own rule strengths.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -96,6 +98,54 @@ TEST(FisRules, SugenoHasNoHeightsAndFormatNeedsRules) {
             std::string::npos)
       << bad.err;
   EXPECT_EQ(bad.out, "");
+}
+
+}  // namespace
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+TEST(FisPlot, EveryOutputHeldInputsAndTheFilesItWrote) {
+  const fs::path root =
+      fs::temp_directory_path() / ("ridelab_fis_plot_" + std::to_string(getpid()));
+  fs::remove_all(root);
+  // a FIS with three outputs: a surface per output, each listed with its PNG
+  const auto g =
+      run("fis plot data/gain-schedule.fis --out " + (root / "g").string() + " --grid 11");
+  ASSERT_EQ(g.code, 0) << g.err;
+  for (const char* name : {"surface_1_2", "surface_1_2_o2", "surface_1_2_o3"}) {
+    EXPECT_NE(g.out.find((root / "g" / (std::string(name) + ".png")).string() + "\n"),
+              std::string::npos)
+        << g.out;
+    EXPECT_TRUE(fs::exists(root / "g" / (std::string(name) + ".dat")));
+  }
+  EXPECT_EQ(g.out.find(".ridelab"), std::string::npos) << g.out;
+  // one output only, and an input held away from the middle: another surface
+  const auto a = run("fis plot data/paper.fis --out " + (root / "a").string() + " --grid 11");
+  const auto b = run("fis plot data/paper.fis --out " + (root / "b").string() +
+                     " --grid 11 --output force --hold acceleration=0.05");
+  ASSERT_EQ(a.code, 0) << a.err;
+  ASSERT_EQ(b.code, 0) << b.err;
+  EXPECT_NE(slurp(root / "a" / "surface_1_2.dat"), slurp(root / "b" / "surface_1_2.dat"));
+  EXPECT_EQ(slurp(root / "a" / "surface_1_3.dat"), slurp(root / "b" / "surface_1_3.dat"));
+  EXPECT_NE(slurp(root / "b" / "surface_1_2.gp").find("force over deflection and velocity"),
+            std::string::npos);
+  // bad names and values: exit 2, nothing written
+  for (const std::string bad : {"--output torque", "--hold speed=1", "--hold acceleration=0.5",
+                                "--hold acceleration", "--grid 1"}) {
+    const auto r = run("fis plot data/paper.fis --out " + (root / "x").string() + " " + bad);
+    EXPECT_EQ(r.code, 2) << bad << "\n" << r.err;
+    EXPECT_FALSE(fs::exists(root / "x")) << bad;
+  }
+  fs::remove_all(root);
 }
 
 }  // namespace

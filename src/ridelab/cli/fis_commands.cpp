@@ -1,4 +1,5 @@
 // `ridelab fis eval`, `fis plot`, `fis show` and `fis codegen`.
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -388,34 +389,95 @@ void add_fis_commands(CLI::App& app, std::function<int()>& run) {
       ->capture_default_str();
   eval->callback([&run, eval_args] { run = [eval_args] { return run_eval(*eval_args); }; });
 
-  auto plot_path = std::make_shared<std::string>();
-  auto plot_out = std::make_shared<std::string>("out/fis");
+  struct PlotArgs {
+    std::string fis, out = "out/fis";
+    std::vector<std::string> outputs, holds;
+    int grid = 41;
+    bool force = false;
+  };
+  auto pa = std::make_shared<PlotArgs>();
   CLI::App* plot = fis->add_subcommand(
       "plot",
-      "Draw the membership functions of every variable (Fig. 2) and the control surfaces over "
-      "each pair of inputs (Fig. 3), as SVG and PNG with their data and gnuplot scripts");
-  plot->add_option("fis", *plot_path, "The .fis file")->required();
-  plot->add_option("--out", *plot_out, "Output folder")->capture_default_str();
-  auto plot_force = std::make_shared<bool>(false);
-  add_force_flag(plot, *plot_force);
-  plot->callback([&run, plot_path, plot_out, plot_force] {
-    run = [plot_path, plot_out, plot_force] {
-      const Engine engine(read_fis_file(*plot_path));
-      report::OutputFolder folder(*plot_out, {*plot_path}, *plot_force, "fis plot");
-      std::vector<report::Figure> figs =
-          report::membership_figures(engine.fis(), folder.path(), "");
-      for (auto& f : report::surface_figures(engine, folder.path(), ""))
-        figs.push_back(f);
+      "Draw the membership functions of every variable (Fig. 2) and the control surfaces of "
+      "each output over each pair of inputs (Fig. 3), as SVG and PNG with their data and "
+      "gnuplot scripts; prints every file it wrote");
+  plot->add_option("fis", pa->fis, "The .fis file")->required();
+  plot->add_option("--out", pa->out, "Output folder")->capture_default_str();
+  plot->add_option("--output", pa->outputs,
+                   "The output whose surfaces to draw (repeat for several; default: every one)");
+  plot->add_option("--hold", pa->holds,
+                   "NAME=VALUE: the value an input not on a surface's axes is held at (repeat "
+                   "for several; default: the middle of its range)");
+  plot->add_option("--grid", pa->grid, "Points per axis of a surface")
+      ->check(CLI::Range(2, 1001))
+      ->capture_default_str();
+  add_force_flag(plot, pa->force);
+  plot->callback([&run, pa] {
+    run = [pa] {
+      const Engine engine(read_fis_file(pa->fis));
+      const Fis& f = engine.fis();
+      report::SurfaceOptions so;
+      so.grid = pa->grid;
+      auto names = [](const std::vector<Variable>& vs) {
+        std::string n;
+        for (const auto& v : vs)
+          n += (n.empty() ? "'" : ", '") + v.name + "'";
+        return n;
+      };
+      for (const auto& name : pa->outputs) {
+        std::size_t j = 0;
+        while (j < f.outputs().size() && f.outputs()[j].name != name)
+          ++j;
+        if (j == f.outputs().size())
+          throw FisError("--output " + excerpt(name) + ": no such output; the FIS has " +
+                         names(f.outputs()));
+        so.outputs.push_back(j);
+      }
+      for (const auto& h : pa->holds) {
+        const auto eq = h.find('=');
+        const std::string name = h.substr(0, eq == std::string::npos ? h.size() : eq);
+        std::size_t i = 0;
+        while (i < f.inputs().size() && f.inputs()[i].name != name)
+          ++i;
+        if (eq == std::string::npos || i == f.inputs().size())
+          throw FisError("--hold " + excerpt(h) + ": expected NAME=VALUE with NAME one of " +
+                         names(f.inputs()));
+        std::vector<double> v;
+        std::string_view bad;
+        const auto& var = f.inputs()[i];
+        if (!split_numbers(h.substr(eq + 1), v, bad) || v.size() != 1 || !std::isfinite(v[0]) ||
+            v[0] < var.min || v[0] > var.max)
+          throw FisError("--hold " + excerpt(h) + ": the value must be a number in the range of '" +
+                         var.name + "', " + shown_number(var.min) + " to " + shown_number(var.max));
+        so.hold.emplace_back(i, v[0]);
+      }
+      report::OutputFolder folder(pa->out, {pa->fis}, pa->force, "fis plot");
+      std::vector<report::Figure> figs = report::membership_figures(f, folder.path(), "");
+      for (auto& fig : report::surface_figures(engine, folder.path(), "", so))
+        figs.push_back(fig);
       throw_if_interrupted();  // all or nothing
+      // every file written, in order (the marker aside)
+      std::vector<std::string> files;
+      for (const auto& e : std::filesystem::directory_iterator(folder.path()))
+        if (e.path().filename().string().rfind(".ridelab", 0) != 0)  // ridelab's own markers
+          files.push_back(e.path().filename().string());
+      std::sort(files.begin(), files.end());
       if (const std::string w = folder.commit(); !w.empty())
         std::cerr << "ridelab: warning: " << w << "\n";
-      for (const auto& f : figs) {
-        if (f.drawn) {
-          std::cout << *plot_out << "/" << f.name << ".svg\n";
-        } else {
-          std::cerr << "ridelab: figure not drawn: " << f.name << ": " << f.missing_why << "\n";
+      for (const auto& name : files)
+        std::cout << pa->out << "/" << name << "\n";
+      std::size_t missing = 0;
+      std::string why;  // the first figure's reason, and the next one's (the rest follow them)
+      for (const auto& fig : figs)
+        if (!fig.drawn) {
+          if (missing == 0) why = fig.name + ": " + fig.missing_why;
+          if (missing == 1 && fig.missing_why != figs.front().missing_why)
+            why += "; then " + fig.name + " and the rest: " + fig.missing_why;
+          ++missing;
         }
-      }
+      if (missing)  // one line, not one per figure
+        std::cerr << "ridelab: figure not drawn: " << missing << " of " << figs.size()
+                  << " (their data and scripts are written); " << why << "\n";
       return kExitOk;
     };
   });

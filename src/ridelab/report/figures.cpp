@@ -1,5 +1,7 @@
 #include "ridelab/report/figures.hpp"
 
+#include "ridelab/field_error.hpp"
+
 #include <atomic>
 #include <cstdio>
 #include <cstdlib>
@@ -160,47 +162,69 @@ std::vector<Figure> membership_figures(const fuzzy::Fis& fis, const std::string&
   return figs;
 }
 
-std::vector<Figure> surface_figures(const fuzzy::Engine& engine, const std::string& dir_s,
+std::vector<Figure> surface_figures(const fuzzy::Engine& engine, const std::string& dir,
                                     const std::string& prefix, int grid) {
+  SurfaceOptions o;
+  o.outputs = {0};
+  o.grid = grid;
+  return surface_figures(engine, dir, prefix, o);
+}
+
+std::vector<Figure> surface_figures(const fuzzy::Engine& engine, const std::string& dir_s,
+                                    const std::string& prefix, const SurfaceOptions& opt) {
   const fs::path dir(dir_s);
   fs::create_directories(dir);
   const auto& fis = engine.fis();
   const auto& in = fis.inputs();
+  const int grid = opt.grid;
+  std::vector<std::size_t> outputs = opt.outputs;
+  if (outputs.empty())
+    for (std::size_t j = 0; j < fis.outputs().size(); ++j)
+      outputs.push_back(j);
+  std::vector<double> middle(in.size());
+  for (std::size_t k = 0; k < in.size(); ++k)
+    middle[k] = 0.5 * (in[k].min + in[k].max);
+  for (const auto& [k, v] : opt.hold)
+    middle[k] = v;
   std::vector<Figure> figs;
   fuzzy::Workspace ws = engine.make_workspace();
   std::vector<double> x(in.size()), y(fis.outputs().size());
-  for (std::size_t a = 0; a < in.size(); ++a) {
-    for (std::size_t b = a + 1; b < in.size(); ++b) {
-      Figure f;
-      f.name = prefix + "surface_" + std::to_string(a + 1) + "_" + std::to_string(b + 1);
-      f.title = fis.outputs()[0].name + " over " + in[a].name + " and " + in[b].name;
-      std::string held;
-      for (std::size_t k = 0; k < in.size(); ++k) {
-        x[k] = 0.5 * (in[k].min + in[k].max);
-        if (k != a && k != b)
-          held += (held.empty() ? "" : ", ") + in[k].name + " = " + std::to_string(x[k]);
-      }
-      f.caption = "Fig. 3: control surface (" +
-                  std::string(fuzzy::to_string(engine.options().mode)) + " defuzzification)" +
-                  (held.empty() ? "" : "; held: " + held);
-      {  // closed before gnuplot reads it
-        std::ofstream dat(dir / (f.name + ".dat"));
-        for (int i = 0; i < grid; ++i) {
-          for (int j = 0; j < grid; ++j) {
-            x[a] = in[a].min + (in[a].max - in[a].min) * i / (grid - 1);
-            x[b] = in[b].min + (in[b].max - in[b].min) * j / (grid - 1);
-            engine.evaluate(x, y, ws);
-            dat << x[a] << " " << x[b] << " " << y[0] << "\n";
-          }
-          dat << "\n";
+  for (std::size_t out : outputs) {
+    const std::string oname = fis.outputs()[out].name;
+    for (std::size_t a = 0; a < in.size(); ++a) {
+      for (std::size_t b = a + 1; b < in.size(); ++b) {
+        Figure f;
+        f.name = prefix + "surface_" + std::to_string(a + 1) + "_" + std::to_string(b + 1) +
+                 (out > 0 ? "_o" + std::to_string(out + 1) : "");
+        f.title = oname + " over " + in[a].name + " and " + in[b].name;
+        std::string held;
+        for (std::size_t k = 0; k < in.size(); ++k) {
+          x[k] = middle[k];
+          if (k != a && k != b)
+            held += (held.empty() ? "" : ", ") + in[k].name + " = " + shown_number(x[k]);
         }
+        f.caption = "Fig. 3: control surface (" +
+                    std::string(fuzzy::to_string(engine.options().mode)) + " defuzzification)" +
+                    (held.empty() ? "" : "; held: " + held);
+        {  // closed before gnuplot reads it
+          std::ofstream dat(dir / (f.name + ".dat"));
+          for (int i = 0; i < grid; ++i) {
+            for (int j = 0; j < grid; ++j) {
+              x[a] = in[a].min + (in[a].max - in[a].min) * i / (grid - 1);
+              x[b] = in[b].min + (in[b].max - in[b].min) * j / (grid - 1);
+              engine.evaluate(x, y, ws);
+              dat << x[a] << " " << x[b] << " " << y[out] << "\n";
+            }
+            dat << "\n";
+          }
+        }
+        std::ostringstream body;
+        body << "set title " << quote(f.title) << "\nset xlabel " << quote(in[a].name)
+             << "\nset ylabel " << quote(in[b].name) << "\nset cblabel " << quote(oname)
+             << "\nset view map\nset palette rgb 33,13,10\n"
+             << "splot '" << f.name << ".dat' using 1:2:3 with pm3d notitle\n";
+        figs.push_back(run_gnuplot(dir, f, terminal_block(f.name, body.str())));
       }
-      std::ostringstream body;
-      body << "set title " << quote(f.title) << "\nset xlabel " << quote(in[a].name)
-           << "\nset ylabel " << quote(in[b].name) << "\nset cblabel "
-           << quote(fis.outputs()[0].name) << "\nset view map\nset palette rgb 33,13,10\n"
-           << "splot '" << f.name << ".dat' using 1:2:3 with pm3d notitle\n";
-      figs.push_back(run_gnuplot(dir, f, terminal_block(f.name, body.str())));
     }
   }
   return figs;

@@ -43,6 +43,17 @@ std::vector<Figure> membership_figures(const fuzzy::Fis& fis, const std::string&
 std::vector<Figure> surface_figures(const fuzzy::Engine& engine, const std::string& dir,
                                     const std::string& prefix, int grid = 41);
 
+/// What `fis plot` draws: which outputs (empty: every one), the held inputs' values (the rest
+/// at the middle of their ranges) and the grid. Surfaces of output j > 0 of a FIS with several
+/// outputs are named surface_A_B_oJ (J from 1); output 0 keeps surface_A_B.
+struct SurfaceOptions {
+  std::vector<std::size_t> outputs;
+  std::vector<std::pair<std::size_t, double>> hold;  // input index, value
+  int grid = 41;
+};
+std::vector<Figure> surface_figures(const fuzzy::Engine& engine, const std::string& dir,
+                                    const std::string& prefix, const SurfaceOptions& options);
+
 /// Figs. 5-11 and beyond: deflection, velocity and acceleration of each controlled system
 /// (solid) against the baseline (dashed), each system's force, and the body acceleration of all.
 std::vector<Figure> study_figures(const StudyResult& r, const std::string& dir);
