@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <memory>
 #include <numeric>
@@ -1267,12 +1268,22 @@ Accuracy measure(const Fis& fis, const CodegenOptions& opt, const CompiledModel&
 namespace ridelab::codegen {
 namespace {
 
+// The shortest decimal that reads back as the same double (or float): 0.1, not
+// 0.10000000000000001.
 std::string real_literal(double v, bool as_float) {
   char buf[48];
-  if (as_float)
-    std::snprintf(buf, sizeof buf, "%.9g", static_cast<double>(static_cast<float>(v)));
-  else
-    std::snprintf(buf, sizeof buf, "%.17g", v);
+  if (as_float) {
+    const float f = static_cast<float>(v);
+    for (int digits = 6; digits <= 9; ++digits) {
+      std::snprintf(buf, sizeof buf, "%.*g", digits, static_cast<double>(f));
+      if (std::strtof(buf, nullptr) == f) break;
+    }
+  } else {
+    for (int digits = 15; digits <= 17; ++digits) {
+      std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+      if (std::strtod(buf, nullptr) == v) break;
+    }
+  }
   std::string s = buf;
   if (s.find_first_of(".en") == std::string::npos) s += ".0";
   if (as_float) s += 'f';
@@ -1463,7 +1474,9 @@ Generated generate(const Fis& fis, const CodegenOptions& options, std::string_vi
            " (`ridelab fis codegen`); do not edit.\n";
   about += " * Source: " + std::string(source) + " (FIS '" + fis.name() + "', " +
            std::string(fuzzy::to_string(fis.type())) + ", " + std::to_string(fis.inputs().size()) +
-           " inputs, " + std::to_string(fis.outputs().size()) + " outputs, " +
+           (fis.inputs().size() == 1 ? " input, " : " inputs, ") +
+           std::to_string(fis.outputs().size()) +
+           (fis.outputs().size() == 1 ? " output, " : " outputs, ") +
            std::to_string(fis.rules().size()) + " rules)\n";
   about += " * Options: " + options_text(options, P) + "\n";
   about += " * Method: " +
