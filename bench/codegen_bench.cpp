@@ -6,12 +6,12 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <random>
 #include <vector>
 
 #include "paper_double.h"
 #include "paper_double_exact.h"
 #include "paper_float.h"
+#include "paper_inputs.hpp"
 #include "paper_q15.h"
 #include "paper_q31.h"
 #include "paper_table_float.h"
@@ -20,15 +20,19 @@
 namespace {
 
 const std::vector<std::array<double, 3>>& inputs() {
-  static const auto v = [] {
-    std::mt19937 rng(2500);
-    std::uniform_real_distribution<double> x(-1, 1), a(-0.1, 0.1);
-    std::vector<std::array<double, 3>> r(2500);
-    for (auto& row : r)
-      row = {x(rng), x(rng), a(rng)};
+  return ridelab::bench::paper_inputs();
+}
+
+// the inputs as float
+const std::vector<std::array<float, 3>>& float_inputs() {
+  static const auto f = [] {
+    std::vector<std::array<float, 3>> r;
+    for (const auto& row : inputs())
+      r.push_back(
+          {static_cast<float>(row[0]), static_cast<float>(row[1]), static_cast<float>(row[2])});
     return r;
   }();
-  return v;
+  return f;
 }
 
 // the code of x on [lo, hi]: CODE_MIN at lo, CODE_MAX at hi (the header's format)
@@ -65,11 +69,7 @@ void BM_PaperC_DoubleExact(benchmark::State& s) {
   run(s, inputs(), paper_double_exact_evaluate);
 }
 void BM_PaperC_Float(benchmark::State& s) {
-  std::vector<std::array<float, 3>> f;
-  for (const auto& row : inputs())
-    f.push_back(
-        {static_cast<float>(row[0]), static_cast<float>(row[1]), static_cast<float>(row[2])});
-  run(s, f, paper_float_evaluate);
+  run(s, float_inputs(), paper_float_evaluate);
 }
 void BM_PaperC_Q15(benchmark::State& s) {
   run(s, coded<std::int16_t>(-32768, 32767), paper_q15_evaluate);
@@ -81,11 +81,7 @@ void BM_PaperC_TableQ15(benchmark::State& s) {
   run(s, coded<std::int16_t>(-32768, 32767), paper_table_q15_evaluate);
 }
 void BM_PaperC_TableFloat(benchmark::State& s) {
-  std::vector<std::array<float, 3>> f;
-  for (const auto& row : inputs())
-    f.push_back(
-        {static_cast<float>(row[0]), static_cast<float>(row[1]), static_cast<float>(row[2])});
-  run(s, f, paper_table_float_evaluate);
+  run(s, float_inputs(), paper_table_float_evaluate);
 }
 BENCHMARK(BM_PaperC_Double);
 BENCHMARK(BM_PaperC_DoubleExact);

@@ -2,6 +2,8 @@
 // ratios, not absolute times (bench/compare prints them).
 #include <benchmark/benchmark.h>
 
+#include "paper_inputs.hpp"
+
 #include <filesystem>
 #include <random>
 
@@ -19,17 +21,8 @@ namespace {
 
 using namespace ridelab;
 
-// 2500 random in-range inputs of the paper FIS, the same for every benchmark.
 const std::vector<std::array<double, 3>>& inputs() {
-  static const auto v = [] {
-    std::mt19937 rng(2500);
-    std::uniform_real_distribution<double> x(-1, 1), a(-0.1, 0.1);
-    std::vector<std::array<double, 3>> r(2500);
-    for (auto& row : r)
-      row = {x(rng), x(rng), a(rng)};
-    return r;
-  }();
-  return v;
+  return bench::paper_inputs();
 }
 
 std::string paper_fis() {

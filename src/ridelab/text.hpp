@@ -71,6 +71,15 @@ inline bool parse_finite(std::string_view s, double& v) {
   return r.ec == std::errc() && std::isfinite(v);
 }
 
+/// A CSV field: quoted (with its quotes doubled) when it holds a comma, a quote or a line break.
+inline std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s)
+    q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
 /// At most `max` characters of `s` for an error message, quoted, with control characters and
 /// bytes that are not printable ASCII escaped (\xNN), and "..." when cut: a binary file never
 /// reaches the terminal raw.

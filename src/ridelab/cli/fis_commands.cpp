@@ -43,15 +43,6 @@ struct EvalArgs {
   std::string format = "text";
 };
 
-// CSV field: quoted when it holds a comma, a quote or a line break
-std::string csv_field(const std::string& v) {
-  if (v.find_first_of(",\"\n\r") == std::string::npos) return v;
-  std::string q = "\"";
-  for (char c : v)
-    q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
-
 std::string g17(double v) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.17g", v);
@@ -81,18 +72,13 @@ struct RuleView {
         const auto& v = fis.outputs()[j];
         const Term& t = v.terms[static_cast<std::size_t>(c.term)];
         double top = 0;
-        for (int k = 0; k <= 2000; ++k) {  // the clause on a fine grid, and at its parameters
-          double y = v.min + (v.max - v.min) * k / 2000.0;
-          double mu = membership(t, y);
-          if (c.hedge_code != 0) mu = std::pow(mu, c.hedge_exponent());
-          top = std::max(top, c.negated ? 1 - mu : mu);
-        }
+        auto at = [&](double y) {
+          top = std::max(top, clause_degree(membership(t, y), c.negated, c.hedge_code));
+        };
+        for (int k = 0; k <= 2000; ++k)  // the clause on a fine grid, and at its parameters
+          at(v.min + (v.max - v.min) * k / 2000.0);
         for (double y : t.params)
-          if (y >= v.min && y <= v.max) {
-            double mu = membership(t, y);
-            if (c.hedge_code != 0) mu = std::pow(mu, c.hedge_exponent());
-            top = std::max(top, c.negated ? 1 - mu : mu);
-          }
+          if (y >= v.min && y <= v.max) at(y);
         p.push_back(top);
       }
       peak.push_back(std::move(p));
@@ -424,10 +410,15 @@ void add_fis_commands(CLI::App& app, std::function<int()>& run) {
           n += (n.empty() ? "'" : ", '") + v.name + "'";
         return n;
       };
+      // the variable of that name, or vs.size()
+      auto index_of = [](const std::vector<Variable>& vs, const std::string& name) {
+        std::size_t k = 0;
+        while (k < vs.size() && vs[k].name != name)
+          ++k;
+        return k;
+      };
       for (const auto& name : pa->outputs) {
-        std::size_t j = 0;
-        while (j < f.outputs().size() && f.outputs()[j].name != name)
-          ++j;
+        const std::size_t j = index_of(f.outputs(), name);
         if (j == f.outputs().size())
           throw FisError("--output " + excerpt(name) + ": no such output; the FIS has " +
                          names(f.outputs()));
@@ -436,9 +427,7 @@ void add_fis_commands(CLI::App& app, std::function<int()>& run) {
       for (const auto& h : pa->holds) {
         const auto eq = h.find('=');
         const std::string name = h.substr(0, eq == std::string::npos ? h.size() : eq);
-        std::size_t i = 0;
-        while (i < f.inputs().size() && f.inputs()[i].name != name)
-          ++i;
+        const std::size_t i = index_of(f.inputs(), name);
         if (eq == std::string::npos || i == f.inputs().size())
           throw FisError("--hold " + excerpt(h) + ": expected NAME=VALUE with NAME one of " +
                          names(f.inputs()));

@@ -9,6 +9,7 @@
 #include <numeric>
 #include <random>
 #include <regex>
+#include <type_traits>
 #include <utility>
 
 #include "ridelab/codegen/kernel_text.hpp"
@@ -103,24 +104,6 @@ double value_of(Scalar s, double lo, double hi, double code) {
   return lo + (code - io_min(s)) * ((hi - lo) / (io_max(s) - io_min(s)));
 }
 
-// MATLAB's linspace, as the engine's
-std::vector<double> linspace(double lo, double hi, std::size_t n) {
-  std::vector<double> x(n);
-  const double n1 = static_cast<double>(n - 1);
-  for (std::size_t i = 0; i < n; ++i)
-    x[i] = lo + (static_cast<double>(i) * (hi - lo)) / n1;
-  x.front() = lo;
-  x.back() = hi;
-  return x;
-}
-
-// The engine's consequent clause on a sampled output set (engine.cpp apply_clause_sampled)
-double sampled_clause(double mu, bool negated, int hedge) {
-  if (hedge == 30) return negated ? 1.0 - mu * mu * mu : mu * mu * mu;
-  if (hedge != 0) mu = std::pow(mu, hedge / 10.0);
-  return negated ? 1.0 - mu : mu;
-}
-
 int op_code(Op op) {
   return static_cast<int>(op);
 }
@@ -139,6 +122,7 @@ struct Data {
   int and_op = 0, or_op = 0, imp_op = 0, agg_op = 0, defuzz = 0, exact = 0, points = 0;
   std::vector<int> term_begin, param_begin, slot_begin, knot_begin, slot_param, grid;
   std::vector<int> support_r, support_q;  // sampled: per slot its nonzero points [i0, i1)
+  std::vector<int> slot_term;             // per slot: its output term
   std::vector<unsigned char> term_shape, ante_not, ante_hedge, rule_or, slot_not, slot_hedge,
       slot_linear;
   std::vector<short> ante_term, cons_slot;
@@ -160,8 +144,6 @@ struct Data {
        use_exact = false, use_sugeno = false, use_bisector = false, use_maxima = false;
   // scratch sizes
   std::size_t num_terms = 0, max_sets = 1, max_breaks = 2, max_slots = 1;
-  // the variables' ranges (fixed point scaling)
-  std::vector<double> lo_in, hi_in, lo_out, hi_out;
 };
 
 [[noreturn]] void unsupported(const std::string& what, std::string_view source) {
@@ -296,6 +278,7 @@ void build_rules(const Fis& fis, Data& d, std::string_view source) {
       d.slot_not.push_back(s.negated ? 1 : 0);
       d.slot_hedge.push_back(static_cast<unsigned char>(s.hedge));
       d.slot_linear.push_back(var.terms[static_cast<std::size_t>(s.term)].shape == Shape::linear);
+      d.slot_term.push_back(s.term);
     }
     d.slot_begin.push_back(d.slot_begin.back() + static_cast<int>(slots[j].size()));
     d.max_slots = std::max(d.max_slots, slots[j].size());
@@ -413,8 +396,6 @@ void build_inputs(const Fis& fis, Data& d) {
   for (const auto& v : fis.inputs()) {
     d.in_min.push_back(v.min);
     d.in_max.push_back(v.max);
-    d.lo_in.push_back(v.min);
-    d.hi_in.push_back(v.max);
     for (const Term& t : v.terms) {
       if (is_fixed(d.scalar)) {
         add_trap(t, v, d.scalar, d);
@@ -435,8 +416,6 @@ void build_outputs(const Fis& fis, const CodegenOptions& opt, Data& d, std::stri
   for (const auto& v : fis.outputs()) {
     d.out_min.push_back(v.min);
     d.out_max.push_back(v.max);
-    d.lo_out.push_back(v.min);
-    d.hi_out.push_back(v.max);
     d.out_mid_r.push_back((v.min + v.max) / 2);
     d.out_mid_q.push_back(std::llround(code_of(s, v.min, v.max, (v.min + v.max) / 2)));
   }
@@ -468,12 +447,7 @@ void build_outputs(const Fis& fis, const CodegenOptions& opt, Data& d, std::stri
     for (std::size_t j = 0; j < fis.outputs().size(); ++j) {
       const auto& v = fis.outputs()[j];
       for (int g = d.slot_begin[j]; g < d.slot_begin[j + 1]; ++g) {
-        // the slot's term, from any rule that uses it
-        int term = -1;
-        for (int r = 0; r < d.num_rules && term < 0; ++r)
-          if (d.cons_slot[static_cast<std::size_t>(r * d.num_outputs) + j] == g - d.slot_begin[j])
-            term = fis.rules()[static_cast<std::size_t>(r)].consequents[j].term;
-        const Term& t = v.terms[static_cast<std::size_t>(term)];
+        const Term& t = v.terms[static_cast<std::size_t>(d.slot_term[static_cast<std::size_t>(g)])];
         const int hedge = d.slot_hedge[static_cast<std::size_t>(g)];
         if (!fuzzy::is_piecewise_linear(t.shape) || (hedge != 0 && hedge != 10))
           unsupported(
@@ -512,8 +486,8 @@ void build_outputs(const Fis& fis, const CodegenOptions& opt, Data& d, std::stri
     return;
   }
   // sampled
-  if (opt.points > kMaxFixedPoints)
-    unsupported("codegen takes at most " + std::to_string(kMaxFixedPoints) + " --points (got " +
+  if (opt.points > kMaxCodegenPoints)
+    unsupported("codegen takes at most " + std::to_string(kMaxCodegenPoints) + " --points (got " +
                     std::to_string(opt.points) +
                     "): the generated tables hold every point of every consequent set",
                 source);
@@ -536,7 +510,7 @@ void build_outputs(const Fis& fis, const CodegenOptions& opt, Data& d, std::stri
   const double one = std::ldexp(1.0, frac_bits(s));
   for (std::size_t j = 0; j < fis.outputs().size(); ++j) {
     const auto& v = fis.outputs()[j];
-    const std::vector<double> x = linspace(v.min, v.max, opt.points);
+    const std::vector<double> x = fuzzy::linspace(v.min, v.max, opt.points);
     for (double xi : x) {
       d.xs_r.push_back(xi);
       d.xs_q.push_back(std::llround(code_of(s, v.min, v.max, xi)));
@@ -553,16 +527,12 @@ void build_outputs(const Fis& fis, const CodegenOptions& opt, Data& d, std::stri
             std::lower_bound(sorted.begin(), sorted.end(), ai) - sorted.begin()));
     }
     for (int g = d.slot_begin[j]; g < d.slot_begin[j + 1]; ++g) {
-      int term = -1;
-      for (int r = 0; r < d.num_rules && term < 0; ++r)
-        if (d.cons_slot[static_cast<std::size_t>(r * d.num_outputs) + j] == g - d.slot_begin[j])
-          term = fis.rules()[static_cast<std::size_t>(r)].consequents[j].term;
-      const Term& t = v.terms[static_cast<std::size_t>(term)];
+      const Term& t = v.terms[static_cast<std::size_t>(d.slot_term[static_cast<std::size_t>(g)])];
       const std::size_t first_r = d.table_r.size();
       for (double xi : x) {
-        const double mu =
-            sampled_clause(fuzzy::membership(t, xi), d.slot_not[static_cast<std::size_t>(g)] != 0,
-                           d.slot_hedge[static_cast<std::size_t>(g)]);
+        const double mu = fuzzy::sampled_clause_degree(fuzzy::membership(t, xi),
+                                                       d.slot_not[static_cast<std::size_t>(g)] != 0,
+                                                       d.slot_hedge[static_cast<std::size_t>(g)]);
         d.table_r.push_back(mu);
         d.table_q.push_back(std::llround(mu * one));
       }
@@ -611,12 +581,10 @@ void build_table(const Fis& fis, const CodegenOptions& opt, Data& d, std::string
   for (const auto& v : fis.inputs()) {
     d.in_min.push_back(v.min);
     d.in_max.push_back(v.max);
-    d.lo_in.push_back(v.min);
-    d.hi_in.push_back(v.max);
   }
   for (const auto& v : fis.outputs()) {
-    d.lo_out.push_back(v.min);
-    d.hi_out.push_back(v.max);
+    d.out_min.push_back(v.min);
+    d.out_max.push_back(v.max);
   }
   EvalOptions eo;
   eo.mode = opt.centroid;
@@ -758,6 +726,11 @@ struct KQ31 {
 
 struct CompiledModel::Impl {
   Data data;
+  struct Buffers {  // evaluate(): the inputs and outputs in the C function's types
+    std::vector<float> f_in, f_out;
+    std::vector<std::int16_t> q15_in, q15_out;
+    std::vector<std::int32_t> q31_in, q31_out;
+  } buffers;
   std::vector<std::shared_ptr<void>> pool;
   std::shared_ptr<void> model;
   std::shared_ptr<void> scratch;
@@ -909,6 +882,12 @@ CompiledModel::CompiledModel(const Fis& fis, const CodegenOptions& options, std:
       impl_->eval = table ? ridelab_cg_eval_q31_table : ridelab_cg_eval_q31;
       break;
   }
+  auto& b = impl_->buffers;
+  const auto n = static_cast<std::size_t>(impl_->data.num_inputs);
+  const auto m = static_cast<std::size_t>(impl_->data.num_outputs);
+  if (options.scalar == Scalar::float_) b.f_in.resize(n), b.f_out.resize(m);
+  if (options.scalar == Scalar::q15) b.q15_in.resize(n), b.q15_out.resize(m);
+  if (options.scalar == Scalar::q31) b.q31_in.resize(n), b.q31_out.resize(m);
   guard.release();
 }
 
@@ -939,19 +918,19 @@ unsigned long CompiledModel::last_ops() const noexcept {
 
 std::int64_t CompiledModel::input_code(std::size_t i, double x) const {
   const Data& d = impl_->data;
-  const double c = code_of(d.scalar, d.lo_in[i], d.hi_in[i], x);
+  const double c = code_of(d.scalar, d.in_min[i], d.in_max[i], x);
   if (std::isnan(c)) return 0;
   return std::llround(std::clamp(c, io_min(d.scalar), io_max(d.scalar)));
 }
 double CompiledModel::input_value(std::size_t i, std::int64_t code) const {
   const Data& d = impl_->data;
-  if (code == static_cast<std::int64_t>(io_max(d.scalar))) return d.hi_in[i];
-  if (code == static_cast<std::int64_t>(io_min(d.scalar))) return d.lo_in[i];
-  return value_of(d.scalar, d.lo_in[i], d.hi_in[i], static_cast<double>(code));
+  if (code == static_cast<std::int64_t>(io_max(d.scalar))) return d.in_max[i];
+  if (code == static_cast<std::int64_t>(io_min(d.scalar))) return d.in_min[i];
+  return value_of(d.scalar, d.in_min[i], d.in_max[i], static_cast<double>(code));
 }
 double CompiledModel::output_value(std::size_t j, std::int64_t code) const {
   const Data& d = impl_->data;
-  return value_of(d.scalar, d.lo_out[j], d.hi_out[j], static_cast<double>(code));
+  return value_of(d.scalar, d.out_min[j], d.out_max[j], static_cast<double>(code));
 }
 
 int CompiledModel::evaluate_raw(const void* in, void* out) const {
@@ -960,37 +939,29 @@ int CompiledModel::evaluate_raw(const void* in, void* out) const {
 }
 
 int CompiledModel::evaluate(const double* in, double* out) const {
-  const std::size_t n = num_inputs(), m = num_outputs();
+  // the C function's own types, through buffers kept for the purpose (no allocation per call):
+  // float(x) or the code of x in, the value or the code's value out
+  const auto as = [&](auto& ti, auto& to) {
+    using T = typename std::decay_t<decltype(ti)>::value_type;
+    const bool fixed = is_fixed(scalar());
+    for (std::size_t i = 0; i < ti.size(); ++i)
+      ti[i] = fixed ? static_cast<T>(input_code(i, in[i])) : static_cast<T>(in[i]);
+    const int st = evaluate_raw(ti.data(), to.data());
+    for (std::size_t j = 0; j < to.size(); ++j)
+      out[j] =
+          fixed ? output_value(j, static_cast<std::int64_t>(to[j])) : static_cast<double>(to[j]);
+    return st;
+  };
+  auto& b = impl_->buffers;
   switch (scalar()) {
     case Scalar::double_:
       return evaluate_raw(in, out);
-    case Scalar::float_: {
-      std::vector<float> fi(n), fo(m);
-      for (std::size_t i = 0; i < n; ++i)
-        fi[i] = static_cast<float>(in[i]);
-      const int st = evaluate_raw(fi.data(), fo.data());
-      for (std::size_t j = 0; j < m; ++j)
-        out[j] = fo[j];
-      return st;
-    }
-    case Scalar::q15: {
-      std::vector<std::int16_t> qi(n), qo(m);
-      for (std::size_t i = 0; i < n; ++i)
-        qi[i] = static_cast<std::int16_t>(input_code(i, in[i]));
-      const int st = evaluate_raw(qi.data(), qo.data());
-      for (std::size_t j = 0; j < m; ++j)
-        out[j] = output_value(j, qo[j]);
-      return st;
-    }
-    case Scalar::q31: {
-      std::vector<std::int32_t> qi(n), qo(m);
-      for (std::size_t i = 0; i < n; ++i)
-        qi[i] = static_cast<std::int32_t>(input_code(i, in[i]));
-      const int st = evaluate_raw(qi.data(), qo.data());
-      for (std::size_t j = 0; j < m; ++j)
-        out[j] = output_value(j, qo[j]);
-      return st;
-    }
+    case Scalar::float_:
+      return as(b.f_in, b.f_out);
+    case Scalar::q15:
+      return as(b.q15_in, b.q15_out);
+    case Scalar::q31:
+      return as(b.q31_in, b.q31_out);
   }
   return 2;
 }

@@ -42,7 +42,7 @@ inline constexpr std::size_t kMaxTableInputs = 16;
 inline constexpr std::size_t kMaxPrefix = 22;
 /// Sample points at most (fixed point: the moment sums stay within 64 bits; every scalar: the
 /// tables hold every point of every consequent set).
-inline constexpr std::size_t kMaxFixedPoints = 65536;
+inline constexpr std::size_t kMaxCodegenPoints = 65536;
 
 struct OutputAccuracy {
   std::string name;
@@ -81,7 +81,8 @@ bool is_c_identifier(std::string_view s) noexcept;
 // ---- what the generated code computes, callable from C++ (tests, the fuzzy_c controller) ----
 
 /// The generated model, held in memory and evaluated by ridelab's own compilation of the
-/// kernel: the same arithmetic as the written PREFIX.c, on the host.
+/// kernel: the same arithmetic as the written PREFIX.c, on the host. It owns its scratch, so
+/// one thread at a time (one per controller).
 class CompiledModel {
  public:
   CompiledModel(const fuzzy::Fis& fis, const CodegenOptions& options, std::string_view source);

@@ -82,9 +82,23 @@ Signal signal_from_string(const std::string& s) {
                               "body_velocity, body_acceleration");
 }
 
-Fuzzy::Fuzzy(std::shared_ptr<const fuzzy::Engine> engine, FuzzyMapping mapping)
-    : engine_(std::move(engine)), map_(std::move(mapping)), ws_(engine_->make_workspace()) {
-  const fuzzy::Fis& fis = engine_->fis();
+double signal_value(const Measurement& m, Signal s) noexcept {
+  switch (s) {
+    case Signal::deflection:
+      return m.deflection_m;
+    case Signal::velocity:
+      return m.velocity_m_per_s;
+    case Signal::acceleration:
+      return m.acceleration_m_per_s2;
+    case Signal::body_velocity:
+      return m.body_velocity_m_per_s;
+    case Signal::body_acceleration:
+      return m.body_acceleration_m_per_s2;
+  }
+  return 0;
+}
+
+void validate_fuzzy_mapping(const fuzzy::Fis& fis, const FuzzyMapping& map) {
   const std::size_t n = fis.inputs().size();
   if (fis.outputs().size() != 1)
     throw FieldError("fis", "the FIS has " + std::to_string(fis.outputs().size()) +
@@ -93,45 +107,31 @@ Fuzzy::Fuzzy(std::shared_ptr<const fuzzy::Engine> engine, FuzzyMapping mapping)
     throw FieldError("fis",
                      "the FIS has no rules: it would give the midpoint of its output range at "
                      "every sample");
-  if (map_.inputs.size() != n)
+  if (map.inputs.size() != n)
     throw FieldError("inputs", "the FIS has " + std::to_string(n) + " inputs but " +
-                                   std::to_string(map_.inputs.size()) + " signals are mapped");
-  if (map_.input_scale.size() != n)
+                                   std::to_string(map.inputs.size()) + " signals are mapped");
+  if (map.input_scale.size() != n)
     throw FieldError("input_scale", "needs " + std::to_string(n) +
                                         " values (one per FIS input), got " +
-                                        std::to_string(map_.input_scale.size()));
-  for (double s : map_.input_scale)
+                                        std::to_string(map.input_scale.size()));
+  for (double s : map.input_scale)
     if (!std::isfinite(s))
       throw FieldError("input_scale", "values must be finite numbers, got " + shown_number(s));
-  if (!std::isfinite(map_.output_scale))
+  if (!std::isfinite(map.output_scale))
     throw FieldError("output_scale",
-                     "must be a finite number, got " + shown_number(map_.output_scale));
-  in_.resize(n);
+                     "must be a finite number, got " + shown_number(map.output_scale));
+}
+
+Fuzzy::Fuzzy(std::shared_ptr<const fuzzy::Engine> engine, FuzzyMapping mapping)
+    : engine_(std::move(engine)), map_(std::move(mapping)), ws_(engine_->make_workspace()) {
+  validate_fuzzy_mapping(engine_->fis(), map_);
+  in_.resize(engine_->fis().inputs().size());
   out_.resize(engine_->fis().outputs().size());
 }
 
 double Fuzzy::force_N(const Measurement& m, double) {
-  for (std::size_t i = 0; i < in_.size(); ++i) {
-    double v = 0;
-    switch (map_.inputs[i]) {
-      case Signal::deflection:
-        v = m.deflection_m;
-        break;
-      case Signal::velocity:
-        v = m.velocity_m_per_s;
-        break;
-      case Signal::acceleration:
-        v = m.acceleration_m_per_s2;
-        break;
-      case Signal::body_velocity:
-        v = m.body_velocity_m_per_s;
-        break;
-      case Signal::body_acceleration:
-        v = m.body_acceleration_m_per_s2;
-        break;
-    }
-    in_[i] = map_.input_scale[i] * v;
-  }
+  for (std::size_t i = 0; i < in_.size(); ++i)
+    in_[i] = map_.input_scale[i] * signal_value(m, map_.inputs[i]);
   if (engine_->evaluate(in_, out_, ws_) == fuzzy::Status::no_rule_fired) ++unfired_;
   return map_.output_scale * out_[0];
 }

@@ -96,6 +96,13 @@ struct FuzzyMapping {
   double output_scale = 1.0;
 };
 
+/// The value of one signal of a measurement.
+double signal_value(const Measurement& m, Signal s) noexcept;
+/// Throws FieldError when a FIS and a mapping don't make a force controller: field "fis" for a
+/// FIS without exactly one output or without rules, "inputs", "input_scale" or "output_scale"
+/// otherwise. (Fuzzy's and FuzzyC's contract.)
+void validate_fuzzy_mapping(const fuzzy::Fis& fis, const FuzzyMapping& map);
+
 class Fuzzy final : public Controller {
  public:
   /// Throws FieldError when the FIS or the mapping doesn't fit: field "fis" for a FIS without

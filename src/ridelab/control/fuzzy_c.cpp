@@ -12,27 +12,8 @@ namespace {
 
 // Fuzzy's contract, and what the generated code needs of its options before it is generated.
 void validate(const fuzzy::Fis& fis, const codegen::CodegenOptions& code, const FuzzyMapping& map) {
+  validate_fuzzy_mapping(fis, map);
   const std::size_t n = fis.inputs().size();
-  if (fis.outputs().size() != 1)
-    throw FieldError("fis", "the FIS has " + std::to_string(fis.outputs().size()) +
-                                " outputs; a force controller needs exactly 1 (the force)");
-  if (fis.rules().empty())
-    throw FieldError("fis",
-                     "the FIS has no rules: it would give the midpoint of its output range at "
-                     "every sample");
-  if (map.inputs.size() != n)
-    throw FieldError("inputs", "the FIS has " + std::to_string(n) + " inputs but " +
-                                   std::to_string(map.inputs.size()) + " signals are mapped");
-  if (map.input_scale.size() != n)
-    throw FieldError("input_scale", "needs " + std::to_string(n) +
-                                        " values (one per FIS input), got " +
-                                        std::to_string(map.input_scale.size()));
-  for (double s : map.input_scale)
-    if (!std::isfinite(s))
-      throw FieldError("input_scale", "values must be finite numbers, got " + shown_number(s));
-  if (!std::isfinite(map.output_scale))
-    throw FieldError("output_scale",
-                     "must be a finite number, got " + shown_number(map.output_scale));
   if (!code.table.empty()) {
     if (code.table.size() != n)
       throw FieldError("table", "needs one grid size per FIS input (" + std::to_string(n) +
@@ -43,11 +24,10 @@ void validate(const fuzzy::Fis& fis, const codegen::CodegenOptions& code, const 
                                       "' needs at least 2 grid points, got " +
                                       std::to_string(code.table[i]));
   }
-  const bool fixed = code.scalar == codegen::Scalar::q15 || code.scalar == codegen::Scalar::q31;
-  if (fixed && code.table.empty() && fis.type() == fuzzy::FisType::mamdani &&
-      code.centroid == fuzzy::DefuzzMode::sampled && code.points > codegen::kMaxFixedPoints)
+  if (code.table.empty() && fis.type() == fuzzy::FisType::mamdani &&
+      code.centroid == fuzzy::DefuzzMode::sampled && code.points > codegen::kMaxCodegenPoints)
     throw FieldError("points", "scalar " + std::string(codegen::to_string(code.scalar)) +
-                                   " takes at most " + std::to_string(codegen::kMaxFixedPoints) +
+                                   " takes at most " + std::to_string(codegen::kMaxCodegenPoints) +
                                    " points, got " + std::to_string(code.points));
 }
 
@@ -65,22 +45,6 @@ codegen::CompiledModel compile(const fuzzy::Fis& fis, const codegen::CodegenOpti
   }
 }
 
-double signal_of(const Measurement& m, Signal s) {
-  switch (s) {
-    case Signal::deflection:
-      return m.deflection_m;
-    case Signal::velocity:
-      return m.velocity_m_per_s;
-    case Signal::acceleration:
-      return m.acceleration_m_per_s2;
-    case Signal::body_velocity:
-      return m.body_velocity_m_per_s;
-    case Signal::body_acceleration:
-      return m.body_acceleration_m_per_s2;
-  }
-  return 0;
-}
-
 }  // namespace
 
 FuzzyC::FuzzyC(const fuzzy::Fis& fis, const codegen::CodegenOptions& code, FuzzyMapping mapping,
@@ -91,7 +55,7 @@ FuzzyC::FuzzyC(const fuzzy::Fis& fis, const codegen::CodegenOptions& code, Fuzzy
 
 double FuzzyC::force_N(const Measurement& m, double) {
   for (std::size_t i = 0; i < in_.size(); ++i) {
-    in_[i] = map_.input_scale[i] * signal_of(m, map_.inputs[i]);
+    in_[i] = map_.input_scale[i] * signal_value(m, map_.inputs[i]);
     // the engine's answer to a NaN or infinite input; fixed point would quantise it to a code
     if (!std::isfinite(in_[i])) return std::numeric_limits<double>::quiet_NaN();
   }

@@ -27,27 +27,6 @@ std::string_view to_string(Status s) noexcept {
   return "?";
 }
 
-std::span<const double> Workspace::aggregated_samples(std::size_t output) const noexcept {
-  if (points_ == 0 || (output + 1) * points_ > samples_.size()) return {};
-  return std::span<const double>(samples_).subspan(output * points_, points_);
-}
-
-namespace {
-
-// hedge, then NOT: Octave's evalmf_private.m
-inline double apply_clause(double mu, bool negated, int hedge_code) noexcept {
-  if (hedge_code != 0) mu = std::pow(mu, hedge_code / 10.0);
-  return negated ? 1.0 - mu : mu;
-}
-
-// The same on a sampled output set. Octave's element-wise power computes x.^3 as x*x*x (and
-// x.^2 as x*x, which pow gives too); the last bit matters to mom/som/lom, which test equality.
-inline double apply_clause_sampled(double mu, bool negated, int hedge_code) noexcept {
-  if (hedge_code == 30) return negated ? 1.0 - mu * mu * mu : mu * mu * mu;
-  return apply_clause(mu, negated, hedge_code);
-}
-
-// MATLAB's linspace: d1 + (i*(d2-d1))/n1, with both ends exact.
 std::vector<double> linspace(double lo, double hi, std::size_t n) {
   std::vector<double> x(n);
   const double n1 = static_cast<double>(n - 1);
@@ -57,6 +36,13 @@ std::vector<double> linspace(double lo, double hi, std::size_t n) {
   x.back() = hi;
   return x;
 }
+
+std::span<const double> Workspace::aggregated_samples(std::size_t output) const noexcept {
+  if (points_ == 0 || (output + 1) * points_ > samples_.size()) return {};
+  return std::span<const double>(samples_).subspan(output * points_, points_);
+}
+
+namespace {
 
 // Points where a smooth term may change curvature sharply: quadrature splits there.
 void smooth_breakpoints(const Term& t, std::vector<double>& out) {
@@ -191,7 +177,7 @@ Engine::Engine(Fis fis, EvalOptions options) : fis_(std::move(fis)), options_(op
         const Term& t = var.terms[sl.term];
         for (std::size_t i = 0; i < n; ++i)
           plan.table[s * n + i] =
-              apply_clause_sampled(membership(t, plan.x[i]), sl.negated, sl.hedge_code);
+              sampled_clause_degree(membership(t, plan.x[i]), sl.negated, sl.hedge_code);
         std::size_t i0 = 0, i1 = n;
         while (i0 < n && plan.table[s * n + i0] == 0)
           ++i0;
@@ -349,7 +335,7 @@ void Engine::firing_strengths(std::span<const double> x, Workspace& ws) const no
   const std::size_t n_lit = literals_.size();
   for (std::size_t l = 0; l < n_lit; ++l) {
     const Literal& c = literals_[l];
-    lit[total_terms_ + l] = apply_clause(mu[c.term], c.negated, c.hedge_code);
+    lit[total_terms_ + l] = clause_degree(mu[c.term], c.negated, c.hedge_code);
   }
   if (!guarded_) {  // every rule is written
     ws.folded_ = false;
@@ -579,7 +565,7 @@ double Engine::slot_membership(const OutputPlan& plan, int slot, std::size_t out
                                double y) const noexcept {
   const Slot& sl = plan.slots[static_cast<std::size_t>(slot)];
   const Term& t = fis_.outputs()[output].terms[static_cast<std::size_t>(sl.term)];
-  return apply_clause(membership(t, y), sl.negated, sl.hedge_code);
+  return clause_degree(membership(t, y), sl.negated, sl.hedge_code);
 }
 
 double Engine::aggregated_membership(const Workspace& ws, std::size_t j, double y) const noexcept {

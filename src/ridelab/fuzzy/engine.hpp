@@ -9,6 +9,7 @@
 //
 // Engine is immutable after construction; evaluate() is const, so one Engine can serve many
 // threads as long as each thread has its own Workspace.
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -41,6 +42,21 @@ enum class InputPolicy {
 
 std::string_view to_string(DefuzzMode m) noexcept;
 std::string_view to_string(InputPolicy p) noexcept;
+
+/// A clause on a degree: the hedge (Octave's mu^(dd/10)), then NOT: Octave's evalmf_private.m.
+inline double clause_degree(double mu, bool negated, int hedge_code) noexcept {
+  if (hedge_code != 0) mu = std::pow(mu, hedge_code / 10.0);
+  return negated ? 1.0 - mu : mu;
+}
+/// The same on a sampled output set. Octave's element-wise power computes x.^3 as x*x*x (and
+/// x.^2 as x*x, which pow gives too); the last bit matters to mom/som/lom, which test equality.
+inline double sampled_clause_degree(double mu, bool negated, int hedge_code) noexcept {
+  if (hedge_code == 30) return negated ? 1.0 - mu * mu * mu : mu * mu * mu;
+  return clause_degree(mu, negated, hedge_code);
+}
+/// MATLAB's linspace, the sample points of DefuzzMode::sampled: lo + (i*(hi-lo))/(n-1), with
+/// both ends exact.
+std::vector<double> linspace(double lo, double hi, std::size_t n);
 
 struct EvalOptions {
   DefuzzMode mode = DefuzzMode::sampled;

@@ -1,5 +1,7 @@
 #include "ridelab/report/frontier.hpp"
 
+#include "ridelab/text.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -18,15 +20,6 @@
 namespace ridelab::report {
 namespace fs = std::filesystem;
 namespace {
-
-// A CSV field: quoted when it holds a comma, a quote or a line break.
-std::string csv_text(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string r = "\"";
-  for (char c : s)
-    r += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return r + "\"";
-}
 
 std::string fixed(double v, int decimals) {
   if (std::isnan(v)) return "nan";
@@ -214,12 +207,12 @@ std::vector<std::string> write_frontier(const FrontierStudy& st, const std::stri
         "aw_excess_percent,accel_rms_m_s2,force_rms_N,tyre_load_dynamic_rms_fraction,"
         "force_frontier_at_travel_N,note\n";
     for (const auto& c : st.controllers)
-      t += csv_text(c.name) + "," + csv_number(c.rms.travel_rms_m) + "," +
+      t += csv_field(c.name) + "," + csv_number(c.rms.travel_rms_m) + "," +
            csv_number(c.rms.aw_m_s2) + "," + csv_number(c.rms.tyre_load_rms_fraction) + "," +
            csv_number(c.aw_frontier_at_travel_m_s2) + "," + csv_number(c.aw_excess_percent) + "," +
            csv_number(c.rms.accel_rms_m_s2) + "," + csv_number(c.rms.force_rms_N) + "," +
            csv_number(c.rms.tyre_load_dynamic_rms_fraction) + "," +
-           csv_number(c.force_frontier_at_travel_N) + "," + csv_text(c.note) + "\n";
+           csv_number(c.force_frontier_at_travel_N) + "," + csv_field(c.note) + "\n";
     write_file(dir / "controllers.csv", t);
   }
   {

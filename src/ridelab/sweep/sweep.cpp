@@ -251,14 +251,6 @@ std::vector<std::string> controller_names_in(const std::string& path) {
   return names;
 }
 
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s)
-    q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
-
 void append_rows(std::string& out, const std::vector<std::string>& values,
                  const std::vector<Row>& rows, std::size_t n_metrics) {
   for (const Row& row : rows) {
