@@ -154,6 +154,9 @@ TEST(Codegen, TheFilesKeepTheirContract) {
                             std::regex::multiline);
     EXPECT_FALSE(std::regex_search(g.source, global));
     EXPECT_NE(g.header.find("#define PAPER_ERROR_BOUND "), std::string::npos);
+    // the spelling, PREFIX_evaluate(const double in[PREFIX_NUM_INPUTS], ...), works too
+    EXPECT_NE(g.header.find("#define paper_NUM_INPUTS PAPER_NUM_INPUTS\n"), std::string::npos);
+    EXPECT_NE(g.header.find("#define paper_NUM_OUTPUTS PAPER_NUM_OUTPUTS\n"), std::string::npos);
     EXPECT_NE(g.header.find("Worst path: "), std::string::npos);
     EXPECT_NE(g.header.find("ridelab "), std::string::npos);
     EXPECT_NE(g.header.find("Options: --name paper --scalar " + std::string(to_string(s))),

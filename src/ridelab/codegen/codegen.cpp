@@ -1506,6 +1506,9 @@ Generated generate(const Fis& fis, const CodegenOptions& options, std::string_vi
   h += "#ifdef __cplusplus\nextern \"C\" {\n#endif\n\n";
   h += "#define " + PU + "_NUM_INPUTS " + std::to_string(fis.inputs().size()) + "\n";
   h += "#define " + PU + "_NUM_OUTPUTS " + std::to_string(fis.outputs().size()) + "\n";
+  if (P != PU)  // the counts under the prefix as given too: PREFIX_evaluate(in[PREFIX_NUM_INPUTS])
+    h += "#define " + P + "_NUM_INPUTS " + PU + "_NUM_INPUTS\n#define " + P + "_NUM_OUTPUTS " + PU +
+         "_NUM_OUTPUTS\n";
   for (std::size_t i = 0; i < fis.inputs().size(); ++i) {
     const auto& v = fis.inputs()[i];
     h += "/* input " + std::to_string(i) + ": '" + comment_safe(v.name) + "' */\n";
