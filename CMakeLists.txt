@@ -227,7 +227,8 @@ ridelab_precompile(ridelab_core)
 # Past one machine (cluster/): MPI (Debian's libopenmpi-dev) when present; without it the same
 # binary runs the single-process path and says so in `ridelab --version`.
 find_package(MPI COMPONENTS C QUIET)
-add_library(ridelab_cluster src/ridelab/cluster/world.cpp src/ridelab/cluster/sweep_ranks.cpp)
+add_library(ridelab_cluster src/ridelab/cluster/world.cpp src/ridelab/cluster/sweep_ranks.cpp
+                            src/ridelab/cluster/tune_ranks.cpp)
 target_link_libraries(ridelab_cluster PUBLIC ridelab::core PRIVATE ridelab_warnings)
 if(MPI_C_FOUND)
   target_link_libraries(ridelab_cluster PRIVATE MPI::MPI_C)

@@ -64,6 +64,7 @@ add_executable(ridelab_tests
   codegen/codegen_test.cpp
   cli/fis_rules_test.cpp
   tune/tune_frontier_test.cpp
+  tune/peers_test.cpp
   cli/sweep_cli_test.cpp
   cli/tune_cli_test.cpp
   ${RIDELAB_THREADED_TESTS})

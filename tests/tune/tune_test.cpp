@@ -435,7 +435,7 @@ TEST(Tune, ResumeRefusesTheCheckpointOfAnotherRun) {
        "its --population is '8', this command's is '12'"},
       {[](TuneSpec& s) { s.options.seed = 6; }, "its --seed is '5', this command's is '6'"},
       {[](TuneSpec& s) { s.options.threads = 1; },
-       "its number of islands (--threads) is '2', this command's is '1'"},
+       "its number of islands (--threads, times the ranks) is '2', this command's is '1'"},
       {[](TuneSpec& s) { s.options.algorithm = Algorithm::de; }, "its --algorithm is 'pso'"},
       {[](TuneSpec& s) { s.objectives = {Expression("aw")}; },
        "its --objective is 'body_accel_rms_m_s2', this command's is 'aw'"},

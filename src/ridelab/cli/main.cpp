@@ -67,8 +67,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("ridelab ") + ridelab::kVersion + "\n" +
                                         (mpi.empty() ? "MPI: not built in (one process only)"
                                                      : "MPI: " + mpi +
-                                                           " (sweep runs on the ranks of mpirun "
-                                                           "or srun; docs/scaling.md)"));
+                                                           " (sweep and tune run on the ranks of "
+                                                           "mpirun or srun; docs/scaling.md)"));
   app.require_subcommand(1);
   std::function<int()> run;
   add_fis_commands(app, run);
@@ -116,18 +116,22 @@ int main(int argc, char** argv) {
                      app.get_subcommand("fis")->got_subcommand("plot") ||
                      app.get_subcommand("road")->got_subcommand("iso8608");
   if (polls) ridelab::install_interrupt_handlers();
-  if (world.ranks_unseen() && app.got_subcommand("sweep")) {
+  const bool shared_out = app.got_subcommand("sweep") || app.got_subcommand("tune");
+  if (world.ranks_unseen() && shared_out) {
     std::cerr << "ridelab: error: the launcher started this as one task of several, but MPI "
               << (ridelab::cluster::mpi_library().empty() ? "is not built in"
                                                           : "sees only this one")
-              << ": every task would run the whole sweep into the same folder (with srun, try "
+              << ": every task would run the whole "
+              << (app.got_subcommand("sweep") ? "sweep" : "tune")
+              << " into the same folder (with srun, try "
                  "--mpi=pmix; or mpirun)\n";
     return kExitBadInput;
   }
-  // the ranks of a job: only sweep shares out its work; every other command runs on rank 0
-  if (world.distributed() && !app.got_subcommand("sweep")) {
+  // the ranks of a job: sweep and tune share out their work; every other command runs on rank 0
+  if (world.distributed() && !shared_out) {
     if (world.rank() > 0) return kExitOk;
-    std::cerr << "ridelab: note: only sweep runs on several ranks; this command runs on rank 0, "
+    std::cerr << "ridelab: note: only sweep and tune run on several ranks; this command runs on "
+                 "rank 0, "
                  "the other "
               << world.size() - 1 << " have nothing to do\n";
   }

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <iterator>
@@ -11,6 +12,8 @@
 
 #include "ridelab/cli/commands.hpp"
 #include "ridelab/cli/progress.hpp"
+#include "ridelab/cluster/tune_ranks.hpp"
+#include "ridelab/cluster/world.hpp"
 #include "ridelab/interrupt.hpp"
 #include "ridelab/report/output_folder.hpp"
 #include "ridelab/tune/tune.hpp"
@@ -21,7 +24,7 @@ namespace {
 struct TuneArgs {
   std::string scenario, controller, algorithm = "pso", out;
   std::vector<std::string> vars, objectives, constraints;
-  unsigned generations = 20, population = 16, seed = 1;
+  unsigned generations = 20, population = 16, seed = 1, migrate_every = 0;
   std::size_t threads = 0;
   bool force = false, resume = false;
 };
@@ -49,8 +52,15 @@ std::string program_name() {
 
 // The command that continues this run: every setting the checkpoint must match, explicit.
 std::string resume_command(const TuneArgs& a, const std::string& out, std::size_t islands) {
-  std::string c = shell_word(program_name()) + " tune " + shell_word(a.scenario) +
-                  " --controller " + shell_word(a.controller);
+  // under a launcher, the launcher too: the same islands on any number of ranks resume it
+  std::string c;
+  const cluster::World* world = cluster::World::current();
+  if (world && world->distributed())
+    c = std::getenv("OMPI_COMM_WORLD_SIZE")
+            ? "mpirun -np " + std::to_string(world->size()) + " "
+            : (std::getenv("SLURM_STEP_NUM_TASKS") ? std::string("srun ") : std::string());
+  c += shell_word(program_name()) + " tune " + shell_word(a.scenario) + " --controller " +
+       shell_word(a.controller);
   for (const auto& v : a.vars)
     c += " --var " + shell_word(v);
   for (const auto& o : a.objectives)
@@ -59,12 +69,42 @@ std::string resume_command(const TuneArgs& a, const std::string& out, std::size_
     c += " --constraint " + shell_word(k);
   c += " --algorithm " + shell_word(a.algorithm) + " --generations " +
        std::to_string(a.generations) + " --population " + std::to_string(a.population) +
-       " --seed " + std::to_string(a.seed) + " --threads " + std::to_string(islands) + " --out " +
+       " --seed " + std::to_string(a.seed) + " --threads " + std::to_string(islands) +
+       (a.migrate_every ? " --migrate-every " + std::to_string(a.migrate_every) : "") + " --out " +
        shell_word(out) + " --resume";
   return c;
 }
 
+// A rank > 0 of a distributed tune: the same validation and runs as rank 0, its islands, and
+// nothing printed or written (rank 0 reports for all).
+int run_tune_rank(tune::TuneSpec& spec, cluster::World& world) {
+  bool ready = false;
+  tune::Peers peers = cluster::tune_peers(world, tune::identity_text(spec));
+  tune::TuneHooks hooks;
+  hooks.peers = &peers;
+  hooks.started = [&] {
+    ready = true;
+    if (cluster::tune_ready(world, "").first >= 0) throw tune::PeerFailure("");
+  };
+  try {
+    (void)tune::run_tune(spec, hooks);
+    return kExitOk;
+  } catch (const Interrupted& e) {
+    if (!ready) (void)cluster::tune_ready(world, e.what());
+    return e.exit_code();
+  } catch (const tune::PeerFailure&) {
+    return kExitInternal;
+  } catch (const std::exception& e) {
+    // a failure before the run started: the others learn it (rank 0 says it); after, optimise's
+    // own exchange told them
+    if (!ready) (void)cluster::tune_ready(world, e.what());
+    return kExitBadInput;
+  }
+}
+
 int run_tune(const TuneArgs& a) {
+  cluster::World* world = cluster::World::current();
+  const bool ranks = world && world->distributed();
   tune::TuneSpec spec;
   try {
     spec.scenario_path = a.scenario;
@@ -87,10 +127,14 @@ int run_tune(const TuneArgs& a) {
     spec.options.population = a.population;
     spec.options.seed = a.seed;
     spec.options.threads = a.threads;
+    spec.options.migrate_every = a.migrate_every;
+    spec.options.processes = ranks ? static_cast<std::size_t>(world->size()) : 1;
   } catch (const std::invalid_argument& e) {
-    std::cerr << "ridelab: error: " << e.what() << "\n";
+    // the same arguments on every rank: each fails here; rank 0 says why
+    if (!ranks || world->rank() == 0) std::cerr << "ridelab: error: " << e.what() << "\n";
     return kExitBadInput;
   }
+  if (ranks && world->rank() > 0) return run_tune_rank(spec, *world);
   const std::string out = a.out.empty() ? "out/tune-" + a.controller : a.out;
   std::vector<std::string> inputs = {a.scenario};
   try {
@@ -98,6 +142,17 @@ int run_tune(const TuneArgs& a) {
   } catch (const scenario::ScenarioError&) {
     // reported by run_tune below, with its context
   }
+  // Under mpirun, the ranks learn at once when rank 0 cannot start (its folder is refused, or
+  // the input is bad), and rank 0 when one of them cannot.
+  bool ready = !ranks;
+  const auto refuse = [&](const std::string& why) {
+    if (!ready) {
+      ready = true;
+      (void)cluster::tune_ready(*world, why);
+    }
+    std::cerr << "ridelab: error: " << why << "\n";
+    return kExitBadInput;
+  };
   // A fresh run checks DIR now and, once the input is validated, replaces it with the run's
   // partial state (checkpoint.toml, evaluations.csv, history.csv), updated every generation;
   // --resume continues in the DIR a run left.
@@ -122,11 +177,15 @@ int run_tune(const TuneArgs& a) {
                      out.c_str());
     }
   } catch (const std::invalid_argument& e) {
-    std::cerr << "ridelab: error: " << e.what() << "\n";
-    return kExitBadInput;
+    return refuse(e.what());
+  } catch (const report::OutputError& e) {
+    return refuse(e.what());
   }
+  std::optional<tune::Peers> peers;
+  if (ranks) peers = cluster::tune_peers(*world, tune::identity_text(spec));
   ProgressLine line;
   tune::TuneHooks hooks;
+  hooks.peers = peers ? &*peers : nullptr;
   hooks.progress = [&](const tune::Progress& p) {
     const double left = p.elapsed_s * (p.generations - p.generation) / std::max(1u, p.generation);
     char buf[200];
@@ -136,6 +195,11 @@ int run_tune(const TuneArgs& a) {
     line.show(buf, p.generation == p.generations);
   };
   hooks.started = [&] {
+    if (!ready) {
+      ready = true;
+      const auto [rank, why] = cluster::tune_ready(*world, "");
+      if (rank >= 0) throw std::invalid_argument("rank " + std::to_string(rank) + ": " + why);
+    }
     if (files) return;
     tune::CheckpointFiles::write_empty(spec, partial->path());
     partial->commit();
@@ -152,9 +216,17 @@ int run_tune(const TuneArgs& a) {
     tune::write_tune_results(spec, r, result.path());
     result.commit();
   } catch (const std::invalid_argument& e) {
+    return refuse(e.what());
+  } catch (const scenario::ScenarioError& e) {
+    return refuse(e.what());
+  } catch (const tune::PeerFailure& e) {
     std::cerr << "ridelab: error: " << e.what() << "\n";
-    return kExitBadInput;
+    return kExitInternal;
   } catch (const Interrupted& e) {
+    if (!ready) {
+      ready = true;
+      (void)cluster::tune_ready(*world, e.what());
+    }
     if (!files) throw;  // nothing was kept; DIR is as it was
     std::cout.flush();
     const unsigned done = files->generations_done();
@@ -165,15 +237,30 @@ int run_tune(const TuneArgs& a) {
                  done >= a.generations ? ", while writing the results" : "", out.c_str(),
                  files->rows(), resume_command(a, out, spec.options.islands()).c_str());
     return e.exit_code();
+  } catch (const std::exception& e) {
+    // the other ranks wait for rank 0 to start: they learn why it will not (main says it)
+    if (!ready) {
+      ready = true;
+      (void)cluster::tune_ready(*world, e.what());
+    }
+    throw;
   }
   const std::size_t runs = r.optimum.evaluations + r.optimum.replayed;
   std::string replayed;
   if (r.optimum.replayed)
     replayed = ", " + std::to_string(r.optimum.replayed) + " of them from the checkpoint";
-  std::printf("ridelab: %s %s in %s (%s, %u generations x %u x %zu islands, seed %u, %zu runs%s)\n",
-              r.feasible() ? "tuned" : "found no feasible point for", a.controller.c_str(),
-              a.scenario.c_str(), a.algorithm.c_str(), a.generations, a.population,
-              r.optimum.islands, a.seed, runs, replayed.c_str());
+  const std::string where = ranks ? " on " + std::to_string(world->size()) + " ranks x " +
+                                        std::to_string(spec.options.islands()) +
+                                        (spec.options.islands() == 1 ? " thread" : " threads")
+                                  : std::string();
+  const std::string migration =
+      a.migrate_every ? ", migrating every " + std::to_string(a.migrate_every) + " generations"
+                      : std::string();
+  std::printf(
+      "ridelab: %s %s in %s (%s, %u generations x %u x %zu islands%s%s, seed %u, %zu runs%s)\n",
+      r.feasible() ? "tuned" : "found no feasible point for", a.controller.c_str(),
+      a.scenario.c_str(), a.algorithm.c_str(), a.generations, a.population, r.optimum.islands,
+      where.c_str(), migration.c_str(), a.seed, runs, replayed.c_str());
   if (!r.feasible()) std::printf("the best point found (not a tuned result):\n");
   for (const auto& o : r.best)
     std::printf("  %s = %s\n", o.key.c_str(), o.value.c_str());
@@ -245,7 +332,10 @@ void add_tune_commands(CLI::App& app, std::function<int()>& run) {
   add_count_option(t, "--population", a->population, 1, tune::kMaxPopulation,
                    "Individuals per island");
   add_count_option(t, "--seed", a->seed, 0, 4294967295LL, "Seed");
-  add_threads_option(t, a->threads, "Islands, one per thread");
+  add_threads_option(t, a->threads, "Islands, one per thread (per rank under mpirun)");
+  add_count_option(t, "--migrate-every", a->migrate_every, 0, tune::kMaxGenerations,
+                   "Every G generations, each island's best migrates to the next island along a "
+                   "ring of all islands (of all ranks), replacing its worst when better; 0: never");
   t->add_option("--out", a->out,
                 "Output folder (default: out/tune-<controller>); it holds the run's checkpoint "
                 "from the first generation on");

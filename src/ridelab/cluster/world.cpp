@@ -90,7 +90,7 @@ void World::release() {
 
 World::~World() {
 #ifdef RIDELAB_HAVE_MPI
-  if (initialised_) {
+  if (initialised_ && !abandoned_) {
     release();
     MPI_Finalize();
   }

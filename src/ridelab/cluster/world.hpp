@@ -37,10 +37,13 @@ class World {
   void release();
   /// The other ranks were released by whoever held them (each said kTagBye).
   void let_go() noexcept { held_ = false; }
+  /// A collective step was given up (a rank is gone and the launcher is ending the job): the
+  /// destructor does not finalise MPI, which would wait for the ranks that are gone.
+  void abandon() noexcept { abandoned_ = true; }
 
  private:
   int rank_ = 0, size_ = 1;
-  bool initialised_ = false, held_ = false;
+  bool initialised_ = false, held_ = false, abandoned_ = false;
 };
 
 // The messages between rank 0 and the others (cluster/sweep_ranks.cpp).

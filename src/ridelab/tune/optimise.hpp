@@ -11,6 +11,8 @@
 // never stopped, without serialising pagmo's internal state.
 #include <cstddef>
 #include <functional>
+#include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -45,8 +47,16 @@ struct Options {
   unsigned population = 16;  ///< per island
   unsigned seed = 1;
   std::size_t threads = 0;  ///< islands, one per thread; 0: all cores
-  /// The number of islands: `threads`, or the number of cores when it is 0.
+  /// Every `migrate_every` generations (0: never), each island's best individual migrates to
+  /// the next island along a ring of all the islands (of all processes), replacing its worst
+  /// when it is better; synchronous, so the result stays a function of the seed and the islands.
+  unsigned migrate_every = 0;
+  /// The processes of a distributed run (Peers), each with `islands()` islands.
+  std::size_t processes = 1;
+  /// The number of islands of this process: `threads`, or the number of cores when it is 0.
   std::size_t islands() const;
+  /// Of all processes: islands() x processes.
+  std::size_t total_islands() const { return islands() * processes; }
   /// Throws std::invalid_argument when the algorithm cannot run with these numbers or they
   /// exceed the caps above.
   void validate() const;
@@ -77,6 +87,24 @@ struct Checkpoint {
   std::vector<Evaluation> evaluations;
 };
 
+/// The processes of a distributed run (cluster/tune_ranks.hpp makes them the ranks of an MPI
+/// job). Process `rank` evolves the islands [rank x islands(), (rank + 1) x islands()) of
+/// total_islands(), each seeded from the seed and its global index, so that the run is the one
+/// a single process with total_islands() threads makes, bit for bit. After the first
+/// populations and after every generation the processes exchange their islands' populations,
+/// the points evaluated since the last exchange and whether they were interrupted or failed:
+/// every process then holds the whole run's state and log.
+struct Peers {
+  int rank = 0, size = 1;
+  /// Every process gives its bytes and receives every process's, in rank order (an
+  /// allgather); called by every process the same number of times, from the thread that called
+  /// optimise(). Throws std::runtime_error when the exchange fails (a process is gone).
+  std::function<std::vector<std::string>(const std::string&)> allgather;
+  /// What every process must agree on (the tune's identity: its inputs and settings); a process
+  /// whose differs from rank 0's fails the run, naming it.
+  std::string identity;
+};
+
 struct Hooks {
   /// Generation by generation, from the calling thread.
   std::function<void(const Progress&)> progress;
@@ -88,6 +116,16 @@ struct Hooks {
   /// with everything finished (the evaluations of the unfinished generation included) before
   /// Interrupted is thrown.
   std::function<void(const Checkpoint&)> checkpoint;
+  /// A distributed run's processes (Options::processes must be their number); nullptr: this
+  /// process alone. Only rank 0's `replay` is read (the others receive it); the checkpoint and
+  /// progress hooks are for rank 0 (every process calls its own, with the same state).
+  const Peers* peers = nullptr;
+};
+
+/// Another process of a distributed run failed (its text says why) or is gone: this one stops.
+class PeerFailure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 struct Optimum {
@@ -95,8 +133,8 @@ struct Optimum {
   std::vector<HistoryRow> history;
   /// nsga2: the non-dominated points of all islands' final populations, (x, f).
   std::vector<std::pair<std::vector<double>, std::vector<double>>> pareto;
-  std::size_t islands = 0;
-  std::size_t evaluations = 0;  ///< calls of Problem::fitness
+  std::size_t islands = 0;      ///< of all processes
+  std::size_t evaluations = 0;  ///< calls of Problem::fitness (by all processes)
   std::size_t replayed = 0;     ///< points answered from Hooks::replay
   std::size_t repeated = 0;     ///< points evaluated earlier in this run, answered from the log
   /// Every distinct point evaluated (the replayed ones first), with the recorded values.
@@ -104,7 +142,8 @@ struct Optimum {
 };
 
 /// Each island (one per thread) evolves its own population, seeded from `seed` and its index;
-/// they do not migrate, so the same seed and thread count give the same result. Polls the
+/// they migrate only at the generations Options::migrate_every names, all at once, so the same
+/// seed and number of islands give the same result (with any number of processes). Polls the
 /// interrupt flag (interrupt.hpp) between evaluations and generations: on Ctrl-C or SIGTERM it
 /// stops, hands what was finished to Hooks::checkpoint and throws Interrupted. Throws
 /// std::invalid_argument for options the algorithm cannot run with, in ridelab's terms.

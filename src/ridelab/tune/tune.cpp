@@ -240,15 +240,28 @@ std::vector<std::pair<std::string, std::string>> identity(const TuneSpec& t) {
           {"algorithm", to_string(t.options.algorithm)},
           {"population", std::to_string(t.options.population)},
           {"seed", std::to_string(t.options.seed)},
-          {"islands", std::to_string(t.options.islands())}};
+          {"islands", std::to_string(t.options.total_islands())},
+          {"migrate_every", std::to_string(t.options.migrate_every)}};
 }
+
+}  // namespace
+
+std::string identity_text(const TuneSpec& t) {
+  std::string text;
+  for (const auto& [field, value] : identity(t))
+    text += field + "=" + value + "\n";
+  return text;
+}
+
+namespace {
 
 std::string field_label(const std::string& field) {
   if (field == "ridelab") return "ridelab version";
   if (field == "variables") return "--var set";
   if (field == "objectives") return "--objective";
   if (field == "constraints") return "--constraint set";
-  if (field == "islands") return "number of islands (--threads)";
+  if (field == "islands") return "number of islands (--threads, times the ranks)";
+  if (field == "migrate_every") return "--migrate-every";
   return "--" + field;
 }
 
@@ -607,6 +620,7 @@ TuneResult run_tune(const TuneSpec& t, const TuneHooks& hooks) {
   h.progress = hooks.progress;
   h.replay = hooks.replay;
   h.checkpoint = hooks.checkpoint;
+  h.peers = hooks.peers;
   r.optimum = optimise(p, t.options, h);
   r.best = overrides_for(t, base, r.optimum.x);
   const scenario::Scenario best = scenario::read_scenario(t.scenario_path, r.best);

@@ -106,7 +106,17 @@ struct TuneHooks {
   /// and the checkpoint after each generation.
   const std::vector<Evaluation>* replay = nullptr;
   std::function<void(const Checkpoint&)> checkpoint;
+  /// The processes of a distributed run (optimise.hpp); TuneSpec::options.processes must be
+  /// their number. Every process validates and runs the starting point; only rank 0 should
+  /// write.
+  const Peers* peers = nullptr;
 };
+
+/// What every process of a distributed tune must agree on, and a checkpoint must match: the
+/// scenario's and its inputs' text, the controller, variables, objectives, constraints,
+/// algorithm, population, seed, islands (of all processes) and migration, one "field=value" per
+/// line.
+std::string identity_text(const TuneSpec& spec);
 
 /// Validates everything first (the controller exists, each variable is given once and its
 /// bounds give a valid scenario, names in objectives and constraints, every objective is finite
@@ -129,8 +139,8 @@ inline constexpr const char* kFrontierMetrics[] = {"aw_excess_percent",
 /// A tune's state in its output folder DIR, from the first generation on:
 ///   checkpoint.toml   what was tuned (the fields --resume must match: the scenario's and its
 ///                     inputs' text, controller, variables, objectives, constraints, algorithm,
-///                     population, seed, islands), the generations done, and how many rows
-///                     and bytes of the two logs it vouches for;
+///                     population, seed, islands, migration), the generations done, and how many
+///                     rows and bytes of the two logs it vouches for;
 ///   evaluations.csv   every point tried: generation, the variables, objective_K (what the
 ///                     optimiser saw: the objective plus the constraint penalties) and
 ///                     violation_K (how far the point is beyond the K-th --constraint, 0 when
