@@ -208,7 +208,9 @@ endif()
 
 # Sweeps on the ranks of an MPI job (tests/cluster/check_mpi_sweep.py): 3 ranks give one
 # process's table byte for byte; a rank killed mid-run leaves the finished cases, which --resume
-# completes on 2 ranks and in one process alike.
+# completes on 2 ranks and in one process alike. Tunes (check_mpi_tune.py): 3 ranks x 1 thread
+# give 1 process x 3 threads' files byte for byte, migrating or not; a killed rank leaves the
+# checkpoint, which --resume completes on 3 ranks and in one process to the uninterrupted run.
 if(RIDELAB_TSAN OR RIDELAB_FUZZ)
   # (not in the sanitizer builds)
 elseif(RIDELAB_MPIRUN AND RIDELAB_PYTHON3)
@@ -219,8 +221,17 @@ elseif(RIDELAB_MPIRUN AND RIDELAB_PYTHON3)
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   add_test(NAME Mpi.KilledRankKeepsTheFinishedCasesAndResumeCompletes COMMAND ${mpi_check} kill
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set(mpi_tune_check ${RIDELAB_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/cluster/check_mpi_tune.py
+      --ridelab $<TARGET_FILE:ridelab> --mpirun ${RIDELAB_MPIRUN}
+      --work ${PROJECT_BINARY_DIR}/mpi-tune-check)
+  add_test(NAME Mpi.TuneOnThreeRanksIsTheSingleProcessRun COMMAND ${mpi_tune_check} identical
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  add_test(NAME Mpi.TuneWithAKilledRankResumesToTheUninterruptedRun COMMAND ${mpi_tune_check} kill
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(Mpi.SweepOnThreeRanksIsTheSingleProcessTable
                        Mpi.KilledRankKeepsTheFinishedCasesAndResumeCompletes
+                       Mpi.TuneOnThreeRanksIsTheSingleProcessRun
+                       Mpi.TuneWithAKilledRankResumesToTheUninterruptedRun
                        PROPERTIES TIMEOUT 300 COST 500 RESOURCE_LOCK mpi)
 elseif(DEFINED ENV{CI})
   message(FATAL_ERROR "mpirun (openmpi-bin) and python3 are needed for the MPI tests")

@@ -78,13 +78,14 @@ std::string resume_command(const TuneArgs& a, const std::string& out, std::size_
 // A rank > 0 of a distributed tune: the same validation and runs as rank 0, its islands, and
 // nothing printed or written (rank 0 reports for all).
 int run_tune_rank(tune::TuneSpec& spec, cluster::World& world) {
-  bool ready = false;
+  bool ready = false, refused = false;
   tune::Peers peers = cluster::tune_peers(world, tune::identity_text(spec));
   tune::TuneHooks hooks;
   hooks.peers = &peers;
   hooks.started = [&] {
     ready = true;
-    if (cluster::tune_ready(world, "").first >= 0) throw tune::PeerFailure("");
+    refused = cluster::tune_ready(world, "").first >= 0;
+    if (refused) throw tune::PeerFailure("");
   };
   try {
     (void)tune::run_tune(spec, hooks);
@@ -93,7 +94,7 @@ int run_tune_rank(tune::TuneSpec& spec, cluster::World& world) {
     if (!ready) (void)cluster::tune_ready(world, e.what());
     return e.exit_code();
   } catch (const tune::PeerFailure&) {
-    return kExitInternal;
+    return refused ? kExitBadInput : kExitInternal;
   } catch (const std::exception& e) {
     // a failure before the run started: the others learn it (rank 0 says it); after, optimise's
     // own exchange told them
@@ -182,7 +183,8 @@ int run_tune(const TuneArgs& a) {
     return refuse(e.what());
   }
   std::optional<tune::Peers> peers;
-  if (ranks) peers = cluster::tune_peers(*world, tune::identity_text(spec));
+  std::size_t sent = 0;  // by rank 0, over every exchange
+  if (ranks) peers = cluster::tune_peers(*world, tune::identity_text(spec), &sent);
   ProgressLine line;
   tune::TuneHooks hooks;
   hooks.peers = peers ? &*peers : nullptr;
@@ -261,6 +263,12 @@ int run_tune(const TuneArgs& a) {
       r.feasible() ? "tuned" : "found no feasible point for", a.controller.c_str(),
       a.scenario.c_str(), a.algorithm.c_str(), a.generations, a.population, r.optimum.islands,
       where.c_str(), migration.c_str(), a.seed, runs, replayed.c_str());
+  if (ranks)
+    std::printf(
+        "ranks: %zu exchanges (one per generation, two to start), rank 0 sending %.1f KiB "
+        "in each on average\n",
+        r.optimum.history.size() + 2,
+        static_cast<double>(sent) / 1024.0 / static_cast<double>(r.optimum.history.size() + 2));
   if (!r.feasible()) std::printf("the best point found (not a tuned result):\n");
   for (const auto& o : r.best)
     std::printf("  %s = %s\n", o.key.c_str(), o.value.c_str());
