@@ -88,6 +88,55 @@ add_library(ridelab::fuzzy ALIAS ridelab_fuzzy)
 target_include_directories(ridelab_fuzzy PUBLIC src ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(ridelab_fuzzy PUBLIC Boost::headers PRIVATE ridelab_warnings)
 
+# viewer/: the FIS viewer's engine, ridelab's fuzzy/ compiled to WebAssembly by Debian's
+# emscripten (em++) into one JavaScript file with the module inside (SINGLE_FILE), embedded with
+# view.js and view.css into the library (cmake/embed_viewer.cmake) and from there into every page
+# that shows a viewer. Without emscripten the viewer says it is not built in; CI requires it.
+# Debian's emscripten runs its JavaScript optimiser with Debian's node modules (NODE_PATH), and
+# its libc++ lacks floating-point from_chars/to_chars (text.hpp and fis_io.cpp stand in there).
+# The sanitizer and fuzz builds embed no engine (their tests do not open the viewer).
+find_program(RIDELAB_EMXX NAMES em++)
+set(RIDELAB_VIEWER_ENGINE "")
+if(RIDELAB_FUZZ OR RIDELAB_TSAN OR RIDELAB_SANITIZE)
+  # no viewer engine
+elseif(RIDELAB_EMXX)
+  file(GLOB viewer_engine_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/ridelab/fuzzy/*.cpp)
+  file(GLOB viewer_engine_headers CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/ridelab/fuzzy/*.hpp)
+  set(RIDELAB_VIEWER_ENGINE ${PROJECT_BINARY_DIR}/generated/viewer/engine.js)
+  # Boost.Math (header-only, for the exact centroid's quadrature) without the host's libc headers
+  set(viewer_boost ${PROJECT_BINARY_DIR}/generated/viewer/include)
+  file(MAKE_DIRECTORY ${viewer_boost})
+  file(CREATE_LINK ${Boost_INCLUDE_DIRS}/boost ${viewer_boost}/boost SYMBOLIC)
+  add_custom_command(
+    OUTPUT ${RIDELAB_VIEWER_ENGINE}
+    COMMAND ${CMAKE_COMMAND} -E env NODE_PATH=/usr/share/nodejs ${RIDELAB_EMXX} -std=c++20 -O2
+            -fexceptions -Wall -Werror -I${PROJECT_SOURCE_DIR}/src -isystem ${viewer_boost}
+            ${PROJECT_SOURCE_DIR}/src/ridelab/viewer/fis_wasm.cpp ${viewer_engine_sources}
+            -o ${RIDELAB_VIEWER_ENGINE} -sSINGLE_FILE=1 -sMODULARIZE=1
+            -sEXPORT_NAME=RidelabEngine -sENVIRONMENT=web,node -sALLOW_MEMORY_GROWTH=1
+            -sEXPORTED_FUNCTIONS=_rl_load,_rl_error,_rl_describe,_rl_eval,_rl_surface,_malloc,_free
+            -sEXPORTED_RUNTIME_METHODS=UTF8ToString,stringToUTF8,lengthBytesUTF8
+    DEPENDS ${PROJECT_SOURCE_DIR}/src/ridelab/viewer/fis_wasm.cpp ${viewer_engine_sources}
+            ${viewer_engine_headers} ${PROJECT_SOURCE_DIR}/src/ridelab/text.hpp
+            ${PROJECT_SOURCE_DIR}/src/ridelab/field_error.hpp
+    COMMENT "emscripten: the FIS viewer's engine (fuzzy/ to WebAssembly)"
+    VERBATIM)
+elseif(DEFINED ENV{CI})
+  message(FATAL_ERROR "emscripten is needed for the FIS viewer (scripts/install-deps)")
+else()
+  message(STATUS "emscripten not found: `ridelab fis view` and the reports' viewers say so")
+endif()
+add_custom_command(
+  OUTPUT ${PROJECT_BINARY_DIR}/generated/viewer_assets.cpp
+  COMMAND ${CMAKE_COMMAND} -DENGINE=${RIDELAB_VIEWER_ENGINE} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DOUT=${PROJECT_BINARY_DIR}/generated/viewer_assets.cpp
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed_viewer.cmake
+  DEPENDS ${RIDELAB_VIEWER_ENGINE} ${PROJECT_SOURCE_DIR}/cmake/embed_viewer.cmake
+          ${PROJECT_SOURCE_DIR}/src/ridelab/viewer/view.js
+          ${PROJECT_SOURCE_DIR}/src/ridelab/viewer/view.css
+  COMMENT "the FIS viewer's assets"
+  VERBATIM)
+
 # codegen/: `ridelab fis codegen`, dependency-free C99 for a FIS. Its kernel (kernel_types.h and
 # kernel.h) is written once: embedded as text into what codegen writes, and compiled here for each
 # scalar type (with and without a lookup table) so that codegen can measure its own output.
@@ -193,7 +242,9 @@ add_library(ridelab_core
   src/ridelab/report/cargo_protection.cpp
   src/ridelab/linalg/riccati.cpp
   src/ridelab/interrupt.cpp
-  src/ridelab/process.cpp)
+  src/ridelab/process.cpp
+  src/ridelab/viewer/page.cpp
+  ${PROJECT_BINARY_DIR}/generated/viewer_assets.cpp)
 # The shipped test profiles (data/profiles/*.toml) built into the library as text, parsed on first
 # use (scenario/profile_file.cpp): a profile added there is picked up at the next configure.
 file(GLOB RIDELAB_PROFILE_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/data/profiles/*.toml)
@@ -244,6 +295,7 @@ endif()
 add_executable(ridelab
   src/ridelab/cli/main.cpp
   src/ridelab/cli/fis_commands.cpp
+  src/ridelab/cli/fis_view_command.cpp
   src/ridelab/cli/sim_commands.cpp
   src/ridelab/cli/sweep_commands.cpp
   src/ridelab/cli/road_commands.cpp

@@ -111,6 +111,25 @@ else()
   message(WARNING "chromium or python3 not found: the browser test of the report is not built")
 endif()
 
+# `ridelab fis view` in a real browser (tests/viewer/check_fis_view.py): headless Chromium driven
+# by Selenium (Debian's chromium-driver, python3-selenium); the page's crisp outputs, for typed
+# values and moved sliders, digit for digit those of `ridelab fis eval`.
+find_program(RIDELAB_CHROMEDRIVER NAMES chromedriver)
+execute_process(COMMAND ${RIDELAB_PYTHON3} -c "import selenium" RESULT_VARIABLE no_selenium
+                OUTPUT_QUIET ERROR_QUIET)
+if(RIDELAB_EMXX AND RIDELAB_CHROMEDRIVER AND RIDELAB_PYTHON3 AND no_selenium EQUAL 0)
+  add_test(NAME Browser.FisViewMatchesFisEvalDigitForDigit
+           COMMAND ${RIDELAB_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/viewer/check_fis_view.py
+                   --ridelab $<TARGET_FILE:ridelab> --work ${PROJECT_BINARY_DIR}/fis-view-check
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Browser.FisViewMatchesFisEvalDigitForDigit PROPERTIES TIMEOUT 300 COST 300)
+elseif(DEFINED ENV{CI})
+  message(FATAL_ERROR "emscripten, chromium-driver and python3-selenium are needed for the FIS "
+                      "viewer's browser test (scripts/install-deps)")
+else()
+  message(WARNING "emscripten, chromedriver or selenium not found: the viewer's test is not built")
+endif()
+
 # `ridelab fis codegen` as an embedded engineer uses it (tests/codegen/check_codegen.py): the
 # written C compiled warning-free by gcc and clang (-std=c99 -Wall -Wextra -Wpedantic -Werror
 # -Wconversion -Wdouble-promotion), run on 10^4 random inputs and every knot (fixed point under

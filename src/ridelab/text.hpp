@@ -1,5 +1,6 @@
 #pragma once
 // Small text helpers shared by the readers of command-line values and CSV fields.
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
@@ -9,6 +10,33 @@
 #include <system_error>
 
 namespace ridelab {
+
+/// std::from_chars for a double. The libc++ of Debian 12's emscripten (the FIS viewer's
+/// WebAssembly build, docs/fuzzy.md) has no floating-point from_chars: there the same contract
+/// (no leading blank or '+', no "0x" prefix, the C locale) is met with strtod on a copy.
+inline std::from_chars_result from_chars_double(const char* first, const char* last, double& v) {
+#if defined(__EMSCRIPTEN__)
+  if (first == last || *first == '+' || *first == ' ' || *first == '\t' || *first == '\n' ||
+      *first == '\r' || *first == '\f' || *first == '\v')
+    return {first, std::errc::invalid_argument};
+  const char* digits = first + (*first == '-' ? 1 : 0);
+  if (last - digits >= 2 && digits[0] == '0' && (digits[1] == 'x' || digits[1] == 'X')) {
+    v = *first == '-' ? -0.0 : 0.0;  // from_chars reads the "0" and stops at the 'x'
+    return {digits + 1, std::errc()};
+  }
+  const std::string copy(first, last);
+  char* end = nullptr;
+  errno = 0;
+  const double d = std::strtod(copy.c_str(), &end);
+  if (end == copy.c_str()) return {first, std::errc::invalid_argument};
+  const char* ptr = first + (end - copy.c_str());
+  if (errno == ERANGE) return {ptr, std::errc::result_out_of_range};
+  v = d;
+  return {ptr, std::errc()};
+#else
+  return std::from_chars(first, last, v);
+#endif
+}
 
 /// `s` without leading and trailing spaces and tabs.
 inline std::string trim_blanks(std::string_view s) {
@@ -62,7 +90,7 @@ inline bool parse_finite(std::string_view s, double& v) {
     if (!s.empty() && s.front() == '-') return false;
   }
   if (s.empty()) return false;
-  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+  const auto r = from_chars_double(s.data(), s.data() + s.size(), v);
   if (r.ptr != s.data() + s.size()) return false;
   if (r.ec == std::errc::result_out_of_range) {
     v = std::strtod(std::string(s).c_str(), nullptr);  // 0 or a subnormal, or +-HUGE_VAL

@@ -20,6 +20,8 @@ void add_force_flag(CLI::App* app, bool& force);
 
 /// Registers `fis eval` and `fis show` (and later `fis plot`); sets `run` to the chosen action.
 void add_fis_commands(CLI::App& app, std::function<int()>& run);
+/// Registers `fis view` on the `fis` command (fis_view_command.cpp).
+void add_fis_view_command(CLI::App* fis, std::function<int()>& run);
 /// Registers `reproduce` and `simulate`.
 void add_sim_commands(CLI::App& app, std::function<int()>& run);
 /// Registers `sweep`.

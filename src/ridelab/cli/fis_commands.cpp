@@ -345,6 +345,8 @@ void add_fis_commands(CLI::App& app, std::function<int()>& run) {
   CLI::App* fis = app.add_subcommand("fis", "Fuzzy inference systems (MATLAB .fis files)");
   fis->require_subcommand(1);
 
+  add_fis_view_command(fis, run);
+
   auto eval_args = std::make_shared<EvalArgs>();
   CLI::App* eval = fis->add_subcommand(
       "eval",

@@ -82,7 +82,7 @@ class Parser {
     if (!s.empty() && s.front() == '+') s.remove_prefix(1);
     if (s.empty()) return std::nullopt;
     double v = 0;
-    const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+    const auto r = from_chars_double(s.data(), s.data() + s.size(), v);
     if (r.ec != std::errc() || r.ptr != s.data() + s.size()) return std::nullopt;
     return v;
   }
@@ -529,7 +529,7 @@ bool split_numbers(std::string_view s, std::vector<double>& out, std::string_vie
     const std::string_view token = field;
     if (field.front() == '+') field.remove_prefix(1);
     double v = 0;
-    const auto r = std::from_chars(field.data(), field.data() + field.size(), v);
+    const auto r = from_chars_double(field.data(), field.data() + field.size(), v);
     if (field.empty() || r.ec != std::errc() || r.ptr != field.data() + field.size()) {
       bad = token;
       return false;
@@ -542,8 +542,18 @@ bool split_numbers(std::string_view s, std::vector<double>& out, std::string_vie
 
 std::string format_number(double v) {
   char buf[64];
+#if defined(__EMSCRIPTEN__)
+  // (the viewer's WebAssembly build: its libc++ has no floating-point to_chars) the shortest
+  // %.Ng that reads back exactly
+  for (int digits = 1; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+    if (std::strtod(buf, nullptr) == v || !std::isfinite(v)) break;
+  }
+  return buf;
+#else
   const auto r = std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, r.ptr);
+#endif
 }
 
 Fis parse_fis(std::string_view text, const std::string& source) {
