@@ -83,7 +83,8 @@ add_library(ridelab_fuzzy
   src/ridelab/fuzzy/fis_io.cpp
   src/ridelab/fuzzy/engine.cpp
   src/ridelab/fuzzy/exact.cpp
-  src/ridelab/fuzzy/describe.cpp)
+  src/ridelab/fuzzy/describe.cpp
+  src/ridelab/fuzzy/scale.cpp)
 add_library(ridelab::fuzzy ALIAS ridelab_fuzzy)
 target_include_directories(ridelab_fuzzy PUBLIC src ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(ridelab_fuzzy PUBLIC Boost::headers PRIVATE ridelab_warnings)

@@ -17,6 +17,7 @@ add_executable(ridelab_tests
   fuzzy/exact_test.cpp
   fuzzy/golden_test.cpp
   fuzzy/bad_input_test.cpp
+  fuzzy/scale_test.cpp
   cli/cli_test.cpp
   sim/sim_test.cpp
   sim/sample_test.cpp
