@@ -20,16 +20,17 @@ namespace {
 TEST(ScaledFis, ComputesTheScaledSystemForEveryShapeAndSign) {
   std::mt19937_64 rng(7);
   std::size_t systems = 0, points = 0, mirrored_terms = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(test::source_path("tests/golden/fis"))) {
+  for (const auto& entry :
+       std::filesystem::directory_iterator(test::source_path("tests/golden/fis"))) {
     if (entry.path().extension() != ".fis") continue;
     const Fis f = read_fis_file(entry.path().string());
     // mom, som and lom test sample values for equality with the maximum: on a set with a
     // plateau, rounding in the last bit decides which samples tie, and the answer may jump
     // anywhere on it; they are not compared here.
     // The bisector picks the sample where the area is halved: rounding may move it by one.
-    const bool ties = f.type() == FisType::mamdani &&
-                      (f.defuzz() == Defuzz::mom || f.defuzz() == Defuzz::som ||
-                       f.defuzz() == Defuzz::lom);
+    const bool ties =
+        f.type() == FisType::mamdani &&
+        (f.defuzz() == Defuzz::mom || f.defuzz() == Defuzz::som || f.defuzz() == Defuzz::lom);
     const bool picks = f.type() == FisType::mamdani && f.defuzz() == Defuzz::bisector;
     for (const int sign : {1, -1}) {
       std::vector<double> s, k;
@@ -49,8 +50,7 @@ TEST(ScaledFis, ComputesTheScaledSystemForEveryShapeAndSign) {
       EXPECT_EQ(parse_fis(write_fis(g)), g) << entry.path();
       const Engine ef(f), eg(g);
       Workspace wf = ef.make_workspace(), wg = eg.make_workspace();
-      std::vector<double> x(f.inputs().size()), u(x.size()), yf(f.outputs().size()),
-          yg(yf.size());
+      std::vector<double> x(f.inputs().size()), u(x.size()), yf(f.outputs().size()), yg(yf.size());
       for (int n = 0; n < 200; ++n) {
         for (std::size_t i = 0; i < x.size(); ++i) {
           const auto& v = f.inputs()[i];

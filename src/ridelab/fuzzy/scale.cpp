@@ -38,8 +38,9 @@ Term rescaled(const Term& t, const Rescale& r) {
       p = {r.width(q[0]), r.pos(q[1])};
       break;
     case Shape::gauss2mf:
-      p = r.mirrored() ? std::vector<double>{r.width(q[2]), r.pos(q[3]), r.width(q[0]), r.pos(q[1])}
-                       : std::vector<double>{r.width(q[0]), r.pos(q[1]), r.width(q[2]), r.pos(q[3])};
+      p = r.mirrored()
+              ? std::vector<double>{r.width(q[2]), r.pos(q[3]), r.width(q[0]), r.pos(q[1])}
+              : std::vector<double>{r.width(q[0]), r.pos(q[1]), r.width(q[2]), r.pos(q[3])};
       break;
     case Shape::gbellmf:  // |(x - c) / a|: a takes the scale's sign, which the power ignores
       p = {r.scaled(q[0]), q[1], r.pos(q[2])};
@@ -58,8 +59,8 @@ Term rescaled(const Term& t, const Rescale& r) {
       p = {r.pos(q[0]), r.pos(q[1])};
       if (r.mirrored()) {
         std::swap(p[0], p[1]);
-        o.shape = t.shape == Shape::smf     ? Shape::zmf
-                  : t.shape == Shape::zmf   ? Shape::smf
+        o.shape = t.shape == Shape::smf      ? Shape::zmf
+                  : t.shape == Shape::zmf    ? Shape::smf
                   : t.shape == Shape::linsmf ? Shape::linzmf
                                              : Shape::linsmf;
       }
@@ -97,16 +98,17 @@ Fis scaled_fis(const Fis& fis, std::span<const double> input_scale,
   check(input_scale, fis.inputs().size(), "input");
   check(output_scale, fis.outputs().size(), "output");
   if (!output_offset.empty() && output_offset.size() != fis.outputs().size())
-    throw FisError("scaled_fis: " + std::to_string(output_offset.size()) +
-                   " output offsets for " + std::to_string(fis.outputs().size()) + " outputs");
+    throw FisError("scaled_fis: " + std::to_string(output_offset.size()) + " output offsets for " +
+                   std::to_string(fis.outputs().size()) + " outputs");
   for (double b : output_offset)
     if (!std::isfinite(b)) throw FisError("scaled_fis: an output offset must be a finite number");
   const auto offset = [&](std::size_t j) { return output_offset.empty() ? 0.0 : output_offset[j]; };
   if (fis.type() == FisType::sugeno && fis.defuzz() == Defuzz::wtsum)
     for (std::size_t j = 0; j < fis.outputs().size(); ++j)
       if (offset(j) != 0)
-        throw FisError("scaled_fis: an offset on the output of a wtsum Sugeno FIS is not a shift "
-                       "of its sum");
+        throw FisError(
+            "scaled_fis: an offset on the output of a wtsum Sugeno FIS is not a shift "
+            "of its sum");
   FisSpec spec = fis.spec();
   for (std::size_t i = 0; i < spec.inputs.size(); ++i)
     spec.inputs[i] = rescaled(spec.inputs[i], Rescale{input_scale[i], true});

@@ -26,6 +26,7 @@
 #include "ridelab/metrics/ride.hpp"
 #include "ridelab/report/files.hpp"
 #include "ridelab/report/output_folder.hpp"
+#include "ridelab/scenario/physical_fis.hpp"
 #include "ridelab/sim/simulate.hpp"
 #include "ridelab/text.hpp"
 #include "ridelab/version.hpp"
@@ -139,6 +140,13 @@ constexpr const char* kHistoryHeader = "generation,best,mean\n";
 const std::set<std::string> kRunFiles = {
     report::kOutputMarker, "checkpoint.toml",      "evaluations.csv", "history.csv",
     "best.toml",           "best-infeasible.toml", "comparison.csv",  "pareto.csv"};
+
+// ... and best_<controller>.fis (a FIS controller's tuned FIS in physical units).
+bool is_run_file(const std::string& name) {
+  return kRunFiles.count(name) ||
+         (name.rfind("best_", 0) == 0 && name.size() > 9 &&
+          name.substr(name.size() - 4) == ".fis" && name.find('/') == std::string::npos);
+}
 
 // The exact bits of x (a tie-break for sorting the log: 0 and -0).
 std::string key_of(const std::vector<double>& x) {
@@ -709,9 +717,26 @@ void write_tune_results(const TuneSpec& t, const TuneResult& r, const std::strin
     write("pareto.csv", pc);
   }
   if (!r.feasible()) return;  // a comparison of a point that breaks the constraints says nothing
-  // the tuned scenario's controllers on three roads
   const std::string best_path = (fs::path(folder) / best_name).string();
   const scenario::Scenario best = scenario::read_scenario(best_path);
+  // a FIS controller's tuned FIS, its warps and scales folded in, in physical units: what
+  // MATLAB's or Octave's evalfis gives the controller's output for the raw signals
+  const scenario::ControllerSpec& tuned = find_controller(best, t.controller);
+  switch (tuned.kind()) {
+    case scenario::ControllerKind::fuzzy:
+    case scenario::ControllerKind::blend:
+    case scenario::ControllerKind::fuzzy_c:
+    case scenario::ControllerKind::fuzzy_pid:
+      try {
+        write("best_" + t.controller + ".fis", fuzzy::write_fis(scenario::physical_fis(tuned).fis));
+      } catch (const std::invalid_argument&) {
+        // a fuzzy_pid whose schedule moves no gain: it has no FIS in the gains' units
+      }
+      break;
+    default:
+      break;
+  }
+  // the tuned scenario's controllers on three roads
   struct RoadCase {
     std::string name;
     road::Profile road;
@@ -783,7 +808,7 @@ CheckpointFiles CheckpointFiles::open(const TuneSpec& t, const std::string& dir)
     // files a run did not write: the result could not replace the folder at the end
     std::string other;
     for (const auto& e : fs::recursive_directory_iterator(d))
-      if (!e.is_directory() && !kRunFiles.count(e.path().lexically_relative(d).string())) {
+      if (!e.is_directory() && !is_run_file(e.path().lexically_relative(d).string())) {
         other = e.path().lexically_relative(d).string();
         break;
       }

@@ -1,0 +1,88 @@
+#include "ridelab/scenario/physical_fis.hpp"
+
+#include <stdexcept>
+
+#include "ridelab/fuzzy/fis_io.hpp"
+#include "ridelab/fuzzy/scale.hpp"
+
+namespace ridelab::scenario {
+
+std::string signal_unit(control::Signal s) {
+  switch (s) {
+    case control::Signal::deflection:
+      return "m";
+    case control::Signal::velocity:
+    case control::Signal::body_velocity:
+      return "m/s";
+    case control::Signal::acceleration:
+    case control::Signal::body_acceleration:
+      return "m/s^2";
+  }
+  return "";
+}
+
+namespace {
+
+PhysicalFis of_fuzzy(const FuzzySpec& f, const std::string& name, const std::string& kind) {
+  const fuzzy::Fis warped = warped_fis(f);
+  const std::vector<double> out = {f.mapping.output_scale};
+  PhysicalFis p{fuzzy::scaled_fis(warped, f.mapping.input_scale, out), f.eval, {}, {"N"}, {}, ""};
+  std::string ins;
+  for (const auto s : f.mapping.inputs) {
+    p.input_units.push_back(signal_unit(s));
+    p.input_signals.push_back(control::to_string(s));
+    ins += (ins.empty() ? "" : ", ") + control::to_string(s) + " [" + signal_unit(s) + "]";
+  }
+  p.what = kind + " controller '" + name + "' (" + f.fis_path +
+           (f.mf_warp.empty() ? "" : ", mf_warp applied") + ", input_scale and output_scale " +
+           "folded in): inputs " + ins + "; output the force [N]" +
+           (kind == "blend" ? " of its fuzzy part, before the blend with its PID" : "");
+  return p;
+}
+
+}  // namespace
+
+PhysicalFis physical_fis(const ControllerSpec& c) {
+  switch (c.kind()) {
+    case ControllerKind::fuzzy:
+      return of_fuzzy(std::get<FuzzySpec>(c.params), c.name, "fuzzy");
+    case ControllerKind::blend:
+      return of_fuzzy(std::get<BlendSpec>(c.params).fuzzy, c.name, "blend");
+    case ControllerKind::fuzzy_c:
+      return of_fuzzy(std::get<FuzzyCSpec>(c.params).fuzzy, c.name, "fuzzy_c");
+    case ControllerKind::fuzzy_pid: {
+      const auto& f = std::get<FuzzyPidSpec>(c.params);
+      const fuzzy::Fis fis = fuzzy::read_fis_file(f.fis_path);
+      // e = -deflection and de/dt = -velocity (control/hybrid.cpp), times input_scale; the
+      // outputs d give K = k (1 + range d) = k range d + k
+      const std::vector<double> in = {-f.schedule.input_scale[0], -f.schedule.input_scale[1]};
+      const double g[3] = {f.pid.kp, f.pid.ki, f.pid.kd};
+      const double r[3] = {f.schedule.kp_range, f.schedule.ki_range, f.schedule.kd_range};
+      const char* names[3] = {"kp", "ki", "kd"};
+      std::vector<double> k, b;
+      for (int j = 0; j < 3; ++j) {
+        if (g[j] * r[j] == 0)
+          throw std::invalid_argument(std::string("fuzzy_pid controller '") + c.name +
+                                      "': " + names[j] + " = " + std::to_string(g[j]) + " with " +
+                                      names[j] + "_range = " + std::to_string(r[j]) +
+                                      ": the schedule does not move that gain, so its output "
+                                      "cannot be given in the gain's units");
+        k.push_back(g[j] * r[j]);
+        b.push_back(g[j]);
+      }
+      PhysicalFis p{
+          fuzzy::scaled_fis(fis, in, k, b), f.eval, {"m", "m/s"}, {"N/m", "N/(m s)", "N s/m"},
+          {"deflection", "velocity"},       ""};
+      p.what = "fuzzy_pid controller '" + c.name + "' (" + f.fis_path +
+               ", input_scale and the gain ranges folded in): inputs deflection [m], velocity "
+               "[m/s]; outputs the scheduled gains Kp [N/m], Ki [N/(m s)], Kd [N s/m]";
+      return p;
+    }
+    default:
+      throw std::invalid_argument("controller '" + c.name + "' is a " + kind_name(c.kind()) +
+                                  " controller: only fuzzy, blend, fuzzy_c and fuzzy_pid ones "
+                                  "have a FIS");
+  }
+}
+
+}  // namespace ridelab::scenario
