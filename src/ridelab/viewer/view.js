@@ -382,7 +382,10 @@
     const bx = W - 90, by = 40, bh = H - 120;
     for (let k = 0; k < bh; ++k) { g.fillStyle = colour(1 - k / bh); g.fillRect(bx, by + k, 18, 1); }
     g.strokeStyle = '#333'; g.strokeRect(bx, by, 18, bh); g.fillStyle = '#000';
-    for (let k = 0; k <= 4; ++k) g.fillText(short(zmax - (zmax - zmin) * k / 4), bx + 22, by + bh * k / 4 + 4);
+    for (let k = 0; k <= 4; ++k) {
+      const v = zmax - (zmax - zmin) * k / 4;
+      g.fillText(short(Math.abs(v) < 1e-9 * (zmax - zmin) ? 0 : v), bx + 22, by + bh * k / 4 + 4);
+    }
     g.fillText(vo.name + unitOf(vo), bx - 20, by - 12);
   };
 
