@@ -229,6 +229,7 @@ add_library(ridelab_core
   src/ridelab/scenario/vehicle_kinds.cpp
   src/ridelab/scenario/actuator_kinds.cpp
   src/ridelab/scenario/physical_fis.cpp
+  src/ridelab/fit/fit.cpp
   src/ridelab/report/study.cpp
   src/ridelab/report/cargo.cpp
   src/ridelab/scenario/csv_columns.cpp
@@ -298,6 +299,7 @@ add_executable(ridelab
   src/ridelab/cli/main.cpp
   src/ridelab/cli/fis_commands.cpp
   src/ridelab/cli/fis_view_command.cpp
+  src/ridelab/cli/fit_command.cpp
   src/ridelab/cli/sim_commands.cpp
   src/ridelab/cli/sweep_commands.cpp
   src/ridelab/cli/road_commands.cpp

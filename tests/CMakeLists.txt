@@ -67,6 +67,7 @@ add_executable(ridelab_tests
   tune/tune_frontier_test.cpp
   tune/peers_test.cpp
   tune/tune_fis_test.cpp
+  fit/fit_test.cpp
   cli/sweep_cli_test.cpp
   cli/tune_cli_test.cpp
   ${RIDELAB_THREADED_TESTS})

@@ -34,6 +34,8 @@ void add_analyze_command(CLI::App& app, std::function<int()>& run);
 void add_tune_commands(CLI::App& app, std::function<int()>& run);
 /// Registers `modes` and `response`.
 void add_analysis_commands(CLI::App& app, std::function<int()>& run);
+/// Registers `fit` (fit_command.cpp).
+void add_fit_command(CLI::App& app, std::function<int()>& run);
 /// Registers `frontier`.
 void add_frontier_commands(CLI::App& app, std::function<int()>& run);
 

@@ -79,6 +79,7 @@ int main(int argc, char** argv) {
   add_tune_commands(app, run);
   add_analysis_commands(app, run);
   add_frontier_commands(app, run);
+  add_fit_command(app, run);
   // a mistyped command gets the nearest one, not CLI11's "A subcommand is required"
   if (argc > 1) {
     std::string msg = unknown_subcommand(app, argv[1], "ridelab");
@@ -113,6 +114,7 @@ int main(int argc, char** argv) {
   const bool polls = app.got_subcommand("reproduce") || app.got_subcommand("simulate") ||
                      app.got_subcommand("sweep") || app.got_subcommand("tune") ||
                      app.got_subcommand("response") || app.got_subcommand("frontier") ||
+                     app.got_subcommand("fit") ||
                      app.get_subcommand("fis")->got_subcommand("plot") ||
                      app.get_subcommand("road")->got_subcommand("iso8608");
   if (polls) ridelab::install_interrupt_handlers();

@@ -60,6 +60,22 @@ std::string why(const std::string& system, int signal, const std::string& stat,
 
 }  // namespace
 
+std::optional<double> published_value(const std::string& system, int signal,
+                                      const std::string& stat) {
+  if (signal < 0 || signal > 2) return std::nullopt;
+  if (stat == "reduction_percent") {
+    const auto it = published_reductions().find(system);
+    if (it == published_reductions().end()) return std::nullopt;
+    return it->second[static_cast<std::size_t>(signal)];
+  }
+  const auto it = published().find(system);
+  if (it == published().end()) return std::nullopt;
+  if (stat == "max") return it->second.max[signal];
+  if (stat == "min") return it->second.min[signal];
+  if (stat == "width") return it->second.width[signal];
+  return std::nullopt;
+}
+
 std::vector<ComparisonRow> compare_with_paper(const StudyResult& r) {
   std::vector<ComparisonRow> rows;
   const auto find = [&](const std::string& name) -> const SystemResult* {

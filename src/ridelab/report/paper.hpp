@@ -17,6 +17,12 @@ struct ComparisonRow {
   std::string note;           // why they differ (empty when within 2 %)
 };
 
+/// One published cell: `system` passive, fuzzy or pid; `signal` 0 deflection, 1 velocity, 2
+/// acceleration; `stat` max, min, width or reduction_percent (fuzzy and pid). nullopt when the
+/// paper has no such cell. Transcribed as printed (the PID velocity minimum's -0.498 included).
+std::optional<double> published_value(const std::string& system, int signal,
+                                      const std::string& stat);
+
 /// Every published cell for the systems passive, fuzzy and pid found in the study.
 std::vector<ComparisonRow> compare_with_paper(const StudyResult& r);
 

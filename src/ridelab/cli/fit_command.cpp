@@ -1,0 +1,255 @@
+// `ridelab fit`: which configuration reproduces the paper's cells (fit/fit.hpp).
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "ridelab/cli/commands.hpp"
+#include "ridelab/fit/fit.hpp"
+#include "ridelab/fuzzy/fis_io.hpp"
+#include "ridelab/interrupt.hpp"
+#include "ridelab/report/files.hpp"
+#include "ridelab/report/output_folder.hpp"
+#include "ridelab/text.hpp"
+
+namespace ridelab::cli {
+namespace {
+
+struct FitArgs {
+  std::string scenario, system, fit, predict, out, write_best;
+  std::vector<std::string> targets, alternatives, vars;
+  unsigned seeds = 3, generations = 30, population = 16;
+  bool force = false;
+};
+
+std::string percent(double r, bool sign = true) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, sign ? "%+.2f %%" : "%.2f %%", 100 * r);
+  return buf;
+}
+
+std::string edits_text(const std::vector<std::pair<std::string, std::string>>& set) {
+  std::string s;
+  for (const auto& [k, v] : set)
+    s += (s.empty() ? "" : "; ") + k + " = " + v;
+  return s.empty() ? "(none)" : s;
+}
+
+std::string params_text(const fit::FitSpec& spec, const fit::AlternativeResult& a) {
+  std::string s;
+  for (std::size_t i = 0; i < spec.parameters.size() && i < a.x.size(); ++i) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.6g", a.x[i]);
+    s += (s.empty() ? "" : ", ") + spec.parameters[i].key + " = " + buf;
+  }
+  return s.empty() ? "(none)" : s;
+}
+
+int run_fit_command(const FitArgs& a) {
+  fit::FitSpec spec;
+  try {
+    spec.scenario_path = a.scenario;
+    spec.system = a.system;
+    spec.fit = fit::parse_cells(a.fit, a.system != "passive");
+    spec.predict = fit::parse_cells(a.predict, a.system != "passive");
+    for (const auto& t : a.targets) {
+      if (t == "paper") continue;
+      const auto eq = t.find('=');
+      double v = 0;
+      if (eq == std::string::npos || !parse_finite(trim_blanks(t.substr(eq + 1)), v))
+        throw std::invalid_argument("--target '" + t + "': expected paper or CELL=VALUE");
+      spec.targets[fit::parse_cell(t.substr(0, eq)).name()] = v;
+    }
+    for (const auto& s : a.alternatives)
+      spec.alternatives.push_back(fit::parse_alternative(s));
+    for (const auto& v : a.vars)
+      spec.parameters.push_back(fit::parse_parameter(v));
+    spec.seeds = a.seeds;
+    spec.generations = a.generations;
+    spec.population = a.population;
+    // the predicted cells default to every other cell of the system's row
+    if (a.predict.empty()) {
+      for (const auto& c : fit::parse_cells("all", a.system != "passive"))
+        if (std::find(spec.fit.begin(), spec.fit.end(), c) == spec.fit.end())
+          spec.predict.push_back(c);
+    }
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "ridelab: error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  std::unique_ptr<report::OutputFolder> folder;
+  if (!a.out.empty())
+    folder = std::make_unique<report::OutputFolder>(a.out, std::vector<std::string>{a.scenario},
+                                                    a.force, "fit");
+  fit::FitResult r;
+  try {
+    r = fit::run_fit(spec, [&](std::size_t alt, unsigned seed) {
+      if (isatty(2)) std::fprintf(stderr, "\rfit: alternative %zu, seed %u   ", alt + 1, seed);
+    });
+    if (isatty(2)) std::fprintf(stderr, "\r%40s\r", "");
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "ridelab: error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  std::printf(
+      "ridelab fit: '%s' of %s against %s: %zu free parameter%s, %zu cell%s fitted, %zu "
+      "predicted, %u seed%s\n",
+      a.system.c_str(), a.scenario.c_str(),
+      spec.targets.empty() ? "the paper" : "the given targets (the rest the paper's)",
+      r.free_parameters, r.free_parameters == 1 ? "" : "s", r.fitted_cells,
+      r.fitted_cells == 1 ? "" : "s", spec.predict.size(), a.seeds, a.seeds == 1 ? "" : "s");
+  if (r.free_parameters >= r.fitted_cells && r.free_parameters > 0)
+    std::printf(
+        "  note: as many free parameters as cells fitted (or more): a fit this free proves "
+        "nothing by itself; read the predicted cells\n");
+  std::printf("\n  %-3s %-34s %12s %12s  %s\n", "", "alternative", "fit rms", "predict rms",
+              "seeds");
+  for (std::size_t i = 0; i < r.alternatives.size(); ++i) {
+    const auto& alt = r.alternatives[i];
+    char seeds[80];
+    if (spec.parameters.empty())
+      std::snprintf(seeds, sizeof seeds, "-");
+    else
+      std::snprintf(seeds, sizeof seeds, "%s (spread %.2g %% of the range)",
+                    alt.unique ? "agree" : "DISAGREE", 100 * alt.spread);
+    std::printf("  %-3s %-34s %12s %12s  %s\n", i == r.best ? "*" : "", alt.name.c_str(),
+                alt.failure.empty() ? percent(alt.fit_rms, false).c_str() : "failed",
+                alt.failure.empty() ? percent(alt.predict_rms, false).c_str() : "failed", seeds);
+    std::printf("      edits: %s; parameters: %s\n", edits_text(alt.set).c_str(),
+                params_text(spec, alt).c_str());
+    if (!alt.failure.empty()) std::printf("      failed: %s\n", alt.failure.c_str());
+  }
+  const auto& best = r.alternatives[r.best];
+  std::printf(
+      "\nthe best (*), cell by cell (F: fitted, P: predicted, residual = (value - target) "
+      "/ |target|):\n");
+  for (const auto& c : best.cells)
+    std::printf("  %s %-24s target %12.6g  value %12.6g  residual %s\n", c.fitted ? "F" : "P",
+                c.cell.name().c_str(), c.target, c.value, percent(c.residual).c_str());
+  if (folder) {
+    std::string cells = "alternative,cell,fitted,target,value,residual\n";
+    std::string alts =
+        "alternative,edits,parameters,fit_rms,predict_rms,seed_spread,seeds_agree,"
+        "runs,failure\n";
+    nlohmann::json j;
+    j["scenario"] = a.scenario;
+    j["system"] = a.system;
+    j["free_parameters"] = r.free_parameters;
+    j["fitted_cells"] = r.fitted_cells;
+    j["best"] = best.name;
+    for (const auto& alt : r.alternatives) {
+      nlohmann::json ja;
+      ja["name"] = alt.name;
+      ja["edits"] = nlohmann::json::object();
+      for (const auto& [k, v] : alt.set)
+        ja["edits"][k] = v;
+      ja["parameters"] = nlohmann::json::object();
+      for (std::size_t i = 0; i < spec.parameters.size() && i < alt.x.size(); ++i)
+        ja["parameters"][spec.parameters[i].key] = alt.x[i];
+      ja["fit_rms"] = alt.fit_rms;
+      ja["predict_rms"] = alt.predict_rms;
+      ja["seed_spread"] = alt.spread;
+      ja["seeds_agree"] = alt.unique;
+      ja["seeds"] = alt.seeds;
+      ja["seed_objective"] = alt.seed_objective;
+      ja["failure"] = alt.failure;
+      for (const auto& c : alt.cells) {
+        ja["cells"].push_back({{"cell", c.cell.name()},
+                               {"fitted", c.fitted},
+                               {"target", c.target},
+                               {"value", c.value},
+                               {"residual", c.residual}});
+        cells += csv_field(alt.name) + "," + c.cell.name() + "," + (c.fitted ? "1" : "0") + "," +
+                 report::csv_number(c.target) + "," + report::csv_number(c.value) + "," +
+                 report::csv_number(c.residual) + "\n";
+      }
+      alts += csv_field(alt.name) + "," + csv_field(edits_text(alt.set)) + "," +
+              csv_field(params_text(spec, alt)) + "," + report::csv_number(alt.fit_rms) + "," +
+              report::csv_number(alt.predict_rms) + "," + report::csv_number(alt.spread) + "," +
+              (alt.unique ? "1" : "0") + "," + std::to_string(alt.runs) + "," +
+              csv_field(alt.failure) + "\n";
+      j["alternatives"].push_back(ja);
+    }
+    report::write_file(folder->path() + "/cells.csv", cells);
+    report::write_file(folder->path() + "/alternatives.csv", alts);
+    report::write_file(folder->path() + "/fit.json", j.dump(2) + "\n");
+    folder->commit();
+    std::printf("\nwrote %s/ (alternatives.csv, cells.csv, fit.json)\n", a.out.c_str());
+  }
+  if (!a.write_best.empty()) {
+    // the best configuration as a scenario: a fit, labelled as one
+    const fit::Measure m = fit::measure_of(spec, best);
+    std::string head =
+        "# A FIT, not the paper's stated model: `ridelab fit` found this configuration of\n# " +
+        a.scenario + " closest to the paper's cells for '" + a.system +
+        "'.\n# alternative: " + best.name + "; edits: " + edits_text(best.set) +
+        "; parameters: " + params_text(spec, best) +
+        "\n# Table 2 read with measure.record_step_s = " + fuzzy::format_number(m.record_step_s) +
+        ", measure.acceleration = " + m.acceleration + "\n# fit rms " +
+        percent(best.fit_rms, false) + " over " + std::to_string(spec.fit.size()) +
+        " cells; predicted rms " + percent(best.predict_rms, false) + " over " +
+        std::to_string(spec.predict.size()) + " cells\n";
+    const std::string text =
+        head + scenario::scenario_text(a.scenario, fit::overrides_of(spec, best));
+    std::error_code ec;
+    if (std::filesystem::exists(a.write_best, ec) && !a.force) {
+      std::cerr << "ridelab: error: --write-best " << a.write_best
+                << " exists; pass --force to replace it\n";
+      return kExitBadInput;
+    }
+    const std::string tmp = a.write_best + ".tmp-ridelab";
+    report::write_file(tmp, text);
+    std::filesystem::rename(tmp, a.write_best);
+    std::printf("wrote %s\n", a.write_best.c_str());
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void add_fit_command(CLI::App& app, std::function<int()>& run) {
+  auto a = std::make_shared<FitArgs>();
+  CLI::App* f = app.add_subcommand(
+      "fit",
+      "Forensics: search structural alternatives and free parameters for the configuration whose "
+      "Table 2 (and 3) cells come closest to the paper's; every cell's residual, fitted and "
+      "predicted, and whether several seeds agree (docs/reproduction.md)");
+  f->add_option("scenario", a->scenario, "Scenario file (.toml)")->required();
+  f->add_option("--system", a->system, "The controller whose row is fitted (passive, fuzzy, pid)")
+      ->required();
+  f->add_option("--target", a->targets,
+                "paper (the default) or CELL=VALUE to fit another value; repeat");
+  f->add_option("--fit", a->fit,
+                "The cells to fit: SIGNAL.STAT,... (deflection.max, velocity.min, "
+                "acceleration.width, deflection.reduction, ...) or all")
+      ->required();
+  f->add_option("--predict", a->predict,
+                "The cells to predict, not fitted (default: the rest of the row)");
+  f->add_option("--alternative", a->alternatives,
+                "NAME:KEY=VALUE;KEY=VALUE: a structural alternative (scenario edits, "
+                "measure.acceleration=exact|backward|central, measure.record_step_s=H); repeat; "
+                "default: the scenario as stated");
+  f->add_option("--var", a->vars, "KEY=LO:HI[:log]: a free parameter of every alternative; repeat");
+  f->add_option("--seeds", a->seeds, "Seeds (independent searches) per alternative")
+      ->check(CLI::Range(1, 100))
+      ->capture_default_str();
+  f->add_option("--generations", a->generations, "Generations per search")
+      ->check(CLI::Range(1, 10000))
+      ->capture_default_str();
+  f->add_option("--population", a->population, "Population per search")
+      ->check(CLI::Range(2, 1000))
+      ->capture_default_str();
+  f->add_option("--out", a->out, "Output folder (alternatives.csv, cells.csv, fit.json)");
+  f->add_option("--write-best", a->write_best, "Write the best configuration as a scenario file");
+  add_force_flag(f, a->force);
+  f->callback([&run, a] { run = [a] { return run_fit_command(*a); }; });
+}
+
+}  // namespace ridelab::cli

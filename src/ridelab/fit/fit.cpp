@@ -1,0 +1,413 @@
+#include "ridelab/fit/fit.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "ridelab/fuzzy/fis_io.hpp"
+#include "ridelab/metrics/peaks.hpp"
+#include "ridelab/report/paper.hpp"
+#include "ridelab/scenario/run.hpp"
+#include "ridelab/sim/simulate.hpp"
+#include "ridelab/text.hpp"
+#include "ridelab/tune/optimise.hpp"
+
+namespace ridelab::fit {
+namespace {
+
+constexpr const char* kSignals[3] = {"deflection", "velocity", "acceleration"};
+constexpr double kFailed = 1e6;  // the objective of a run that fails
+
+std::string paper_stat(const std::string& stat) {
+  return stat == "reduction" ? "reduction_percent" : stat;
+}
+
+const scenario::ControllerSpec* find(const scenario::Scenario& s, const std::string& name) {
+  for (const auto& c : s.controllers)
+    if (c.name == name) return &c;
+  return nullptr;
+}
+
+}  // namespace
+
+std::size_t recorded_every(const Measure& m, double controller_rate_hz) {
+  return static_cast<std::size_t>(std::max(1.0, std::round(m.record_step_s * controller_rate_hz)));
+}
+
+namespace {
+
+// Table 2's three signals of one run, read as `m` says: the recorded series and its peaks.
+std::array<metrics::Peaks, 3> read_peaks(const scenario::Scenario& s,
+                                         const scenario::ControllerSpec& c, const Measure& m) {
+  sim::Trace trace;
+  scenario::SystemRun run = scenario::prepare_run(s, c);
+  run.simulate_into(trace, s);
+  const auto cols = run.table2_columns();
+  const auto& d = trace[cols[0]];
+  const auto& v = trace[cols[1]];
+  const auto& a = trace[cols[2]];
+  const double dt = 1.0 / s.sim.controller_rate_hz;
+  std::size_t every = 1;
+  if (m.record_step_s > 0) every = recorded_every(m, s.sim.controller_rate_hz);
+  std::vector<double> dk, vk, ak;
+  for (std::size_t k = 0; k < d.size(); k += every) {
+    dk.push_back(d[k]);
+    vk.push_back(v[k]);
+    ak.push_back(a[k]);
+  }
+  const double h = dt * static_cast<double>(every);
+  if (m.acceleration != "exact") {
+    // the relative velocity differenced, at rest (0) before t = 0
+    const auto at = [&](std::ptrdiff_t k) { return k < 0 ? 0.0 : vk[static_cast<std::size_t>(k)]; };
+    const auto n = static_cast<std::ptrdiff_t>(vk.size());
+    for (std::ptrdiff_t k = 0; k < n; ++k)
+      ak[static_cast<std::size_t>(k)] = m.acceleration == "backward" || k + 1 == n
+                                            ? (at(k) - at(k - 1)) / h
+                                            : (at(k + 1) - at(k - 1)) / (2 * h);
+  }
+  return {metrics::peaks(dk), metrics::peaks(vk), metrics::peaks(ak)};
+}
+
+double to_searched(const Parameter& p, double v) {
+  return p.log ? std::log10(v) : v;
+}
+double from_searched(const Parameter& p, double u) {
+  return p.log ? std::pow(10.0, u) : u;
+}
+
+bool is_measure(const std::string& key) {
+  return key.rfind("measure.", 0) == 0;
+}
+
+struct Point {
+  std::vector<scenario::Override> edits;
+  Measure measure;
+};
+
+Point point_of(const Alternative& alt, const std::vector<Parameter>& ps,
+               const std::vector<double>& x) {
+  Point p;
+  for (const auto& [k, v] : alt.set) {
+    if (is_measure(k))
+      p.measure.set(k.substr(8), v);
+    else
+      p.edits.push_back({k, v});
+  }
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    const std::string v = fuzzy::format_number(x[i]);
+    if (is_measure(ps[i].key))
+      p.measure.set(ps[i].key.substr(8), v);
+    else
+      p.edits.push_back({ps[i].key, v});
+  }
+  return p;
+}
+
+}  // namespace
+
+std::string Cell::name() const {
+  return std::string(kSignals[signal]) + "." + stat;
+}
+
+Cell parse_cell(const std::string& text) {
+  const auto dot = text.find('.');
+  const std::string sig = trim_blanks(text.substr(0, dot));
+  const std::string stat = dot == std::string::npos ? "" : trim_blanks(text.substr(dot + 1));
+  for (int k = 0; k < 3; ++k)
+    if (sig == kSignals[k] &&
+        (stat == "max" || stat == "min" || stat == "width" || stat == "reduction"))
+      return {k, stat};
+  throw std::invalid_argument("'" + text +
+                              "' is not a cell; expected SIGNAL.STAT with SIGNAL deflection, "
+                              "velocity or acceleration and STAT max, min, width or reduction");
+}
+
+std::vector<Cell> parse_cells(const std::string& text, bool reductions) {
+  std::vector<Cell> cells;
+  if (trim_blanks(text) == "all") {
+    for (int k = 0; k < 3; ++k)
+      for (const char* stat : {"max", "min", "width"})
+        cells.push_back({k, stat});
+    if (reductions)
+      for (int k = 0; k < 3; ++k)
+        cells.push_back({k, "reduction"});
+    return cells;
+  }
+  std::size_t at = 0;
+  while (at <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', at), text.size());
+    const std::string item = text.substr(at, comma - at);
+    if (!trim_blanks(item).empty()) cells.push_back(parse_cell(item));
+    at = comma + 1;
+  }
+  return cells;
+}
+
+void Measure::set(const std::string& key, const std::string& value) {
+  if (key == "record_step_s") {
+    double v = 0;
+    if (!parse_finite(value, v) || v < 0)
+      throw std::invalid_argument("measure.record_step_s: '" + value +
+                                  "' is not a number of seconds >= 0");
+    record_step_s = v;
+    return;
+  }
+  if (key == "acceleration") {
+    std::string v = value;
+    if (v.size() >= 2 && v.front() == '"' && v.back() == '"') v = v.substr(1, v.size() - 2);
+    if (v != "exact" && v != "backward" && v != "central")
+      throw std::invalid_argument("measure.acceleration: '" + value +
+                                  "'; expected exact, backward or central");
+    acceleration = v;
+    return;
+  }
+  throw std::invalid_argument("measure." + key +
+                              ": no such setting; expected measure.record_step_s or "
+                              "measure.acceleration");
+}
+
+std::map<std::string, double> cells_of(const scenario::Scenario& s, const std::string& system,
+                                       const Measure& m) {
+  const scenario::ControllerSpec* c = find(s, system);
+  if (!c) throw std::invalid_argument("the scenario has no controller '" + system + "'");
+  const auto p = read_peaks(s, *c, m);
+  std::map<std::string, double> out;
+  for (int k = 0; k < 3; ++k) {
+    out[std::string(kSignals[k]) + ".max"] = p[k].max;
+    out[std::string(kSignals[k]) + ".min"] = p[k].min;
+    out[std::string(kSignals[k]) + ".width"] = p[k].width;
+  }
+  if (system != "passive")
+    if (const scenario::ControllerSpec* base = find(s, "passive")) {
+      const auto b = read_peaks(s, *base, m);
+      for (int k = 0; k < 3; ++k)
+        out[std::string(kSignals[k]) + ".reduction"] =
+            metrics::reduction_percent(b[k].width, p[k].width);
+    }
+  return out;
+}
+
+Parameter parse_parameter(const std::string& text) {
+  const auto eq = text.find('=');
+  const auto fail = [&](const std::string& why) {
+    throw std::invalid_argument("--var '" + text + "': " + why +
+                                "; expected KEY=LO:HI or KEY=LO:HI:log");
+  };
+  if (eq == std::string::npos || eq == 0) fail("no KEY=");
+  Parameter p;
+  p.key = trim_blanks(text.substr(0, eq));
+  std::string rest = text.substr(eq + 1);
+  if (rest.size() > 4 && rest.substr(rest.size() - 4) == ":log") {
+    p.log = true;
+    rest.resize(rest.size() - 4);
+  }
+  const auto colon = rest.find(':');
+  if (colon == std::string::npos) fail("no LO:HI");
+  if (!parse_finite(trim_blanks(rest.substr(0, colon)), p.lo) ||
+      !parse_finite(trim_blanks(rest.substr(colon + 1)), p.hi))
+    fail("LO and HI must be numbers");
+  if (!(p.lo < p.hi)) fail("LO must be below HI");
+  if (p.log && !(p.lo > 0)) fail("a log scale needs LO > 0");
+  return p;
+}
+
+Alternative parse_alternative(const std::string& text) {
+  Alternative a;
+  const auto colon = text.find(':');
+  a.name = trim_blanks(text.substr(0, colon));
+  if (a.name.empty())
+    throw std::invalid_argument("--alternative '" + text +
+                                "': expected NAME or NAME:KEY=VALUE;KEY=VALUE");
+  if (colon == std::string::npos) return a;
+  const std::string rest = text.substr(colon + 1);
+  std::size_t at = 0;
+  while (at <= rest.size()) {
+    const std::size_t semi = std::min(rest.find(';', at), rest.size());
+    const std::string item = rest.substr(at, semi - at);
+    at = semi + 1;
+    if (trim_blanks(item).empty()) continue;
+    const auto eq = item.find('=');
+    if (eq == std::string::npos || trim_blanks(item.substr(0, eq)).empty())
+      throw std::invalid_argument("--alternative '" + text + "': '" + item + "' is not KEY=VALUE");
+    a.set.emplace_back(trim_blanks(item.substr(0, eq)), trim_blanks(item.substr(eq + 1)));
+  }
+  return a;
+}
+
+std::vector<scenario::Override> overrides_of(const FitSpec& spec, const AlternativeResult& a) {
+  return point_of(Alternative{a.name, a.set}, spec.parameters, a.x).edits;
+}
+
+Measure measure_of(const FitSpec& spec, const AlternativeResult& a) {
+  return point_of(Alternative{a.name, a.set}, spec.parameters, a.x).measure;
+}
+
+FitResult run_fit(const FitSpec& spec, const FitProgress& progress) {
+  if (spec.fit.empty()) throw std::invalid_argument("--fit: at least one cell to fit");
+  if (spec.seeds < 1 || spec.seeds > 100) throw std::invalid_argument("--seeds: 1 ... 100");
+  const scenario::Scenario base = scenario::read_scenario(spec.scenario_path);
+  if (!find(base, spec.system)) {
+    std::string names;
+    for (const auto& c : base.controllers)
+      names += (names.empty() ? "" : ", ") + c.name;
+    throw std::invalid_argument("--system " + spec.system + ": " + spec.scenario_path +
+                                " has no such controller; it has " + names);
+  }
+  std::map<std::string, double> target;
+  for (const auto* list : {&spec.fit, &spec.predict})
+    for (const Cell& c : *list) {
+      if (c.stat == "reduction" && (spec.system == "passive" || !find(base, "passive")))
+        throw std::invalid_argument(c.name() +
+                                    ": a reduction needs a controller named 'passive' in the "
+                                    "scenario, and another system");
+      if (const auto it = spec.targets.find(c.name()); it != spec.targets.end())
+        target[c.name()] = it->second;
+      else if (const auto v = report::published_value(spec.system, c.signal, paper_stat(c.stat)))
+        target[c.name()] = *v;
+      else
+        throw std::invalid_argument(c.name() + ": the paper has no such cell for '" + spec.system +
+                                    "'; give its target (--target CELL=VALUE)");
+      if (target[c.name()] == 0)
+        throw std::invalid_argument(c.name() + ": a target of 0 has no relative residual");
+    }
+  for (const Cell& c : spec.fit)
+    for (const Cell& d : spec.predict)
+      if (c == d)
+        throw std::invalid_argument(c.name() +
+                                    " is both fitted and predicted: a prediction must be a cell "
+                                    "the fit did not see");
+  std::vector<Alternative> alts = spec.alternatives;
+  if (alts.empty()) alts.push_back({"as stated", {}});
+  for (const auto& p : spec.parameters)
+    if (!is_measure(p.key) && p.key.find('.') == std::string::npos)
+      throw std::invalid_argument("--var " + p.key +
+                                  ": expected a scenario key (controllers.pid.kp, road.duration_s, "
+                                  "...) or measure.record_step_s");
+  const double rate = base.sim.controller_rate_hz;
+  FitResult result;
+  result.free_parameters = spec.parameters.size();
+  result.fitted_cells = spec.fit.size();
+  const auto evaluate = [&](const Alternative& alt, const std::vector<double>& x, bool all,
+                            std::vector<CellResult>* cells) -> double {
+    const Point p = point_of(alt, spec.parameters, x);
+    const scenario::Scenario s = scenario::read_scenario(spec.scenario_path, p.edits);
+    const auto values = cells_of(s, spec.system, p.measure);
+    double sum = 0;
+    for (const Cell& c : spec.fit) {
+      const double t = target.at(c.name()), v = values.at(c.name());
+      const double r = (v - t) / std::fabs(t);
+      sum += r * r;
+      if (cells) cells->push_back({c, t, v, r, true});
+    }
+    if (all && cells)
+      for (const Cell& c : spec.predict) {
+        const double t = target.at(c.name()), v = values.at(c.name());
+        cells->push_back({c, t, v, (v - t) / std::fabs(t), false});
+      }
+    return std::sqrt(sum / static_cast<double>(spec.fit.size()));
+  };
+  for (std::size_t ai = 0; ai < alts.size(); ++ai) {
+    const Alternative& alt = alts[ai];
+    AlternativeResult r;
+    r.name = alt.name;
+    r.set = alt.set;
+    // both corners must make a valid scenario and measure: an error now, not a penalty later
+    for (const bool high : {false, true}) {
+      std::vector<double> x;
+      for (const auto& p : spec.parameters)
+        x.push_back(high ? p.hi : p.lo);
+      const Point pt = point_of(alt, spec.parameters, x);
+      try {
+        (void)scenario::read_scenario(spec.scenario_path, pt.edits);
+      } catch (const scenario::ScenarioError& e) {
+        throw std::invalid_argument("alternative '" + alt.name + "' at the " +
+                                    (high ? "high" : "low") + " bounds: " + e.what());
+      }
+    }
+    if (spec.parameters.empty()) {
+      if (progress) progress(ai, 0);
+      r.seed_objective.push_back(0);
+      ++r.runs;
+    } else {
+      tune::Problem prob;
+      for (const auto& p : spec.parameters) {
+        prob.lo.push_back(to_searched(p, p.lo));
+        prob.hi.push_back(to_searched(p, p.hi));
+      }
+      prob.fitness = [&](const std::vector<double>& u) {
+        std::vector<double> x(u.size());
+        for (std::size_t i = 0; i < u.size(); ++i)
+          x[i] = from_searched(spec.parameters[i], u[i]);
+        try {
+          return std::vector<double>{evaluate(alt, x, false, nullptr)};
+        } catch (const std::exception&) {
+          return std::vector<double>{kFailed};
+        }
+      };
+      double best = std::numeric_limits<double>::infinity();
+      for (unsigned seed = 1; seed <= spec.seeds; ++seed) {
+        if (progress) progress(ai, seed);
+        tune::Options o;
+        o.algorithm = tune::Algorithm::pso;
+        o.generations = spec.generations;
+        o.population = spec.population;
+        o.seed = seed;
+        o.threads = 1;
+        const tune::Optimum opt = tune::optimise(prob, o);
+        std::vector<double> x(opt.x.size());
+        for (std::size_t i = 0; i < x.size(); ++i) {
+          x[i] = from_searched(spec.parameters[i], opt.x[i]);
+          if (spec.parameters[i].key == "measure.record_step_s")  // what was used: whole periods
+            x[i] = static_cast<double>(recorded_every({x[i], "exact"}, rate)) / rate;
+        }
+        r.seeds.push_back(x);
+        r.seed_objective.push_back(opt.f[0]);
+        r.runs += opt.evaluations;
+        if (opt.f[0] < best) {
+          best = opt.f[0];
+          r.x = x;
+        }
+      }
+      for (std::size_t i = 0; i < spec.parameters.size(); ++i) {
+        const Parameter& p = spec.parameters[i];
+        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+        for (const auto& x : r.seeds) {
+          lo = std::min(lo, to_searched(p, x[i]));
+          hi = std::max(hi, to_searched(p, x[i]));
+        }
+        r.spread = std::max(r.spread, (hi - lo) / (to_searched(p, p.hi) - to_searched(p, p.lo)));
+      }
+      const auto [omin, omax] =
+          std::minmax_element(r.seed_objective.begin(), r.seed_objective.end());
+      // agreeing seeds: the same parameters (1 % of each range) and the same residual (within
+      // 1 % of it, or 0.01 percentage points when the fit is that close)
+      r.unique = r.spread < 0.01 && *omax - *omin <= std::max(0.01 * *omin, 1e-4);
+    }
+    try {
+      r.fit_rms = evaluate(alt, r.x, true, &r.cells);
+      double sum = 0;
+      std::size_t n = 0;
+      for (const auto& c : r.cells)
+        if (!c.fitted) {
+          sum += c.residual * c.residual;
+          ++n;
+        }
+      r.predict_rms = n ? std::sqrt(sum / static_cast<double>(n)) : 0.0;
+    } catch (const std::exception& e) {
+      r.failure = e.what();
+      r.fit_rms = r.predict_rms = kFailed;
+    }
+    result.alternatives.push_back(std::move(r));
+  }
+  for (std::size_t i = 1; i < result.alternatives.size(); ++i) {
+    const auto& a = result.alternatives[i];
+    const auto& b = result.alternatives[result.best];
+    if (a.fit_rms < b.fit_rms * (1 - 1e-9) ||
+        (a.fit_rms <= b.fit_rms * (1 + 1e-9) && a.set.size() < b.set.size()))
+      result.best = i;
+  }
+  return result;
+}
+
+}  // namespace ridelab::fit

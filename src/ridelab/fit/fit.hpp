@@ -1,0 +1,124 @@
+#pragma once
+// Forensics (`ridelab fit`, docs/reproduction.md "What the paper must have done"): which
+// plausible configuration reproduces the paper's unreproducible cells, and whether any does.
+// A fit searches a declared family: structural alternatives (each a set of scenario edits and
+// ways of reading Table 2 off the run), each with continuous parameters, for the values whose
+// cells come closest to the targets (the paper's, or given) in relative terms. It reports every
+// cell's residual, those it was fitted to and those it predicts, the free parameters against the
+// cells fitted, and whether several seeds agree.
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ridelab/scenario/scenario.hpp"
+
+namespace ridelab::fit {
+
+/// A cell of Tables 2 and 3: "deflection.max", "velocity.min", "acceleration.width",
+/// "deflection.reduction" (Table 3: 100 (1 - width / the passive width)).
+struct Cell {
+  int signal = 0;    ///< 0 deflection, 1 velocity, 2 acceleration
+  std::string stat;  ///< max, min, width, reduction
+  std::string name() const;
+  friend bool operator==(const Cell&, const Cell&) = default;
+};
+/// Throws std::invalid_argument naming the text and the valid forms.
+Cell parse_cell(const std::string& text);
+/// "a,b,c" of cells; "all": the nine of Table 2 (and, with `reductions`, the three of Table 3).
+std::vector<Cell> parse_cells(const std::string& text, bool reductions);
+
+/// How Table 2 is read off a run (the ways a Simulink model's scope or workspace log could have
+/// given it): the trace every `record_step_s` (rounded to a whole number of controller periods,
+/// at least one; 0: every controller sample), and the relative acceleration as simulated ("exact")
+/// or as a Derivative block or numerical differentiation of the recorded relative velocity gives
+/// it: "backward" (v_k - v_k-1) / h or "central" (v_k+1 - v_k-1) / (2 h), the system at rest before
+/// t = 0.
+struct Measure {
+  double record_step_s = 0;
+  std::string acceleration = "exact";
+  /// "record_step_s" or "acceleration"; throws std::invalid_argument for another key or value.
+  void set(const std::string& key, const std::string& value);
+};
+
+/// Every how many controller samples the trace is read: record_step_s in whole periods, >= 1.
+std::size_t recorded_every(const Measure& m, double controller_rate_hz);
+
+/// The cells of one run of the scenario's controller `system` read as `measure` says (the
+/// reductions against the scenario's controller named "passive", read the same way).
+/// Throws sim::SimulationError, std::invalid_argument (no such controller).
+std::map<std::string, double> cells_of(const scenario::Scenario& s, const std::string& system,
+                                       const Measure& measure);
+
+/// One structural alternative: scenario edits ("road.kind" = "\"ramp\"") and measure settings
+/// ("measure.acceleration" = "central"), as KEY=VALUE pairs.
+struct Alternative {
+  std::string name;
+  std::vector<std::pair<std::string, std::string>> set;
+};
+/// A free parameter: a scenario key or measure.record_step_s, between lo and hi, searched on a
+/// log scale when `log`.
+struct Parameter {
+  std::string key;
+  double lo = 0, hi = 0;
+  bool log = false;
+};
+/// "KEY=LO:HI" or "KEY=LO:HI:log". Throws std::invalid_argument.
+Parameter parse_parameter(const std::string& text);
+/// "NAME:KEY=VALUE;KEY=VALUE" (NAME alone: no edits). Throws std::invalid_argument.
+Alternative parse_alternative(const std::string& text);
+
+struct FitSpec {
+  std::string scenario_path, system;
+  std::vector<Cell> fit, predict;
+  /// Per cell name, the target; the cells missing are the paper's (report/paper.hpp).
+  std::map<std::string, double> targets;
+  std::vector<Alternative> alternatives;  ///< empty: one, "as stated"
+  std::vector<Parameter> parameters;      ///< free in every alternative
+  unsigned seeds = 3, generations = 30, population = 16;
+};
+
+struct CellResult {
+  Cell cell;
+  double target = 0, value = 0;
+  double residual = 0;  ///< (value - target) / |target|
+  bool fitted = false;
+};
+
+struct AlternativeResult {
+  std::string name;
+  std::vector<std::pair<std::string, std::string>> set;
+  std::vector<double> x;                   ///< the best parameters over the seeds
+  std::vector<std::vector<double>> seeds;  ///< each seed's best
+  std::vector<double> seed_objective;      ///< each seed's rms fitted residual
+  double fit_rms = 0, predict_rms = 0;     ///< rms relative residuals
+  std::vector<CellResult> cells;
+  /// The largest spread of the seeds' best parameters, as a fraction of each one's range
+  /// (searched scale); 0 without parameters.
+  double spread = 0;
+  /// spread < 1 % and the seeds' objectives within 1 % of each other (or 1e-4 of each other)
+  bool unique = true;
+  std::string failure;  ///< the run failed at the best point (its message), else ""
+  std::size_t runs = 0;
+};
+
+struct FitResult {
+  std::vector<AlternativeResult> alternatives;
+  std::size_t best = 0;  ///< the lowest fit_rms (the fewest edits on a tie)
+  std::size_t free_parameters = 0, fitted_cells = 0;
+};
+
+using FitProgress = std::function<void(std::size_t alternative, unsigned seed)>;
+
+/// Validates first (cells, targets, keys at both bounds: std::invalid_argument or ScenarioError),
+/// then fits every alternative with every seed (pagmo's pso on one island; the same seeds give
+/// the same result). Interrupted on Ctrl-C.
+FitResult run_fit(const FitSpec& spec, const FitProgress& progress = {});
+
+/// The scenario edits of an alternative at parameters x (the measure settings left out).
+std::vector<scenario::Override> overrides_of(const FitSpec& spec, const AlternativeResult& a);
+/// Its measure settings at its parameters.
+Measure measure_of(const FitSpec& spec, const AlternativeResult& a);
+
+}  // namespace ridelab::fit
