@@ -43,7 +43,7 @@ TEST(Fit, RecoversAKnownConfigurationFromItsOwnCells) {
   EXPECT_LT(a.fit_rms, 1e-3);
   EXPECT_LT(a.predict_rms, 1e-2);  // cells it never saw
   EXPECT_TRUE(a.unique) << "spread " << a.spread;
-  EXPECT_EQ(r.free_parameters, 2u);
+  EXPECT_EQ(a.parameters.size(), 2u);
   EXPECT_EQ(r.fitted_cells, 4u);
 }
 

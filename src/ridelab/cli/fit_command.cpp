@@ -42,12 +42,12 @@ std::string edits_text(const std::vector<std::pair<std::string, std::string>>& s
   return s.empty() ? "(none)" : s;
 }
 
-std::string params_text(const fit::FitSpec& spec, const fit::AlternativeResult& a) {
+std::string params_text(const fit::AlternativeResult& a) {
   std::string s;
-  for (std::size_t i = 0; i < spec.parameters.size() && i < a.x.size(); ++i) {
+  for (std::size_t i = 0; i < a.parameters.size() && i < a.x.size(); ++i) {
     char buf[64];
     std::snprintf(buf, sizeof buf, "%.6g", a.x[i]);
-    s += (s.empty() ? "" : ", ") + spec.parameters[i].key + " = " + buf;
+    s += (s.empty() ? "" : ", ") + a.parameters[i].key + " = " + buf;
   }
   return s.empty() ? "(none)" : s;
 }
@@ -98,37 +98,38 @@ int run_fit_command(const FitArgs& a) {
     std::cerr << "ridelab: error: " << e.what() << "\n";
     return kExitBadInput;
   }
-  std::printf(
-      "ridelab fit: '%s' of %s against %s: %zu free parameter%s, %zu cell%s fitted, %zu "
-      "predicted, %u seed%s\n",
-      a.system.c_str(), a.scenario.c_str(),
-      spec.targets.empty() ? "the paper" : "the given targets (the rest the paper's)",
-      r.free_parameters, r.free_parameters == 1 ? "" : "s", r.fitted_cells,
-      r.fitted_cells == 1 ? "" : "s", spec.predict.size(), a.seeds, a.seeds == 1 ? "" : "s");
-  if (r.free_parameters >= r.fitted_cells && r.free_parameters > 0)
-    std::printf(
-        "  note: as many free parameters as cells fitted (or more): a fit this free proves "
-        "nothing by itself; read the predicted cells\n");
-  std::printf("\n  %-3s %-34s %12s %12s  %s\n", "", "alternative", "fit rms", "predict rms",
-              "seeds");
+  std::printf("ridelab fit: '%s' of %s against %s: %zu cell%s fitted, %zu predicted, %u seed%s\n",
+              a.system.c_str(), a.scenario.c_str(),
+              spec.targets.empty() ? "the paper" : "the given targets (the rest the paper's)",
+              r.fitted_cells, r.fitted_cells == 1 ? "" : "s", spec.predict.size(), a.seeds,
+              a.seeds == 1 ? "" : "s");
+  std::printf("\n  %-3s %-40s %9s %12s %9s  %s\n", "", "alternative", "fit rms", "predict rms",
+              "overall", "seeds");
   for (std::size_t i = 0; i < r.alternatives.size(); ++i) {
     const auto& alt = r.alternatives[i];
     char seeds[80];
-    if (spec.parameters.empty())
+    if (alt.parameters.empty())
       std::snprintf(seeds, sizeof seeds, "-");
     else
       std::snprintf(seeds, sizeof seeds, "%s (spread %.2g %% of the range)",
                     alt.unique ? "agree" : "DISAGREE", 100 * alt.spread);
-    std::printf("  %-3s %-34s %12s %12s  %s\n", i == r.best ? "*" : "", alt.name.c_str(),
+    std::printf("  %-3s %-40s %9s %12s %9s  %s\n", i == r.best ? "*" : "", alt.name.c_str(),
                 alt.failure.empty() ? percent(alt.fit_rms, false).c_str() : "failed",
-                alt.failure.empty() ? percent(alt.predict_rms, false).c_str() : "failed", seeds);
-    std::printf("      edits: %s; parameters: %s\n", edits_text(alt.set).c_str(),
-                params_text(spec, alt).c_str());
+                alt.failure.empty() ? percent(alt.predict_rms, false).c_str() : "failed",
+                alt.failure.empty() ? percent(alt.overall_rms, false).c_str() : "failed", seeds);
+    std::printf("      edits: %s; %zu free parameter%s: %s\n", edits_text(alt.set).c_str(),
+                alt.parameters.size(), alt.parameters.size() == 1 ? "" : "s",
+                params_text(alt).c_str());
+    if (!alt.parameters.empty() && alt.parameters.size() >= r.fitted_cells)
+      std::printf(
+          "      note: as many free parameters as cells fitted (or more): this fit proves "
+          "nothing by itself; read its predicted cells\n");
     if (!alt.failure.empty()) std::printf("      failed: %s\n", alt.failure.c_str());
   }
   const auto& best = r.alternatives[r.best];
   std::printf(
-      "\nthe best (*), cell by cell (F: fitted, P: predicted, residual = (value - target) "
+      "\nthe best (*: the lowest rms over the fitted and predicted cells together), cell by "
+      "cell (F: fitted, P: predicted, residual = (value - target) "
       "/ |target|):\n");
   for (const auto& c : best.cells)
     std::printf("  %s %-24s target %12.6g  value %12.6g  residual %s\n", c.fitted ? "F" : "P",
@@ -141,7 +142,6 @@ int run_fit_command(const FitArgs& a) {
     nlohmann::json j;
     j["scenario"] = a.scenario;
     j["system"] = a.system;
-    j["free_parameters"] = r.free_parameters;
     j["fitted_cells"] = r.fitted_cells;
     j["best"] = best.name;
     for (const auto& alt : r.alternatives) {
@@ -151,10 +151,12 @@ int run_fit_command(const FitArgs& a) {
       for (const auto& [k, v] : alt.set)
         ja["edits"][k] = v;
       ja["parameters"] = nlohmann::json::object();
-      for (std::size_t i = 0; i < spec.parameters.size() && i < alt.x.size(); ++i)
-        ja["parameters"][spec.parameters[i].key] = alt.x[i];
+      for (std::size_t i = 0; i < alt.parameters.size() && i < alt.x.size(); ++i)
+        ja["parameters"][alt.parameters[i].key] = alt.x[i];
+      ja["free_parameters"] = alt.parameters.size();
       ja["fit_rms"] = alt.fit_rms;
       ja["predict_rms"] = alt.predict_rms;
+      ja["overall_rms"] = alt.overall_rms;
       ja["seed_spread"] = alt.spread;
       ja["seeds_agree"] = alt.unique;
       ja["seeds"] = alt.seeds;
@@ -171,7 +173,7 @@ int run_fit_command(const FitArgs& a) {
                  report::csv_number(c.residual) + "\n";
       }
       alts += csv_field(alt.name) + "," + csv_field(edits_text(alt.set)) + "," +
-              csv_field(params_text(spec, alt)) + "," + report::csv_number(alt.fit_rms) + "," +
+              csv_field(params_text(alt)) + "," + report::csv_number(alt.fit_rms) + "," +
               report::csv_number(alt.predict_rms) + "," + report::csv_number(alt.spread) + "," +
               (alt.unique ? "1" : "0") + "," + std::to_string(alt.runs) + "," +
               csv_field(alt.failure) + "\n";
@@ -185,19 +187,18 @@ int run_fit_command(const FitArgs& a) {
   }
   if (!a.write_best.empty()) {
     // the best configuration as a scenario: a fit, labelled as one
-    const fit::Measure m = fit::measure_of(spec, best);
+    const fit::Measure m = fit::measure_of(best);
     std::string head =
         "# A FIT, not the paper's stated model: `ridelab fit` found this configuration of\n# " +
         a.scenario + " closest to the paper's cells for '" + a.system +
         "'.\n# alternative: " + best.name + "; edits: " + edits_text(best.set) +
-        "; parameters: " + params_text(spec, best) +
+        "; parameters: " + params_text(best) +
         "\n# Table 2 read with measure.record_step_s = " + fuzzy::format_number(m.record_step_s) +
         ", measure.acceleration = " + m.acceleration + "\n# fit rms " +
         percent(best.fit_rms, false) + " over " + std::to_string(spec.fit.size()) +
         " cells; predicted rms " + percent(best.predict_rms, false) + " over " +
         std::to_string(spec.predict.size()) + " cells\n";
-    const std::string text =
-        head + scenario::scenario_text(a.scenario, fit::overrides_of(spec, best));
+    const std::string text = head + scenario::scenario_text(a.scenario, fit::overrides_of(best));
     std::error_code ec;
     if (std::filesystem::exists(a.write_best, ec) && !a.force) {
       std::cerr << "ridelab: error: --write-best " << a.write_best

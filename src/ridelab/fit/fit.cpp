@@ -227,20 +227,28 @@ Alternative parse_alternative(const std::string& text) {
     const std::string item = rest.substr(at, semi - at);
     at = semi + 1;
     if (trim_blanks(item).empty()) continue;
+    const auto tilde = item.find('~');
     const auto eq = item.find('=');
+    if (tilde != std::string::npos && (eq == std::string::npos || tilde < eq)) {
+      std::string as_var = item;
+      as_var[tilde] = '=';
+      a.parameters.push_back(parse_parameter(trim_blanks(as_var)));
+      continue;
+    }
     if (eq == std::string::npos || trim_blanks(item.substr(0, eq)).empty())
-      throw std::invalid_argument("--alternative '" + text + "': '" + item + "' is not KEY=VALUE");
+      throw std::invalid_argument("--alternative '" + text + "': '" + item +
+                                  "' is not KEY=VALUE or KEY~LO:HI[:log]");
     a.set.emplace_back(trim_blanks(item.substr(0, eq)), trim_blanks(item.substr(eq + 1)));
   }
   return a;
 }
 
-std::vector<scenario::Override> overrides_of(const FitSpec& spec, const AlternativeResult& a) {
-  return point_of(Alternative{a.name, a.set}, spec.parameters, a.x).edits;
+std::vector<scenario::Override> overrides_of(const AlternativeResult& a) {
+  return point_of(Alternative{a.name, a.set, {}}, a.parameters, a.x).edits;
 }
 
-Measure measure_of(const FitSpec& spec, const AlternativeResult& a) {
-  return point_of(Alternative{a.name, a.set}, spec.parameters, a.x).measure;
+Measure measure_of(const AlternativeResult& a) {
+  return point_of(Alternative{a.name, a.set, {}}, a.parameters, a.x).measure;
 }
 
 FitResult run_fit(const FitSpec& spec, const FitProgress& progress) {
@@ -278,19 +286,21 @@ FitResult run_fit(const FitSpec& spec, const FitProgress& progress) {
                                     " is both fitted and predicted: a prediction must be a cell "
                                     "the fit did not see");
   std::vector<Alternative> alts = spec.alternatives;
-  if (alts.empty()) alts.push_back({"as stated", {}});
-  for (const auto& p : spec.parameters)
-    if (!is_measure(p.key) && p.key.find('.') == std::string::npos)
-      throw std::invalid_argument("--var " + p.key +
-                                  ": expected a scenario key (controllers.pid.kp, road.duration_s, "
-                                  "...) or measure.record_step_s");
+  if (alts.empty()) alts.push_back({"as stated", {}, {}});
+  for (const auto& alt : alts)
+    for (const auto* list : {&spec.parameters, &alt.parameters})
+      for (const auto& p : *list)
+        if (!is_measure(p.key) && p.key.find('.') == std::string::npos)
+          throw std::invalid_argument("parameter " + p.key +
+                                      ": expected a scenario key (controllers.pid.kp, "
+                                      "road.duration_s, ...) or measure.record_step_s");
   const double rate = base.sim.controller_rate_hz;
   FitResult result;
-  result.free_parameters = spec.parameters.size();
   result.fitted_cells = spec.fit.size();
-  const auto evaluate = [&](const Alternative& alt, const std::vector<double>& x, bool all,
+  const auto evaluate = [&](const Alternative& alt, const std::vector<Parameter>& ps,
+                            const std::vector<double>& x, bool all,
                             std::vector<CellResult>* cells) -> double {
-    const Point p = point_of(alt, spec.parameters, x);
+    const Point p = point_of(alt, ps, x);
     const scenario::Scenario s = scenario::read_scenario(spec.scenario_path, p.edits);
     const auto values = cells_of(s, spec.system, p.measure);
     double sum = 0;
@@ -312,12 +322,16 @@ FitResult run_fit(const FitSpec& spec, const FitProgress& progress) {
     AlternativeResult r;
     r.name = alt.name;
     r.set = alt.set;
+    r.parameters = spec.parameters;
+    r.parameters.insert(r.parameters.end(), alt.parameters.begin(), alt.parameters.end());
+    const std::vector<Parameter>& ps = r.parameters;
+    const Alternative edits{alt.name, alt.set, {}};
     // both corners must make a valid scenario and measure: an error now, not a penalty later
     for (const bool high : {false, true}) {
       std::vector<double> x;
-      for (const auto& p : spec.parameters)
+      for (const auto& p : ps)
         x.push_back(high ? p.hi : p.lo);
-      const Point pt = point_of(alt, spec.parameters, x);
+      const Point pt = point_of(edits, ps, x);
       try {
         (void)scenario::read_scenario(spec.scenario_path, pt.edits);
       } catch (const scenario::ScenarioError& e) {
@@ -325,22 +339,22 @@ FitResult run_fit(const FitSpec& spec, const FitProgress& progress) {
                                     (high ? "high" : "low") + " bounds: " + e.what());
       }
     }
-    if (spec.parameters.empty()) {
+    if (ps.empty()) {
       if (progress) progress(ai, 0);
       r.seed_objective.push_back(0);
       ++r.runs;
     } else {
       tune::Problem prob;
-      for (const auto& p : spec.parameters) {
+      for (const auto& p : ps) {
         prob.lo.push_back(to_searched(p, p.lo));
         prob.hi.push_back(to_searched(p, p.hi));
       }
       prob.fitness = [&](const std::vector<double>& u) {
         std::vector<double> x(u.size());
         for (std::size_t i = 0; i < u.size(); ++i)
-          x[i] = from_searched(spec.parameters[i], u[i]);
+          x[i] = from_searched(ps[i], u[i]);
         try {
-          return std::vector<double>{evaluate(alt, x, false, nullptr)};
+          return std::vector<double>{evaluate(edits, ps, x, false, nullptr)};
         } catch (const std::exception&) {
           return std::vector<double>{kFailed};
         }
@@ -357,8 +371,8 @@ FitResult run_fit(const FitSpec& spec, const FitProgress& progress) {
         const tune::Optimum opt = tune::optimise(prob, o);
         std::vector<double> x(opt.x.size());
         for (std::size_t i = 0; i < x.size(); ++i) {
-          x[i] = from_searched(spec.parameters[i], opt.x[i]);
-          if (spec.parameters[i].key == "measure.record_step_s")  // what was used: whole periods
+          x[i] = from_searched(ps[i], opt.x[i]);
+          if (ps[i].key == "measure.record_step_s")  // what was used: whole periods
             x[i] = static_cast<double>(recorded_every({x[i], "exact"}, rate)) / rate;
         }
         r.seeds.push_back(x);
@@ -369,8 +383,8 @@ FitResult run_fit(const FitSpec& spec, const FitProgress& progress) {
           r.x = x;
         }
       }
-      for (std::size_t i = 0; i < spec.parameters.size(); ++i) {
-        const Parameter& p = spec.parameters[i];
+      for (std::size_t i = 0; i < ps.size(); ++i) {
+        const Parameter& p = ps[i];
         double lo = std::numeric_limits<double>::infinity(), hi = -lo;
         for (const auto& x : r.seeds) {
           lo = std::min(lo, to_searched(p, x[i]));
@@ -381,11 +395,11 @@ FitResult run_fit(const FitSpec& spec, const FitProgress& progress) {
       const auto [omin, omax] =
           std::minmax_element(r.seed_objective.begin(), r.seed_objective.end());
       // agreeing seeds: the same parameters (1 % of each range) and the same residual (within
-      // 1 % of it, or 0.01 percentage points when the fit is that close)
-      r.unique = r.spread < 0.01 && *omax - *omin <= std::max(0.01 * *omin, 1e-4);
+      // 1 % of it, or 0.1 percentage points when the fit is that close)
+      r.unique = r.spread < 0.01 && *omax - *omin <= std::max(0.01 * *omin, 1e-3);
     }
     try {
-      r.fit_rms = evaluate(alt, r.x, true, &r.cells);
+      r.fit_rms = evaluate(edits, ps, r.x, true, &r.cells);
       double sum = 0;
       std::size_t n = 0;
       for (const auto& c : r.cells)
@@ -400,13 +414,23 @@ FitResult run_fit(const FitSpec& spec, const FitProgress& progress) {
     }
     result.alternatives.push_back(std::move(r));
   }
+  // the best explanation accounts for the most: the lowest rms over the fitted and the predicted
+  // cells together (on a tie, the fewest edits and parameters)
+  const auto overall = [&](const AlternativeResult& a) {
+    const double nf = static_cast<double>(spec.fit.size()),
+                 np = static_cast<double>(spec.predict.size());
+    return std::sqrt((a.fit_rms * a.fit_rms * nf + a.predict_rms * a.predict_rms * np) / (nf + np));
+  };
   for (std::size_t i = 1; i < result.alternatives.size(); ++i) {
     const auto& a = result.alternatives[i];
     const auto& b = result.alternatives[result.best];
-    if (a.fit_rms < b.fit_rms * (1 - 1e-9) ||
-        (a.fit_rms <= b.fit_rms * (1 + 1e-9) && a.set.size() < b.set.size()))
+    const double oa = overall(a), ob = overall(b);
+    if (oa < ob * (1 - 1e-9) || (oa <= ob * (1 + 1e-9) && a.set.size() + a.parameters.size() <
+                                                              b.set.size() + b.parameters.size()))
       result.best = i;
   }
+  for (auto& a : result.alternatives)
+    a.overall_rms = overall(a);
   return result;
 }
 

@@ -51,12 +51,6 @@ std::size_t recorded_every(const Measure& m, double controller_rate_hz);
 std::map<std::string, double> cells_of(const scenario::Scenario& s, const std::string& system,
                                        const Measure& measure);
 
-/// One structural alternative: scenario edits ("road.kind" = "\"ramp\"") and measure settings
-/// ("measure.acceleration" = "central"), as KEY=VALUE pairs.
-struct Alternative {
-  std::string name;
-  std::vector<std::pair<std::string, std::string>> set;
-};
 /// A free parameter: a scenario key or measure.record_step_s, between lo and hi, searched on a
 /// log scale when `log`.
 struct Parameter {
@@ -66,7 +60,16 @@ struct Parameter {
 };
 /// "KEY=LO:HI" or "KEY=LO:HI:log". Throws std::invalid_argument.
 Parameter parse_parameter(const std::string& text);
-/// "NAME:KEY=VALUE;KEY=VALUE" (NAME alone: no edits). Throws std::invalid_argument.
+
+/// One structural alternative: scenario edits ("road.kind" = "\"ramp\"") and measure settings
+/// ("measure.acceleration" = "central") as KEY=VALUE pairs, and parameters of its own (a ramp's
+/// duration_s), free beside the spec's.
+struct Alternative {
+  std::string name;
+  std::vector<std::pair<std::string, std::string>> set;
+  std::vector<Parameter> parameters;
+};
+/// "NAME:KEY=VALUE;KEY~LO:HI[:log];..." (NAME alone: no edits). Throws std::invalid_argument.
 Alternative parse_alternative(const std::string& text);
 
 struct FitSpec {
@@ -89,10 +92,12 @@ struct CellResult {
 struct AlternativeResult {
   std::string name;
   std::vector<std::pair<std::string, std::string>> set;
+  std::vector<Parameter> parameters;       ///< the spec's, then the alternative's own
   std::vector<double> x;                   ///< the best parameters over the seeds
   std::vector<std::vector<double>> seeds;  ///< each seed's best
   std::vector<double> seed_objective;      ///< each seed's rms fitted residual
   double fit_rms = 0, predict_rms = 0;     ///< rms relative residuals
+  double overall_rms = 0;                  ///< over the fitted and predicted cells together
   std::vector<CellResult> cells;
   /// The largest spread of the seeds' best parameters, as a fraction of each one's range
   /// (searched scale); 0 without parameters.
@@ -105,8 +110,10 @@ struct AlternativeResult {
 
 struct FitResult {
   std::vector<AlternativeResult> alternatives;
-  std::size_t best = 0;  ///< the lowest fit_rms (the fewest edits on a tie)
-  std::size_t free_parameters = 0, fitted_cells = 0;
+  /// The lowest overall_rms: the explanation that accounts for the most cells (on a tie, the
+  /// fewest edits and parameters).
+  std::size_t best = 0;
+  std::size_t fitted_cells = 0;
 };
 
 using FitProgress = std::function<void(std::size_t alternative, unsigned seed)>;
@@ -116,9 +123,9 @@ using FitProgress = std::function<void(std::size_t alternative, unsigned seed)>;
 /// the same result). Interrupted on Ctrl-C.
 FitResult run_fit(const FitSpec& spec, const FitProgress& progress = {});
 
-/// The scenario edits of an alternative at parameters x (the measure settings left out).
-std::vector<scenario::Override> overrides_of(const FitSpec& spec, const AlternativeResult& a);
-/// Its measure settings at its parameters.
-Measure measure_of(const FitSpec& spec, const AlternativeResult& a);
+/// The scenario edits of an alternative at its best parameters (the measure settings left out).
+std::vector<scenario::Override> overrides_of(const AlternativeResult& a);
+/// Its measure settings at its best parameters.
+Measure measure_of(const AlternativeResult& a);
 
 }  // namespace ridelab::fit
