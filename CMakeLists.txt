@@ -178,6 +178,7 @@ add_library(ridelab_core
   src/ridelab/scenario/road_kinds.cpp
   src/ridelab/scenario/vehicle_kinds.cpp
   src/ridelab/scenario/actuator_kinds.cpp
+  src/ridelab/scenario/keys.cpp
   src/ridelab/report/study.cpp
   src/ridelab/report/cargo.cpp
   src/ridelab/scenario/csv_columns.cpp

@@ -54,6 +54,7 @@ add_executable(ridelab_tests
   sim/semi_active_sim_test.cpp
   scenario/semi_active_kinds_test.cpp
   scenario/actuator_kinds_test.cpp
+  scenario/keys_test.cpp
   analysis/frontier_test.cpp
   cli/frontier_cli_test.cpp
   cli/cargo_cli_test.cpp

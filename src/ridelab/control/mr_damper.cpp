@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "ridelab/control/actuator.hpp"
 
@@ -11,22 +12,35 @@
 namespace ridelab::control {
 
 const std::vector<MrKey>& mr_damper_keys() {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  // Spencer et al. (1997)'s phenomenological model: c0 = c0a + c0b u, c1 = c1a + c1b u,
+  // alpha = alpha_a + alpha_b u at the filtered voltage u
   static const std::vector<MrKey> keys = {
-      {"c0a_N_s_per_m", &MrDamperSpec::c0a},
-      {"c0b_N_s_per_m_V", &MrDamperSpec::c0b},
-      {"k0_N_per_m", &MrDamperSpec::k0},
-      {"c1a_N_s_per_m", &MrDamperSpec::c1a},
-      {"c1b_N_s_per_m_V", &MrDamperSpec::c1b},
-      {"k1_N_per_m", &MrDamperSpec::k1},
-      {"alpha_a_N_per_m", &MrDamperSpec::alpha_a},
-      {"alpha_b_N_per_m_V", &MrDamperSpec::alpha_b},
-      {"gamma_per_m2", &MrDamperSpec::gamma},
-      {"beta_per_m2", &MrDamperSpec::beta},
-      {"A", &MrDamperSpec::A},
-      {"n", &MrDamperSpec::n},
-      {"eta_per_s", &MrDamperSpec::eta},
-      {"max_voltage_V", &MrDamperSpec::max_voltage_V},
-      {"force_scale", &MrDamperSpec::force_scale},
+      {"c0a_N_s_per_m", &MrDamperSpec::c0a, "Viscous damping c0 at 0 V.", nullptr, 0, inf, false,
+       "c0a + c1a > 0"},
+      {"c0b_N_s_per_m_V", &MrDamperSpec::c0b, "Growth of c0 per volt.", nullptr, 0},
+      {"k0_N_per_m", &MrDamperSpec::k0, "Stiffness k0 (the accumulator).", nullptr, 0},
+      {"c1a_N_s_per_m", &MrDamperSpec::c1a, "Damping c1 at 0 V (the low-velocity roll-off).",
+       nullptr, 0, inf, false, "c0a + c1a > 0"},
+      {"c1b_N_s_per_m_V", &MrDamperSpec::c1b, "Growth of c1 per volt.", nullptr, 0},
+      {"k1_N_per_m", &MrDamperSpec::k1, "Stiffness k1 in series with the Bouc-Wen element.",
+       nullptr, 0},
+      {"alpha_a_N_per_m", &MrDamperSpec::alpha_a, "Bouc-Wen gain alpha at 0 V.", nullptr, 0},
+      {"alpha_b_N_per_m_V", &MrDamperSpec::alpha_b, "Growth of alpha per volt.", nullptr, 0},
+      {"gamma_per_m2", &MrDamperSpec::gamma, "Bouc-Wen gamma (in 1/m^n for another n).", nullptr,
+       -inf, inf, false, "beta + gamma > 0"},
+      {"beta_per_m2", &MrDamperSpec::beta, "Bouc-Wen beta (in 1/m^n for another n).", nullptr, -inf,
+       inf, false, "beta + gamma > 0"},
+      {"A", &MrDamperSpec::A, "Bouc-Wen A.", "", 0, inf, true},
+      {"n", &MrDamperSpec::n,
+       "Bouc-Wen exponent (another than 2 needs its own gamma_per_m2 and beta_per_m2).", "", 1, 10},
+      {"eta_per_s", &MrDamperSpec::eta, "Rate of the first-order filter on the voltage.", nullptr,
+       0, 1e5, true},
+      {"max_voltage_V", &MrDamperSpec::max_voltage_V, "Top of the command's range [0, max].",
+       nullptr, 0, inf, true},
+      {"force_scale", &MrDamperSpec::force_scale,
+       "Scale on the damper's force (a larger or smaller damper of the same law).", "", 0, inf,
+       true},
   };
   return keys;
 }

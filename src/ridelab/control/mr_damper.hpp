@@ -27,6 +27,7 @@
 // suspension's motion, a cubic through the deflection and velocity at both samples (RK4 with
 // steps sized to the Bouc-Wen element's stiffness), with the command held. The force at the
 // sample is held over the next period as every actuator's.
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -53,10 +54,18 @@ struct MrDamperSpec {
   void validate() const;
 };
 
-/// The scenario key of each MrDamperSpec field, in the struct's order.
+/// The scenario key of each MrDamperSpec field, in the struct's order, with what the scenario
+/// key listing (`ridelab scenario keys`) says of it: a line, the unit ("" none; nullptr: from
+/// the key's suffix) and the range validate() enforces (`note` for what bounds cannot say).
 struct MrKey {
   const char* key;
   double MrDamperSpec::*field;
+  const char* what = "";
+  const char* unit = nullptr;
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  bool lo_open = false;
+  const char* note = nullptr;
 };
 const std::vector<MrKey>& mr_damper_keys();
 

@@ -16,16 +16,30 @@
 namespace ridelab::scenario {
 namespace {
 
+using detail::above;
+using detail::at_least;
+using detail::Doc;
+using detail::noted;
+using detail::Range;
 using detail::TableReader;
+using detail::whole_within;
 
 control::PidGains read_pid(TableReader& r) {
   control::PidGains g;
-  g.kp = r.number("kp", g.kp);
-  g.ki = r.number("ki", g.ki);
-  g.kd = r.number("kd", g.kd);
-  g.derivative_filter_hz = r.number("derivative_filter_hz", g.derivative_filter_hz);
-  g.output_limit_N = r.number("output_limit_N", g.output_limit_N);
-  g.anti_windup = r.boolean("anti_windup", g.anti_windup);
+  g.kp = r.number("kp", g.kp,
+                  {.what = "Proportional gain on the error e = -(deflection).", .unit = "N/m"});
+  g.ki = r.number("ki", g.ki, {.what = "Integral gain.", .unit = "N/(m s)"});
+  g.kd = r.number("kd", g.kd, {.what = "Derivative gain.", .unit = "N s/m"});
+  g.derivative_filter_hz =
+      r.number("derivative_filter_hz", g.derivative_filter_hz,
+               {.what = "Cut-off of a first-order filter on the derivative (0: ideal derivative).",
+                .range = at_least(0)});
+  g.output_limit_N =
+      r.number("output_limit_N", g.output_limit_N,
+               {.what = "Limit on |u| of the PID.", .range = noted(above(0), "inf: none")});
+  g.anti_windup =
+      r.boolean("anti_windup", g.anti_windup,
+                {.what = "With a limit: stop integrating while the output is saturated."});
   r.check([&] { g.validate(); });
   return g;
 }
@@ -33,32 +47,53 @@ control::PidGains read_pid(TableReader& r) {
 // fis, centroid, points, out_of_range
 void read_eval(TableReader& r, const std::filesystem::path& base, std::string& fis_path,
                fuzzy::EvalOptions& eval) {
-  const std::string centroid = r.string("centroid", "sampled");
+  const std::string centroid =
+      r.string("centroid", "sampled",
+               {.what = "Defuzzification: MATLAB's sampled centroid, or the exact one.",
+                .choices = {"sampled", "exact"}});
   if (centroid != "sampled" && centroid != "exact")
     r.fail("centroid", "expected sampled or exact, got " + excerpt(centroid));
   eval.mode = centroid == "exact" ? fuzzy::DefuzzMode::exact : fuzzy::DefuzzMode::sampled;
-  const double points = r.number("points", 101);
-  if (!(points >= 2 && points <= 1e7 && points == std::floor(points)))
-    r.fail("points", "expected a whole number from 2 to 10000000, got " + shown_number(points));
+  const double points = r.number("points", 101,
+                                 {.what = "Points of the sampled centroid over the output range.",
+                                  .unit = "",
+                                  .range = whole_within(2, 1e7),
+                                  .enforce = "expected a whole number from 2 to 10000000"});
   eval.points = static_cast<std::size_t>(points);
-  const std::string oor = r.string("out_of_range", "clamp");
+  const std::string oor = r.string(
+      "out_of_range", "clamp",
+      {.what = "Inputs beyond a FIS variable's range: clamped to it, or evaluated as they are.",
+       .choices = {"clamp", "as-is"}});
   if (oor != "clamp" && oor != "as-is")
     r.fail("out_of_range", "expected clamp or as-is, got " + excerpt(oor));
   eval.out_of_range = oor == "clamp" ? fuzzy::InputPolicy::clamp : fuzzy::InputPolicy::as_is;
-  fis_path = (base / r.required_string("fis")).string();
+  fis_path = (base / r.required_string("fis", {.what = "The .fis file, relative to the scenario."}))
+                 .string();
 }
 
 FuzzySpec read_fuzzy_part(TableReader& r, const std::filesystem::path& base) {
   FuzzySpec c;
   read_eval(r, base, c.fis_path, c.eval);
   const std::vector<std::string> signals =
-      r.strings("inputs", {"deflection", "velocity", "acceleration"});
+      r.strings("inputs", {"deflection", "velocity", "acceleration"},
+                {.what = "The signal of each FIS input, in order.",
+                 .choices = {"deflection", "velocity", "acceleration", "body_velocity",
+                             "body_acceleration"}});
   c.mapping.inputs.clear();
   for (const auto& sig : signals)
     c.mapping.inputs.push_back(r.check([&] { return control::signal_from_string(sig); }, "inputs"));
-  c.mapping.input_scale = r.numbers("input_scale", std::vector<double>(signals.size(), 1.0));
-  c.mapping.output_scale = r.number("output_scale", 1.0);
-  if (const toml::node* w = r.node("mf_warp")) {
+  c.mapping.input_scale =
+      r.numbers("input_scale", std::vector<double>(signals.size(), 1.0),
+                {.what = "Factor on each signal before the FIS (one per input).",
+                 .shown_default = "[1, ...] (one per input)"});
+  c.mapping.output_scale = r.number(
+      "output_scale", 1.0, {.what = "Factor on the FIS's output: the force in N.", .unit = ""});
+  if (const toml::node* w = r.node(
+          "mf_warp", "table",
+          {.what = "{variable = exponent}: each input's terms warped x -> sign(x) |x|^p on its "
+                   "range (p > 0).",
+           .unit = ""},
+          "{}")) {
     const toml::table* wt = w->as_table();
     if (!wt) r.fail(w, "mf_warp", "expected a table {variable = exponent, ...}");
     for (const auto& entry : *wt) {
@@ -89,10 +124,22 @@ ControllerParams read_blend(TableReader& r, Base base) {
   c.pid = read_pid(r);
   if (r.has("weight") && (r.has("weight_small") || r.has("weight_large")))
     r.fail("weight", "give weight, or weight_small and weight_large");
-  const double w = r.number("weight", 0.5);
-  c.weights.small = r.number("weight_small", w);
-  c.weights.large = r.number("weight_large", w);
-  c.weights.schedule_m = r.number("schedule_m", c.weights.schedule_m);
+  const Range share = detail::within(0, 1);
+  const double w = r.number(
+      "weight", 0.5,
+      {.what = "w in u = w u_fuzzy + (1 - w) u_pid, at every deflection.", .range = share});
+  c.weights.small = r.number("weight_small", w,
+                             {.what = "w at zero deflection (instead of weight).",
+                              .range = share,
+                              .shown_default = "weight"});
+  c.weights.large = r.number("weight_large", w,
+                             {.what = "w from |deflection| = schedule_m on (instead of weight).",
+                              .range = share,
+                              .shown_default = "weight"});
+  c.weights.schedule_m =
+      r.number("schedule_m", c.weights.schedule_m,
+               {.what = "Deflection over which w goes from weight_small to weight_large.",
+                .range = above(0)});
   r.check([&] { c.weights.validate(); }, "",
           {{"weight_small", "weight"}, {"weight_large", "weight"}});
   return c;
@@ -102,10 +149,21 @@ ControllerParams read_fuzzy_pid(TableReader& r, Base base) {
   read_eval(r, base, c.fis_path, c.eval);
   c.pid = read_pid(r);
   auto& g = c.schedule;
-  g.kp_range = r.number("kp_range", g.kp_range);
-  g.ki_range = r.number("ki_range", g.ki_range);
-  g.kd_range = r.number("kd_range", g.kd_range);
-  g.input_scale = r.numbers("input_scale", g.input_scale);
+  g.kp_range = r.number("kp_range", g.kp_range,
+                        {.what = "How far the FIS moves kp: kp (1 + kp_range out_kp).",
+                         .unit = "",
+                         .range = at_least(0)});
+  g.ki_range = r.number("ki_range", g.ki_range,
+                        {.what = "How far the FIS moves ki: ki (1 + ki_range out_ki).",
+                         .unit = "",
+                         .range = at_least(0)});
+  g.kd_range = r.number("kd_range", g.kd_range,
+                        {.what = "How far the FIS moves kd: kd (1 + kd_range out_kd).",
+                         .unit = "",
+                         .range = at_least(0)});
+  g.input_scale = r.numbers(
+      "input_scale", g.input_scale,
+      {.what = "Factors on e [m] and de/dt [m/s] before the FIS.", .range = noted("2 values")});
   r.check([&] { g.validate(); });
   return c;
 }
@@ -115,7 +173,10 @@ ControllerParams read_fuzzy_c(TableReader& r, Base base) {
   c.fuzzy = read_fuzzy_part(r, base);
   if (c.fuzzy.eval.out_of_range != fuzzy::InputPolicy::clamp)
     r.fail("out_of_range", "the generated code clamps every input to its range: expected clamp");
-  const std::string scalar = r.string("scalar", "q15");
+  const std::string scalar =
+      r.string("scalar", "q15",
+               {.what = "Arithmetic of the generated C (what a microcontroller would run).",
+                .choices = {"double", "float", "q15", "q31"}});
   bool known = false;
   for (codegen::Scalar s : {codegen::Scalar::double_, codegen::Scalar::float_, codegen::Scalar::q15,
                             codegen::Scalar::q31})
@@ -124,8 +185,14 @@ ControllerParams read_fuzzy_c(TableReader& r, Base base) {
       known = true;
     }
   if (!known) r.fail("scalar", "expected double, float, q15 or q31, got " + excerpt(scalar));
+  const std::vector<double> grid = r.numbers(
+      "table", {},
+      {.what = "Grid points per FIS input of a lookup table in the generated C (none: the "
+               "rules).",
+       .unit = "",
+       .range = whole_within(2, 1e7),
+       .shown_default = "(no table)"});
   if (r.has("table")) {
-    const std::vector<double> grid = r.numbers("table", {});
     if (grid.empty()) r.fail("table", "expected one grid size per FIS input, got none");
     for (double n : grid) {
       if (!(n >= 2 && n <= 1e7 && n == std::floor(n)))
@@ -142,17 +209,26 @@ ControllerParams read_skyhook(TableReader& r, Base) {
   SkyhookSpec c;
   auto& g = c.gains;
   g.sky_damping_N_s_per_m =
-      r.required_number("sky_damping_N_s_per_m", "is required (0 for groundhook alone)");
-  g.ground_damping_N_s_per_m = r.number("ground_damping_N_s_per_m", g.ground_damping_N_s_per_m);
-  g.passive_damping_N_s_per_m = r.number("passive_damping_N_s_per_m", g.passive_damping_N_s_per_m);
+      r.required_number("sky_damping_N_s_per_m", "is required (0 for groundhook alone)",
+                        {.what = "Damping to the sky on the body's velocity (0: groundhook alone).",
+                         .range = at_least(0)});
+  g.ground_damping_N_s_per_m =
+      r.number("ground_damping_N_s_per_m", g.ground_damping_N_s_per_m,
+               {.what = "Damping to the ground on the wheel's velocity.", .range = at_least(0)});
+  g.passive_damping_N_s_per_m =
+      r.number("passive_damping_N_s_per_m", g.passive_damping_N_s_per_m,
+               {.what = "Damping on the suspension's relative velocity.", .range = at_least(0)});
   r.check([&] { g.validate(); });
   return c;
 }
 ControllerParams read_add(TableReader& r, Base) {
   AddSpec c;
   auto& g = c.gains;
-  g.damping_min_N_s_per_m = r.required_number("damping_min_N_s_per_m");
-  g.damping_max_N_s_per_m = r.required_number("damping_max_N_s_per_m");
+  g.damping_min_N_s_per_m = r.required_number(
+      "damping_min_N_s_per_m", {.what = "Damping when the law says soft.",
+                                .range = noted(at_least(0), "at most damping_max_N_s_per_m")});
+  g.damping_max_N_s_per_m = r.required_number(
+      "damping_max_N_s_per_m", {.what = "Damping when the law says hard.", .range = above(0)});
   r.check([&] { g.validate(); });
   return c;
 }
@@ -167,23 +243,50 @@ ControllerParams read_lqr(TableReader& r, Base) {
   w.q_travel = 500;
   w.q_tyre = 0;
   w.r_force = 2e-8;
-  w.q_accel = r.number("q_accel", w.q_accel);
-  w.q_travel = r.number("q_travel", w.q_travel);
-  w.q_tyre = r.number("q_tyre", w.q_tyre);
-  w.r_force = r.number("r_force", w.r_force);
-  const std::string weighting = r.string("weighting", "none");
+  const char* q_note = "not all three 0";
+  w.q_accel = r.number("q_accel", w.q_accel,
+                       {.what = "Weight on the body acceleration^2.",
+                        .unit = "1/(m/s^2)^2",
+                        .range = noted(at_least(0), q_note)});
+  w.q_travel = r.number("q_travel", w.q_travel,
+                        {.what = "Weight on the suspension travel^2.",
+                         .unit = "1/m^2",
+                         .range = noted(at_least(0), q_note)});
+  w.q_tyre = r.number("q_tyre", w.q_tyre,
+                      {.what = "Weight on the tyre deflection^2.",
+                       .unit = "1/m^2",
+                       .range = noted(at_least(0), q_note)});
+  w.r_force = r.number("r_force", w.r_force,
+                       {.what = "Penalty on the force^2.", .unit = "1/N^2", .range = above(0)});
+  const std::string weighting =
+      r.string("weighting", "none",
+               {.what = "Weight the acceleration with ISO 2631's Wk filter in the design, or not.",
+                .choices = {"none", "wk"}});
   if (weighting != "none" && weighting != "wk")
     r.fail("weighting", "expected none or wk, got " + excerpt(weighting));
   w.wk = weighting == "wk";
-  const std::string measure = r.string("measure", "full_state");
+  const std::string measure =
+      r.string("measure", "full_state",
+               {.what = "Every state measured, or a Kalman filter on deflection and accelerations.",
+                .choices = {"full_state", "estimated"}});
   if (measure != "full_state" && measure != "estimated")
     r.fail("measure", "expected full_state or estimated, got " + excerpt(measure));
   d.estimated = measure == "estimated";
-  if (d.estimated) {
-    d.deflection_noise_m = r.number("deflection_noise_m", d.deflection_noise_m);
-    d.acceleration_noise_m_s2 = r.number("acceleration_noise_m_s2", d.acceleration_noise_m_s2);
+  if (d.estimated || r.describing()) {  // keys of measure = "estimated" only
+    d.deflection_noise_m =
+        r.number("deflection_noise_m", d.deflection_noise_m,
+                 {.what = "RMS noise of the deflection sensor at the controller rate (measure = "
+                          "\"estimated\" only).",
+                  .range = above(0)});
+    d.acceleration_noise_m_s2 =
+        r.number("acceleration_noise_m_s2", d.acceleration_noise_m_s2,
+                 {.what = "RMS noise of the accelerometers at the controller rate (measure = "
+                          "\"estimated\" only).",
+                  .range = above(0)});
     d.measure_wheel_acceleration =
-        r.boolean("measure_wheel_acceleration", d.measure_wheel_acceleration);
+        r.boolean("measure_wheel_acceleration", d.measure_wheel_acceleration,
+                  {.what = "Measure the wheel's acceleration too (measure = \"estimated\" "
+                           "only)."});
   }
   r.check([&] { d.validate(); });
   return c;

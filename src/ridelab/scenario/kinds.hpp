@@ -47,4 +47,18 @@ ControllerParams read_controller(TableReader& r, const std::string& kind,
 /// damping_min_N_s_per_m, damping_max_N_s_per_m (required), time_constant_s; validated.
 control::ActuatorSpec read_actuator(TableReader& r);
 
+// The tables scenario.cpp reads itself, one function each so that scenario_keys() can run them.
+/// The file's top: `name` (default the file's stem: s.path must be set) and `description`.
+void read_header(TableReader& top, Scenario& s);
+/// [simulation] into `sim`, validated (and at least 8 controller samples).
+void read_simulation(TableReader& r, sim::SimConfig& sim);
+/// [metrics] into s.metrics, s.protection and s.profiles, against s.sim's record; `profiles`'
+/// files are relative to `base`.
+void read_metrics(TableReader& r, Scenario& s, const std::filesystem::path& base);
+/// [output]: dir, traces.
+void read_output(TableReader& r, Scenario& s);
+/// A [[controllers]] table's `name` (a plain name) and `kind` (not yet checked to be a kind).
+std::string read_controller_name(TableReader& r);
+std::string read_controller_kind(TableReader& r);
+
 }  // namespace ridelab::scenario::detail

@@ -115,6 +115,220 @@ std::string plain_name_problem(const std::string& name) {
   return "";
 }
 
+}  // namespace
+
+namespace detail {
+
+namespace {
+Doc name_doc() {
+  return {.what = "The scenario's name, a plain file name (out/<name>).",
+          .shown_default = "(the file's stem)"};
+}
+}  // namespace
+
+void read_header(TableReader& top, Scenario& s) {
+  if (top.has("name")) {
+    s.name = top.string("name", "", name_doc());
+    if (const std::string bad = plain_name_problem(s.name); !bad.empty()) top.fail("name", bad);
+  } else {
+    top.string("name", "", name_doc());  // documented (and counted as read) either way
+    s.name = std::filesystem::path(s.path).stem().string();
+    if (const std::string bad = plain_name_problem(s.name); !bad.empty() && !top.describing())
+      top.fail("name", "is not given and the file's name " + excerpt(s.name) +
+                           " is not a plain name (letters, digits, '-', '_', '.'): add name = "
+                           "\"...\"");
+  }
+  s.description = top.string("description", "", {.what = "One line about the scenario."});
+}
+
+void read_simulation(TableReader& r, sim::SimConfig& sim) {
+  sim.duration_s = r.positive("duration_s", sim.duration_s, {.what = "Length of the run."});
+  sim.step_s = r.positive(
+      "step_s", sim.step_s,
+      {.what = "Integration step (RK4's; dopri5's largest first step; exact ignores it).",
+       .range = noted(above(0),
+                      "a whole fraction of 1 / controller_rate_hz, at least a "
+                      "millionth of it")});
+  sim.controller_rate_hz =
+      r.positive("controller_rate_hz", sim.controller_rate_hz,
+                 {.what = "Rate at which the controllers are sampled (the forces held in between); "
+                          "duration_s * controller_rate_hz >= 8."});
+  const std::string solver = r.string(
+      "solver", "rk4",
+      {.what = "Integrator: RK4, odeint's RK4, adaptive Dormand-Prince, or the exact solution "
+               "of a linear plant over each controller period.",
+       .choices = {"rk4", "rk4-odeint", "dopri5", "exact"}});
+  if (solver == "rk4")
+    sim.solver = sim::Solver::rk4;
+  else if (solver == "rk4-odeint")
+    sim.solver = sim::Solver::rk4_odeint;
+  else if (solver == "dopri5")
+    sim.solver = sim::Solver::dopri5;
+  else if (solver == "exact")
+    sim.solver = sim::Solver::exact;
+  else
+    r.fail("solver",
+           excerpt(solver) + " is not a solver; expected rk4, rk4-odeint, dopri5 or exact");
+  sim.dopri5_tolerance =
+      r.positive("dopri5_tolerance", sim.dopri5_tolerance,
+                 {.what = "Absolute and relative error tolerance of dopri5.", .unit = ""});
+  r.check([&] { sim.validate(); });
+  // every metric needs a few samples: a run too short for them is an input error, here
+  if (!r.describing() && sim.samples() < metrics::kMinTraceSamples)
+    r.fail(
+        "duration_s",
+        "the run is too short: it needs at least " + std::to_string(metrics::kMinTraceSamples) +
+            " controller samples (duration_s * controller_rate_hz >= " +
+            std::to_string(metrics::kMinTraceSamples) + "), got " + shown_number(sim.duration_s) +
+            " s * " + shown_number(sim.controller_rate_hz) +
+            " Hz = " + std::to_string(sim.samples()) + "; at this rate duration_s >= " +
+            shown_number(static_cast<double>(metrics::kMinTraceSamples) / sim.controller_rate_hz));
+}
+
+void read_metrics(TableReader& r, Scenario& s, const std::filesystem::path& base) {
+  auto& m = s.metrics;
+  m.bump_stop_m =
+      r.number("bump_stop_m", m.bump_stop_m,
+               {.what = "Suspension travel to the bump stop, either way.", .range = above(0)});
+  m.fragility_g =
+      r.number("fragility_g", m.fragility_g,
+               {.what = "The goods' limit on the floor acceleration.", .range = above(0)});
+  const auto band =
+      r.numbers("grms_band_hz", {m.grms_low_hz, m.grms_high_hz},
+                {.what = "[low, high]: the band of Grms (clipped to the Nyquist frequency).",
+                 .range = noted("0 <= low < high")});
+  if (band.size() != 2)
+    r.fail("grms_band_hz",
+           "expected [low, high] in Hz, got " + std::to_string(band.size()) + " numbers");
+  m.grms_low_hz = band[0];
+  m.grms_high_hz = band[1];
+  r.check([&] { m.validate(); });
+  auto& p = s.protection;
+  p.grms_low_hz = m.grms_low_hz;
+  p.grms_high_hz = m.grms_high_hz;
+  const double segment = r.number(
+      "psd_segment", 0,
+      {.what = "Samples per Welch segment of the PSDs (0: chosen from the record).",
+       .unit = "samples",
+       .range = noted(whole_within(0, 1e9),
+                      "0 or at least 16, no prime factor above 7, at most the run's samples"),
+       .enforce = "expected a whole number of samples (0: chosen from the record)"});
+  p.psd_segment = static_cast<std::size_t>(segment);
+  p.srs_q =
+      r.number("srs_q", p.srs_q,
+               {.what = "Quality factor of the shock response spectrum.", .range = above(0.5)});
+  const auto given_band = [&](const char* key, double& lo, double& hi, bool& given,
+                              const char* what) {
+    const auto v = r.numbers(
+        key, {lo, hi},
+        {.what = what, .range = noted("0 < low < high, high below the Nyquist frequency")});
+    if (!r.has(key)) return;
+    if (v.size() != 2)
+      r.fail(key, "expected [low, high] in Hz, got " + std::to_string(v.size()) + " numbers");
+    lo = v[0], hi = v[1], given = true;
+  };
+  given_band("srs_band_hz", p.srs_low_hz, p.srs_high_hz, p.srs_band_given,
+             "[low, high]: the natural frequencies of the SRS (12 per octave).");
+  p.fatigue_b = r.number(
+      "fatigue_b", p.fatigue_b,
+      {.what = "Basquin exponent b of the fatigue damage spectrum.", .range = Range{0, 30, true}});
+  p.fds_q =
+      r.number("fds_q", p.fds_q,
+               {.what = "Quality factor of the fatigue damage spectrum.", .range = above(0.5)});
+  given_band("fds_band_hz", p.fds_low_hz, p.fds_high_hz, p.fds_band_given,
+             "[low, high]: the natural frequencies of the FDS.");
+  p.rms_window_given = r.has("rms_window_s");
+  p.rms_window_s = r.number(
+      "rms_window_s", p.rms_window_s,
+      {.what = "Window of the moving RMS.", .range = noted(above(0), "at most duration_s")});
+  p.critical_delta_v_m_s =
+      r.number("critical_delta_v_m_s", 0,
+               {.what = "Damage boundary: the critical velocity change (0: none; needs "
+                        "critical_acceleration_g).",
+                .range = at_least(0)});
+  p.critical_acceleration_g =
+      r.number("critical_acceleration_g", 0,
+               {.what = "Damage boundary: the critical acceleration (0: none; needs "
+                        "critical_delta_v_m_s).",
+                .range = at_least(0)});
+  r.check([&] { p.validate(); });
+  {  // against the record the run will make: sampled at the controller rate
+    const double rate = s.sim.controller_rate_hz, nyquist = rate / 2;
+    const double samples = std::floor(s.sim.duration_s * rate + 1e-9) + 1;
+    if (p.srs_band_given && p.srs_high_hz >= nyquist)
+      r.fail("srs_band_hz", "reaches " + shown_number(p.srs_high_hz) +
+                                " Hz, at or beyond the Nyquist frequency of the record (" +
+                                shown_number(nyquist) + " Hz at the controller rate)");
+    if (p.fds_band_given && p.fds_high_hz >= nyquist)
+      r.fail("fds_band_hz", "reaches " + shown_number(p.fds_high_hz) +
+                                " Hz, at or beyond the Nyquist frequency of the record (" +
+                                shown_number(nyquist) + " Hz at the controller rate)");
+    if (static_cast<double>(p.psd_segment) > samples)
+      r.fail("psd_segment", std::to_string(p.psd_segment) + " samples is longer than the run (" +
+                                shown_number(samples) + " samples at the controller rate)");
+    if (r.has("rms_window_s") && p.rms_window_s > s.sim.duration_s)  // a default one costs
+      // the analyses of a shorter run (with a note), not the run
+      r.fail("rms_window_s", shown_number(p.rms_window_s) + " s is longer than the run (" +
+                                 shown_number(s.sim.duration_s) + " s)");
+  }
+  const auto names = r.strings(
+      "profiles", {},
+      {.what = "Truck test profiles to compare with: names of data/profiles, or .toml files "
+               "relative to the scenario.",
+       .shown_default = "(every shipped profile)"});
+  if (!r.has("profiles")) {
+    s.profiles = builtin_profiles();
+  } else {
+    const toml::node* n = r.node("profiles");
+    const toml::array* arr = n->as_array();
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      const std::string& name = names[i];
+      const toml::node* at = arr ? arr->get(i) : n;
+      if (is_profile_file(name)) {
+        const std::string file = (base / name).string();
+        s.profile_files.push_back(file);
+        s.profiles.push_back(read_psd_profile(file));  // its errors name it and the line
+        if (s.profiles.back().frequency_hz.front() >= s.sim.controller_rate_hz / 2)
+          r.fail(at, "profiles",
+                 file + " starts at " + shown_number(s.profiles.back().frequency_hz.front()) +
+                     " Hz, at or beyond the run's Nyquist frequency (" +
+                     shown_number(s.sim.controller_rate_hz / 2) + " Hz at the controller rate)");
+      } else {
+        try {
+          s.profiles.push_back(find_builtin_profile(name));
+        } catch (const std::invalid_argument& e) {
+          r.fail(at, "profiles", e.what());
+        }
+      }
+    }
+  }
+}
+
+void read_output(TableReader& r, Scenario& s) {
+  s.output_dir = r.string("dir", "",
+                          {.what = "Where simulate writes without --out (relative to the "
+                                   "working directory).",
+                           .shown_default = "\"\" (out/<name>)"});
+  s.write_traces =
+      r.boolean("traces", true, {.what = "Write each controller's per-sample trace CSV."});
+}
+
+std::string read_controller_name(TableReader& r) {
+  const std::string name = r.required_string(
+      "name", {.what = "The controller's name, a plain file name (traces/<name>.csv)."});
+  if (const std::string bad = plain_name_problem(name); !bad.empty() && !r.describing())
+    r.fail("name", bad);
+  return name;
+}
+
+std::string read_controller_kind(TableReader& r) {
+  return r.required_string("kind", {.what = "The controller.", .choices = controller_kinds()});
+}
+
+}  // namespace detail
+
+namespace {
+
 // Larger scenario files are refused unread (a scenario is a page of keys).
 constexpr std::size_t kMaxScenarioBytes = 16u << 20;
 
@@ -161,48 +375,11 @@ Scenario read_scenario(const std::string& path, const std::vector<Override>& ove
   s.path = path;
   const toml::table empty;
   TableReader top(root, "", path);
-  if (top.has("name")) {
-    s.name = top.string("name", "");
-    if (const std::string bad = plain_name_problem(s.name); !bad.empty()) top.fail("name", bad);
-  } else {
-    s.name = std::filesystem::path(path).stem().string();
-    if (const std::string bad = plain_name_problem(s.name); !bad.empty())
-      top.fail("name", "is not given and the file's name " + excerpt(s.name) +
-                           " is not a plain name (letters, digits, '-', '_', '.'): add name = "
-                           "\"...\"");
-  }
-  s.description = top.string("description", "");
+  detail::read_header(top, s);
 
   {  // [simulation]
     TableReader r(sub_table(top, "simulation", empty), "simulation", path);
-    s.sim.duration_s = r.positive("duration_s", s.sim.duration_s);
-    s.sim.step_s = r.positive("step_s", s.sim.step_s);
-    s.sim.controller_rate_hz = r.positive("controller_rate_hz", s.sim.controller_rate_hz);
-    const std::string solver = r.string("solver", "rk4");
-    if (solver == "rk4")
-      s.sim.solver = sim::Solver::rk4;
-    else if (solver == "rk4-odeint")
-      s.sim.solver = sim::Solver::rk4_odeint;
-    else if (solver == "dopri5")
-      s.sim.solver = sim::Solver::dopri5;
-    else if (solver == "exact")
-      s.sim.solver = sim::Solver::exact;
-    else
-      r.fail("solver",
-             excerpt(solver) + " is not a solver; expected rk4, rk4-odeint, dopri5 or exact");
-    s.sim.dopri5_tolerance = r.positive("dopri5_tolerance", s.sim.dopri5_tolerance);
-    r.check([&] { s.sim.validate(); });
-    // every metric needs a few samples: a run too short for them is an input error, here
-    if (s.sim.samples() < metrics::kMinTraceSamples)
-      r.fail("duration_s",
-             "the run is too short: it needs at least " +
-                 std::to_string(metrics::kMinTraceSamples) +
-                 " controller samples (duration_s * controller_rate_hz >= " +
-                 std::to_string(metrics::kMinTraceSamples) + "), got " +
-                 shown_number(s.sim.duration_s) + " s * " + shown_number(s.sim.controller_rate_hz) +
-                 " Hz = " + std::to_string(s.sim.samples()) + "; at this rate duration_s >= " +
-                 shown_number(static_cast<double>(metrics::kMinTraceSamples) /
-                              s.sim.controller_rate_hz));
+    detail::read_simulation(r, s.sim);
     r.finish({"duration_s", "step_s", "controller_rate_hz", "solver", "dopri5_tolerance"});
   }
   {  // [vehicle]
@@ -257,95 +434,14 @@ Scenario read_scenario(const std::string& path, const std::vector<Override>& ove
   }
   {  // [metrics]
     TableReader r(sub_table(top, "metrics", empty), "metrics", path);
-    auto& m = s.metrics;
-    m.bump_stop_m = r.number("bump_stop_m", m.bump_stop_m);
-    m.fragility_g = r.number("fragility_g", m.fragility_g);
-    const auto band = r.numbers("grms_band_hz", {m.grms_low_hz, m.grms_high_hz});
-    if (band.size() != 2)
-      r.fail("grms_band_hz",
-             "expected [low, high] in Hz, got " + std::to_string(band.size()) + " numbers");
-    m.grms_low_hz = band[0];
-    m.grms_high_hz = band[1];
-    r.check([&] { m.validate(); });
-    auto& p = s.protection;
-    p.grms_low_hz = m.grms_low_hz;
-    p.grms_high_hz = m.grms_high_hz;
-    const double segment = r.number("psd_segment", 0);
-    if (!(segment >= 0 && segment <= 1e9 && segment == std::floor(segment)))
-      r.fail("psd_segment", "expected a whole number of samples (0: chosen from the record), got " +
-                                shown_number(segment));
-    p.psd_segment = static_cast<std::size_t>(segment);
-    p.srs_q = r.number("srs_q", p.srs_q);
-    const auto given_band = [&](const char* key, double& lo, double& hi, bool& given) {
-      if (!r.has(key)) return;
-      const auto v = r.numbers(key, {});
-      if (v.size() != 2)
-        r.fail(key, "expected [low, high] in Hz, got " + std::to_string(v.size()) + " numbers");
-      lo = v[0], hi = v[1], given = true;
-    };
-    given_band("srs_band_hz", p.srs_low_hz, p.srs_high_hz, p.srs_band_given);
-    p.fatigue_b = r.number("fatigue_b", p.fatigue_b);
-    p.fds_q = r.number("fds_q", p.fds_q);
-    given_band("fds_band_hz", p.fds_low_hz, p.fds_high_hz, p.fds_band_given);
-    p.rms_window_given = r.has("rms_window_s");
-    p.rms_window_s = r.number("rms_window_s", p.rms_window_s);
-    p.critical_delta_v_m_s = r.number("critical_delta_v_m_s", 0);
-    p.critical_acceleration_g = r.number("critical_acceleration_g", 0);
-    r.check([&] { p.validate(); });
-    {  // against the record the run will make: sampled at the controller rate
-      const double rate = s.sim.controller_rate_hz, nyquist = rate / 2;
-      const double samples = std::floor(s.sim.duration_s * rate + 1e-9) + 1;
-      if (p.srs_band_given && p.srs_high_hz >= nyquist)
-        r.fail("srs_band_hz", "reaches " + shown_number(p.srs_high_hz) +
-                                  " Hz, at or beyond the Nyquist frequency of the record (" +
-                                  shown_number(nyquist) + " Hz at the controller rate)");
-      if (p.fds_band_given && p.fds_high_hz >= nyquist)
-        r.fail("fds_band_hz", "reaches " + shown_number(p.fds_high_hz) +
-                                  " Hz, at or beyond the Nyquist frequency of the record (" +
-                                  shown_number(nyquist) + " Hz at the controller rate)");
-      if (static_cast<double>(p.psd_segment) > samples)
-        r.fail("psd_segment", std::to_string(p.psd_segment) + " samples is longer than the run (" +
-                                  shown_number(samples) + " samples at the controller rate)");
-      if (r.has("rms_window_s") && p.rms_window_s > s.sim.duration_s)  // a default one costs
-        // the analyses of a shorter run (with a note), not the run
-        r.fail("rms_window_s", shown_number(p.rms_window_s) + " s is longer than the run (" +
-                                   shown_number(s.sim.duration_s) + " s)");
-    }
-    if (!r.has("profiles")) {
-      s.profiles = builtin_profiles();
-    } else {
-      const toml::node* n = r.node("profiles");
-      const auto names = r.strings("profiles", {});
-      const toml::array* arr = n->as_array();
-      for (std::size_t i = 0; i < names.size(); ++i) {
-        const std::string& name = names[i];
-        const toml::node* at = arr ? arr->get(i) : n;
-        if (is_profile_file(name)) {
-          const std::string file = (base / name).string();
-          s.profile_files.push_back(file);
-          s.profiles.push_back(read_psd_profile(file));  // its errors name it and the line
-          if (s.profiles.back().frequency_hz.front() >= s.sim.controller_rate_hz / 2)
-            r.fail(at, "profiles",
-                   file + " starts at " + shown_number(s.profiles.back().frequency_hz.front()) +
-                       " Hz, at or beyond the run's Nyquist frequency (" +
-                       shown_number(s.sim.controller_rate_hz / 2) + " Hz at the controller rate)");
-        } else {
-          try {
-            s.profiles.push_back(find_builtin_profile(name));
-          } catch (const std::invalid_argument& e) {
-            r.fail(at, "profiles", e.what());
-          }
-        }
-      }
-    }
+    detail::read_metrics(r, s, base);
     r.finish({"bump_stop_m", "fragility_g", "grms_band_hz", "profiles", "psd_segment", "srs_q",
               "srs_band_hz", "fatigue_b", "fds_q", "fds_band_hz", "rms_window_s",
               "critical_delta_v_m_s", "critical_acceleration_g"});
   }
   {  // [output]
     TableReader r(sub_table(top, "output", empty), "output", path);
-    s.output_dir = r.string("dir", "");
-    s.write_traces = r.boolean("traces", true);
+    detail::read_output(r, s);
     r.finish({"dir", "traces"});
   }
   {  // [[controllers]]
@@ -359,11 +455,10 @@ Scenario read_scenario(const std::string& path, const std::vector<Override>& ove
       if (!t) top.fail(&(*arr)[i], "controllers", "expected [[controllers]] tables");
       TableReader r(*t, "controllers[" + std::to_string(i) + "]", path);
       ControllerSpec c;
-      c.name = r.required_string("name");
-      if (const std::string bad = plain_name_problem(c.name); !bad.empty()) r.fail("name", bad);
+      c.name = detail::read_controller_name(r);
       if (!names.insert(c.name).second)
         r.fail("name", "duplicate controller name '" + c.name + "'");
-      const std::string kind = r.required_string("kind");
+      const std::string kind = detail::read_controller_kind(r);
       c.params = detail::read_controller(r, kind, base);
       r.finish();
       // the .fis must exist and parse, and it and the mapping must fit the controller
