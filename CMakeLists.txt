@@ -252,12 +252,19 @@ add_executable(ridelab
   src/ridelab/cli/tune_commands.cpp
   src/ridelab/cli/analysis_commands.cpp
   src/ridelab/cli/frontier_commands.cpp
+  src/ridelab/cli/scenario_commands.cpp
   src/ridelab/cli/options.cpp)
 target_link_libraries(ridelab PRIVATE ridelab::core ridelab_cluster CLI11::CLI11 ridelab_warnings)
 ridelab_precompile(ridelab <CLI/CLI.hpp>)
 target_compile_definitions(ridelab PRIVATE RIDELAB_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 # The executable lands at build/ridelab whatever the generator's layout.
 set_target_properties(ridelab PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# docs/scenario.md is `ridelab scenario keys --format markdown`: this target rewrites it (the
+# test Docs.ScenarioKeysCurrent fails when the committed file differs).
+add_custom_target(scenario-docs
+  COMMAND ${CMAKE_COMMAND} -DRIDELAB=$<TARGET_FILE:ridelab> -DDOC=${PROJECT_SOURCE_DIR}/docs/scenario.md
+          -DMODE=write -P ${PROJECT_SOURCE_DIR}/scripts/scenario-docs.cmake
+  DEPENDS ridelab VERBATIM)
 
 # The Python module (python/): `import ridelab` with PYTHONPATH=build/python. Its extension
 # links the libraries, so they are compiled position-independent when it is built.

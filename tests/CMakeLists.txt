@@ -42,6 +42,7 @@ add_executable(ridelab_tests
   cli/analysis_cli_test.cpp
   report/transmissibility_test.cpp
   cli/scenario_cli_test.cpp
+  cli/scenario_keys_cli_test.cpp
   road/table_csv_test.cpp
   scenario/csv_columns_test.cpp
   scenario/road_covers_test.cpp
@@ -95,6 +96,15 @@ if(NOT RIDELAB_TSAN)
   add_dependencies(ridelab_tests ridelab)
 endif()
 gtest_discover_tests(ridelab_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+
+# docs/scenario.md is what `ridelab scenario keys --format markdown` prints (scripts/
+# scenario-docs.cmake; `cmake --build build --target scenario-docs` regenerates it).
+if(NOT RIDELAB_TSAN)
+  add_test(NAME Docs.ScenarioKeysCurrent
+           COMMAND ${CMAKE_COMMAND} -DRIDELAB=$<TARGET_FILE:ridelab>
+                   -DDOC=${PROJECT_SOURCE_DIR}/docs/scenario.md -DMODE=check
+                   -P ${PROJECT_SOURCE_DIR}/scripts/scenario-docs.cmake)
+endif()
 
 # The report as a reader sees it: headless Chromium (Debian chromium), no console errors, the
 # figures rendered. Needs python3 (standard library only) and chromium, both from install-deps.

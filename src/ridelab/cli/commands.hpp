@@ -34,5 +34,7 @@ void add_tune_commands(CLI::App& app, std::function<int()>& run);
 void add_analysis_commands(CLI::App& app, std::function<int()>& run);
 /// Registers `frontier`.
 void add_frontier_commands(CLI::App& app, std::function<int()>& run);
+/// Registers `scenario keys`.
+void add_scenario_commands(CLI::App& app, std::function<int()>& run);
 
 }  // namespace ridelab::cli

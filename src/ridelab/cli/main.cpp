@@ -79,6 +79,7 @@ int main(int argc, char** argv) {
   add_tune_commands(app, run);
   add_analysis_commands(app, run);
   add_frontier_commands(app, run);
+  add_scenario_commands(app, run);
   // a mistyped command gets the nearest one, not CLI11's "A subcommand is required"
   if (argc > 1) {
     std::string msg = unknown_subcommand(app, argv[1], "ridelab");

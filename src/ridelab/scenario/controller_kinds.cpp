@@ -243,21 +243,26 @@ ControllerParams read_lqr(TableReader& r, Base) {
   w.q_travel = 500;
   w.q_tyre = 0;
   w.r_force = 2e-8;
+  // the cost: the integral of q_accel a^2 + q_travel travel^2 + q_tyre tyre^2 + r_force u^2,
+  // in SI units (control/h2.hpp); only the weights' ratios matter
   const char* q_note = "not all three 0";
   w.q_accel = r.number("q_accel", w.q_accel,
-                       {.what = "Weight on the body acceleration^2.",
-                        .unit = "1/(m/s^2)^2",
+                       {.what = "Weight on the body acceleration^2 [(m/s^2)^2] in the LQR's cost.",
+                        .unit = "",
                         .range = noted(at_least(0), q_note)});
   w.q_travel = r.number("q_travel", w.q_travel,
-                        {.what = "Weight on the suspension travel^2.",
-                         .unit = "1/m^2",
+                        {.what = "Weight on the suspension travel^2 [m^2] in the cost.",
+                         .unit = "",
                          .range = noted(at_least(0), q_note)});
   w.q_tyre = r.number("q_tyre", w.q_tyre,
-                      {.what = "Weight on the tyre deflection^2.",
-                       .unit = "1/m^2",
+                      {.what = "Weight on the tyre deflection^2 [m^2] in the cost.",
+                       .unit = "",
                        .range = noted(at_least(0), q_note)});
-  w.r_force = r.number("r_force", w.r_force,
-                       {.what = "Penalty on the force^2.", .unit = "1/N^2", .range = above(0)});
+  w.r_force = r.number(
+      "r_force", w.r_force,
+      {.what = "Penalty on the force^2 [N^2] in the cost (only the ratios of the weights matter).",
+       .unit = "",
+       .range = above(0)});
   const std::string weighting =
       r.string("weighting", "none",
                {.what = "Weight the acceleration with ISO 2631's Wk filter in the design, or not.",
