@@ -231,7 +231,9 @@ int print_keys(const KeysArgs& a) {
 }  // namespace
 
 void add_scenario_commands(CLI::App& app, std::function<int()>& run) {
-  CLI::App* sc = app.add_subcommand("scenario", "About scenario files");
+  CLI::App* sc = app.add_subcommand(
+      "scenario",
+      "About scenario files: `scenario keys` lists every key with its unit, default and range");
   sc->require_subcommand(1);
   auto args = std::make_shared<KeysArgs>();
   CLI::App* keys = sc->add_subcommand(
