@@ -230,6 +230,7 @@ add_library(ridelab_core
   src/ridelab/scenario/actuator_kinds.cpp
   src/ridelab/scenario/physical_fis.cpp
   src/ridelab/fit/fit.cpp
+  src/ridelab/metrics/table2_reading.cpp
   src/ridelab/scenario/keys.cpp
   src/ridelab/report/study.cpp
   src/ridelab/report/cargo.cpp

@@ -21,7 +21,7 @@ std::string paper() {
 TEST(Fit, RecoversAKnownConfigurationFromItsOwnCells) {
   const scenario::Scenario truth = scenario::read_scenario(
       paper(), {{"controllers.pid.kp", "5000"}, {"controllers.pid.derivative_filter_hz", "40"}});
-  const auto cells = cells_of(truth, "pid", {});
+  const auto cells = cells_of(truth, "pid");
   FitSpec spec;
   spec.scenario_path = paper();
   spec.system = "pid";
@@ -59,7 +59,7 @@ TEST(Fit, TheResidualReportIsCellByCell) {
   const FitResult r = run_fit(spec);
   const auto& a = r.alternatives[0];
   EXPECT_EQ(a.name, "as stated");
-  const auto cells = cells_of(scenario::read_scenario(paper()), "passive", {});
+  const auto cells = cells_of(scenario::read_scenario(paper()), "passive");
   ASSERT_EQ(a.cells.size(), 4u);
   const double paper_values[4] = {1.003, -5.03e-2, 4.96e-2, 37.18};
   double sum = 0;
@@ -79,21 +79,24 @@ TEST(Fit, TheResidualReportIsCellByCell) {
 // How the acceleration is read: differencing the recorded relative velocity averages the t = 0+
 // spike over one step (backward) or two (central), and a coarser record averages it more.
 TEST(Fit, TheAccelerationReadOffTheVelocity) {
-  const scenario::Scenario s = scenario::read_scenario(paper());
-  Measure exact, backward, central;
-  backward.set("acceleration", "backward");
-  central.set("acceleration", "central");
-  const double a0 = cells_of(s, "passive", exact).at("acceleration.max");
-  const double ab = cells_of(s, "passive", backward).at("acceleration.max");
-  const double ac = cells_of(s, "passive", central).at("acceleration.max");
+  const auto read = [&](const std::vector<scenario::Override>& o) {
+    return cells_of(scenario::read_scenario(paper(), o), "passive").at("acceleration.max");
+  };
+  const double a0 = read({});
+  const double ab = read({{"metrics.table2_acceleration", "\"backward\""}});
+  const double ac = read({{"metrics.table2_acceleration", "\"central\""}});
   EXPECT_NEAR(a0, 75, 1e-9);
   EXPECT_GT(ab, 70);
   EXPECT_LT(ab, 75);
   EXPECT_LT(ac, ab);
-  Measure coarse = central;
-  coarse.set("record_step_s", "0.01");
-  EXPECT_EQ(recorded_every(coarse, 1000), 10u);
-  EXPECT_LT(cells_of(s, "passive", coarse).at("acceleration.max"), ac);
+  metrics::Table2Reading coarse;
+  coarse.record_step_s = 0.01;
+  EXPECT_EQ(metrics::recorded_every(coarse, 1000), 10u);
+  EXPECT_LT(read({{"metrics.table2_acceleration", "\"central\""},
+                  {"metrics.table2_record_step_s", "0.01"}}),
+            ac);
+  EXPECT_THROW(read({{"metrics.table2_acceleration", "\"forward\""}}), scenario::ScenarioError);
+  EXPECT_THROW(read({{"metrics.table2_record_step_s", "-1"}}), scenario::ScenarioError);
 }
 
 TEST(Fit, BadSpecsAreClearErrors) {
@@ -102,9 +105,6 @@ TEST(Fit, BadSpecsAreClearErrors) {
   EXPECT_THROW(parse_parameter("controllers.pid.kp=5:1"), std::invalid_argument);
   EXPECT_THROW(parse_parameter("controllers.pid.kp=0:1:log"), std::invalid_argument);
   EXPECT_THROW(parse_alternative(":road.kind=\"ramp\""), std::invalid_argument);
-  Measure m;
-  EXPECT_THROW(m.set("acceleration", "forward"), std::invalid_argument);
-  EXPECT_THROW(m.set("record_step_s", "-1"), std::invalid_argument);
   FitSpec spec;
   spec.scenario_path = paper();
   spec.system = "nonesuch";

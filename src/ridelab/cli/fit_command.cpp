@@ -187,17 +187,14 @@ int run_fit_command(const FitArgs& a) {
   }
   if (!a.write_best.empty()) {
     // the best configuration as a scenario: a fit, labelled as one
-    const fit::Measure m = fit::measure_of(best);
-    std::string head =
+    const std::string head =
         "# A FIT, not the paper's stated model: `ridelab fit` found this configuration of\n# " +
-        a.scenario + " closest to the paper's cells for '" + a.system +
-        "'.\n# alternative: " + best.name + "; edits: " + edits_text(best.set) +
-        "; parameters: " + params_text(best) +
-        "\n# Table 2 read with measure.record_step_s = " + fuzzy::format_number(m.record_step_s) +
-        ", measure.acceleration = " + m.acceleration + "\n# fit rms " +
-        percent(best.fit_rms, false) + " over " + std::to_string(spec.fit.size()) +
-        " cells; predicted rms " + percent(best.predict_rms, false) + " over " +
-        std::to_string(spec.predict.size()) + " cells\n";
+        a.scenario + " closest to the paper's cells for '" + a.system + "'.\n# alternative: " +
+        best.name + "; edits: " + edits_text(best.set) + "; parameters: " + params_text(best) +
+        "\n# fit rms " + percent(best.fit_rms, false) + " over " +
+        std::to_string(spec.fit.size()) + " cells; predicted rms " +
+        percent(best.predict_rms, false) + " over " + std::to_string(spec.predict.size()) +
+        " cells\n";
     const std::string text = head + scenario::scenario_text(a.scenario, fit::overrides_of(best));
     std::error_code ec;
     if (std::filesystem::exists(a.write_best, ec) && !a.force) {

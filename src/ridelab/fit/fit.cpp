@@ -29,44 +29,15 @@ const scenario::ControllerSpec* find(const scenario::Scenario& s, const std::str
   return nullptr;
 }
 
-}  // namespace
-
-std::size_t recorded_every(const Measure& m, double controller_rate_hz) {
-  return static_cast<std::size_t>(std::max(1.0, std::round(m.record_step_s * controller_rate_hz)));
-}
-
-namespace {
-
 // Table 2's three signals of one run, read as `m` says: the recorded series and its peaks.
 std::array<metrics::Peaks, 3> read_peaks(const scenario::Scenario& s,
-                                         const scenario::ControllerSpec& c, const Measure& m) {
+                                         const scenario::ControllerSpec& c) {
   sim::Trace trace;
   scenario::SystemRun run = scenario::prepare_run(s, c);
   run.simulate_into(trace, s);
   const auto cols = run.table2_columns();
-  const auto& d = trace[cols[0]];
-  const auto& v = trace[cols[1]];
-  const auto& a = trace[cols[2]];
-  const double dt = 1.0 / s.sim.controller_rate_hz;
-  std::size_t every = 1;
-  if (m.record_step_s > 0) every = recorded_every(m, s.sim.controller_rate_hz);
-  std::vector<double> dk, vk, ak;
-  for (std::size_t k = 0; k < d.size(); k += every) {
-    dk.push_back(d[k]);
-    vk.push_back(v[k]);
-    ak.push_back(a[k]);
-  }
-  const double h = dt * static_cast<double>(every);
-  if (m.acceleration != "exact") {
-    // the relative velocity differenced, at rest (0) before t = 0
-    const auto at = [&](std::ptrdiff_t k) { return k < 0 ? 0.0 : vk[static_cast<std::size_t>(k)]; };
-    const auto n = static_cast<std::ptrdiff_t>(vk.size());
-    for (std::ptrdiff_t k = 0; k < n; ++k)
-      ak[static_cast<std::size_t>(k)] = m.acceleration == "backward" || k + 1 == n
-                                            ? (at(k) - at(k - 1)) / h
-                                            : (at(k + 1) - at(k - 1)) / (2 * h);
-  }
-  return {metrics::peaks(dk), metrics::peaks(vk), metrics::peaks(ak)};
+  return metrics::table2_peaks(trace[cols[0]], trace[cols[1]], trace[cols[2]],
+                               s.sim.controller_rate_hz, s.table2);
 }
 
 double to_searched(const Parameter& p, double v) {
@@ -80,28 +51,27 @@ bool is_measure(const std::string& key) {
   return key.rfind("measure.", 0) == 0;
 }
 
-struct Point {
-  std::vector<scenario::Override> edits;
-  Measure measure;
-};
+// measure.record_step_s and measure.acceleration: the [metrics] keys of the reading
+scenario::Override edit_of(const std::string& key, const std::string& value) {
+  if (key == "measure.record_step_s") return {"metrics.table2_record_step_s", value};
+  if (key == "measure.acceleration") {
+    const bool quoted = value.size() >= 2 && value.front() == '"' && value.back() == '"';
+    return {"metrics.table2_acceleration", quoted ? value : "\"" + value + "\""};
+  }
+  if (is_measure(key))
+    throw std::invalid_argument(key + ": no such setting; expected measure.record_step_s or "
+                                      "measure.acceleration");
+  return {key, value};
+}
 
-Point point_of(const Alternative& alt, const std::vector<Parameter>& ps,
-               const std::vector<double>& x) {
-  Point p;
-  for (const auto& [k, v] : alt.set) {
-    if (is_measure(k))
-      p.measure.set(k.substr(8), v);
-    else
-      p.edits.push_back({k, v});
-  }
-  for (std::size_t i = 0; i < ps.size(); ++i) {
-    const std::string v = fuzzy::format_number(x[i]);
-    if (is_measure(ps[i].key))
-      p.measure.set(ps[i].key.substr(8), v);
-    else
-      p.edits.push_back({ps[i].key, v});
-  }
-  return p;
+std::vector<scenario::Override> edits_of(const Alternative& alt, const std::vector<Parameter>& ps,
+                                         const std::vector<double>& x) {
+  std::vector<scenario::Override> edits;
+  for (const auto& [k, v] : alt.set)
+    edits.push_back(edit_of(k, v));
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    edits.push_back(edit_of(ps[i].key, fuzzy::format_number(x[i])));
+  return edits;
 }
 
 }  // namespace
@@ -144,34 +114,10 @@ std::vector<Cell> parse_cells(const std::string& text, bool reductions) {
   return cells;
 }
 
-void Measure::set(const std::string& key, const std::string& value) {
-  if (key == "record_step_s") {
-    double v = 0;
-    if (!parse_finite(value, v) || v < 0)
-      throw std::invalid_argument("measure.record_step_s: '" + value +
-                                  "' is not a number of seconds >= 0");
-    record_step_s = v;
-    return;
-  }
-  if (key == "acceleration") {
-    std::string v = value;
-    if (v.size() >= 2 && v.front() == '"' && v.back() == '"') v = v.substr(1, v.size() - 2);
-    if (v != "exact" && v != "backward" && v != "central")
-      throw std::invalid_argument("measure.acceleration: '" + value +
-                                  "'; expected exact, backward or central");
-    acceleration = v;
-    return;
-  }
-  throw std::invalid_argument("measure." + key +
-                              ": no such setting; expected measure.record_step_s or "
-                              "measure.acceleration");
-}
-
-std::map<std::string, double> cells_of(const scenario::Scenario& s, const std::string& system,
-                                       const Measure& m) {
+std::map<std::string, double> cells_of(const scenario::Scenario& s, const std::string& system) {
   const scenario::ControllerSpec* c = find(s, system);
   if (!c) throw std::invalid_argument("the scenario has no controller '" + system + "'");
-  const auto p = read_peaks(s, *c, m);
+  const auto p = read_peaks(s, *c);
   std::map<std::string, double> out;
   for (int k = 0; k < 3; ++k) {
     out[std::string(kSignals[k]) + ".max"] = p[k].max;
@@ -180,7 +126,7 @@ std::map<std::string, double> cells_of(const scenario::Scenario& s, const std::s
   }
   if (system != "passive")
     if (const scenario::ControllerSpec* base = find(s, "passive")) {
-      const auto b = read_peaks(s, *base, m);
+      const auto b = read_peaks(s, *base);
       for (int k = 0; k < 3; ++k)
         out[std::string(kSignals[k]) + ".reduction"] =
             metrics::reduction_percent(b[k].width, p[k].width);
@@ -244,11 +190,7 @@ Alternative parse_alternative(const std::string& text) {
 }
 
 std::vector<scenario::Override> overrides_of(const AlternativeResult& a) {
-  return point_of(Alternative{a.name, a.set, {}}, a.parameters, a.x).edits;
-}
-
-Measure measure_of(const AlternativeResult& a) {
-  return point_of(Alternative{a.name, a.set, {}}, a.parameters, a.x).measure;
+  return edits_of(Alternative{a.name, a.set, {}}, a.parameters, a.x);
 }
 
 FitResult run_fit(const FitSpec& spec, const FitProgress& progress) {
@@ -300,9 +242,8 @@ FitResult run_fit(const FitSpec& spec, const FitProgress& progress) {
   const auto evaluate = [&](const Alternative& alt, const std::vector<Parameter>& ps,
                             const std::vector<double>& x, bool all,
                             std::vector<CellResult>* cells) -> double {
-    const Point p = point_of(alt, ps, x);
-    const scenario::Scenario s = scenario::read_scenario(spec.scenario_path, p.edits);
-    const auto values = cells_of(s, spec.system, p.measure);
+    const scenario::Scenario s = scenario::read_scenario(spec.scenario_path, edits_of(alt, ps, x));
+    const auto values = cells_of(s, spec.system);
     double sum = 0;
     for (const Cell& c : spec.fit) {
       const double t = target.at(c.name()), v = values.at(c.name());
@@ -331,9 +272,8 @@ FitResult run_fit(const FitSpec& spec, const FitProgress& progress) {
       std::vector<double> x;
       for (const auto& p : ps)
         x.push_back(high ? p.hi : p.lo);
-      const Point pt = point_of(edits, ps, x);
       try {
-        (void)scenario::read_scenario(spec.scenario_path, pt.edits);
+        (void)scenario::read_scenario(spec.scenario_path, edits_of(edits, ps, x));
       } catch (const scenario::ScenarioError& e) {
         throw std::invalid_argument("alternative '" + alt.name + "' at the " +
                                     (high ? "high" : "low") + " bounds: " + e.what());
@@ -373,7 +313,7 @@ FitResult run_fit(const FitSpec& spec, const FitProgress& progress) {
         for (std::size_t i = 0; i < x.size(); ++i) {
           x[i] = from_searched(ps[i], opt.x[i]);
           if (ps[i].key == "measure.record_step_s")  // what was used: whole periods
-            x[i] = static_cast<double>(recorded_every({x[i], "exact"}, rate)) / rate;
+            x[i] = static_cast<double>(metrics::recorded_every({x[i], "exact"}, rate)) / rate;
         }
         r.seeds.push_back(x);
         r.seed_objective.push_back(opt.f[0]);

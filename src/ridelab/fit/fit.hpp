@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "ridelab/metrics/table2_reading.hpp"
 #include "ridelab/scenario/scenario.hpp"
 
 namespace ridelab::fit {
@@ -29,29 +30,13 @@ Cell parse_cell(const std::string& text);
 /// "a,b,c" of cells; "all": the nine of Table 2 (and, with `reductions`, the three of Table 3).
 std::vector<Cell> parse_cells(const std::string& text, bool reductions);
 
-/// How Table 2 is read off a run (the ways a Simulink model's scope or workspace log could have
-/// given it): the trace every `record_step_s` (rounded to a whole number of controller periods,
-/// at least one; 0: every controller sample), and the relative acceleration as simulated ("exact")
-/// or as a Derivative block or numerical differentiation of the recorded relative velocity gives
-/// it: "backward" (v_k - v_k-1) / h or "central" (v_k+1 - v_k-1) / (2 h), the system at rest before
-/// t = 0.
-struct Measure {
-  double record_step_s = 0;
-  std::string acceleration = "exact";
-  /// "record_step_s" or "acceleration"; throws std::invalid_argument for another key or value.
-  void set(const std::string& key, const std::string& value);
-};
+/// The cells of one run of the scenario's controller `system`, Table 2 read as the scenario's
+/// [metrics] table2_record_step_s and table2_acceleration say (metrics/table2_reading.hpp; the
+/// reductions against its controller named "passive", read the same way). Throws
+/// sim::SimulationError, std::invalid_argument (no such controller).
+std::map<std::string, double> cells_of(const scenario::Scenario& s, const std::string& system);
 
-/// Every how many controller samples the trace is read: record_step_s in whole periods, >= 1.
-std::size_t recorded_every(const Measure& m, double controller_rate_hz);
-
-/// The cells of one run of the scenario's controller `system` read as `measure` says (the
-/// reductions against the scenario's controller named "passive", read the same way).
-/// Throws sim::SimulationError, std::invalid_argument (no such controller).
-std::map<std::string, double> cells_of(const scenario::Scenario& s, const std::string& system,
-                                       const Measure& measure);
-
-/// A free parameter: a scenario key or measure.record_step_s, between lo and hi, searched on a
+/// A free parameter: a scenario key (or measure.record_step_s), between lo and hi, searched on a
 /// log scale when `log`.
 struct Parameter {
   std::string key;
@@ -61,8 +46,9 @@ struct Parameter {
 /// "KEY=LO:HI" or "KEY=LO:HI:log". Throws std::invalid_argument.
 Parameter parse_parameter(const std::string& text);
 
-/// One structural alternative: scenario edits ("road.kind" = "\"ramp\"") and measure settings
-/// ("measure.acceleration" = "central") as KEY=VALUE pairs, and parameters of its own (a ramp's
+/// One structural alternative: scenario edits ("road.kind" = "\"ramp\"") as KEY=VALUE pairs
+/// (measure.record_step_s and measure.acceleration stand for [metrics] table2_record_step_s and
+/// table2_acceleration: how Table 2 is read off the run), and parameters of its own (a ramp's
 /// duration_s), free beside the spec's.
 struct Alternative {
   std::string name;
@@ -123,9 +109,7 @@ using FitProgress = std::function<void(std::size_t alternative, unsigned seed)>;
 /// the same result). Interrupted on Ctrl-C.
 FitResult run_fit(const FitSpec& spec, const FitProgress& progress = {});
 
-/// The scenario edits of an alternative at its best parameters (the measure settings left out).
+/// The scenario edits of an alternative at its best parameters.
 std::vector<scenario::Override> overrides_of(const AlternativeResult& a);
-/// Its measure settings at its best parameters.
-Measure measure_of(const AlternativeResult& a);
 
 }  // namespace ridelab::fit

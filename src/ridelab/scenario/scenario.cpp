@@ -252,6 +252,22 @@ void read_metrics(TableReader& r, Scenario& s, const std::filesystem::path& base
                         "critical_delta_v_m_s).",
                 .range = at_least(0)});
   r.check([&] { p.validate(); });
+  // how Table 2 is read off the runs: what `ridelab fit` found the paper's tooling may have done
+  s.table2.record_step_s = r.number(
+      "table2_record_step_s", 0,
+      {.what = "Table 2 read from the trace every this long, in whole controller periods (0: "
+               "every sample): a fit of the paper's recording (docs/reproduction.md).",
+       .range = within(0, 1e3),
+       .enforce = "expected a time >= 0 (0: every controller sample)"});
+  s.table2.acceleration = r.string(
+      "table2_acceleration", "exact",
+      {.what = "Table 2's relative acceleration: as simulated, or differenced from the recorded "
+               "relative velocity (backward or central), as a Simulink Derivative block would.",
+       .choices = {"exact", "backward", "central"}});
+  if (!r.describing() && s.table2.acceleration != "exact" &&
+      s.table2.acceleration != "backward" && s.table2.acceleration != "central")
+    r.fail("table2_acceleration", "'" + s.table2.acceleration +
+                                      "': expected exact, backward or central");
   {  // against the record the run will make: sampled at the controller rate
     const double rate = s.sim.controller_rate_hz, nyquist = rate / 2;
     const double samples = std::floor(s.sim.duration_s * rate + 1e-9) + 1;

@@ -10,6 +10,7 @@
 #include "ridelab/control/controller.hpp"
 #include "ridelab/metrics/cargo_protection.hpp"
 #include "ridelab/metrics/ride.hpp"
+#include "ridelab/metrics/table2_reading.hpp"
 #include "ridelab/model/vehicle.hpp"
 #include "ridelab/road/profile.hpp"
 #include "ridelab/scenario/controller_spec.hpp"
@@ -83,6 +84,8 @@ struct Scenario {
   std::vector<ControllerSpec> controllers;
   /// [metrics]: the limits comfort, travel and goods metrics are measured against.
   metrics::RideConfig metrics;
+  /// How Table 2 is read off the runs ([metrics] table2_record_step_s, table2_acceleration).
+  metrics::Table2Reading table2;
   /// [metrics]: the packaging analyses' parameters (psd_segment, srs_q, srs_band_hz, fatigue_b,
   /// fds_q, fds_band_hz, rms_window_s, critical_delta_v_m_s, critical_acceleration_g; the Grms
   /// band is grms_band_hz) and the truck test profiles to compare with (`profiles`: names of
