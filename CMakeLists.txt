@@ -302,6 +302,7 @@ add_executable(ridelab
   src/ridelab/cli/fis_commands.cpp
   src/ridelab/cli/fis_view_command.cpp
   src/ridelab/cli/fit_command.cpp
+  src/ridelab/cli/fitted.cpp
   src/ridelab/cli/sim_commands.cpp
   src/ridelab/cli/sweep_commands.cpp
   src/ridelab/cli/road_commands.cpp

@@ -34,6 +34,9 @@ void add_analyze_command(CLI::App& app, std::function<int()>& run);
 void add_tune_commands(CLI::App& app, std::function<int()>& run);
 /// Registers `modes` and `response`.
 void add_analysis_commands(CLI::App& app, std::function<int()>& run);
+/// `reproduce --fitted`: prints data/paper-fitted/*.toml (beside `stated_path`) against the paper
+/// and the stated model (fitted.cpp).
+int print_fitted(const std::string& stated_path);
 /// Registers `fit` (fit_command.cpp).
 void add_fit_command(CLI::App& app, std::function<int()>& run);
 /// Registers `frontier`.

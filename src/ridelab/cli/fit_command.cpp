@@ -186,16 +186,30 @@ int run_fit_command(const FitArgs& a) {
     std::printf("\nwrote %s/ (alternatives.csv, cells.csv, fit.json)\n", a.out.c_str());
   }
   if (!a.write_best.empty()) {
+    // its own name, output folder and a description that says it is a fit, and of what
+    const auto named = [&](std::vector<scenario::Override> o) {
+      const std::string stem = std::filesystem::path(a.write_best).stem().string();
+      std::string d = "fit of " + a.system + ": " + best.name + " (" + params_text(best) +
+                      "); not the paper's stated model";
+      std::string q;
+      for (const char c : d)
+        q += c == '"' || c == '\\' ? std::string("\\") + c : std::string(1, c);
+      o.push_back({"name", "\"" + stem + "\""});
+      o.push_back({"description", "\"" + q + "\""});
+      o.push_back({"output.dir", "\"out/" + stem + "\""});
+      return o;
+    };
     // the best configuration as a scenario: a fit, labelled as one
     const std::string head =
         "# A FIT, not the paper's stated model: `ridelab fit` found this configuration of\n# " +
-        a.scenario + " closest to the paper's cells for '" + a.system + "'.\n# alternative: " +
-        best.name + "; edits: " + edits_text(best.set) + "; parameters: " + params_text(best) +
-        "\n# fit rms " + percent(best.fit_rms, false) + " over " +
-        std::to_string(spec.fit.size()) + " cells; predicted rms " +
+        a.scenario + " closest to the paper's cells for '" + a.system +
+        "'.\n# alternative: " + best.name + "; edits: " + edits_text(best.set) +
+        "; parameters: " + params_text(best) + "\n# fit rms " + percent(best.fit_rms, false) +
+        " over " + std::to_string(spec.fit.size()) + " cells; predicted rms " +
         percent(best.predict_rms, false) + " over " + std::to_string(spec.predict.size()) +
         " cells\n";
-    const std::string text = head + scenario::scenario_text(a.scenario, fit::overrides_of(best));
+    const std::string text =
+        head + scenario::scenario_text(a.scenario, named(fit::overrides_of(spec, best)));
     std::error_code ec;
     if (std::filesystem::exists(a.write_best, ec) && !a.force) {
       std::cerr << "ridelab: error: --write-best " << a.write_best

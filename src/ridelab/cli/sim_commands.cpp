@@ -84,9 +84,16 @@ void add_sim_commands(CLI::App& app, std::function<int()>& run) {
   rep->add_option("--out", *out, "Output folder")->capture_default_str();
   rep->add_flag("--no-figures", *no_figures, "Write the tables and traces only (no gnuplot)");
   add_force_flag(rep, *force);
-  rep->callback([&run, out, no_figures, force] {
-    run = [out, no_figures, force] {
-      return run_scenario(default_paper_scenario(), *out, true, !*no_figures, *force, "reproduce");
+  auto fitted = std::make_shared<bool>(false);
+  rep->add_flag("--fitted", *fitted,
+                "Also print the configurations `ridelab fit` found (data/paper-fitted/), each "
+                "beside the paper and the stated model, labelled as fits");
+  rep->callback([&run, out, no_figures, force, fitted] {
+    run = [out, no_figures, force, fitted] {
+      const int rc =
+          run_scenario(default_paper_scenario(), *out, true, !*no_figures, *force, "reproduce");
+      if (rc != kExitOk || !*fitted) return rc;
+      return print_fitted(default_paper_scenario());
     };
   });
 

@@ -59,18 +59,65 @@ scenario::Override edit_of(const std::string& key, const std::string& value) {
     return {"metrics.table2_acceleration", quoted ? value : "\"" + value + "\""};
   }
   if (is_measure(key))
-    throw std::invalid_argument(key + ": no such setting; expected measure.record_step_s or "
-                                      "measure.acceleration");
+    throw std::invalid_argument(key +
+                                ": no such setting; expected measure.record_step_s or "
+                                "measure.acceleration");
   return {key, value};
 }
 
+// "controllers.NAME.input_scale.N": element N of that controller's input_scale (the base file's
+// array with the element replaced, every element edit of one array in one edit)
+struct ElementEdit {
+  std::string array_key, controller;
+  std::size_t index;
+};
+std::optional<ElementEdit> element_of(const std::string& key) {
+  const std::string tail = ".input_scale.";
+  const auto at = key.rfind(tail);
+  if (key.rfind("controllers.", 0) != 0 || at == std::string::npos || at <= 12) return std::nullopt;
+  const std::string idx = key.substr(at + tail.size());
+  if (idx.empty() || idx.size() > 6 || idx.find_first_not_of("0123456789") != std::string::npos)
+    return std::nullopt;
+  return ElementEdit{key.substr(0, at + tail.size() - 1), key.substr(12, at - 12),
+                     static_cast<std::size_t>(std::stoul(idx))};
+}
+
 std::vector<scenario::Override> edits_of(const Alternative& alt, const std::vector<Parameter>& ps,
-                                         const std::vector<double>& x) {
+                                         const std::vector<double>& x,
+                                         const scenario::Scenario* base = nullptr) {
   std::vector<scenario::Override> edits;
+  std::map<std::string, std::vector<double>> arrays;  // array key -> its elements
+  const auto put = [&](const std::string& key, const std::string& value) {
+    const auto el = element_of(key);
+    if (!el) {
+      edits.push_back(edit_of(key, value));
+      return;
+    }
+    auto it = arrays.find(el->array_key);
+    if (it == arrays.end()) {
+      const scenario::ControllerSpec* c = base ? find(*base, el->controller) : nullptr;
+      const std::vector<double>* given = c ? scenario::input_scale(*c) : nullptr;
+      if (!given)
+        throw std::invalid_argument(key + ": controller '" + el->controller +
+                                    "' has no input_scale");
+      it = arrays.emplace(el->array_key, *given).first;
+    }
+    double v = 0;
+    if (el->index >= it->second.size() || !parse_finite(value, v))
+      throw std::invalid_argument(key + ": input_scale has " + std::to_string(it->second.size()) +
+                                  " elements; the value must be a number");
+    it->second[el->index] = v;
+  };
   for (const auto& [k, v] : alt.set)
-    edits.push_back(edit_of(k, v));
+    put(k, v);
   for (std::size_t i = 0; i < ps.size(); ++i)
-    edits.push_back(edit_of(ps[i].key, fuzzy::format_number(x[i])));
+    put(ps[i].key, fuzzy::format_number(x[i]));
+  for (const auto& [key, values] : arrays) {
+    std::string arr = "[";
+    for (std::size_t i = 0; i < values.size(); ++i)
+      arr += (i ? ", " : "") + fuzzy::format_number(values[i]);
+    edits.push_back({key, arr + "]"});
+  }
   return edits;
 }
 
@@ -189,8 +236,9 @@ Alternative parse_alternative(const std::string& text) {
   return a;
 }
 
-std::vector<scenario::Override> overrides_of(const AlternativeResult& a) {
-  return edits_of(Alternative{a.name, a.set, {}}, a.parameters, a.x);
+std::vector<scenario::Override> overrides_of(const FitSpec& spec, const AlternativeResult& a) {
+  const scenario::Scenario base = scenario::read_scenario(spec.scenario_path);
+  return edits_of(Alternative{a.name, a.set, {}}, a.parameters, a.x, &base);
 }
 
 FitResult run_fit(const FitSpec& spec, const FitProgress& progress) {
@@ -242,7 +290,8 @@ FitResult run_fit(const FitSpec& spec, const FitProgress& progress) {
   const auto evaluate = [&](const Alternative& alt, const std::vector<Parameter>& ps,
                             const std::vector<double>& x, bool all,
                             std::vector<CellResult>* cells) -> double {
-    const scenario::Scenario s = scenario::read_scenario(spec.scenario_path, edits_of(alt, ps, x));
+    const scenario::Scenario s =
+        scenario::read_scenario(spec.scenario_path, edits_of(alt, ps, x, &base));
     const auto values = cells_of(s, spec.system);
     double sum = 0;
     for (const Cell& c : spec.fit) {
@@ -273,7 +322,7 @@ FitResult run_fit(const FitSpec& spec, const FitProgress& progress) {
       for (const auto& p : ps)
         x.push_back(high ? p.hi : p.lo);
       try {
-        (void)scenario::read_scenario(spec.scenario_path, edits_of(edits, ps, x));
+        (void)scenario::read_scenario(spec.scenario_path, edits_of(edits, ps, x, &base));
       } catch (const scenario::ScenarioError& e) {
         throw std::invalid_argument("alternative '" + alt.name + "' at the " +
                                     (high ? "high" : "low") + " bounds: " + e.what());

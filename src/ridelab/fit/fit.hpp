@@ -36,7 +36,8 @@ std::vector<Cell> parse_cells(const std::string& text, bool reductions);
 /// sim::SimulationError, std::invalid_argument (no such controller).
 std::map<std::string, double> cells_of(const scenario::Scenario& s, const std::string& system);
 
-/// A free parameter: a scenario key (or measure.record_step_s), between lo and hi, searched on a
+/// A free parameter: a scenario key (or measure.record_step_s, or
+/// controllers.NAME.input_scale.N for one element of that array), between lo and hi, searched on a
 /// log scale when `log`.
 struct Parameter {
   std::string key;
@@ -110,6 +111,6 @@ using FitProgress = std::function<void(std::size_t alternative, unsigned seed)>;
 FitResult run_fit(const FitSpec& spec, const FitProgress& progress = {});
 
 /// The scenario edits of an alternative at its best parameters.
-std::vector<scenario::Override> overrides_of(const AlternativeResult& a);
+std::vector<scenario::Override> overrides_of(const FitSpec& spec, const AlternativeResult& a);
 
 }  // namespace ridelab::fit

@@ -11,8 +11,7 @@ std::size_t recorded_every(const Table2Reading& r, double controller_rate_hz) {
 }
 
 std::array<Peaks, 3> table2_peaks(std::span<const double> d, std::span<const double> v,
-                                  std::span<const double> a, double rate,
-                                  const Table2Reading& r) {
+                                  std::span<const double> a, double rate, const Table2Reading& r) {
   const std::size_t every = recorded_every(r, rate);
   std::vector<double> dk, vk, ak;
   for (std::size_t k = 0; k < d.size(); k += every) {

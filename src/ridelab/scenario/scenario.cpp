@@ -264,10 +264,10 @@ void read_metrics(TableReader& r, Scenario& s, const std::filesystem::path& base
       {.what = "Table 2's relative acceleration: as simulated, or differenced from the recorded "
                "relative velocity (backward or central), as a Simulink Derivative block would.",
        .choices = {"exact", "backward", "central"}});
-  if (!r.describing() && s.table2.acceleration != "exact" &&
-      s.table2.acceleration != "backward" && s.table2.acceleration != "central")
-    r.fail("table2_acceleration", "'" + s.table2.acceleration +
-                                      "': expected exact, backward or central");
+  if (!r.describing() && s.table2.acceleration != "exact" && s.table2.acceleration != "backward" &&
+      s.table2.acceleration != "central")
+    r.fail("table2_acceleration",
+           "'" + s.table2.acceleration + "': expected exact, backward or central");
   {  // against the record the run will make: sampled at the controller rate
     const double rate = s.sim.controller_rate_hz, nyquist = rate / 2;
     const double samples = std::floor(s.sim.duration_s * rate + 1e-9) + 1;
