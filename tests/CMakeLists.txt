@@ -41,6 +41,7 @@ add_executable(ridelab_tests
   sim/sine_dwell_test.cpp
   cli/analysis_cli_test.cpp
   report/transmissibility_test.cpp
+  report/envelope_test.cpp
   cli/scenario_cli_test.cpp
   road/table_csv_test.cpp
   scenario/csv_columns_test.cpp

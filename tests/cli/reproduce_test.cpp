@@ -1,6 +1,7 @@
 // `ridelab reproduce` and `ridelab simulate` end to end, as a user runs them.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -144,11 +145,113 @@ TEST(Reproduce, WritesEveryFileAndTheTablesAgree) {
   fs::remove_all(root);
 }
 
+// The rows of one index (data block) of a figure's .dat: blocks are separated by two blank
+// lines, comments skipped.
+std::vector<std::vector<double>> dat_block(const fs::path& p, int index) {
+  std::ifstream in(p);
+  std::vector<std::vector<double>> rows;
+  std::string line;
+  int block = 0, blanks = 0;
+  while (std::getline(in, line)) {
+    if (line.empty()) {
+      if (++blanks == 2) ++block;
+      continue;
+    }
+    blanks = 0;
+    if (line[0] == '#' || block != index) continue;
+    std::vector<double> r;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ','))
+      r.push_back(std::stod(cell));
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+// 60 s at 1 kHz: the time histories are drawn from their min/max envelope per pixel column, so
+// report.html stays under 3 MB (it was 17.3 MB with every sample drawn), and every peak of the
+// trace is still drawn; the zoom on the first second keeps every sample.
+TEST(Simulate, ALongRunsReportIsSmallAndKeepsEveryPeak) {
+  const fs::path root = fresh_dir("ridelab_long_report");
+  const fs::path out = root / "iso";
+  const auto r = run("simulate data/iso-c-72kmh.toml --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_LT(fs::file_size(out / "report.html"), 3'000'000u);
+
+  const auto t2 = csv(out / "table2.csv");
+  for (std::size_t i = 1; i < t2.size(); ++i) {
+    if (t2[i][0] == "passive") continue;  // the baseline is column 3 of the others' figures
+    const fs::path dat = out / "figures" / (t2[i][0] + "_" + t2[i][1] + ".dat");
+    const auto whole = dat_block(dat, 0);
+    ASSERT_GT(whole.size(), 1000u) << dat;
+    EXPECT_LE(whole.size(), 1400u) << dat;  // not the 60001 samples
+    double mx = -1e300, mn = 1e300;
+    for (const auto& row : whole) {
+      mx = std::max(mx, row[1]);
+      mn = std::min(mn, row[1]);
+    }
+    const double max = std::stod(t2[i][2]), min = std::stod(t2[i][3]);
+    EXPECT_NEAR(mx, max, 1e-8 * std::abs(max)) << dat;
+    EXPECT_NEAR(mn, min, 1e-8 * std::abs(min)) << dat;
+    const auto zoom = dat_block(dat, 1);
+    ASSERT_EQ(zoom.size(), 1001u) << dat;  // every sample of the first second
+    EXPECT_EQ(zoom.front()[0], 0.0);
+    EXPECT_EQ(zoom.back()[0], 1.0);
+  }
+  // the floor of every system: the passive trace's largest and smallest sample survive
+  const auto trace = csv(out / "traces" / "passive.csv");
+  const auto col = static_cast<std::size_t>(
+      std::find(trace[0].begin(), trace[0].end(), "body_accel_m_s2") - trace[0].begin());
+  ASSERT_LT(col, trace[0].size());
+  double tmax = -1e300, tmin = 1e300;
+  for (std::size_t i = 1; i < trace.size(); ++i) {
+    tmax = std::max(tmax, std::stod(trace[i][col]));
+    tmin = std::min(tmin, std::stod(trace[i][col]));
+  }
+  double dmax = -1e300, dmin = 1e300;
+  for (const auto& row : dat_block(out / "figures" / "body_acceleration.dat", 0)) {
+    dmax = std::max(dmax, row[1]);  // passive is the first system
+    dmin = std::min(dmin, row[1]);
+  }
+  EXPECT_NEAR(dmax, tmax, 1e-8 * std::abs(tmax));
+  EXPECT_NEAR(dmin, tmin, 1e-8 * std::abs(tmin));
+  fs::remove_all(root);
+}
+
+// The paper's step: A1-A2 jumps to k2|W|/m2 = 75 m/s^2 at t = 0+ and is below 23 m/s^2 after;
+// the figure clips its axis there and writes the 75 on the plot; the zoom shows the first second.
+TEST(Reproduce, TheStartSpikeIsMarkedNotFlatteningThePlot) {
+  const fs::path root = fresh_dir("ridelab_spike");
+  const auto r = run("reproduce --out " + (root / "p").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream in(root / "p" / "figures" / "fuzzy_acceleration.gp");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string gp = ss.str();
+  EXPECT_NE(gp.find("off scale: 75 m/s^2 at t = 0 s"), std::string::npos) << gp;
+  const auto y = gp.find("set yrange [");
+  ASSERT_NE(y, std::string::npos) << gp;
+  const double top = std::stod(gp.substr(gp.find(':', y) + 1));
+  EXPECT_LT(top, 20.0) << gp;                        // the rest's range, not the spike's
+  EXPECT_NE(gp.find("index 1"), std::string::npos);  // the zoom panel
+  EXPECT_NE(gp.find("the first second"), std::string::npos);
+  // the deflection has no such start: autoscaled
+  std::ifstream din(root / "p" / "figures" / "fuzzy_deflection.gp");
+  std::stringstream ds;
+  ds << din.rdbuf();
+  EXPECT_EQ(ds.str().find("off scale"), std::string::npos);
+  fs::remove_all(root);
+}
+
 TEST(Reproduce, WithoutGnuplotStillWritesDataAndReport) {
   const fs::path root = fresh_dir("ridelab_reproduce_nognuplot");
   const auto r = run("reproduce --out " + (root / "p").string(), "", "PATH=/nonexistent");
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.err.find("figure not drawn: fuzzy_deflection: gnuplot is not installed"),
+  // one line for every missing figure, the reason once
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_EQ(r.err.rfind("ridelab: figures not drawn: ", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find("gnuplot is not installed (Debian: apt-get install gnuplot-nox) (all)"),
             std::string::npos)
       << r.err;
   EXPECT_TRUE(fs::exists(root / "p" / "figures" / "fuzzy_deflection.dat"));

@@ -269,7 +269,7 @@ TEST_F(Safety, AGnuplotThatHangsOrDiesCostsTheFigureNotTheRun) {
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     EXPECT_EQ(code, 0) << read("log.txt");
     const std::string log = read("log.txt");
-    EXPECT_NE(log.find("figure not drawn"), std::string::npos) << log;
+    EXPECT_NE(log.find("figures not drawn: "), std::string::npos) << log;
     EXPECT_NE(log.find(body[0] == 's' ? "did not finish within 0.3 s" : "killed by signal 9"),
               std::string::npos)
         << log;

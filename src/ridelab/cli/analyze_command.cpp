@@ -182,16 +182,13 @@ int analyze(AnalyzeArgs& a) {
   report::write_file(dir / "srs.csv", report::srs_csv(*cp));
   report::write_file(dir / "fds.csv", report::fds_csv(*cp));
   report::write_file(dir / "moving_rms.csv", report::moving_rms_csv(*cp));
-  std::vector<std::string> missing;
-  for (const auto& f : report::cargo_protection_figures({&*cp}, profiles, dir / "figures", "trace",
-                                                        a.column + " of " + a.trace))
-    if (!f.drawn) missing.push_back(f.name + ": " + f.missing_why);
+  const std::string missing = report::missing_figures_line(report::cargo_protection_figures(
+      {&*cp}, profiles, dir / "figures", "trace", a.column + " of " + a.trace));
   throw_if_interrupted();
   const std::string warning = folder->commit();
   std::cout << report::cargo_protection_text(a.column, *cp) << "wrote " << a.out
             << "/ (summary.json, psd.csv, srs.csv, fds.csv, moving_rms.csv, figures/)\n";
-  for (const auto& f : missing)
-    std::cerr << "ridelab: figure not drawn: " << f << "\n";
+  if (!missing.empty()) std::cerr << "ridelab: " << missing << "\n";
   if (!warning.empty()) std::cerr << "ridelab: warning: " << warning << "\n";
   return kExitOk;
 }

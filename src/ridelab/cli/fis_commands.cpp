@@ -455,18 +455,9 @@ void add_fis_commands(CLI::App& app, std::function<int()>& run) {
         std::cerr << "ridelab: warning: " << w << "\n";
       for (const auto& name : files)
         std::cout << pa->out << "/" << name << "\n";
-      std::size_t missing = 0;
-      std::string why;  // the first figure's reason, and the next one's (the rest follow them)
-      for (const auto& fig : figs)
-        if (!fig.drawn) {
-          if (missing == 0) why = fig.name + ": " + fig.missing_why;
-          if (missing == 1 && fig.missing_why != figs.front().missing_why)
-            why += "; then " + fig.name + " and the rest: " + fig.missing_why;
-          ++missing;
-        }
-      if (missing)  // one line, not one per figure
-        std::cerr << "ridelab: figure not drawn: " << missing << " of " << figs.size()
-                  << " (their data and scripts are written); " << why << "\n";
+      // one line, not one per figure
+      if (const std::string missing = report::missing_figures_line(figs); !missing.empty())
+        std::cerr << "ridelab: " << missing << "\n";
       return kExitOk;
     };
   });

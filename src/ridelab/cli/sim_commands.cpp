@@ -56,8 +56,7 @@ int run_scenario(const std::string& path, std::string out, bool paper, bool figu
   std::cout << "ridelab: " << s.name << " (" << path << ")\n\n"
             << report::summary_text(r, paper ? &rows : nullptr) << "\nwrote " << out
             << "/ (report: " << out << "/report.html)\n";
-  for (const auto& m : missing)
-    std::cerr << "ridelab: figure not drawn: " << m << "\n";
+  if (!missing.empty()) std::cerr << "ridelab: " << missing << "\n";
   if (!warning.empty()) std::cerr << "ridelab: warning: " << warning << "\n";
   return kExitOk;
 }

@@ -24,8 +24,12 @@ namespace detail {
 /// The pieces every figure is made of (figures.cpp), for the figure writers in other files.
 /// A gnuplot string literal.
 std::string quote(const std::string& s);
-/// The script around a plot: SVG then PNG terminals, NAME.svg and NAME.png.
-std::string terminal_block(const std::string& name, const std::string& plot_body);
+/// The script around a plot: SVG then PNG terminals, NAME.svg and NAME.png, the body written
+/// once for each (so that it may be a multiplot).
+std::string terminal_block(const std::string& name, const std::string& plot_body, int width = 900,
+                           int height = 500);
+/// The k-th of a set of distinct colours (membership terms, series), as gnuplot's "#rrggbb".
+std::string term_colour(std::size_t k);
 /// Writes NAME.gp into `dir` and runs gnuplot on it (bounded; the figure says why it has no
 /// image when gnuplot is missing, failed or stalled). NAME.dat must be there already.
 Figure run_gnuplot(const std::filesystem::path& dir, Figure f, const std::string& script);
@@ -34,14 +38,29 @@ Figure run_gnuplot(const std::filesystem::path& dir, Figure f, const std::string
 /// True when a gnuplot executable is on PATH.
 bool gnuplot_available();
 
+/// One line for the terminal on the figures that were not drawn: how many, and each distinct
+/// reason once with the figures it cost ("" when every figure was drawn).
+std::string missing_figures_line(const std::vector<Figure>& figures);
+
+/// How a FIS variable's axis is labelled: the value drawn is the FIS's divided by `scale`
+/// (a controller's input_scale or 1 / output_scale), under `label` with its unit.
+struct VariableAxis {
+  std::string label;  // e.g. "x1 - x2 [m] (FIS deflection = 20 x)"
+  double scale = 1;
+};
+/// Axes for every input, then every output, of a FIS (a plot without them labels each variable
+/// "NAME [FIS units]" over the FIS's own range).
+using VariableAxes = std::vector<VariableAxis>;
+
 /// Fig. 2: the membership functions of every variable of a FIS, one figure per variable.
 std::vector<Figure> membership_figures(const fuzzy::Fis& fis, const std::string& dir,
-                                       const std::string& prefix);
+                                       const std::string& prefix, const VariableAxes& axes = {});
 
-/// Fig. 3: control surfaces of output 0 over each pair of inputs (heat maps), the other inputs
-/// held at the middle of their ranges (stated in the caption).
+/// Fig. 3: control surfaces of output 0 over each pair of inputs (contour maps with a colour
+/// bar), the other inputs held at the middle of their ranges (stated in the caption).
 std::vector<Figure> surface_figures(const fuzzy::Engine& engine, const std::string& dir,
-                                    const std::string& prefix, int grid = 41);
+                                    const std::string& prefix, int grid = 41,
+                                    const VariableAxes& axes = {});
 
 /// What `fis plot` draws: which outputs (empty: every one), the held inputs' values (the rest
 /// at the middle of their ranges) and the grid. Surfaces of output j > 0 of a FIS with several
@@ -50,12 +69,28 @@ struct SurfaceOptions {
   std::vector<std::size_t> outputs;
   std::vector<std::pair<std::size_t, double>> hold;  // input index, value
   int grid = 41;
+  VariableAxes axes;  // empty: the FIS's own units
 };
 std::vector<Figure> surface_figures(const fuzzy::Engine& engine, const std::string& dir,
                                     const std::string& prefix, const SurfaceOptions& options);
 
 /// Figs. 5-11 and beyond: deflection, velocity and acceleration of each controlled system
 /// (solid) against the baseline (dashed), each system's force, and the body acceleration of all.
+/// Each figure has the whole run beside a panel zoomed on the first second (or on the road's
+/// event: a step's, a bump's start); a long run is drawn from its min/max envelope per pixel
+/// column (envelope.hpp). A start that dwarfs the rest (the step's t = 0+ acceleration,
+/// k2|W|/m2) is clipped, its extreme written on the plot.
 std::vector<Figure> study_figures(const StudyResult& r, const std::string& dir);
+
+/// The zoom of the time histories: [t0, t1] and how the figures name it.
+struct ZoomWindow {
+  double t0 = 0, t1 = 0;
+  double event_s = 0;  // when the road's event begins (0: from the start)
+  std::string what;    // "the first second", "the bump (t = 0.5 s)"
+  bool shown() const { return t1 > t0; }
+};
+/// The first second, or from just before the road's event on; none when the run is too short
+/// for a zoom to show more than the whole.
+ZoomWindow zoom_window(const scenario::Scenario& s);
 
 }  // namespace ridelab::report

@@ -6,6 +6,7 @@
 #include "ridelab/report/output_folder.hpp"
 #include "ridelab/report/transmissibility.hpp"
 
+#include "ridelab/field_error.hpp"
 #include "ridelab/interrupt.hpp"
 #include "ridelab/sim/simulate.hpp"
 
@@ -58,7 +59,57 @@ std::string trace_csv(const sim::Trace& t) {
   return s;
 }
 
+// A scaled signal's label: "x1 - x2 [m] = deflection / 20" (the FIS input is 20 x).
+std::string scaled(const std::string& physical, const std::string& fis_name, double scale,
+                   bool output) {
+  if (scale == 1) return physical + " = " + fis_name;
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", output ? scale : 1 / scale);
+  return physical + " = " +
+         (output ? std::string(b) + " " + fis_name : fis_name + " / " + shown_number(scale));
+}
+
+std::string signal_label(control::Signal s) {
+  switch (s) {
+    case control::Signal::deflection:
+      return "x1 - x2 [m]";
+    case control::Signal::velocity:
+      return "v1 - v2 [m/s]";
+    case control::Signal::acceleration:
+      return "a1 - a2 [m/s^2]";
+    case control::Signal::body_velocity:
+      return "v1 [m/s]";
+    case control::Signal::body_acceleration:
+      return "a1 [m/s^2]";
+  }
+  return "?";
+}
+
 }  // namespace
+
+VariableAxes controller_axes(const scenario::ControllerSpec& spec, const fuzzy::Fis& fis) {
+  const auto* fuzzy = std::get_if<scenario::FuzzySpec>(&spec.params);
+  if (const auto* b = std::get_if<scenario::BlendSpec>(&spec.params)) fuzzy = &b->fuzzy;
+  if (const auto* c = std::get_if<scenario::FuzzyCSpec>(&spec.params)) fuzzy = &c->fuzzy;
+  VariableAxes axes;
+  if (fuzzy) {
+    const auto& m = fuzzy->mapping;
+    for (std::size_t i = 0; i < fis.inputs().size() && i < m.inputs.size(); ++i) {
+      const double k = i < m.input_scale.size() ? m.input_scale[i] : 1.0;
+      axes.push_back({scaled(signal_label(m.inputs[i]), fis.inputs()[i].name, k, false), k});
+    }
+    if (!fis.outputs().empty() && m.output_scale != 0)
+      axes.push_back(
+          {scaled("u [N]", fis.outputs()[0].name, m.output_scale, true), 1 / m.output_scale});
+  } else if (const auto* g = std::get_if<scenario::FuzzyPidSpec>(&spec.params)) {
+    const char* physical[] = {"e [m]", "de/dt [m/s]"};  // e = -(x1 - x2)
+    for (std::size_t i = 0; i < 2 && i < fis.inputs().size() && i < g->schedule.input_scale.size();
+         ++i)
+      axes.push_back({scaled(physical[i], fis.inputs()[i].name, g->schedule.input_scale[i], false),
+                      g->schedule.input_scale[i]});
+  }
+  return axes;
+}
 
 std::string csv_number(double v) {
   std::string s;
@@ -133,10 +184,8 @@ nlohmann::json metrics_json(const StudyResult& r, const std::vector<ComparisonRo
   return j;
 }
 
-std::vector<std::string> write_results(const StudyResult& r,
-                                       const std::vector<ComparisonRow>* paper,
-                                       const std::string& folder, bool figures) {
-  std::vector<std::string> missing;
+std::string write_results(const StudyResult& r, const std::vector<ComparisonRow>* paper,
+                          const std::string& folder, bool figures) {
   const fs::path tmp(folder);
   {
     fs::create_directories(tmp / "traces");
@@ -201,21 +250,22 @@ std::vector<std::string> write_results(const StudyResult& r,
              cargo_protection_figures(cs, r.scenario.profiles, figdir, sys.name, sys.name))
           figs.push_back(std::move(f));
       }
-    for (const auto& sys : r.systems) {
+    for (std::size_t i = 0; i < r.systems.size(); ++i) {
+      const auto& sys = r.systems[i];
       if (!sys.engine || !figures) continue;
-      for (auto& f : membership_figures(sys.engine->fis(), figdir.string(), sys.name + "_"))
+      const VariableAxes axes = controller_axes(r.scenario.controllers[i], sys.engine->fis());
+      for (auto& f : membership_figures(sys.engine->fis(), figdir.string(), sys.name + "_", axes))
         figs.push_back(f);
-      for (auto& f : surface_figures(*sys.engine, figdir.string(), sys.name + "_"))
+      for (auto& f : surface_figures(*sys.engine, figdir.string(), sys.name + "_", 41, axes))
         figs.push_back(f);
     }
     for (const auto& f : figs) {
-      if (!f.drawn) missing.push_back(f.name + ": " + f.missing_why);
       j["figures"].push_back({{"name", f.name}, {"drawn", f.drawn}});
       if (!f.drawn) j["figures"].back()["missing_why"] = f.missing_why;
     }
     write_file(tmp / "report.html", report_html(r, paper, figs, figdir.string()));
     write_file(tmp / "metrics.json", j.dump(2) + "\n");
-    return missing;
+    return missing_figures_line(figs);
   }
 }
 

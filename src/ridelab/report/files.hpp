@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "ridelab/report/figures.hpp"
 #include "ridelab/report/paper.hpp"
 #include "ridelab/report/study.hpp"
 
@@ -17,12 +18,17 @@ namespace ridelab::report {
 
 ///   figures/NAME.{dat,gp,svg,png}  every figure, with its data and gnuplot script
 ///   report.html            the self-contained report
-/// Returns the figures that could not be drawn, each with the reason (gnuplot missing...).
-/// Throws std::runtime_error on I/O failure, Interrupted on Ctrl-C (between figures).
-/// With `figures` false, no figures are drawn (report.html has the tables only).
-std::vector<std::string> write_results(const StudyResult& r,
-                                       const std::vector<ComparisonRow>* paper,
-                                       const std::string& folder, bool figures = true);
+/// Returns one line on the figures that could not be drawn, each reason once (gnuplot
+/// missing...), or "" when every one was. Throws std::runtime_error on I/O failure, Interrupted
+/// on Ctrl-C (between figures). With `figures` false, no figures are drawn (report.html has the
+/// tables only).
+std::string write_results(const StudyResult& r, const std::vector<ComparisonRow>* paper,
+                          const std::string& folder, bool figures = true);
+
+/// The physical axes of a fuzzy controller's FIS (figures.hpp): each input as the signal it
+/// reads, in its unit, through the controller's input_scale; the force through output_scale.
+/// `fis` is the FIS the controller evaluates. Empty for a controller without a FIS.
+VariableAxes controller_axes(const scenario::ControllerSpec& spec, const fuzzy::Fis& fis);
 
 /// metrics.json without its "figures" list: the scenario, the limits, every system's Table 2
 /// and 3 numbers, ride metrics and packaging analyses, and the comparison with the paper when
