@@ -187,6 +187,7 @@ add_library(ridelab_core
   src/ridelab/report/files.cpp
   src/ridelab/report/figures.cpp
   src/ridelab/report/envelope.cpp
+  src/ridelab/report/terminal.cpp
   src/ridelab/report/html.cpp
   src/ridelab/report/output_folder.cpp
   src/ridelab/report/transmissibility.cpp

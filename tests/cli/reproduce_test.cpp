@@ -178,6 +178,10 @@ TEST(Simulate, ALongRunsReportIsSmallAndKeepsEveryPeak) {
   const auto r = run("simulate data/iso-c-72kmh.toml --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_LT(fs::file_size(out / "report.html"), 3'000'000u);
+  // a random road never settles: the settling times say so instead of "not settled"
+  EXPECT_NE(r.out.find("settling, body 5% [s]             n/a (random road)"), std::string::npos)
+      << r.out;
+  EXPECT_EQ(r.out.find("not settled"), std::string::npos) << r.out;
 
   const auto t2 = csv(out / "table2.csv");
   for (std::size_t i = 1; i < t2.size(); ++i) {
@@ -216,6 +220,49 @@ TEST(Simulate, ALongRunsReportIsSmallAndKeepsEveryPeak) {
   }
   EXPECT_NEAR(dmax, tmax, 1e-8 * std::abs(tmax));
   EXPECT_NEAR(dmin, tmin, 1e-8 * std::abs(tmin));
+  fs::remove_all(root);
+}
+
+// Every line of the terminal summary fits 100 columns, however many controllers: the
+// per-controller table is printed in blocks of columns; every table names its units.
+TEST(Simulate, TheSummaryFits100ColumnsWithManyControllersAndShowsUnits) {
+  const fs::path root = fresh_dir("ridelab_many");
+  std::ifstream in("data/paper.toml");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string toml = ss.str();
+  const std::string fis = "fis = \"paper.fis\"";
+  toml.replace(toml.find(fis), fis.size(),
+               "fis = \"" + fs::absolute("data/paper.fis").string() + "\"");
+  for (int i = 1; i <= 7; ++i)
+    toml += "\n[[controllers]]\nname = \"pid-variant-" + std::to_string(i) +
+            "\"\nkind = \"pid\"\nkp = " + std::to_string(1000 * i) + "\nki = 500\nkd = 450\n";
+  const fs::path scenario = root / "many.toml";
+  std::ofstream(scenario) << toml;
+  const auto r =
+      run("simulate " + scenario.string() + " --no-figures --out " + (root / "out").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::istringstream lines(r.out);
+  std::string line;
+  std::size_t n = 0;
+  while (std::getline(lines, line)) {
+    ++n;
+    if (line.rfind("wrote ", 0) == 0) continue;  // the output path is the user's
+    EXPECT_LE(line.size(), 100u) << line;
+  }
+  EXPECT_GT(n, 50u);
+  EXPECT_NE(r.out.find("  (columns 1-"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" of 10)\n"), std::string::npos) << r.out;  // 10 controllers
+  // every controller is in the table: the last one's column too
+  EXPECT_NE(r.out.find("pid-variant-7\n"), std::string::npos) << r.out;
+  // Table 2 with the signals' units, Table 3 in %
+  EXPECT_NE(r.out.find("  passive        deflection [m]  "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("acceleration [m/s^2]"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("system         deflection [%]  velocity [%]  acceleration [%]"),
+            std::string::npos)
+      << r.out;
+  // a step: the settling times are numbers
+  EXPECT_EQ(r.out.find("n/a (random road)"), std::string::npos);
   fs::remove_all(root);
 }
 

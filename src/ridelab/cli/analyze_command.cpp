@@ -19,6 +19,7 @@
 #include "ridelab/metrics/iso2631.hpp"
 #include "ridelab/report/cargo_protection.hpp"
 #include "ridelab/report/output_folder.hpp"
+#include "ridelab/report/terminal.hpp"
 #include "ridelab/scenario/csv_columns.hpp"
 #include "ridelab/scenario/profile_file.hpp"
 
@@ -173,7 +174,7 @@ int analyze(AnalyzeArgs& a) {
       std::cout << summary;
       return kExitOk;
     }
-    std::cerr << report::cargo_protection_text(a.column, *cp);
+    std::cerr << report::wrap_lines(report::cargo_protection_text(a.column, *cp));
     return kExitOk;
   }
   const std::filesystem::path dir = folder->path();
@@ -186,7 +187,7 @@ int analyze(AnalyzeArgs& a) {
       {&*cp}, profiles, dir / "figures", "trace", a.column + " of " + a.trace));
   throw_if_interrupted();
   const std::string warning = folder->commit();
-  std::cout << report::cargo_protection_text(a.column, *cp) << "wrote " << a.out
+  std::cout << report::wrap_lines(report::cargo_protection_text(a.column, *cp)) << "wrote " << a.out
             << "/ (summary.json, psd.csv, srs.csv, fds.csv, moving_rms.csv, figures/)\n";
   if (!missing.empty()) std::cerr << "ridelab: " << missing << "\n";
   if (!warning.empty()) std::cerr << "ridelab: warning: " << warning << "\n";

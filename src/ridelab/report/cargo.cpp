@@ -54,8 +54,17 @@ std::vector<std::string> chatter_warnings(const std::string& system,
   return lines;
 }
 
-std::vector<CargoRow> cargo_rows(const std::vector<const metrics::RideMetrics*>& systems) {
+std::string settling_not_applicable(const scenario::Scenario& s) {
+  if (std::holds_alternative<road::Iso8608Road>(s.road)) return "n/a (random road)";
+  if (std::holds_alternative<road::Sine>(s.road)) return "n/a (periodic road)";
+  return "";
+}
+
+std::vector<CargoRow> cargo_rows(const std::vector<const metrics::RideMetrics*>& systems,
+                                 const std::string& settling) {
   using M = metrics::RideMetrics;
+  // a settling time, or why there is none on this road
+  const auto settle = [settling](double v) { return settling.empty() ? fmt(v) : settling; };
   const std::vector<std::pair<std::string, std::function<std::string(const M&)>>> defs = {
       {"ISO 2631 a_w (Wk) [m/s^2]", [](const M& m) { return fmt(m.body.aw); }},
       {"comfort (ISO 2631-1 Annex C)", [](const M& m) { return m.body.comfort; }},
@@ -77,9 +86,10 @@ std::vector<CargoRow> cargo_rows(const std::vector<const metrics::RideMetrics*>&
       {"tyre load peak / static", [](const M& m) { return fmt(m.tyre_load_peak_fraction); }},
       {"tyre load RMS / static", [](const M& m) { return fmt(m.tyre_load_rms_fraction); }},
       {"time tyre unloaded [s]", [](const M& m) { return fmt(m.time_tyre_unloaded_s); }},
-      {"settling, deflection 5% [s]", [](const M& m) { return fmt(m.settle_deflection_5pct_s); }},
-      {"settling, body 5% [s]", [](const M& m) { return fmt(m.settle_body_5pct_s); }},
-      {"settling, body 2% [s]", [](const M& m) { return fmt(m.settle_body_2pct_s); }},
+      {"settling, deflection 5% [s]",
+       [settle](const M& m) { return settle(m.settle_deflection_5pct_s); }},
+      {"settling, body 5% [s]", [settle](const M& m) { return settle(m.settle_body_5pct_s); }},
+      {"settling, body 2% [s]", [settle](const M& m) { return settle(m.settle_body_2pct_s); }},
       {"actuator force peak [N]", [](const M& m) { return fmt(m.force_peak_N); }},
       {"actuator force RMS [N]", [](const M& m) { return fmt(m.force_rms_N); }},
       {"actuator power peak [W]", [](const M& m) { return fmt(m.power_peak_W); }},

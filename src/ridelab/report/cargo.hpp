@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "ridelab/metrics/ride.hpp"
+#include "ridelab/scenario/scenario.hpp"
 
 namespace ridelab::report {
 
@@ -13,8 +14,15 @@ struct CargoRow {
   std::vector<std::string> values;  ///< per system
 };
 
-/// The rows for the given systems' metrics, numbers formatted for reading.
-std::vector<CargoRow> cargo_rows(const std::vector<const metrics::RideMetrics*>& systems);
+/// The rows for the given systems' metrics, numbers formatted for reading. A non-empty
+/// `settling` replaces every settling time (settling_not_applicable's reason).
+std::vector<CargoRow> cargo_rows(const std::vector<const metrics::RideMetrics*>& systems,
+                                 const std::string& settling = "");
+
+/// What a settling time means on the scenario's road: "" where it means something (a step, a
+/// bump: the time the response takes to stay within its band), else what the table shows
+/// instead: "n/a (random road)" on an ISO 8608 road, "n/a (periodic road)" on a sine.
+std::string settling_not_applicable(const scenario::Scenario& s);
 
 /// One line per chattering force of a run (metrics/chatter.hpp), the terminal's and the
 /// report's warning: "fuzzy: the force chatters (flips on 5.28% of samples, 0.025-1.23 s;

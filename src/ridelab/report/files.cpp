@@ -4,12 +4,14 @@
 #include "ridelab/report/cargo_protection.hpp"
 #include "ridelab/report/html.hpp"
 #include "ridelab/report/output_folder.hpp"
+#include "ridelab/report/terminal.hpp"
 #include "ridelab/report/transmissibility.hpp"
 
 #include "ridelab/field_error.hpp"
 #include "ridelab/interrupt.hpp"
 #include "ridelab/sim/simulate.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <chrono>
 #include <cstdio>
@@ -281,58 +283,61 @@ std::string cargo_heading(const StudyResult& r) {
 
 std::string cargo_text(const StudyResult& r) {
   std::vector<const metrics::RideMetrics*> ms;
-  for (const auto& s : r.systems)
-    ms.push_back(&s.ride);
-  std::ostringstream o;
-  o << cargo_heading(r) << "\n";
-  char buf[256];
-  std::snprintf(buf, sizeof buf, "  %-34s", "");
-  o << buf;
+  std::vector<std::string> names;
   for (const auto& s : r.systems) {
-    std::snprintf(buf, sizeof buf, " %24s", s.name.c_str());
-    o << buf;
+    ms.push_back(&s.ride);
+    names.push_back(s.name);
   }
-  o << "\n";
-  for (const auto& row : cargo_rows(ms)) {
-    std::snprintf(buf, sizeof buf, "  %-34s", row.label.c_str());
-    o << buf;
-    for (const auto& v : row.values) {
-      std::snprintf(buf, sizeof buf, " %24s", v.c_str());
-      o << buf;
-    }
-    o << "\n";
-  }
-  return o.str();
+  std::vector<std::pair<std::string, std::vector<std::string>>> rows;
+  for (auto& row : cargo_rows(ms, settling_not_applicable(r.scenario)))
+    rows.emplace_back(std::move(row.label), std::move(row.values));
+  return wrap_lines(cargo_heading(r)) + "\n" + column_blocks("", names, rows);
+}
+
+std::string table2_unit(const StudyResult& r, std::size_t k) {
+  if (!r.plant || r.systems.empty()) return "";
+  const auto& info = r.plant->signals();
+  const std::size_t i = r.plant->signal_index(r.systems.front().table2_columns[k]);
+  return i < info.size() ? info[i].unit : "";
 }
 
 std::string summary_text(const StudyResult& r, const std::vector<ComparisonRow>* paper) {
   std::ostringstream o;
   char buf[256];
-  o << "Table 2: max / min / width over " << r.scenario.sim.duration_s << " s\n";
-  std::snprintf(buf, sizeof buf, "  %-10s %-13s %12s %12s %12s\n", "system", "signal", "max", "min",
-                "width");
+  std::size_t sys_w = 6;  // "system"
+  for (const auto& s : r.systems)
+    sys_w = std::max(sys_w, s.name.size());
+  const int sw = static_cast<int>(std::min<std::size_t>(sys_w, 40));
+  std::string signal[3];
+  for (std::size_t k = 0; k < 3; ++k)
+    signal[k] = std::string(kSignals[k]) + " [" + table2_unit(r, k) + "]";
+  o << "Table 2: max / min / width over " << r.scenario.sim.duration_s
+    << " s (in the signal's unit)\n";
+  std::snprintf(buf, sizeof buf, "  %-*s  %-20s %12s %12s %12s\n", sw, "system", "signal", "max",
+                "min", "width");
   o << buf;
   for (const auto& s : r.systems)
     for (int k = 0; k < 3; ++k) {
-      std::snprintf(buf, sizeof buf, "  %-10s %-13s %12.5g %12.5g %12.5g\n", s.name.c_str(),
-                    kSignals[k], s.peaks[k].max, s.peaks[k].min, s.peaks[k].width);
+      std::snprintf(buf, sizeof buf, "  %-*s  %-20s %12.5g %12.5g %12.5g\n", sw, s.name.c_str(),
+                    signal[k].c_str(), s.peaks[k].max, s.peaks[k].min, s.peaks[k].width);
       o << buf;
     }
   if (r.baseline >= 0) {
     o << "\nTable 3: reduction of the peak-to-peak width against " << r.systems[r.baseline].name
       << " [%]\n";
+    std::vector<std::pair<std::string, std::vector<std::string>>> rows;
     for (const auto& s : r.systems) {
       if (&s == &r.systems[r.baseline]) continue;
-      std::snprintf(buf, sizeof buf, "  %-10s", s.name.c_str());
-      o << buf;
+      std::vector<std::string> v;
       for (int k = 0; k < 3; ++k) {
         std::snprintf(
-            buf, sizeof buf, "  %s %8.2f", kSignals[k],
+            buf, sizeof buf, "%.2f",
             metrics::reduction_percent(r.systems[r.baseline].peaks[k].width, s.peaks[k].width));
-        o << buf;
+        v.emplace_back(buf);
       }
-      o << "\n";
+      rows.emplace_back(s.name, std::move(v));
     }
+    o << column_blocks("system", {"deflection [%]", "velocity [%]", "acceleration [%]"}, rows);
   }
   o << "\n" << cargo_text(r);
   bool heading = false;
@@ -349,13 +354,14 @@ std::string summary_text(const StudyResult& r, const std::vector<ComparisonRow>*
     if (!s.protection_note.empty()) o << "\nnote: " << s.name << ": " << s.protection_note << "\n";
   if (paper) {
     o << "\nridelab beside the paper (difference in % of the paper's value)\n";
-    std::snprintf(buf, sizeof buf, "  %-8s %-13s %-18s %11s %11s %9s\n", "system", "signal", "stat",
-                  "paper", "ridelab", "diff %");
+    std::snprintf(buf, sizeof buf, "  %-8s %-13s %-18s %-7s %11s %11s %9s\n", "system", "signal",
+                  "stat", "unit", "paper", "ridelab", "diff %");
     o << buf;
     for (const auto& row : *paper) {
-      std::snprintf(buf, sizeof buf, "  %-8s %-13s %-18s %11.5g %11.5g %9.1f%s\n",
-                    row.system.c_str(), row.signal.c_str(), row.stat.c_str(), row.paper,
-                    row.ridelab, row.difference_percent, row.note.empty() ? "  matches" : "  *");
+      std::snprintf(buf, sizeof buf, "  %-8s %-13s %-18s %-7s %11.5g %11.5g %9.1f%s\n",
+                    row.system.c_str(), row.signal.c_str(), row.stat.c_str(),
+                    comparison_unit(r, row).c_str(), row.paper, row.ridelab, row.difference_percent,
+                    row.note.empty() ? "  matches" : "  *");
       o << buf;
     }
     o << "\nWhy they differ (* above):\n";
@@ -381,7 +387,14 @@ std::string summary_text(const StudyResult& r, const std::vector<ComparisonRow>*
     if (s.unfired)
       o << "\nnote: " << s.name << ": no rule fired on " << s.unfired
         << " samples; the FIS answered the midpoint of its output range there\n";
-  return o.str();
+  return wrap_lines(o.str());
+}
+
+std::string comparison_unit(const StudyResult& r, const ComparisonRow& row) {
+  if (row.stat == "reduction_percent") return "%";
+  for (std::size_t k = 0; k < 3; ++k)
+    if (row.signal == kSignals[k]) return table2_unit(r, k);
+  return "";
 }
 
 }  // namespace ridelab::report

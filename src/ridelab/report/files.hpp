@@ -42,7 +42,13 @@ std::string csv_number(double v);
 std::string cargo_heading(const StudyResult& r);
 std::string cargo_text(const StudyResult& r);
 
-/// Tables 2 and 3 (and the comparison, when given) as text for the terminal.
+/// Tables 2 and 3 (and the comparison, when given) as text for the terminal: every table with
+/// its units, every line within 100 columns (report/terminal.hpp).
 std::string summary_text(const StudyResult& r, const std::vector<ComparisonRow>* paper);
+
+/// The unit of Table 2's signal k (0 deflection, 1 velocity, 2 acceleration) of the study's
+/// plant ("m", "m/s", "m/s^2" for the quarter car), and of a comparison row's numbers.
+std::string table2_unit(const StudyResult& r, std::size_t k);
+std::string comparison_unit(const StudyResult& r, const ComparisonRow& row);
 
 }  // namespace ridelab::report

@@ -225,7 +225,7 @@ std::string report_html(const StudyResult& r, const std::vector<ComparisonRow>* 
       o << "</th>";
     }
     o << "</tr>\n";
-    for (const auto& row : cargo_rows(ms)) {
+    for (const auto& row : cargo_rows(ms, settling_not_applicable(r.scenario))) {
       o << "<tr><td class=l>" << esc(row.label) << "</td>";
       for (const auto& v : row.values)
         o << "<td>" << esc(v) << "</td>";
