@@ -132,6 +132,32 @@ TEST(Reproduce, WritesEveryFileAndTheTablesAgree) {
       ++svgs;
     EXPECT_GE(svgs, 14u);
     EXPECT_NE(html.find("typo for -0.0498"), std::string::npos);
+    // a table of contents first, linking every section and figure
+    const auto toc = html.find("<nav class=toc>");
+    ASSERT_NE(toc, std::string::npos);
+    EXPECT_LT(toc, html.find("<h2 id=table2>"));
+    for (const char* id : {"table2", "table3", "cargo", "paper", "why", "figures", "assumptions",
+                           "fuzzy_acceleration", "fuzzy_surface_1_2", "body_acceleration"}) {
+      EXPECT_NE(html.find("<a href=\"#" + std::string(id) + "\">"), std::string::npos) << id;
+      EXPECT_TRUE(html.find(" id=" + std::string(id) + ">") != std::string::npos ||
+                  html.find(" id=\"" + std::string(id) + "\">") != std::string::npos)
+          << id;
+    }
+    // units in the tables' headers
+    EXPECT_NE(html.find("<th class=l>signal [unit]</th>"), std::string::npos);
+    EXPECT_NE(html.find("<td class=l>acceleration [m/s^2]</td>"), std::string::npos);
+    EXPECT_NE(html.find("<th>deflection [%]</th>"), std::string::npos);
+    EXPECT_NE(html.find("<th class=l>unit</th>"), std::string::npos);
+    // each reason of the comparison once, the rows pointing to it
+    const std::string spike = "exact model: at t = 0+ the tyre spring alone gives";
+    const auto first = html.find(spike);
+    ASSERT_NE(first, std::string::npos);
+    EXPECT_EQ(html.find(spike, first + 1), std::string::npos);
+    std::size_t pointers = 0;
+    for (auto p = html.find("<a href=\"#why-"); p != std::string::npos;
+         p = html.find("<a href=\"#why-", p + 1))
+      ++pointers;
+    EXPECT_EQ(pointers, 28u);  // every row that differs (33 cells, 5 within 2 %)
     EXPECT_EQ(html.find("<script"), std::string::npos);
     EXPECT_EQ(html.find("<link"), std::string::npos);
     EXPECT_EQ(html.find("src=\"http"), std::string::npos);

@@ -2,6 +2,7 @@
 
 #include "ridelab/field_error.hpp"
 #include "ridelab/report/cargo.hpp"
+#include "ridelab/report/figures.hpp"
 #include "ridelab/report/files.hpp"
 
 #include <algorithm>
@@ -97,7 +98,8 @@ void packaging_section(std::ostream& o, const StudyResult& r) {
       if (std::find(signals.begin(), signals.end(), c.signal) == signals.end())
         signals.push_back(c.signal);
   if (signals.empty()) return;
-  o << "<h2>For the packaging engineer</h2>\n<p>The load floor's and the cargo's acceleration "
+  o << "<h2 id=packaging>For the packaging engineer</h2>\n<p>The load floor's and the cargo's "
+       "acceleration "
        "as a test lab reads it: PSD in g<sup>2</sup>/Hz against the truck test profiles "
        "(data/profiles), the shock response spectrum (Q = "
     << num(r.scenario.protection.srs_q)
@@ -160,12 +162,16 @@ body { font-family: system-ui, sans-serif; max-width: 1000px; margin: 2em auto; 
 h1 { font-size: 1.6em; } h2 { margin-top: 2em; border-bottom: 1px solid #ddd; }
 table { border-collapse: collapse; margin: 1em 0; font-size: 0.92em; }
 th, td { border: 1px solid #ccc; padding: 0.25em 0.6em; text-align: right; }
-th { background: #f3f3f3; } td.l { text-align: left; }
+th { background: #f3f3f3; } td.l, th.l { text-align: left; }
 tr.differs td { background: #fff3e0; } tr.matches td { background: #eef8ee; }
 figure { margin: 1.5em 0; } figure svg { width: 100%; height: auto; border: 1px solid #eee; }
 figcaption { font-size: 0.9em; color: #555; }
 pre { background: #f7f7f7; padding: 1em; overflow-x: auto; font-size: 0.85em; }
 .missing { color: #a33; }
+nav.toc { background: #fafafa; border: 1px solid #e3e3e3; padding: 0.2em 1.2em 0.6em; }
+nav.toc h2 { margin-top: 0.6em; border: none; font-size: 1.1em; }
+nav.toc ol.figs { columns: 2; column-gap: 3.5em; font-size: 0.9em; }
+ol.why li { margin-bottom: 0.5em; } ol.why .cells { color: #666; font-size: 0.9em; }
 .chatter { color: #a33; font-weight: bold; }
 p.chatter { background: #fdecea; border-left: 4px solid #a33; padding: 0.4em 0.8em; font-weight: normal; }
 )";
@@ -182,21 +188,45 @@ std::string report_html(const StudyResult& r, const std::vector<ComparisonRow>* 
   o << "<p>" << r.scenario.sim.duration_s << " s, " << sim::to_string(r.scenario.sim.solver)
     << " step " << r.scenario.sim.step_s << " s, controllers sampled at "
     << r.scenario.sim.controller_rate_hz << " Hz.</p>\n";
+  {  // the table of contents: every section, the figures by name
+    o << "<nav class=toc><h2>Contents</h2>\n<ol>\n<li><a href=\"#table2\">Table 2: peaks over "
+         "the run</a></li>\n";
+    if (r.baseline >= 0)
+      o << "<li><a href=\"#table3\">Table 3: reduction of the peak-to-peak width</a></li>\n";
+    o << "<li><a href=\"#cargo\">What the cargo feels</a></li>\n";
+    bool packaging = false;
+    for (const auto& s : r.systems)
+      packaging = packaging || !s.protection.empty();
+    if (packaging) o << "<li><a href=\"#packaging\">For the packaging engineer</a></li>\n";
+    if (paper)
+      o << "<li><a href=\"#paper\">ridelab beside the paper</a> (<a href=\"#why\">why they "
+           "differ</a>)</li>\n";
+    o << "<li><a href=\"#figures\">Figures</a><ol class=figs>\n";
+    for (const auto& f : figures)
+      o << "<li><a href=\"#" << esc(f.name) << "\">" << esc(f.title.empty() ? f.name : f.title)
+        << "</a></li>\n";
+    o << "</ol></li>\n<li><a href=\"#assumptions\">Assumptions and their effects</a></li>\n"
+         "<li><a href=\"#scenario\">Scenario file</a></li>\n</ol></nav>\n";
+  }
 
-  o << "<h2>Table 2: peaks over the run</h2>\n<table><tr><th>system</th><th>signal</th><th>max</th>"
-       "<th>min</th><th>width</th></tr>\n";
+  o << "<h2 id=table2>Table 2: peaks over the run</h2>\n<table><tr><th class=l>system</th><th "
+       "class=l>signal "
+       "[unit]</th><th>max</th><th>min</th><th>width</th></tr>\n";
+  std::string signal[3];
+  for (std::size_t k = 0; k < 3; ++k)
+    signal[k] = std::string(kSignals[k]) + " [" + table2_unit(r, k) + "]";
   for (const auto& s : r.systems)
     for (int k = 0; k < 3; ++k)
-      o << "<tr><td class=l>" << esc(s.name) << "</td><td class=l>" << kSignals[k] << "</td><td>"
+      o << "<tr><td class=l>" << esc(s.name) << "</td><td class=l>" << esc(signal[k]) << "</td><td>"
         << num(s.peaks[k].max) << "</td><td>" << num(s.peaks[k].min) << "</td><td>"
         << num(s.peaks[k].width) << "</td></tr>\n";
   o << "</table>\n";
   if (r.baseline >= 0) {
     const auto& b = r.systems[r.baseline];
-    o << "<h2>Table 3: reduction of the peak-to-peak width against " << esc(b.name)
+    o << "<h2 id=table3>Table 3: reduction of the peak-to-peak width against " << esc(b.name)
       << " [%]</h2>\n<table><tr><th>system</th>";
     for (const char* s : kSignals)
-      o << "<th>" << s << "</th>";
+      o << "<th>" << s << " [%]</th>";
     o << "</tr>\n";
     for (const auto& s : r.systems) {
       if (&s == &b) continue;
@@ -210,7 +240,7 @@ std::string report_html(const StudyResult& r, const std::vector<ComparisonRow>* 
   }
   {
     std::vector<const metrics::RideMetrics*> ms;
-    o << "<h2>" << esc(cargo_heading(r)) << "</h2>\n";
+    o << "<h2 id=cargo>" << esc(cargo_heading(r)) << "</h2>\n";
     for (const auto& s : r.systems)
       for (const auto& w : chatter_warnings(s.name, s.ride))
         o << "<p class=chatter>Warning: " << esc(w)
@@ -235,29 +265,64 @@ std::string report_html(const StudyResult& r, const std::vector<ComparisonRow>* 
   }
   packaging_section(o, r);
   if (paper) {
-    o << "<h2>ridelab beside the paper</h2>\n<p>Rows in orange differ from the paper by more than "
-         "2 %; the reason is given on each.</p>\n<table><tr><th>system</th><th>signal</th>"
-         "<th>stat</th><th>paper</th><th>ridelab</th><th>difference %</th><th>why</th></tr>\n";
-    for (const auto& row : *paper)
+    // each reason once, below the table; the rows that share it point to it
+    std::vector<std::string> reasons;
+    std::vector<std::string> cells;  // per reason, the rows it explains
+    for (const auto& row : *paper) {
+      if (row.note.empty()) continue;
+      const std::string cell = row.system + " " + row.signal + " " + row.stat;
+      const auto it = std::find(reasons.begin(), reasons.end(), row.note);
+      if (it == reasons.end()) {
+        reasons.push_back(row.note);
+        cells.push_back(cell);
+      } else {
+        cells[static_cast<std::size_t>(it - reasons.begin())] += ", " + cell;
+      }
+    }
+    o << "<h2 id=paper>ridelab beside the paper</h2>\n<p>Rows in orange differ from the paper by "
+         "more than 2 %; the number in the last column is the reason, given once below the "
+         "table.</p>\n<table><tr><th class=l>system</th><th class=l>signal</th><th "
+         "class=l>stat</th>"
+         "<th class=l>unit</th><th>paper</th><th>ridelab</th><th>difference %</th>"
+         "<th class=l>why</th></tr>\n";
+    for (const auto& row : *paper) {
+      const auto it = std::find(reasons.begin(), reasons.end(), row.note);
+      const std::size_t n = static_cast<std::size_t>(it - reasons.begin()) + 1;
       o << "<tr class=" << (row.note.empty() ? "matches" : "differs") << "><td class=l>"
         << esc(row.system) << "</td><td class=l>" << esc(row.signal) << "</td><td class=l>"
-        << esc(row.stat) << "</td><td>" << num(row.paper) << "</td><td>" << num(row.ridelab)
-        << "</td><td>" << num(row.difference_percent) << "</td><td class=l>" << esc(row.note)
-        << "</td></tr>\n";
+        << esc(row.stat) << "</td><td class=l>" << esc(comparison_unit(r, row)) << "</td><td>"
+        << num(row.paper) << "</td><td>" << num(row.ridelab) << "</td><td>"
+        << num(row.difference_percent) << "</td><td class=l>";
+      if (row.note.empty())
+        o << "matches";
+      else
+        o << "<a href=\"#why-" << n << "\">[" << n << "]</a>";
+      o << "</td></tr>\n";
+    }
     o << "</table>\n";
+    if (!reasons.empty()) {
+      o << "<h3 id=why>Why they differ</h3>\n<ol class=why>\n";
+      for (std::size_t i = 0; i < reasons.size(); ++i)
+        o << "<li id=\"why-" << i + 1 << "\">" << esc(reasons[i]) << " <span class=cells>("
+          << esc(cells[i]) << ")</span></li>\n";
+      o << "</ol>\n";
+    }
   }
 
-  o << "<h2>Figures</h2>\n";
+  o << "<h2 id=figures>Figures</h2>\n";
+  if (const std::string missing = missing_figures_line(figures); !missing.empty())
+    o << "<p class=missing>" << esc(missing) << ".</p>\n";
   for (const auto& f : figures) {
     o << "<figure id=\"" << esc(f.name) << "\">\n";
     if (f.drawn)
       o << inline_svg(std::filesystem::path(figure_dir) / (f.name + ".svg")) << "\n";
     else
-      o << "<p class=missing>" << esc(f.title) << ": not drawn: " << esc(f.missing_why) << "</p>\n";
+      o << "<p class=missing>" << esc(f.title.empty() ? f.name : f.title)
+        << ": not drawn: " << esc(f.missing_why) << "</p>\n";
     o << "<figcaption>" << esc(f.caption) << "</figcaption></figure>\n";
   }
 
-  o << "<h2>Assumptions and their effects</h2>\n<ul>\n";
+  o << "<h2 id=assumptions>Assumptions and their effects</h2>\n<ul>\n";
   o << "<li>Road: " << esc(road::kind_name(r.scenario.road))
     << " profile with its true rate, except "
        "the step, which acts through the tyre spring only (dW/dt = 0).</li>\n"
@@ -275,7 +340,7 @@ std::string report_html(const StudyResult& r, const std::vector<ComparisonRow>* 
          "<li>The PID gains as stated (Kp = 1200, Ki = 500, Kd = 450) act on e = -(x1 - x2) and "
          "barely change the passive response.</li>\n";
   o << "</ul>\n<p>Details: docs/reproduction.md.</p>\n";
-  o << "<h2>Scenario file</h2>\n<pre>" << esc(read(r.scenario.path)) << "</pre>\n";
+  o << "<h2 id=scenario>Scenario file</h2>\n<pre>" << esc(read(r.scenario.path)) << "</pre>\n";
   o << "</body></html>\n";
   return o.str();
 }
