@@ -48,6 +48,7 @@ add_executable(ridelab_tests
   scenario/csv_columns_test.cpp
   scenario/road_covers_test.cpp
   scenario/kinds_test.cpp
+  scenario/toml_text_test.cpp
   fuzz/reader_regressions_test.cpp
   control/semi_active_laws_test.cpp
   control/actuator_test.cpp

@@ -149,7 +149,7 @@ std::string scenario_text(const std::string& path, const std::vector<Override>& 
       absolute(c.as_table(), "fis");
   std::ostringstream out;
   out << root << "\n";
-  return out.str();
+  return detail::shortest_floats(out.str());
 }
 
 Scenario read_scenario(const std::string& path, const std::vector<Override>& overrides) {

@@ -12,4 +12,10 @@ namespace ridelab::scenario::detail {
 /// character (other than tab, CR and LF) is an error at its line quoting an escaped excerpt.
 std::string toml_file_text(const std::string& path, const std::string& kind, std::size_t max_bytes);
 
+/// TOML text as toml++ writes it, with every floating-point value written as the shortest
+/// decimal that reads back the same double (0.08, not Debian's libtomlplusplus's
+/// 0.080000000000000002: it is built without floating-point to_chars and prints 17 digits).
+/// Strings, keys, dates and comments are left as they are.
+std::string shortest_floats(const std::string& toml_text);
+
 }  // namespace ridelab::scenario::detail
