@@ -162,7 +162,8 @@ VariableAxis axis_of(const VariableAxes& axes, std::size_t k, const fuzzy::Varia
 struct TimeSeries {
   std::string label;
   const std::vector<double>* y;
-  bool baseline;  // dashed grey
+  bool baseline;       // dashed grey
+  std::size_t colour;  // the system's index: a system has one colour in every figure
 };
 
 // The y range that keeps a start that dwarfs the rest from flattening the plot: the range of
@@ -487,7 +488,8 @@ std::vector<Figure> study_figures(const StudyResult& r, const std::string& dir_s
   const auto& t = r.systems.front().trace.t_s();
   const ZoomWindow zoom = zoom_window(r.scenario);
   const bool one_corner = plant.corners().size() == 1;
-  for (const auto& s : r.systems) {
+  for (std::size_t index = 0; index < r.systems.size(); ++index) {
+    const SystemResult& s = r.systems[index];
     if (&s == base) continue;
     for (const model::Corner& c : plant.corners()) {
       struct Sig {
@@ -510,8 +512,8 @@ std::vector<Figure> study_figures(const StudyResult& r, const std::string& dir_s
                                      " [" + si.unit + "]"
                                : "The " + label + " [" + si.unit + "] at the " + c.actuator +
                                      " axle, against the baseline";
-        std::vector<TimeSeries> series = {{s.name, &s.trace[si.name], false}};
-        if (base) series.push_back({base->name, &base->trace[si.name], true});
+        std::vector<TimeSeries> series = {{s.name, &s.trace[si.name], false, index}};
+        if (base) series.push_back({base->name, &base->trace[si.name], true, 0});
         figs.push_back(
             time_history(dir, f, t, series, label + " [" + si.unit + "]", si.unit, zoom));
       }
@@ -521,10 +523,10 @@ std::vector<Figure> study_figures(const StudyResult& r, const std::string& dir_s
                 (one_corner ? "" : " at the " + c.actuator + " axle");
       f.caption = one_corner ? "As the paper's Fig. 8: the force u [N] the actuator applies"
                              : "The force u [N] the " + c.actuator + " actuator applies";
-      std::vector<TimeSeries> force = {{s.name, &s.trace[info[c.force].name], false}};
+      std::vector<TimeSeries> force = {{s.name, &s.trace[info[c.force].name], false, index}};
       if (s.trace.has(c.prefix + "demand_N")) {  // a real actuator: against what was asked
         force.front().label = s.name + " delivered";
-        force.push_back({s.name + " demanded", &s.trace[c.prefix + "demand_N"], true});
+        force.push_back({s.name + " demanded", &s.trace[c.prefix + "demand_N"], true, 0});
         f.title += ": demanded (- -) and delivered (-)";
         f.caption += "; dashed, the force the controller demanded of the " +
                      to_string(r.scenario.actuator.kind) + " actuator";
@@ -558,8 +560,9 @@ std::vector<Figure> study_figures(const StudyResult& r, const std::string& dir_s
     f.caption = o.caption;
     const model::SignalInfo& si = info[plant.signal_index(o.column)];
     std::vector<TimeSeries> series;
-    for (const auto& sys : r.systems)
-      series.push_back({sys.name, &sys.trace[o.column], &sys == base});
+    for (std::size_t i = 0; i < r.systems.size(); ++i)
+      series.push_back(
+          {r.systems[i].name, &r.systems[i].trace[o.column], &r.systems[i] == base, i});
     figs.push_back(time_history(dir, f, t, series, si.label + " [" + si.unit + "]", si.unit, zoom));
   }
   return figs;
