@@ -401,6 +401,68 @@ TEST(FisPlot, DrawsFigures2And3ForAnyFis) {
   fs::remove_all(root);
 }
 
+std::string text_of(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::size_t count_of(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (auto p = text.find(what); p != std::string::npos; p = text.find(what, p + 1))
+    ++n;
+  return n;
+}
+
+// Membership plots: a colour per term, the legend outside the plot, the x axis exactly on the
+// range and named with its unit; surfaces: a contour map with a colour bar that names its unit.
+TEST(FisPlot, MembershipAndSurfacePlotsReadWell) {
+  const fs::path root = fresh_dir("ridelab_fis_plot_style");
+  const auto r = run("fis plot data/paper.fis --out " + (root / "f").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string mf = text_of(root / "f" / "mf_input3.gp");
+  EXPECT_NE(mf.find("set key outside right top"), std::string::npos) << mf;
+  EXPECT_NE(mf.find("set xrange [-0.1:0.1]"), std::string::npos) << mf;
+  EXPECT_NE(mf.find("set xlabel \"acceleration [FIS units]\""), std::string::npos) << mf;
+  const std::string five = text_of(root / "f" / "mf_input1.gp");  // five terms
+  for (const char* colour : {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd"})
+    EXPECT_EQ(count_of(five, std::string("lc rgb '") + colour + "'"), 2u) << colour;  // SVG, PNG
+  const std::string surface = text_of(root / "f" / "surface_1_2.gp");
+  EXPECT_NE(surface.find("set contour base"), std::string::npos) << surface;
+  EXPECT_NE(surface.find("set cblabel \"force [FIS units]\""), std::string::npos) << surface;
+  EXPECT_NE(surface.find("set xrange [-1:1]"), std::string::npos) << surface;
+  fs::remove_all(root);
+}
+
+// In a run, a fuzzy controller's FIS is drawn in the signals' units through its scaling.
+TEST(Simulate, AFuzzyControllersFisIsDrawnInPhysicalUnits) {
+  const fs::path root = fresh_dir("ridelab_fis_units");
+  const fs::path s = root / "scaled.toml";
+  std::ofstream(s) << "name = \"scaled\"\n[simulation]\nduration_s = 1\n"
+                      "[[controllers]]\nname = \"passive\"\nkind = \"passive\"\n"
+                      "[[controllers]]\nname = \"fz\"\nkind = \"fuzzy\"\nfis = \""
+                   << fs::absolute("data/paper.fis").string()
+                   << "\"\ninput_scale = [20, 1, 0.5]\noutput_scale = 1.5\n";
+  const auto r = run("simulate " + s.string() + " --out " + (root / "out").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const fs::path fig = root / "out" / "figures";
+  const std::string in1 = text_of(fig / "fz_mf_input1.gp");
+  EXPECT_NE(in1.find("set xlabel \"x1 - x2 [m] = deflection / 20\""), std::string::npos) << in1;
+  EXPECT_NE(in1.find("set xrange [-0.05:0.05]"), std::string::npos) << in1;
+  const std::string in3 = text_of(fig / "fz_mf_input3.gp");
+  EXPECT_NE(in3.find("set xlabel \"a1 - a2 [m/s^2] = acceleration / 0.5\""), std::string::npos)
+      << in3;
+  EXPECT_NE(in3.find("set xrange [-0.2:0.2]"), std::string::npos) << in3;
+  const std::string out1 = text_of(fig / "fz_mf_output1.gp");
+  EXPECT_NE(out1.find("set xlabel \"u [N] = 1.5 force\""), std::string::npos) << out1;
+  EXPECT_NE(out1.find("set xrange [-7500:7500]"), std::string::npos) << out1;
+  const std::string surface = text_of(fig / "fz_surface_1_2.gp");
+  EXPECT_NE(surface.find("set cblabel \"u [N] = 1.5 force\""), std::string::npos) << surface;
+  EXPECT_NE(surface.find("set ylabel \"v1 - v2 [m/s] = velocity\""), std::string::npos) << surface;
+  fs::remove_all(root);
+}
+
 TEST(Simulate, BadScenarioExitsTwoAndLeavesNothing) {
   const fs::path root = fresh_dir("ridelab_simulate_bad");
   const fs::path bad = root / "bad.toml";

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -151,6 +152,13 @@ void put(std::ostream& o, double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.9g", v);
   o << b;
+}
+
+// a range's end, exactly (the shortest text that reads back the same double)
+std::string exact(double v) {
+  char b[64];
+  const auto r = std::to_chars(b, b + sizeof b, v);
+  return std::string(b, r.ptr);
 }
 
 // A variable's axis: the given one, else its name in the FIS's own units.
@@ -346,7 +354,8 @@ std::vector<Figure> membership_figures(const fuzzy::Fis& fis, const std::string&
     gp << "set title " << quote(f.title) << "\nset xlabel " << quote(ax.label)
        << "\nset ylabel 'degree of membership'\nset grid\nset datafile separator ','\n"
        << "set key outside right top vertical title 'terms'\nset yrange [0:1.1]\nset xrange ["
-       << std::min(lo, hi) << ":" << std::max(lo, hi) << "]\nset offsets 0, 0, 0, 0\nplot ";
+       << exact(std::min(lo, hi)) << ":" << exact(std::max(lo, hi))
+       << "]\nset offsets 0, 0, 0, 0\nplot ";
     for (std::size_t k = 0; k < v.terms.size(); ++k)
       gp << (k ? ", \\\n     " : "") << "'" << f.name << ".dat' using 1:" << k + 2
          << " with lines lw 2 lc rgb '" << detail::term_colour(k) << "' title "
@@ -435,8 +444,8 @@ std::vector<Figure> surface_figures(const fuzzy::Engine& engine, const std::stri
         std::ostringstream body;
         body << "set title " << quote(f.title) << "\nset xlabel " << quote(ax.label)
              << "\nset ylabel " << quote(bx.label) << "\nset cblabel " << quote(oax.label)
-             << "\nset xrange [" << std::min(alo, ahi) << ":" << std::max(alo, ahi)
-             << "]\nset yrange [" << std::min(blo, bhi) << ":" << std::max(blo, bhi)
+             << "\nset xrange [" << exact(std::min(alo, ahi)) << ":" << exact(std::max(alo, ahi))
+             << "]\nset yrange [" << exact(std::min(blo, bhi)) << ":" << exact(std::max(blo, bhi))
              << "]\nset view map\nset palette rgb 33,13,10\nset contour base\n"
              << "set cntrparam levels auto 10\nset cntrlabel onecolor\nset key off\n"
              << "splot '" << f.name << ".dat' using 1:2:3 with pm3d nocontours notitle, \\\n"
