@@ -197,7 +197,7 @@ std::vector<std::vector<double>> dat_block(const fs::path& p, int index) {
 
 // 60 s at 1 kHz: the time histories are drawn from their min/max envelope per pixel column, so
 // report.html stays under 3 MB (it was 17.3 MB with every sample drawn), and every peak of the
-// trace is still drawn; the zoom on the first second keeps every sample.
+// trace is still drawn, in the whole run and in the zoom on the first second.
 TEST(Simulate, ALongRunsReportIsSmallAndKeepsEveryPeak) {
   const fs::path root = fresh_dir("ridelab_long_report");
   const fs::path out = root / "iso";
@@ -214,8 +214,8 @@ TEST(Simulate, ALongRunsReportIsSmallAndKeepsEveryPeak) {
     if (t2[i][0] == "passive") continue;  // the baseline is column 3 of the others' figures
     const fs::path dat = out / "figures" / (t2[i][0] + "_" + t2[i][1] + ".dat");
     const auto whole = dat_block(dat, 0);
-    ASSERT_GT(whole.size(), 1000u) << dat;
-    EXPECT_LE(whole.size(), 1400u) << dat;  // not the 60001 samples
+    ASSERT_GT(whole.size(), 1000u) << dat;  // two rows per pixel column
+    EXPECT_LE(whole.size(), 1120u) << dat;  // not the 60001 samples
     double mx = -1e300, mn = 1e300;
     for (const auto& row : whole) {
       mx = std::max(mx, row[1]);
@@ -224,10 +224,27 @@ TEST(Simulate, ALongRunsReportIsSmallAndKeepsEveryPeak) {
     const double max = std::stod(t2[i][2]), min = std::stod(t2[i][3]);
     EXPECT_NEAR(mx, max, 1e-8 * std::abs(max)) << dat;
     EXPECT_NEAR(mn, min, 1e-8 * std::abs(min)) << dat;
-    const auto zoom = dat_block(dat, 1);
-    ASSERT_EQ(zoom.size(), 1001u) << dat;  // every sample of the first second
+    const auto zoom = dat_block(dat, 1);  // the first second, its envelope too
+    ASSERT_EQ(zoom.size(), 600u) << dat;
     EXPECT_EQ(zoom.front()[0], 0.0);
     EXPECT_EQ(zoom.back()[0], 1.0);
+  }
+  {  // the zoom's envelope keeps the first second's extremes
+    const auto trace = csv(out / "traces" / "fuzzy.csv");
+    const auto c = static_cast<std::size_t>(
+        std::find(trace[0].begin(), trace[0].end(), "deflection_m") - trace[0].begin());
+    double mx = -1e300, mn = 1e300;
+    for (std::size_t i = 1; i < trace.size() && std::stod(trace[i][0]) <= 1.0; ++i) {
+      mx = std::max(mx, std::stod(trace[i][c]));
+      mn = std::min(mn, std::stod(trace[i][c]));
+    }
+    double zmx = -1e300, zmn = 1e300;
+    for (const auto& row : dat_block(out / "figures" / "fuzzy_deflection.dat", 1)) {
+      zmx = std::max(zmx, row[1]);
+      zmn = std::min(zmn, row[1]);
+    }
+    EXPECT_NEAR(zmx, mx, 1e-8 * std::abs(mx));
+    EXPECT_NEAR(zmn, mn, 1e-8 * std::abs(mn));
   }
   // the floor of every system: the passive trace's largest and smallest sample survive
   const auto trace = csv(out / "traces" / "passive.csv");

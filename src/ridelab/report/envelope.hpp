@@ -10,8 +10,10 @@
 
 namespace ridelab::report {
 
-/// Columns of a time-history panel: at least one per pixel of the plot area.
-inline constexpr std::size_t kEnvelopeColumns = 700;
+/// Columns of a time-history panel: at least one per pixel of its plot area (figures.cpp: the
+/// whole run 545 pixels wide, the zoom 290, in a figure 1000 pixels wide).
+inline constexpr std::size_t kEnvelopeColumns = 560;
+inline constexpr std::size_t kZoomColumns = 300;
 
 /// Rows of a drawn time history: t and one value per series.
 struct PlotRows {

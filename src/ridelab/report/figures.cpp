@@ -240,7 +240,7 @@ Figure time_history(const fs::path& dir, Figure f, const std::vector<double>& t,
         static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), zoom.t0 - 1e-9) - t.begin());
     const auto last =
         static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), zoom.t1 + 1e-9) - t.begin());
-    zoomed = plot_rows(t, ys, first, last);
+    zoomed = plot_rows(t, ys, first, last, kZoomColumns);
   }
   {  // closed before gnuplot reads it
     std::ofstream dat(dir / (f.name + ".dat"));
