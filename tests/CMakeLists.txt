@@ -43,6 +43,7 @@ add_executable(ridelab_tests
   report/transmissibility_test.cpp
   report/envelope_test.cpp
   report/terminal_test.cpp
+  report/html_svg_test.cpp
   cli/scenario_cli_test.cpp
   road/table_csv_test.cpp
   scenario/csv_columns_test.cpp

@@ -6,14 +6,117 @@
 #include "ridelab/report/files.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 namespace ridelab::report {
+namespace detail {
+// n tenths as the shortest SVG number: 9 -> ".9", -352 -> "-35.2", 10 -> "1"
 namespace {
+void put_tenths(std::string& o, long n) {
+  if (n < 0) o += '-';
+  const unsigned long a = static_cast<unsigned long>(n < 0 ? -n : n);
+  if (a >= 10) o += std::to_string(a / 10);
+  if (a % 10 != 0) {
+    o += '.';
+    o += static_cast<char>('0' + a % 10);
+  } else if (a < 10) {
+    o += '0';
+  }
+}
+}  // namespace
+
+// A path of absolute moves and lines ("M80.00,181.43 L80.96,193.25 ..."; gnuplot's curves) as
+// relative lines at a tenth of a pixel ("M80,181.4l1,11.8 ..."; the differences taken
+// between rounded points, so that nothing drifts): 40% shorter, the same drawing to a tenth of
+// a pixel. Anything else (arcs, closed shapes, relative commands) is returned as it is.
+std::string compact_path(const std::string& d) {
+  if (d.find_first_not_of("ML0123456789.,- \t\n\r") != std::string::npos) return d;
+  std::string o;
+  o.reserve(d.size() / 2);
+  long px = 0, py = 0;
+  char last = 0;  // the last command written
+  std::size_t i = 0;
+  while (i < d.size()) {
+    while (i < d.size() && std::isspace(static_cast<unsigned char>(d[i])))
+      ++i;
+    if (i == d.size()) break;
+    const char cmd = d[i];
+    if (cmd != 'M' && cmd != 'L') return d;
+    ++i;
+    char* end = nullptr;
+    const double x = std::strtod(d.c_str() + i, &end);
+    if (end == d.c_str() + i || *end != ',') return d;
+    i = static_cast<std::size_t>(end - d.c_str()) + 1;
+    const double y = std::strtod(d.c_str() + i, &end);
+    if (end == d.c_str() + i) return d;
+    i = static_cast<std::size_t>(end - d.c_str());
+    const long tx = std::lround(x * 10), ty = std::lround(y * 10);
+    if (cmd == 'M' || last == 0) {
+      o += 'M';
+      put_tenths(o, tx);
+      o += ',';
+      put_tenths(o, ty);
+      last = 'M';
+    } else {
+      if (last != 'l')
+        o += 'l';
+      else if (tx - px >= 0)
+        o += ' ';
+      put_tenths(o, tx - px);
+      if (ty - py >= 0) o += ',';
+      put_tenths(o, ty - py);
+      last = 'l';
+    }
+    px = tx;
+    py = ty;
+  }
+  return o;
+}
+
+// gnuplot's filled cell of a surface map, <polygon fill = 'rgb(133, 255, 177)' points = '98.50,
+// 413.86 113.96,413.86 ...'/>, as <path fill='#85ffb1' d='M98.5,413.9l15.5,0 ...z'/>: half
+// the size. "" when `e` is not exactly that.
+std::string compact_polygon(const std::string& e) {
+  const std::string head = "<polygon fill = 'rgb(", mid = ")' points = '", tail = "'/>";
+  if (e.rfind(head, 0) != 0 || e.size() < head.size() + tail.size() ||
+      e.compare(e.size() - tail.size(), tail.size(), tail) != 0)
+    return "";
+  const auto m = e.find(mid);
+  if (m == std::string::npos) return "";
+  int rgb[3];
+  if (std::sscanf(e.c_str() + head.size(), "%d, %d, %d", &rgb[0], &rgb[1], &rgb[2]) != 3) return "";
+  char colour[8];
+  std::snprintf(colour, sizeof colour, "#%02x%02x%02x", rgb[0] & 255, rgb[1] & 255, rgb[2] & 255);
+  std::string points = e.substr(m + mid.size(), e.size() - tail.size() - m - mid.size());
+  std::string d;
+  std::size_t k = 0;
+  bool first = true;
+  while (k < points.size()) {
+    while (k < points.size() && points[k] == ' ')
+      ++k;
+    if (k == points.size()) break;
+    d += first ? "M" : " L";
+    first = false;
+    const auto sp = points.find(' ', k);
+    d += points.substr(k, sp == std::string::npos ? std::string::npos : sp - k);
+    k = sp == std::string::npos ? points.size() : sp;
+  }
+  const std::string path = compact_path(d);
+  if (path == d || path.empty()) return "";
+  return "<path fill='" + std::string(colour) + "' d='" + path + "z'/>";
+}
+
+}  // namespace detail
+
+namespace {
+using detail::compact_path;
+using detail::compact_polygon;
 
 // One line on the scenario's actuator for the assumptions list.
 std::string actuator_summary(const control::ActuatorSpec& a) {
@@ -75,13 +178,38 @@ std::string read(const std::filesystem::path& p) {
   return ss.str();
 }
 
-// The <svg ...>...</svg> element of a gnuplot SVG file (without the XML prolog and doctype).
+// The <svg ...>...</svg> element of a gnuplot SVG file (without the XML prolog and doctype),
+// its curves' paths and its surface cells compacted (compact_path, compact_polygon).
 std::string inline_svg(const std::filesystem::path& p) {
   const std::string s = read(p);
   const auto start = s.find("<svg");
   const auto end = s.rfind("</svg>");
   if (start == std::string::npos || end == std::string::npos) return "";
-  return s.substr(start, end + 6 - start);
+  std::string o;
+  o.reserve(end + 6 - start);
+  std::size_t i = start;
+  const std::string attr = " d='", polygon = "<polygon ";
+  while (i < end) {
+    const auto a = s.find(attr, i), g = s.find(polygon, i);
+    if (g < end && g < a) {  // a surface cell
+      const auto close = s.find("/>", g);
+      if (close == std::string::npos || close >= end) break;
+      const std::string element = s.substr(g, close + 2 - g);
+      const std::string compact = compact_polygon(element);
+      o.append(s, i, g - i);
+      o += compact.empty() ? element : compact;
+      i = close + 2;
+      continue;
+    }
+    if (a == std::string::npos || a >= end) break;
+    const auto b = s.find('\'', a + attr.size());
+    if (b == std::string::npos || b >= end) break;
+    o.append(s, i, a + attr.size() - i);
+    o += compact_path(s.substr(a + attr.size(), b - a - attr.size()));
+    i = b;
+  }
+  o.append(s, i, end + 6 - i);
+  return o;
 }
 
 std::string minutes(double s) {

@@ -14,4 +14,14 @@ namespace ridelab::report {
 std::string report_html(const StudyResult& r, const std::vector<ComparisonRow>* paper,
                         const std::vector<Figure>& figures, const std::string& figure_dir);
 
+namespace detail {
+/// How the report inlines gnuplot's SVG at half its size, the drawing kept to a tenth of a
+/// pixel: a path of absolute moves and lines ("M80.00,181.43 L80.96,193.25") as relative lines
+/// between points rounded to tenths ("M80,181.4l1,11.8"), anything else returned as it is; a
+/// surface cell <polygon fill = 'rgb(r, g, b)' points = '...'/> as <path fill='#rrggbb' d='...z'/>
+/// ("" when the element is not one).
+std::string compact_path(const std::string& d);
+std::string compact_polygon(const std::string& element);
+}  // namespace detail
+
 }  // namespace ridelab::report
