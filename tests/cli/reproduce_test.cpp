@@ -309,6 +309,32 @@ TEST(Simulate, TheSummaryFits100ColumnsWithManyControllersAndShowsUnits) {
   fs::remove_all(root);
 }
 
+// Seven controllers, four of them with a FIS (each with its membership plots and surfaces):
+// the report still under 3 MB, the inlined SVG compacted (its empty groups dropped, gnuplot's
+// group styles as classes of the page), the figures in figures/ as gnuplot wrote them.
+TEST(Simulate, AReportOfManyControllersStaysUnder3MB) {
+  const fs::path root = fresh_dir("ridelab_many_report");
+  const auto r = run("simulate data/tune.toml --out " + (root / "t").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_LT(fs::file_size(root / "t" / "report.html"), 3'000'000u);
+  std::ifstream in(root / "t" / "report.html");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string html = ss.str();
+  EXPECT_NE(html.find("<g class=g1>"), std::string::npos);
+  EXPECT_NE(html.find("svg g.g1 {"), std::string::npos);
+  const auto surface = html.find("<figure id=\"fuzzy_surface_1_2\">");
+  ASSERT_NE(surface, std::string::npos);
+  const std::string cells = html.substr(surface, html.find("</figure>", surface) - surface);
+  EXPECT_EQ(cells.find("<polygon fill = 'rgb("), std::string::npos);  // surface cells as paths
+  EXPECT_NE(cells.find("<path fill='#"), std::string::npos);
+  std::ifstream svg(root / "t" / "figures" / "fuzzy_surface_1_2.svg");
+  std::stringstream sv;
+  sv << svg.rdbuf();
+  EXPECT_NE(sv.str().find("<polygon fill = 'rgb("), std::string::npos);
+  fs::remove_all(root);
+}
+
 // The paper's step: A1-A2 jumps to k2|W|/m2 = 75 m/s^2 at t = 0+ and is below 23 m/s^2 after;
 // the figure clips its axis there and writes the 75 on the plot; the zoom shows the first second.
 TEST(Reproduce, TheStartSpikeIsMarkedNotFlatteningThePlot) {

@@ -50,13 +50,16 @@ TEST(HtmlSvg, CurvesBecomeRelativeLinesThatDrawTheSamePoints) {
       "M462.95,424.60 L490.90,424.60 L490.94,424.64 L0.05,0.04";
   const std::string c = compact_path(d);
   EXPECT_LT(c.size(), d.size() * 6 / 10) << c;
-  const auto a = points(d), b = points(c);
+  const auto a = points(d), b = points(c);  // no three of them on a line
   ASSERT_EQ(a.size(), b.size()) << c;
   for (std::size_t i = 0; i < a.size(); ++i) {
     EXPECT_NEAR(a[i].first, b[i].first, 0.05 + 1e-9) << i << " " << c;
     EXPECT_NEAR(a[i].second, b[i].second, 0.05 + 1e-9) << i << " " << c;
   }
   EXPECT_EQ(c.rfind("M80,181.4l1,11.9 0,.7 .9-175.5 1,180.1", 0), 0u) << c;
+  // points on a straight run are dropped, a turn back along it is kept
+  EXPECT_EQ(compact_path("M0,0 L1,1 L2,2 L3,3 L3,0 L2,0 L1,0 L1.5,0"), "M0,0l3,3 0-3-2,0 .5,0");
+  EXPECT_EQ(compact_path("M0,0 L1,0 L2,0 M5,5 L6,5 L7,5"), "M0,0l2,0M5,5l2,0");
   // anything but absolute moves and lines is kept as it is
   for (const std::string keep : {"M-1,0 h2 M0,-1 v2", "M0,1.330 L1.265,0.411 z", "", "M1 L2,3"})
     EXPECT_EQ(compact_path(keep), keep);

@@ -13,6 +13,7 @@
 #include "ridelab/model/mechanical_plant.hpp"
 #include "ridelab/report/frontier.hpp"
 #include "ridelab/report/output_folder.hpp"
+#include "ridelab/report/terminal.hpp"
 #include "ridelab/scenario/scenario.hpp"
 
 namespace ridelab::cli {
@@ -92,7 +93,8 @@ int run_frontier(const FrontierArgs& a) {
   throw_if_interrupted();  // all or nothing
   const std::string warning = folder.commit();
   std::cout << "ridelab frontier: " << s.name << " (" << a.scenario << ")\n\n"
-            << report::frontier_text(st) << "\nwrote " << out << "/ (frontier.csv, "
+            << report::wrap_lines(report::frontier_text(st)) << "\nwrote " << out
+            << "/ (frontier.csv, "
             << "controllers.csv, passive_damping.csv, frontier.json"
             << (a.no_figures ? "" : ", figures/frontier.svg") << ")\n";
   for (const auto& m : missing)

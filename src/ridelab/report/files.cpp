@@ -258,7 +258,9 @@ std::string write_results(const StudyResult& r, const std::vector<ComparisonRow>
       const VariableAxes axes = controller_axes(r.scenario.controllers[i], sys.engine->fis());
       for (auto& f : membership_figures(sys.engine->fis(), figdir.string(), sys.name + "_", axes))
         figs.push_back(f);
-      for (auto& f : surface_figures(*sys.engine, figdir.string(), sys.name + "_", 41, axes))
+      // 31 points a side: the report's overview (each cell is a path of the inlined SVG);
+      // `ridelab fis plot --grid N` draws finer ones
+      for (auto& f : surface_figures(*sys.engine, figdir.string(), sys.name + "_", 31, axes))
         figs.push_back(f);
     }
     for (const auto& f : figs) {

@@ -10,9 +10,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 namespace ridelab::report {
 namespace detail {
@@ -32,15 +34,14 @@ void put_tenths(std::string& o, long n) {
 }  // namespace
 
 // A path of absolute moves and lines ("M80.00,181.43 L80.96,193.25 ..."; gnuplot's curves) as
-// relative lines at a tenth of a pixel ("M80,181.4l1,11.8 ..."; the differences taken
-// between rounded points, so that nothing drifts): 40% shorter, the same drawing to a tenth of
-// a pixel. Anything else (arcs, closed shapes, relative commands) is returned as it is.
+// relative lines at a tenth of a pixel, at most four points a pixel column ("M80,181.4l1,11.8 ...";
+// the differences taken between rounded points, so that nothing drifts): 40% shorter, the same
+// drawing to a tenth of a pixel. Anything else (arcs, closed shapes, relative commands) is returned
+// as it is.
 std::string compact_path(const std::string& d) {
   if (d.find_first_not_of("ML0123456789.,- \t\n\r") != std::string::npos) return d;
-  std::string o;
-  o.reserve(d.size() / 2);
-  long px = 0, py = 0;
-  char last = 0;  // the last command written
+  // the subpaths, each a run of points in tenths of a pixel
+  std::vector<std::vector<std::pair<long, long>>> subpaths;
   std::size_t i = 0;
   while (i < d.size()) {
     while (i < d.size() && std::isspace(static_cast<unsigned char>(d[i])))
@@ -56,25 +57,66 @@ std::string compact_path(const std::string& d) {
     const double y = std::strtod(d.c_str() + i, &end);
     if (end == d.c_str() + i) return d;
     i = static_cast<std::size_t>(end - d.c_str());
-    const long tx = std::lround(x * 10), ty = std::lround(y * 10);
-    if (cmd == 'M' || last == 0) {
-      o += 'M';
-      put_tenths(o, tx);
-      o += ',';
-      put_tenths(o, ty);
-      last = 'M';
-    } else {
-      if (last != 'l')
-        o += 'l';
-      else if (tx - px >= 0)
-        o += ' ';
-      put_tenths(o, tx - px);
-      if (ty - py >= 0) o += ',';
-      put_tenths(o, ty - py);
-      last = 'l';
+    if (cmd == 'M' || subpaths.empty()) subpaths.emplace_back();
+    subpaths.back().emplace_back(std::lround(x * 10), std::lround(y * 10));
+  }
+  for (auto& p : subpaths) {
+    // within one pixel column, the first point, the lowest and the highest in their order,
+    // and the last draw what all of them draw (the min/max envelope of envelope.hpp)
+    std::vector<std::pair<long, long>> q;
+    q.reserve(p.size());
+    for (std::size_t a = 0; a < p.size();) {
+      const auto column = [](long x) { return x >= 0 ? x / 10 : (x - 9) / 10; };
+      std::size_t b = a + 1;
+      while (b < p.size() && column(p[b].first) == column(p[a].first))
+        ++b;
+      if (b - a <= 4) {
+        q.insert(q.end(), p.begin() + static_cast<std::ptrdiff_t>(a),
+                 p.begin() + static_cast<std::ptrdiff_t>(b));
+      } else {
+        std::size_t lo = a, hi = a;
+        for (std::size_t k = a; k < b; ++k) {
+          if (p[k].second < p[lo].second) lo = k;
+          if (p[k].second > p[hi].second) hi = k;
+        }
+        q.push_back(p[a]);
+        for (std::size_t k : {std::min(lo, hi), std::max(lo, hi)})
+          if (k != a && k != b - 1) q.push_back(p[k]);
+        q.push_back(p[b - 1]);
+      }
+      a = b;
     }
-    px = tx;
-    py = ty;
+    // a point on the straight line from the one before it through it, further along, makes it
+    // redundant: the same drawing without it
+    p.clear();
+    for (const auto& r : q) {
+      if (p.size() >= 2) {
+        const auto& a = p[p.size() - 2];
+        const auto& b = p.back();
+        const long ux = b.first - a.first, uy = b.second - a.second;
+        const long vx = r.first - b.first, vy = r.second - b.second;
+        if (ux * vy - uy * vx == 0 && ux * vx + uy * vy > 0) p.pop_back();
+      }
+      p.push_back(r);
+    }
+  }
+  std::string o;
+  o.reserve(d.size() / 2);
+  for (const auto& p : subpaths) {
+    o += 'M';
+    put_tenths(o, p.front().first);
+    o += ',';
+    put_tenths(o, p.front().second);
+    for (std::size_t k = 1; k < p.size(); ++k) {
+      const long dx = p[k].first - p[k - 1].first, dy = p[k].second - p[k - 1].second;
+      if (k == 1)
+        o += 'l';
+      else if (dx >= 0)
+        o += ' ';
+      put_tenths(o, dx);
+      if (dy >= 0) o += ',';
+      put_tenths(o, dy);
+    }
   }
   return o;
 }
@@ -178,6 +220,70 @@ std::string read(const std::filesystem::path& p) {
   return ss.str();
 }
 
+// `svg` without its empty groups (<g ...> and </g> with only blanks between: gnuplot writes
+// thousands, a fifth of a report's bytes).
+std::string drop_empty_groups(const std::string& svg) {
+  std::string o;
+  o.reserve(svg.size());
+  std::size_t i = 0;
+  while (i < svg.size()) {
+    const auto g = svg.find("<g ", i);
+    if (g == std::string::npos) break;
+    const auto close = svg.find('>', g);
+    if (close == std::string::npos) break;
+    std::size_t k = close + 1;
+    while (k < svg.size() && std::isspace(static_cast<unsigned char>(svg[k])))
+      ++k;
+    if (svg[close - 1] != '/' && svg.compare(k, 4, "</g>") == 0) {  // empty: drop it
+      o.append(svg, i, g - i);
+      i = k + 4;
+      if (i < svg.size() && svg[i] == '\n') ++i;
+    } else {
+      o.append(svg, i, close + 1 - i);
+      i = close + 1;
+    }
+  }
+  o.append(svg, i, std::string::npos);
+  return o;
+}
+
+// gnuplot's most frequent group styles, each as a class of the page's style sheet (kStyle's
+// svg g.gN rules say the same in CSS)
+const char* const kGroupStyles[][2] = {
+    {" fill=\"none\" color=\"black\" stroke=\"currentColor\" stroke-width=\"1.00\" "
+     "stroke-linecap=\"butt\" stroke-linejoin=\"miter\">",
+     " class=g1>"},
+    {" fill=\"none\" color=\"black\" stroke=\"black\" stroke-width=\"0.50\" "
+     "stroke-linecap=\"butt\" stroke-linejoin=\"miter\">",
+     " class=g2>"},
+    {" fill=\"none\" color=\"gray\" stroke=\"currentColor\" stroke-width=\"0.50\" "
+     "stroke-linecap=\"butt\" stroke-linejoin=\"miter\">",
+     " class=g3>"},
+    {" fill=\"none\" color=\"gray\" stroke=\"gray\" stroke-width=\"1.00\" "
+     "stroke-linecap=\"butt\" stroke-linejoin=\"miter\">",
+     " class=g4>"},
+};
+
+std::string short_group_styles(const std::string& svg) {
+  std::string o;
+  o.reserve(svg.size());
+  std::size_t i = 0;
+  for (;;) {
+    const auto g = svg.find("<g", i);
+    if (g == std::string::npos) break;
+    o.append(svg, i, g + 2 - i);
+    i = g + 2;
+    for (const auto& style : kGroupStyles)
+      if (svg.compare(i, std::strlen(style[0]), style[0]) == 0) {
+        o += style[1];
+        i += std::strlen(style[0]);
+        break;
+      }
+  }
+  o.append(svg, i, std::string::npos);
+  return o;
+}
+
 // The <svg ...>...</svg> element of a gnuplot SVG file (without the XML prolog and doctype),
 // its curves' paths and its surface cells compacted (compact_path, compact_polygon).
 std::string inline_svg(const std::filesystem::path& p) {
@@ -209,7 +315,7 @@ std::string inline_svg(const std::filesystem::path& p) {
     i = b;
   }
   o.append(s, i, end + 6 - i);
-  return o;
+  return short_group_styles(drop_empty_groups(o));
 }
 
 std::string minutes(double s) {
@@ -296,6 +402,11 @@ figure { margin: 1.5em 0; } figure svg { width: 100%; height: auto; border: 1px 
 figcaption { font-size: 0.9em; color: #555; }
 pre { background: #f7f7f7; padding: 1em; overflow-x: auto; font-size: 0.85em; }
 .missing { color: #a33; }
+svg g.g1, svg g.g2, svg g.g3, svg g.g4 { fill: none; stroke-linecap: butt; stroke-linejoin: miter; }
+svg g.g1 { color: black; stroke: currentColor; stroke-width: 1; }
+svg g.g2 { color: black; stroke: black; stroke-width: 0.5; }
+svg g.g3 { color: gray; stroke: currentColor; stroke-width: 0.5; }
+svg g.g4 { color: gray; stroke: gray; stroke-width: 1; }
 nav.toc { background: #fafafa; border: 1px solid #e3e3e3; padding: 0.2em 1.2em 0.6em; }
 nav.toc h2 { margin-top: 0.6em; border: none; font-size: 1.1em; }
 nav.toc ol.figs { columns: 2; column-gap: 3.5em; font-size: 0.9em; }
