@@ -1,6 +1,7 @@
 // The report's inlined SVG at half the size, the drawing kept to a tenth of a pixel.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <vector>
@@ -60,6 +61,20 @@ TEST(HtmlSvg, CurvesBecomeRelativeLinesThatDrawTheSamePoints) {
   // points on a straight run are dropped, a turn back along it is kept
   EXPECT_EQ(compact_path("M0,0 L1,1 L2,2 L3,3 L3,0 L2,0 L1,0 L1.5,0"), "M0,0l3,3 0-3-2,0 .5,0");
   EXPECT_EQ(compact_path("M0,0 L1,0 L2,0 M5,5 L6,5 L7,5"), "M0,0l2,0M5,5l2,0");
+  // twenty points in one pixel column: the first, the lowest and the highest, the last
+  std::string dense = "M10.00,50.00";
+  for (int k = 1; k < 20; ++k)
+    dense +=
+        " L10." + std::to_string(10 + 4 * k) + "," + std::to_string(50 + (k * 7) % 13 - 6) + ".00";
+  dense += " L11.50,50.00";
+  const auto few = points(compact_path(dense));
+  ASSERT_LE(few.size(), 5u) << compact_path(dense);
+  double lo = 1e9, hi = -1e9;
+  for (const auto& [x, y] : few)
+    lo = std::min(lo, y), hi = std::max(hi, y);
+  EXPECT_NEAR(lo, 44.0, 1e-9) << compact_path(dense);
+  EXPECT_NEAR(hi, 56.0, 1e-9) << compact_path(dense);
+  EXPECT_NEAR(few.back().first, 11.5, 1e-9);
   // anything but absolute moves and lines is kept as it is
   for (const std::string keep : {"M-1,0 h2 M0,-1 v2", "M0,1.330 L1.265,0.411 z", "", "M1 L2,3"})
     EXPECT_EQ(compact_path(keep), keep);

@@ -33,11 +33,8 @@ void put_tenths(std::string& o, long n) {
 }
 }  // namespace
 
-// A path of absolute moves and lines ("M80.00,181.43 L80.96,193.25 ..."; gnuplot's curves) as
-// relative lines at a tenth of a pixel, at most four points a pixel column ("M80,181.4l1,11.8 ...";
-// the differences taken between rounded points, so that nothing drifts): 40% shorter, the same
-// drawing to a tenth of a pixel. Anything else (arcs, closed shapes, relative commands) is returned
-// as it is.
+// html.hpp states the contract; the differences are taken between rounded points, so that
+// nothing drifts along a curve.
 std::string compact_path(const std::string& d) {
   if (d.find_first_not_of("ML0123456789.,- \t\n\r") != std::string::npos) return d;
   // the subpaths, each a run of points in tenths of a pixel
