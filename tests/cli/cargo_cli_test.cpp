@@ -4,6 +4,7 @@
 // section, the CSVs and the figures.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -135,6 +136,20 @@ TEST(CargoCli, AnalyzeOutWritesAFolderAndKeepsAUsersFolder) {
   EXPECT_TRUE(fs::exists(mine / "notes.txt"));
   fs::remove_all(dir);
   fs::remove_all(mine);
+}
+
+// Without gnuplot: one line names the figures not drawn and why, not one line per figure.
+TEST(CargoCli, AnalyzeWithoutGnuplotSaysSoOnOneLine) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("ridelab_cargo_nognuplot_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  const Result r =
+      run("analyze " + trace() + " --column a --out " + dir.string(), "", "PATH=/nonexistent");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_EQ(r.err.rfind("ridelab: figures not drawn: 4 of 4 ", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find("gnuplot is not installed"), std::string::npos) << r.err;
+  fs::remove_all(dir);
 }
 
 TEST(CargoCli, BadOptionsExitTwoNamingTheOption) {

@@ -506,6 +506,18 @@ TEST(Simulate, AFuzzyControllersFisIsDrawnInPhysicalUnits) {
   fs::remove_all(root);
 }
 
+TEST(FisPlot, WithoutGnuplotOneLineSaysWhichFiguresAndWhy) {
+  const fs::path root = fresh_dir("ridelab_fis_plot_nognuplot");
+  const auto r =
+      run("fis plot data/paper.fis --out " + (root / "f").string(), "", "PATH=/nonexistent");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err,
+            "ridelab: figures not drawn: 7 of 7 (their .dat data and .gp scripts are written): "
+            "gnuplot is not installed (Debian: apt-get install gnuplot-nox) (all)\n");
+  EXPECT_TRUE(fs::exists(root / "f" / "mf_input1.gp"));
+  fs::remove_all(root);
+}
+
 TEST(Simulate, BadScenarioExitsTwoAndLeavesNothing) {
   const fs::path root = fresh_dir("ridelab_simulate_bad");
   const fs::path bad = root / "bad.toml";
