@@ -65,10 +65,8 @@ std::string trace_csv(const sim::Trace& t) {
 std::string scaled(const std::string& physical, const std::string& fis_name, double scale,
                    bool output) {
   if (scale == 1) return physical + " = " + fis_name;
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", output ? scale : 1 / scale);
   return physical + " = " +
-         (output ? std::string(b) + " " + fis_name : fis_name + " / " + shown_number(scale));
+         (output ? shown_number(scale) + " " + fis_name : fis_name + " / " + shown_number(scale));
 }
 
 std::string signal_label(control::Signal s) {
