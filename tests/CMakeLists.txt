@@ -42,12 +42,16 @@ add_executable(ridelab_tests
   sim/sine_dwell_test.cpp
   cli/analysis_cli_test.cpp
   report/transmissibility_test.cpp
+  report/envelope_test.cpp
+  report/terminal_test.cpp
+  report/html_svg_test.cpp
   cli/scenario_cli_test.cpp
   cli/scenario_keys_cli_test.cpp
   road/table_csv_test.cpp
   scenario/csv_columns_test.cpp
   scenario/road_covers_test.cpp
   scenario/kinds_test.cpp
+  scenario/toml_text_test.cpp
   fuzz/reader_regressions_test.cpp
   control/semi_active_laws_test.cpp
   control/actuator_test.cpp

@@ -4,11 +4,14 @@
 #include "ridelab/report/cargo_protection.hpp"
 #include "ridelab/report/html.hpp"
 #include "ridelab/report/output_folder.hpp"
+#include "ridelab/report/terminal.hpp"
 #include "ridelab/report/transmissibility.hpp"
 
+#include "ridelab/field_error.hpp"
 #include "ridelab/interrupt.hpp"
 #include "ridelab/sim/simulate.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <chrono>
 #include <cstdio>
@@ -58,7 +61,55 @@ std::string trace_csv(const sim::Trace& t) {
   return s;
 }
 
+// A scaled signal's label: "x1 - x2 [m] = deflection / 20" (the FIS input is 20 x).
+std::string scaled(const std::string& physical, const std::string& fis_name, double scale,
+                   bool output) {
+  if (scale == 1) return physical + " = " + fis_name;
+  return physical + " = " +
+         (output ? shown_number(scale) + " " + fis_name : fis_name + " / " + shown_number(scale));
+}
+
+std::string signal_label(control::Signal s) {
+  switch (s) {
+    case control::Signal::deflection:
+      return "x1 - x2 [m]";
+    case control::Signal::velocity:
+      return "v1 - v2 [m/s]";
+    case control::Signal::acceleration:
+      return "a1 - a2 [m/s^2]";
+    case control::Signal::body_velocity:
+      return "v1 [m/s]";
+    case control::Signal::body_acceleration:
+      return "a1 [m/s^2]";
+  }
+  return "?";
+}
+
 }  // namespace
+
+VariableAxes controller_axes(const scenario::ControllerSpec& spec, const fuzzy::Fis& fis) {
+  const auto* fuzzy = std::get_if<scenario::FuzzySpec>(&spec.params);
+  if (const auto* b = std::get_if<scenario::BlendSpec>(&spec.params)) fuzzy = &b->fuzzy;
+  if (const auto* c = std::get_if<scenario::FuzzyCSpec>(&spec.params)) fuzzy = &c->fuzzy;
+  VariableAxes axes;
+  if (fuzzy) {
+    const auto& m = fuzzy->mapping;
+    for (std::size_t i = 0; i < fis.inputs().size() && i < m.inputs.size(); ++i) {
+      const double k = i < m.input_scale.size() ? m.input_scale[i] : 1.0;
+      axes.push_back({scaled(signal_label(m.inputs[i]), fis.inputs()[i].name, k, false), k});
+    }
+    if (!fis.outputs().empty() && m.output_scale != 0)
+      axes.push_back(
+          {scaled("u [N]", fis.outputs()[0].name, m.output_scale, true), 1 / m.output_scale});
+  } else if (const auto* g = std::get_if<scenario::FuzzyPidSpec>(&spec.params)) {
+    const char* physical[] = {"e [m]", "de/dt [m/s]"};  // e = -(x1 - x2)
+    for (std::size_t i = 0; i < 2 && i < fis.inputs().size() && i < g->schedule.input_scale.size();
+         ++i)
+      axes.push_back({scaled(physical[i], fis.inputs()[i].name, g->schedule.input_scale[i], false),
+                      g->schedule.input_scale[i]});
+  }
+  return axes;
+}
 
 std::string csv_number(double v) {
   std::string s;
@@ -133,10 +184,8 @@ nlohmann::json metrics_json(const StudyResult& r, const std::vector<ComparisonRo
   return j;
 }
 
-std::vector<std::string> write_results(const StudyResult& r,
-                                       const std::vector<ComparisonRow>* paper,
-                                       const std::string& folder, bool figures) {
-  std::vector<std::string> missing;
+std::string write_results(const StudyResult& r, const std::vector<ComparisonRow>* paper,
+                          const std::string& folder, bool figures) {
   const fs::path tmp(folder);
   {
     fs::create_directories(tmp / "traces");
@@ -201,21 +250,24 @@ std::vector<std::string> write_results(const StudyResult& r,
              cargo_protection_figures(cs, r.scenario.profiles, figdir, sys.name, sys.name))
           figs.push_back(std::move(f));
       }
-    for (const auto& sys : r.systems) {
+    for (std::size_t i = 0; i < r.systems.size(); ++i) {
+      const auto& sys = r.systems[i];
       if (!sys.engine || !figures) continue;
-      for (auto& f : membership_figures(sys.engine->fis(), figdir.string(), sys.name + "_"))
+      const VariableAxes axes = controller_axes(r.scenario.controllers[i], sys.engine->fis());
+      for (auto& f : membership_figures(sys.engine->fis(), figdir.string(), sys.name + "_", axes))
         figs.push_back(f);
-      for (auto& f : surface_figures(*sys.engine, figdir.string(), sys.name + "_"))
+      // 31 points a side: the report's overview (each cell is a path of the inlined SVG);
+      // `ridelab fis plot --grid N` draws finer ones
+      for (auto& f : surface_figures(*sys.engine, figdir.string(), sys.name + "_", 31, axes))
         figs.push_back(f);
     }
     for (const auto& f : figs) {
-      if (!f.drawn) missing.push_back(f.name + ": " + f.missing_why);
       j["figures"].push_back({{"name", f.name}, {"drawn", f.drawn}});
       if (!f.drawn) j["figures"].back()["missing_why"] = f.missing_why;
     }
     write_file(tmp / "report.html", report_html(r, paper, figs, figdir.string()));
     write_file(tmp / "metrics.json", j.dump(2) + "\n");
-    return missing;
+    return missing_figures_line(figs);
   }
 }
 
@@ -231,58 +283,61 @@ std::string cargo_heading(const StudyResult& r) {
 
 std::string cargo_text(const StudyResult& r) {
   std::vector<const metrics::RideMetrics*> ms;
-  for (const auto& s : r.systems)
-    ms.push_back(&s.ride);
-  std::ostringstream o;
-  o << cargo_heading(r) << "\n";
-  char buf[256];
-  std::snprintf(buf, sizeof buf, "  %-34s", "");
-  o << buf;
+  std::vector<std::string> names;
   for (const auto& s : r.systems) {
-    std::snprintf(buf, sizeof buf, " %24s", s.name.c_str());
-    o << buf;
+    ms.push_back(&s.ride);
+    names.push_back(s.name);
   }
-  o << "\n";
-  for (const auto& row : cargo_rows(ms)) {
-    std::snprintf(buf, sizeof buf, "  %-34s", row.label.c_str());
-    o << buf;
-    for (const auto& v : row.values) {
-      std::snprintf(buf, sizeof buf, " %24s", v.c_str());
-      o << buf;
-    }
-    o << "\n";
-  }
-  return o.str();
+  std::vector<std::pair<std::string, std::vector<std::string>>> rows;
+  for (auto& row : cargo_rows(ms, settling_not_applicable(r.scenario)))
+    rows.emplace_back(std::move(row.label), std::move(row.values));
+  return wrap_lines(cargo_heading(r)) + "\n" + column_blocks("", names, rows);
+}
+
+std::string table2_unit(const StudyResult& r, std::size_t k) {
+  if (!r.plant || r.systems.empty()) return "";
+  const auto& info = r.plant->signals();
+  const std::size_t i = r.plant->signal_index(r.systems.front().table2_columns[k]);
+  return i < info.size() ? info[i].unit : "";
 }
 
 std::string summary_text(const StudyResult& r, const std::vector<ComparisonRow>* paper) {
   std::ostringstream o;
   char buf[256];
-  o << "Table 2: max / min / width over " << r.scenario.sim.duration_s << " s\n";
-  std::snprintf(buf, sizeof buf, "  %-10s %-13s %12s %12s %12s\n", "system", "signal", "max", "min",
-                "width");
+  std::size_t sys_w = 6;  // "system"
+  for (const auto& s : r.systems)
+    sys_w = std::max(sys_w, s.name.size());
+  const int sw = static_cast<int>(std::min<std::size_t>(sys_w, 40));
+  std::string signal[3];
+  for (std::size_t k = 0; k < 3; ++k)
+    signal[k] = std::string(kSignals[k]) + " [" + table2_unit(r, k) + "]";
+  o << "Table 2: max / min / width over " << r.scenario.sim.duration_s
+    << " s (in the signal's unit)\n";
+  std::snprintf(buf, sizeof buf, "  %-*s  %-20s %12s %12s %12s\n", sw, "system", "signal", "max",
+                "min", "width");
   o << buf;
   for (const auto& s : r.systems)
     for (int k = 0; k < 3; ++k) {
-      std::snprintf(buf, sizeof buf, "  %-10s %-13s %12.5g %12.5g %12.5g\n", s.name.c_str(),
-                    kSignals[k], s.peaks[k].max, s.peaks[k].min, s.peaks[k].width);
+      std::snprintf(buf, sizeof buf, "  %-*s  %-20s %12.5g %12.5g %12.5g\n", sw, s.name.c_str(),
+                    signal[k].c_str(), s.peaks[k].max, s.peaks[k].min, s.peaks[k].width);
       o << buf;
     }
   if (r.baseline >= 0) {
     o << "\nTable 3: reduction of the peak-to-peak width against " << r.systems[r.baseline].name
       << " [%]\n";
+    std::vector<std::pair<std::string, std::vector<std::string>>> rows;
     for (const auto& s : r.systems) {
       if (&s == &r.systems[r.baseline]) continue;
-      std::snprintf(buf, sizeof buf, "  %-10s", s.name.c_str());
-      o << buf;
+      std::vector<std::string> v;
       for (int k = 0; k < 3; ++k) {
         std::snprintf(
-            buf, sizeof buf, "  %s %8.2f", kSignals[k],
+            buf, sizeof buf, "%.2f",
             metrics::reduction_percent(r.systems[r.baseline].peaks[k].width, s.peaks[k].width));
-        o << buf;
+        v.emplace_back(buf);
       }
-      o << "\n";
+      rows.emplace_back(s.name, std::move(v));
     }
+    o << column_blocks("system", {"deflection [%]", "velocity [%]", "acceleration [%]"}, rows);
   }
   o << "\n" << cargo_text(r);
   bool heading = false;
@@ -299,13 +354,14 @@ std::string summary_text(const StudyResult& r, const std::vector<ComparisonRow>*
     if (!s.protection_note.empty()) o << "\nnote: " << s.name << ": " << s.protection_note << "\n";
   if (paper) {
     o << "\nridelab beside the paper (difference in % of the paper's value)\n";
-    std::snprintf(buf, sizeof buf, "  %-8s %-13s %-18s %11s %11s %9s\n", "system", "signal", "stat",
-                  "paper", "ridelab", "diff %");
+    std::snprintf(buf, sizeof buf, "  %-8s %-13s %-18s %-7s %11s %11s %9s\n", "system", "signal",
+                  "stat", "unit", "paper", "ridelab", "diff %");
     o << buf;
     for (const auto& row : *paper) {
-      std::snprintf(buf, sizeof buf, "  %-8s %-13s %-18s %11.5g %11.5g %9.1f%s\n",
-                    row.system.c_str(), row.signal.c_str(), row.stat.c_str(), row.paper,
-                    row.ridelab, row.difference_percent, row.note.empty() ? "  matches" : "  *");
+      std::snprintf(buf, sizeof buf, "  %-8s %-13s %-18s %-7s %11.5g %11.5g %9.1f%s\n",
+                    row.system.c_str(), row.signal.c_str(), row.stat.c_str(),
+                    comparison_unit(r, row).c_str(), row.paper, row.ridelab, row.difference_percent,
+                    row.note.empty() ? "  matches" : "  *");
       o << buf;
     }
     o << "\nWhy they differ (* above):\n";
@@ -331,7 +387,14 @@ std::string summary_text(const StudyResult& r, const std::vector<ComparisonRow>*
     if (s.unfired)
       o << "\nnote: " << s.name << ": no rule fired on " << s.unfired
         << " samples; the FIS answered the midpoint of its output range there\n";
-  return o.str();
+  return wrap_lines(o.str());
+}
+
+std::string comparison_unit(const StudyResult& r, const ComparisonRow& row) {
+  if (row.stat == "reduction_percent") return "%";
+  for (std::size_t k = 0; k < 3; ++k)
+    if (row.signal == kSignals[k]) return table2_unit(r, k);
+  return "";
 }
 
 }  // namespace ridelab::report
