@@ -278,8 +278,12 @@ TEST(OptimisePeers, AnInterruptStopsEveryProcessWithTheCheckpointSaved) {
   EXPECT_EQ(saved.generations_done, 3u);
   EXPECT_EQ(saved.history.size(), 3u);
   // both processes' first populations and three generations are in rank 0's log (pso moves
-  // every particle: each evaluation is a new point)
-  EXPECT_EQ(saved.evaluations.size(), 2u * 6u * 4u);
+  // every particle: each evaluation is a new point), and what a process finished of the fourth
+  // before it saw the interrupt (the flag is this test's, raised by rank 1 after its third)
+  EXPECT_GE(saved.evaluations.size(), 2u * 6u * 4u);
+  EXPECT_LE(saved.evaluations.size(), 2u * 6u * 5u);
+  for (const auto& e : saved.evaluations)
+    EXPECT_LE(e.generation, 4u);
 }
 
 }  // namespace

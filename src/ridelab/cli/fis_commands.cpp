@@ -25,6 +25,7 @@
 #include "ridelab/report/figures.hpp"
 #include "ridelab/report/files.hpp"
 #include "ridelab/report/output_folder.hpp"
+#include "ridelab/scenario/scenario.hpp"
 #include "ridelab/scenario/csv_columns.hpp"
 #include "ridelab/text.hpp"
 
@@ -378,7 +379,7 @@ void add_fis_commands(CLI::App& app, std::function<int()>& run) {
   eval->callback([&run, eval_args] { run = [eval_args] { return run_eval(*eval_args); }; });
 
   struct PlotArgs {
-    std::string fis, out = "out/fis";
+    std::string fis, out = "out/fis", controller, scenario;
     std::vector<std::string> outputs, holds;
     int grid = 41;
     bool force = false;
@@ -389,7 +390,12 @@ void add_fis_commands(CLI::App& app, std::function<int()>& run) {
       "Draw the membership functions of every variable (Fig. 2) and the control surfaces of "
       "each output over each pair of inputs (Fig. 3), as SVG and PNG with their data and "
       "gnuplot scripts; prints every file it wrote");
-  plot->add_option("fis", pa->fis, "The .fis file")->required();
+  plot->add_option("fis", pa->fis, "The .fis file (not needed with --controller)");
+  plot->add_option("--controller", pa->controller,
+                   "The fuzzy, blend, fuzzy_c or fuzzy_pid controller of --scenario: its FIS "
+                   "(mf_warp applied) drawn in physical units through its input and output "
+                   "scaling");
+  plot->add_option("--scenario", pa->scenario, "The scenario of --controller");
   plot->add_option("--out", pa->out, "Output folder")->capture_default_str();
   plot->add_option("--output", pa->outputs,
                    "The output whose surfaces to draw (repeat for several; default: every one)");
@@ -402,10 +408,54 @@ void add_fis_commands(CLI::App& app, std::function<int()>& run) {
   add_force_flag(plot, pa->force);
   plot->callback([&run, pa] {
     run = [pa] {
-      const Engine engine(read_fis_file(pa->fis));
+      // a controller's FIS (its warps applied, its own evaluation options) with its axes in
+      // physical units, or a .fis file in its own
+      std::optional<Fis> fis;
+      EvalOptions eval;
+      report::VariableAxes axes;
+      std::vector<std::string> inputs = {pa->fis};
+      if (!pa->controller.empty() || !pa->scenario.empty()) {
+        if (pa->controller.empty() || pa->scenario.empty())
+          throw FisError("--controller and --scenario go together: the controller NAME of the "
+                         "scenario FILE");
+        const scenario::Scenario sc = scenario::read_scenario(pa->scenario);
+        const scenario::ControllerSpec* c = nullptr;
+        std::string listed;
+        for (const auto& spec : sc.controllers) {
+          listed += (listed.empty() ? "" : ", ") + spec.name;
+          if (spec.name == pa->controller) c = &spec;
+        }
+        if (!c)
+          throw FisError("--controller " + excerpt(pa->controller) + ": " + pa->scenario +
+                         " has no such controller; it has " + listed);
+        if (const auto* fz = std::get_if<scenario::FuzzySpec>(&c->params)) {
+          fis.emplace(scenario::warped_fis(*fz));
+          eval = fz->eval;
+        } else if (const auto* b = std::get_if<scenario::BlendSpec>(&c->params)) {
+          fis.emplace(scenario::warped_fis(b->fuzzy));
+          eval = b->fuzzy.eval;
+        } else if (const auto* fc = std::get_if<scenario::FuzzyCSpec>(&c->params)) {
+          fis.emplace(scenario::warped_fis(fc->fuzzy));
+          eval = fc->fuzzy.eval;
+        } else if (const auto* fp = std::get_if<scenario::FuzzyPidSpec>(&c->params)) {
+          fis.emplace(read_fis_file(fp->fis_path));
+          eval = fp->eval;
+        } else {
+          throw FisError("--controller " + pa->controller + " is a " +
+                         scenario::kind_name(c->kind()) +
+                         " controller: only fuzzy, blend, fuzzy_c and fuzzy_pid ones have a FIS");
+        }
+        axes = report::controller_axes(*c, *fis);
+        inputs = scenario::input_files(sc);
+      } else {
+        if (pa->fis.empty()) throw FisError("a .fis file is needed (or --controller and --scenario)");
+        fis.emplace(read_fis_file(pa->fis));
+      }
+      const Engine engine(*fis, eval);
       const Fis& f = engine.fis();
       report::SurfaceOptions so;
       so.grid = pa->grid;
+      so.axes = axes;
       auto names = [](const std::vector<Variable>& vs) {
         std::string n;
         for (const auto& v : vs)
@@ -442,8 +492,8 @@ void add_fis_commands(CLI::App& app, std::function<int()>& run) {
                          var.name + "', " + shown_number(var.min) + " to " + shown_number(var.max));
         so.hold.emplace_back(i, v[0]);
       }
-      report::OutputFolder folder(pa->out, {pa->fis}, pa->force, "fis plot");
-      std::vector<report::Figure> figs = report::membership_figures(f, folder.path(), "");
+      report::OutputFolder folder(pa->out, inputs, pa->force, "fis plot");
+      std::vector<report::Figure> figs = report::membership_figures(f, folder.path(), "", axes);
       for (auto& fig : report::surface_figures(engine, folder.path(), "", so))
         figs.push_back(fig);
       throw_if_interrupted();  // all or nothing
