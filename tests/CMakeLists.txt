@@ -76,6 +76,7 @@ add_executable(ridelab_tests
   fit/fit_test.cpp
   cli/sweep_cli_test.cpp
   cli/tune_cli_test.cpp
+  cli/fit_cli_test.cpp
   ${RIDELAB_THREADED_TESTS})
 endif()
 target_link_libraries(ridelab_tests PRIVATE ridelab::core GTest::gtest GTest::gtest_main

@@ -25,8 +25,8 @@
 #include "ridelab/report/figures.hpp"
 #include "ridelab/report/files.hpp"
 #include "ridelab/report/output_folder.hpp"
-#include "ridelab/scenario/scenario.hpp"
 #include "ridelab/scenario/csv_columns.hpp"
+#include "ridelab/scenario/scenario.hpp"
 #include "ridelab/text.hpp"
 
 namespace ridelab::cli {
@@ -416,8 +416,9 @@ void add_fis_commands(CLI::App& app, std::function<int()>& run) {
       std::vector<std::string> inputs = {pa->fis};
       if (!pa->controller.empty() || !pa->scenario.empty()) {
         if (pa->controller.empty() || pa->scenario.empty())
-          throw FisError("--controller and --scenario go together: the controller NAME of the "
-                         "scenario FILE");
+          throw FisError(
+              "--controller and --scenario go together: the controller NAME of the "
+              "scenario FILE");
         const scenario::Scenario sc = scenario::read_scenario(pa->scenario);
         const scenario::ControllerSpec* c = nullptr;
         std::string listed;
@@ -448,7 +449,8 @@ void add_fis_commands(CLI::App& app, std::function<int()>& run) {
         axes = report::controller_axes(*c, *fis);
         inputs = scenario::input_files(sc);
       } else {
-        if (pa->fis.empty()) throw FisError("a .fis file is needed (or --controller and --scenario)");
+        if (pa->fis.empty())
+          throw FisError("a .fis file is needed (or --controller and --scenario)");
         fis.emplace(read_fis_file(pa->fis));
       }
       const Engine engine(*fis, eval);

@@ -381,6 +381,11 @@ FitResult run_fit(const FitSpec& spec, const FitProgress& progress) {
         }
         r.spread = std::max(r.spread, (hi - lo) / (to_searched(p, p.hi) - to_searched(p, p.lo)));
       }
+      for (std::size_t i = 0; i < ps.size(); ++i) {
+        const double lo = to_searched(ps[i], ps[i].lo), hi = to_searched(ps[i], ps[i].hi);
+        const double u = to_searched(ps[i], r.x[i]);
+        if (u - lo < 1e-3 * (hi - lo) || hi - u < 1e-3 * (hi - lo)) r.at_bound.push_back(ps[i].key);
+      }
       const auto [omin, omax] =
           std::minmax_element(r.seed_objective.begin(), r.seed_objective.end());
       // agreeing seeds: the same parameters (1 % of each range) and the same residual (within

@@ -91,6 +91,9 @@ struct AlternativeResult {
   double spread = 0;
   /// spread < 1 % and the seeds' objectives within 1 % of each other (or 1e-4 of each other)
   bool unique = true;
+  /// The parameters the best point has at (within 0.1 % of) a bound: the search space may be too
+  /// small, and the fit says less than it seems.
+  std::vector<std::string> at_bound;
   std::string failure;  ///< the run failed at the best point (its message), else ""
   std::size_t runs = 0;
 };
