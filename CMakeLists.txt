@@ -104,6 +104,8 @@ elseif(RIDELAB_EMXX)
   file(GLOB viewer_engine_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/ridelab/fuzzy/*.cpp)
   file(GLOB viewer_engine_headers CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/ridelab/fuzzy/*.hpp)
   set(RIDELAB_VIEWER_ENGINE ${PROJECT_BINARY_DIR}/generated/viewer/engine.js)
+  # -O2, not -Oz: -Oz made the module 17 % smaller but changed the last digit of a Sugeno output
+  # against the native engine (the page must print fis eval's digits).
   # Boost.Math (header-only, for the exact centroid's quadrature) without the host's libc headers
   set(viewer_boost ${PROJECT_BINARY_DIR}/generated/viewer/include)
   file(MAKE_DIRECTORY ${viewer_boost})

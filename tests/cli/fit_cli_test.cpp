@@ -18,7 +18,8 @@ std::string temp(const std::string& name) {
 
 TEST(FitCli, TheShippedFitsRunWithSimulate) {
   std::size_t n = 0;
-  for (const auto& e : std::filesystem::directory_iterator(test::source_path("data/paper-fitted"))) {
+  for (const auto& e :
+       std::filesystem::directory_iterator(test::source_path("data/paper-fitted"))) {
     if (e.path().extension() != ".toml") continue;
     const std::string out = temp(e.path().stem().string());
     const auto r = test::run("simulate " + e.path().string() + " --no-figures --out " + out);
@@ -40,9 +41,9 @@ TEST(FitCli, ReproduceFittedShowsEachFitBesideThePaperAndTheStatedModel) {
   ASSERT_NE(stated, std::string::npos);
   ASSERT_NE(fits, std::string::npos);
   EXPECT_LT(stated, fits);
-  for (const char* f : {"pid.toml: fit of pid", "fuzzy.toml: fit of fuzzy",
-                        "passive-deflection.toml: fit of passive",
-                        "passive-acceleration.toml: fit of passive"})
+  for (const char* f :
+       {"pid.toml: fit of pid", "fuzzy.toml: fit of fuzzy",
+        "passive-deflection.toml: fit of passive", "passive-acceleration.toml: fit of passive"})
     EXPECT_NE(r.out.find(f), std::string::npos) << f;
   EXPECT_NE(r.out.find("stated %   fitted %"), std::string::npos);
   std::filesystem::remove_all(out);

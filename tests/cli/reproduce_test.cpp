@@ -158,7 +158,13 @@ TEST(Reproduce, WritesEveryFileAndTheTablesAgree) {
          p = html.find("<a href=\"#why-", p + 1))
       ++pointers;
     EXPECT_EQ(pointers, 28u);  // every row that differs (33 cells, 5 within 2 %)
-    EXPECT_EQ(html.find("<script"), std::string::npos);
+    // the only scripts are the fuzzy controller's viewer (its engine, its data, view.js), inline
+    std::size_t scripts = 0;
+    for (auto p = html.find("<script"); p != std::string::npos; p = html.find("<script", p + 1))
+      ++scripts;
+    EXPECT_EQ(scripts, 3u);
+    EXPECT_EQ(html.find("<script src"), std::string::npos);
+    EXPECT_NE(html.find("<section class=\"fis-view\""), std::string::npos);
     EXPECT_EQ(html.find("<link"), std::string::npos);
     EXPECT_EQ(html.find("src=\"http"), std::string::npos);
   }
@@ -323,11 +329,17 @@ TEST(Simulate, AReportOfManyControllersStaysUnder3MB) {
   const std::string html = ss.str();
   EXPECT_NE(html.find("<g class=g1>"), std::string::npos);
   EXPECT_NE(html.find("svg g.g1 {"), std::string::npos);
+  // a fuzzy controller's surfaces are its viewer's (turnable, in the page once per controller);
+  // the contour maps stay in figures/, linked (HtmlSvg.* test their compaction when inlined)
   const auto surface = html.find("<figure id=\"fuzzy_surface_1_2\">");
   ASSERT_NE(surface, std::string::npos);
   const std::string cells = html.substr(surface, html.find("</figure>", surface) - surface);
-  EXPECT_EQ(cells.find("<polygon fill = 'rgb("), std::string::npos);  // surface cells as paths
-  EXPECT_NE(cells.find("<path fill='#"), std::string::npos);
+  EXPECT_NE(cells.find("href=\"figures/fuzzy_surface_1_2.svg\""), std::string::npos);
+  std::size_t viewers = 0;
+  for (auto p = html.find("<section class=\"fis-view\" id=\"viewer-"); p != std::string::npos;
+       p = html.find("<section class=\"fis-view\" id=\"viewer-", p + 1))
+    ++viewers;
+  EXPECT_EQ(viewers, 4u);  // fuzzy_paper, fuzzy, blend, fuzzy_pid
   std::ifstream svg(root / "t" / "figures" / "fuzzy_surface_1_2.svg");
   std::stringstream sv;
   sv << svg.rdbuf();

@@ -166,6 +166,32 @@ def main():
             n, rules, fired = check(a, d, fis, label, extra)
             report.append("%s: %d points, %d rules (%d fired at the last)" % (label, n, rules,
                                                                             fired))
+        # report.html carries a viewer per fuzzy controller: the paper's fuzzy controller's is
+        # paper.fis in physical units (unit scales), so its outputs are fis eval's
+        rep = os.path.join(a.work, "reproduce")
+        r = subprocess.run([a.ridelab, "reproduce", "--no-figures", "--out", rep],
+                           capture_output=True, text=True)
+        if r.returncode != 0:
+            fail("reproduce: " + r.stderr)
+        d.get("file://" + os.path.abspath(os.path.join(rep, "report.html")))
+        sections = d.find_elements(By.CSS_SELECTOR, "section.fis-view")
+        if len(sections) != 1:
+            fail("report.html of the paper has %d viewers, expected 1 (its fuzzy controller)" %
+                 len(sections))
+        vid = sections[0].get_attribute("id")
+        WebDriverWait(d, 60).until(
+            lambda d: d.find_element(By.ID, vid).get_attribute("data-ready") == "true")
+        rows = [["0.05", "0.3", "0.02"], ["-0.02", "0.7", "-0.05"]]
+        want = fis_eval(a, "data/paper.fis", rows)
+        for row, expect in zip(rows, want):
+            for i, v in enumerate(row):
+                box = d.find_element(By.ID, "%s-in-%d" % (vid, i))
+                box.clear()
+                box.send_keys(v + Keys.ENTER)
+            got = d.find_element(By.ID, vid + "-out-0").text
+            if [got] != expect:
+                fail("report.html's viewer at %s shows %s, fis eval prints %s" % (row, got, expect))
+        report.append("report.html's viewer of the paper's fuzzy controller: %d points" % len(rows))
         print("fis view in headless Chromium: %s; every crisp output digit for digit as fis eval "
               "(%.1f s)" % ("; ".join(report), time.time() - t0))
     finally:

@@ -1,5 +1,9 @@
 #include "ridelab/report/html.hpp"
 
+#include "ridelab/fuzzy/fis_io.hpp"
+#include "ridelab/scenario/physical_fis.hpp"
+#include "ridelab/viewer/page.hpp"
+
 #include "ridelab/field_error.hpp"
 #include "ridelab/report/cargo.hpp"
 #include "ridelab/report/figures.hpp"
@@ -179,6 +183,11 @@ std::string actuator_summary(const control::ActuatorSpec& a) {
              "demand against what it delivered";
   }
   return "?";
+}
+
+// The figures folder as the page links it (relative to report.html beside it).
+std::string figure_dir_name(const std::string& dir) {
+  return std::filesystem::path(dir).filename().string();
 }
 
 std::string esc(const std::string& s) {
@@ -441,7 +450,13 @@ std::string report_html(const StudyResult& r, const std::vector<ComparisonRow>* 
     for (const auto& f : figures)
       o << "<li><a href=\"#" << esc(f.name) << "\">" << esc(f.title.empty() ? f.name : f.title)
         << "</a></li>\n";
-    o << "</ol></li>\n<li><a href=\"#assumptions\">Assumptions and their effects</a></li>\n"
+    bool viewers = false;
+    for (std::size_t i = 0; i < r.systems.size(); ++i)
+      viewers = viewers || (r.systems[i].engine && viewer::available());
+    o << "</ol></li>\n";
+    if (viewers)
+      o << "<li><a href=\"#viewers\">The fuzzy controllers' rule and surface viewers</a></li>\n";
+    o << "<li><a href=\"#assumptions\">Assumptions and their effects</a></li>\n"
          "<li><a href=\"#scenario\">Scenario file</a></li>\n</ol></nav>\n";
   }
 
@@ -545,12 +560,48 @@ std::string report_html(const StudyResult& r, const std::vector<ComparisonRow>* 
     }
   }
 
+  // MATLAB's Rule and Surface Viewers for each fuzzy controller, in physical units, computed in
+  // the page by ridelab's engine (viewer/page.hpp); the engine is in the page once
+  std::vector<viewer::View> views;
+  if (viewer::available())
+    for (std::size_t i = 0; i < r.systems.size() && i < r.scenario.controllers.size(); ++i) {
+      const auto& spec = r.scenario.controllers[i];
+      if (!r.systems[i].engine) continue;
+      try {
+        const scenario::PhysicalFis p = scenario::physical_fis(spec);
+        viewer::View v;
+        v.id = "viewer-" + std::to_string(i);
+        v.title = "controller '" + spec.name + "'";
+        v.fis_text = fuzzy::write_fis(p.fis);
+        v.options = p.eval;
+        v.input_units = p.input_units;
+        v.output_units = p.output_units;
+        v.note = p.what;
+        views.push_back(std::move(v));
+      } catch (const std::exception&) {
+        // a controller whose FIS cannot be given in physical units: its figures above stand
+      }
+    }
   o << "<h2 id=figures>Figures</h2>\n";
   if (const std::string missing = missing_figures_line(figures); !missing.empty())
     o << "<p class=missing>" << esc(missing) << ".</p>\n";
+  // a controller with a viewer: its surfaces are drawn there, turnable, at the sliders' point; the
+  // contour maps stay in figures/ (the page would be too heavy with both)
+  const auto in_viewer = [&](const Figure& f) {
+    for (const auto& v : views) {
+      const std::size_t i = std::stoul(v.id.substr(7));
+      if (f.name.rfind(r.scenario.controllers[i].name + "_surface_", 0) == 0) return true;
+    }
+    return false;
+  };
   for (const auto& f : figures) {
     o << "<figure id=\"" << esc(f.name) << "\">\n";
-    if (f.drawn)
+    if (f.drawn && in_viewer(f))
+      o << "<p>The contour map is in <a href=\"" << esc(figure_dir_name(figure_dir)) << "/"
+        << esc(f.name) << ".svg\">" << esc(figure_dir_name(figure_dir)) << "/" << esc(f.name)
+        << ".svg</a>; the controller's <a href=\"#viewers\">surface viewer</a> below draws this "
+           "surface in 3-D.</p>\n";
+    else if (f.drawn)
       o << inline_svg(std::filesystem::path(figure_dir) / (f.name + ".svg")) << "\n";
     else
       o << "<p class=missing>" << esc(f.title.empty() ? f.name : f.title)
@@ -558,6 +609,13 @@ std::string report_html(const StudyResult& r, const std::vector<ComparisonRow>* 
     o << "<figcaption>" << esc(f.caption) << "</figcaption></figure>\n";
   }
 
+  if (!views.empty())
+    o << "<h2 id=viewers>The fuzzy controllers' rule and surface viewers</h2>\n<p>Move the "
+         "sliders: each controller's FIS in physical units (its scaling and warps folded in), "
+         "evaluated in this page by ridelab's own engine (compiled to WebAssembly), as `ridelab "
+         "fis view` shows it.</p>\n<style>"
+      << viewer::style() << "</style>\n"
+      << viewer::embed(views);
   o << "<h2 id=assumptions>Assumptions and their effects</h2>\n<ul>\n";
   o << "<li>Road: " << esc(road::kind_name(r.scenario.road))
     << " profile with its true rate, except "
