@@ -392,8 +392,11 @@ Optimum optimise(const Problem& p, const Options& o, const Hooks& hooks) {
     Writer w;
     w.u64(error ? 1 : 0);
     w.u64(static_cast<std::uint64_t>(mine.signal));
+    // the failure's text, for the other processes only (alone, or interrupted, it is not read:
+    // an island thread may still hold the exception, and TSan cannot see libstdc++'s
+    // exception_ptr counts synchronise them)
     std::string why;
-    if (error) try {
+    if (error && peers.size > 1 && !mine.signal) try {
         std::rethrow_exception(error);
       } catch (const std::exception& e) {
         why = e.what();
