@@ -19,30 +19,12 @@ import re
 import shutil
 import signal
 import subprocess
-import sys
 import time
 
-ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
-           OMPI_MCA_rmaps_base_oversubscribe="1")
+from mpi_support import ENV, fail, rank_pid, read, run
+
+
 FILES = ("best.toml", "history.csv", "evaluations.csv", "comparison.csv", "checkpoint.toml")
-
-
-def fail(msg):
-    print("FAIL: " + msg, file=sys.stderr)
-    sys.exit(1)
-
-
-def run(cmd, timeout=300, expect=0):
-    r = subprocess.run(cmd, env=ENV, capture_output=True, text=True, timeout=timeout)
-    if expect is not None and r.returncode != expect:
-        fail("%s exited %d (expected %d)\n%s\n%s" % (" ".join(cmd), r.returncode, expect, r.stdout,
-                                                   r.stderr))
-    return r
-
-
-def read(p):
-    with open(p, "rb") as f:
-        return f.read()
 
 
 def same(a, b, files, what):
@@ -113,34 +95,6 @@ def identical(a):
         fail("the bad runs under mpirun took %.0f s" % (time.time() - t0))
     print("3 ranks x 1 thread: %s byte for byte as 1 process x 3 threads; bad input, a refused "
           "folder and other inputs end every rank (%.1f s)" % (", ".join(lines), time.time() - t0))
-
-
-def rank_pid(mpirun, rank):
-    """The pid of this mpirun's ridelab process of `rank`."""
-    def parent_of(pid):
-        try:
-            stat = read("/proc/%d/stat" % pid).decode()
-        except OSError:
-            return None
-        return int(stat[stat.rindex(")") + 2:].split()[1])
-    for p in os.listdir("/proc"):
-        if not p.isdigit():
-            continue
-        try:
-            env = read("/proc/%s/environ" % p)
-            cmd = read("/proc/%s/cmdline" % p)
-        except OSError:
-            continue
-        if b"ridelab" not in cmd or ("OMPI_COMM_WORLD_RANK=%d\0" % rank).encode() not in env:
-            continue
-        q = int(p)
-        for _ in range(4):  # mpirun -> (orted) -> rank
-            q = parent_of(q)
-            if q == mpirun:
-                return int(p)
-            if not q:
-                break
-    return None
 
 
 def generations_done(out):

@@ -48,6 +48,16 @@ class Board {
   std::condition_variable cv_;
 };
 
+// Process `rank` of `size`, exchanging through `board`.
+Peers on_board(Board& board, int rank, int size, std::string identity = "same") {
+  Peers p;
+  p.rank = rank;
+  p.size = size;
+  p.identity = std::move(identity);
+  p.allgather = [&board, rank](const std::string& mine) { return board.exchange(rank, mine); };
+  return p;
+}
+
 Problem rastrigin(std::size_t objectives) {
   Problem p;
   p.lo = {-5, -5, -5};
@@ -80,11 +90,9 @@ std::vector<Outcome> run_shared(const Problem& p, Options o, int processes,
   std::vector<std::thread> threads;
   for (int r = 0; r < processes; ++r)
     threads.emplace_back([&, r] {
-      Peers peers;
-      peers.rank = r;
-      peers.size = processes;
-      peers.identity = identities.empty() ? "same" : identities[static_cast<std::size_t>(r)];
-      peers.allgather = [&board, r](const std::string& mine) { return board.exchange(r, mine); };
+      const Peers peers =
+          on_board(board, r, processes,
+                   identities.empty() ? "same" : identities[static_cast<std::size_t>(r)]);
       Hooks h;
       h.peers = &peers;
       try {
@@ -193,10 +201,7 @@ TEST(OptimisePeers, AFailureInOneProcessStopsThemAll) {
           if (++calls == 20) throw std::logic_error("the model broke");
           return inner(x);
         };
-      Peers peers;
-      peers.rank = r;
-      peers.size = 2;
-      peers.allgather = [&board, r](const std::string& m) { return board.exchange(r, m); };
+      const Peers peers = on_board(board, r, 2);
       Hooks h;
       h.peers = &peers;
       try {
@@ -253,10 +258,7 @@ TEST(OptimisePeers, AnInterruptStopsEveryProcessWithTheCheckpointSaved) {
   std::vector<std::thread> threads;
   for (int r = 0; r < 2; ++r)
     threads.emplace_back([&, r] {
-      Peers peers;
-      peers.rank = r;
-      peers.size = 2;
-      peers.allgather = [&board, r](const std::string& m) { return board.exchange(r, m); };
+      const Peers peers = on_board(board, r, 2);
       Hooks h;
       h.peers = &peers;
       if (r == 0) h.checkpoint = [&](const Checkpoint& c) { saved = c; };

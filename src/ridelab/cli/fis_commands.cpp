@@ -26,6 +26,7 @@
 #include "ridelab/report/files.hpp"
 #include "ridelab/report/output_folder.hpp"
 #include "ridelab/scenario/csv_columns.hpp"
+#include "ridelab/scenario/physical_fis.hpp"
 #include "ridelab/scenario/scenario.hpp"
 #include "ridelab/text.hpp"
 
@@ -420,33 +421,15 @@ void add_fis_commands(CLI::App& app, std::function<int()>& run) {
               "--controller and --scenario go together: the controller NAME of the "
               "scenario FILE");
         const scenario::Scenario sc = scenario::read_scenario(pa->scenario);
-        const scenario::ControllerSpec* c = nullptr;
-        std::string listed;
-        for (const auto& spec : sc.controllers) {
-          listed += (listed.empty() ? "" : ", ") + spec.name;
-          if (spec.name == pa->controller) c = &spec;
+        try {
+          const scenario::ControllerSpec& c = scenario::controller_named(sc, pa->controller);
+          scenario::ControllerFis cf = scenario::controller_fis(c);
+          fis.emplace(std::move(cf.fis));
+          eval = cf.eval;
+          axes = report::controller_axes(c, *fis);
+        } catch (const std::invalid_argument& e) {
+          throw FisError("--controller " + excerpt(pa->controller) + ": " + e.what());
         }
-        if (!c)
-          throw FisError("--controller " + excerpt(pa->controller) + ": " + pa->scenario +
-                         " has no such controller; it has " + listed);
-        if (const auto* fz = std::get_if<scenario::FuzzySpec>(&c->params)) {
-          fis.emplace(scenario::warped_fis(*fz));
-          eval = fz->eval;
-        } else if (const auto* b = std::get_if<scenario::BlendSpec>(&c->params)) {
-          fis.emplace(scenario::warped_fis(b->fuzzy));
-          eval = b->fuzzy.eval;
-        } else if (const auto* fc = std::get_if<scenario::FuzzyCSpec>(&c->params)) {
-          fis.emplace(scenario::warped_fis(fc->fuzzy));
-          eval = fc->fuzzy.eval;
-        } else if (const auto* fp = std::get_if<scenario::FuzzyPidSpec>(&c->params)) {
-          fis.emplace(read_fis_file(fp->fis_path));
-          eval = fp->eval;
-        } else {
-          throw FisError("--controller " + pa->controller + " is a " +
-                         scenario::kind_name(c->kind()) +
-                         " controller: only fuzzy, blend, fuzzy_c and fuzzy_pid ones have a FIS");
-        }
-        axes = report::controller_axes(*c, *fis);
         inputs = scenario::input_files(sc);
       } else {
         if (pa->fis.empty())

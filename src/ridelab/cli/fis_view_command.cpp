@@ -53,19 +53,12 @@ int run_view(const ViewArgs& a) {
           "--controller (its [[controllers]] table sets them)");
     const scenario::Scenario sc = scenario::read_scenario(a.scenario);
     const scenario::ControllerSpec* c = nullptr;
-    std::string names;
-    for (const auto& spec : sc.controllers) {
-      names += (names.empty() ? "" : ", ") + spec.name;
-      if (spec.name == a.controller) c = &spec;
-    }
-    if (!c)
-      throw FisError("--controller " + excerpt(a.controller) + ": " + a.scenario +
-                     " has no such controller; it has " + names);
     const scenario::PhysicalFis p = [&] {
       try {
+        c = &scenario::controller_named(sc, a.controller);
         return scenario::physical_fis(*c);
       } catch (const std::invalid_argument& e) {
-        throw FisError(std::string("--controller: ") + e.what());
+        throw FisError("--controller " + excerpt(a.controller) + ": " + e.what());
       }
     }();
     opt = p.eval;

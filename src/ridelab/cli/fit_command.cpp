@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -218,31 +217,10 @@ int run_fit_command(const FitArgs& a) {
         percent(best.predict_rms, false) + " over " + std::to_string(spec.predict.size()) +
         " cells\n";
     const std::string text =
-        head + scenario::scenario_text(a.scenario, named(fit::overrides_of(spec, best)));
-    // the files it reads relative to where it is written (scenario_text made them absolute):
-    // a fitted scenario kept in the repository runs from any clone
-    const auto folder_of = std::filesystem::absolute(a.write_best).parent_path();
-    std::string relative;
-    std::size_t at = 0;
-    while (at < text.size()) {
-      std::size_t end = text.find('\n', at);
-      if (end == std::string::npos) end = text.size();
-      std::string line = text.substr(at, end - at);
-      for (const char* key : {"fis = '", "file = '"}) {
-        const auto k = line.find(key);
-        const auto q = k == std::string::npos ? k : line.find('\'', k + std::strlen(key));
-        if (k != std::string::npos && q != std::string::npos &&
-            line.find_first_not_of(' ') == k) {
-          const std::string file = line.substr(k + std::strlen(key), q - k - std::strlen(key));
-          if (std::filesystem::path(file).is_absolute())
-            line = line.substr(0, k) + key +
-                   std::filesystem::path(file).lexically_relative(folder_of).string() +
-                   line.substr(q);
-        }
-      }
-      relative += line + (end < text.size() ? "\n" : "");
-      at = end + 1;
-    }
+        head + scenario::scenario_text(
+                   a.scenario, named(fit::overrides_of(spec, best)),
+                   // the files it reads relative to where it is kept: it runs from any clone
+                   std::filesystem::absolute(a.write_best).parent_path().string());
     std::error_code ec;
     if (std::filesystem::exists(a.write_best, ec) && !a.force) {
       std::cerr << "ridelab: error: --write-best " << a.write_best
@@ -250,7 +228,7 @@ int run_fit_command(const FitArgs& a) {
       return kExitBadInput;
     }
     const std::string tmp = a.write_best + ".tmp-ridelab";
-    report::write_file(tmp, relative);
+    report::write_file(tmp, text);
     std::filesystem::rename(tmp, a.write_best);
     std::printf("wrote %s\n", a.write_best.c_str());
   }

@@ -44,12 +44,7 @@ std::string shell_word(const std::string& s) {
 // The command that resumes this sweep, as the user would type it (the program as invoked).
 std::string resume_command(const SweepArgs& a, const std::string& out) {
   // under a launcher, the launcher too (any number of ranks, or none, resumes it)
-  std::string cmd;
-  const cluster::World* world = cluster::World::current();
-  if (world && world->distributed())
-    cmd = std::getenv("OMPI_COMM_WORLD_SIZE")
-              ? "mpirun -np " + std::to_string(world->size()) + " "
-              : (std::getenv("SLURM_STEP_NUM_TASKS") ? std::string("srun ") : std::string());
+  std::string cmd = cluster::launcher_prefix();
   cmd += shell_word(program_invocation_name) + " sweep " + shell_word(a.scenario);
   for (const auto& v : a.vary)
     cmd += " --vary " + shell_word(v);

@@ -53,12 +53,7 @@ std::string program_name() {
 // The command that continues this run: every setting the checkpoint must match, explicit.
 std::string resume_command(const TuneArgs& a, const std::string& out, std::size_t islands) {
   // under a launcher, the launcher too: the same islands on any number of ranks resume it
-  std::string c;
-  const cluster::World* world = cluster::World::current();
-  if (world && world->distributed())
-    c = std::getenv("OMPI_COMM_WORLD_SIZE")
-            ? "mpirun -np " + std::to_string(world->size()) + " "
-            : (std::getenv("SLURM_STEP_NUM_TASKS") ? std::string("srun ") : std::string());
+  std::string c = cluster::launcher_prefix();
   c += shell_word(program_name()) + " tune " + shell_word(a.scenario) + " --controller " +
        shell_word(a.controller);
   for (const auto& v : a.vars)

@@ -40,6 +40,14 @@ bool launched_as_ranks() {
          env_size("PMIX_SIZE") > 1 || env_size("SLURM_STEP_NUM_TASKS") > 1;
 }
 
+std::string launcher_prefix() {
+  const World* world = World::current();
+  if (!world || !world->distributed()) return "";
+  if (std::getenv("OMPI_COMM_WORLD_SIZE"))
+    return "mpirun -np " + std::to_string(world->size()) + " ";
+  return std::getenv("SLURM_STEP_NUM_TASKS") ? "srun " : "";
+}
+
 World::World(int& argc, char**& argv) {
   g_world = this;
 #ifdef RIDELAB_HAVE_MPI

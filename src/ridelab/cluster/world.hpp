@@ -12,6 +12,9 @@ std::string mpi_library();
 /// A launcher started this process as one rank of several (OMPI_COMM_WORLD_SIZE, PMI_SIZE or
 /// PMIX_SIZE above 1, or SLURM_STEP_NUM_TASKS: a step of srun).
 bool launched_as_ranks();
+/// The launcher a printed command to continue a run starts with: "mpirun -np N " under
+/// OpenMPI's mpirun, "srun " in a step of srun, "" in one process.
+std::string launcher_prefix();
 
 /// The job: MPI initialised (MPI_THREAD_FUNNELED: only the main thread calls MPI) when built with
 /// it and launched as ranks; otherwise a world of one. One per process, for its lifetime.

@@ -8,6 +8,7 @@
 #include "ridelab/fuzzy/fis_io.hpp"
 #include "ridelab/metrics/peaks.hpp"
 #include "ridelab/report/paper.hpp"
+#include "ridelab/scenario/physical_fis.hpp"
 #include "ridelab/scenario/run.hpp"
 #include "ridelab/sim/simulate.hpp"
 #include "ridelab/text.hpp"
@@ -162,9 +163,7 @@ std::vector<Cell> parse_cells(const std::string& text, bool reductions) {
 }
 
 std::map<std::string, double> cells_of(const scenario::Scenario& s, const std::string& system) {
-  const scenario::ControllerSpec* c = find(s, system);
-  if (!c) throw std::invalid_argument("the scenario has no controller '" + system + "'");
-  const auto p = read_peaks(s, *c);
+  const auto p = read_peaks(s, scenario::controller_named(s, system));
   std::map<std::string, double> out;
   for (int k = 0; k < 3; ++k) {
     out[std::string(kSignals[k]) + ".max"] = p[k].max;
@@ -245,12 +244,10 @@ FitResult run_fit(const FitSpec& spec, const FitProgress& progress) {
   if (spec.fit.empty()) throw std::invalid_argument("--fit: at least one cell to fit");
   if (spec.seeds < 1 || spec.seeds > 100) throw std::invalid_argument("--seeds: 1 ... 100");
   const scenario::Scenario base = scenario::read_scenario(spec.scenario_path);
-  if (!find(base, spec.system)) {
-    std::string names;
-    for (const auto& c : base.controllers)
-      names += (names.empty() ? "" : ", ") + c.name;
-    throw std::invalid_argument("--system " + spec.system + ": " + spec.scenario_path +
-                                " has no such controller; it has " + names);
+  try {
+    (void)scenario::controller_named(base, spec.system);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("--system " + spec.system + ": " + e.what());
   }
   std::map<std::string, double> target;
   for (const auto* list : {&spec.fit, &spec.predict})

@@ -18,7 +18,6 @@ namespace ridelab::metrics {
 struct Table2Reading {
   double record_step_s = 0;
   std::string acceleration = "exact";  ///< exact, backward or central
-  bool is_exact() const noexcept { return record_step_s == 0 && acceleration == "exact"; }
 };
 
 /// Every how many controller samples the trace is read: record_step_s in whole periods, >= 1.

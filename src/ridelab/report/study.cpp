@@ -47,16 +47,12 @@ StudyResult run_study(const scenario::Scenario& s, const StudyProgress& progress
       throw sim::SimulationError(s.path + ": controller '" + spec.name + "': " + e.what());
     }
     r.table2_columns = run.table2_columns();
-    if (s.table2.is_exact())
-      for (std::size_t k = 0; k < 3; ++k)
-        r.peaks[k] = metrics::peaks(r.trace[r.table2_columns[k]]);
-    else {  // read as [metrics] table2_record_step_s and table2_acceleration say (a fit's)
-      const auto read =
-          metrics::table2_peaks(r.trace[r.table2_columns[0]], r.trace[r.table2_columns[1]],
-                                r.trace[r.table2_columns[2]], s.sim.controller_rate_hz, s.table2);
-      for (std::size_t k = 0; k < 3; ++k)
-        r.peaks[k] = read[k];
-    }
+    // as [metrics] table2_record_step_s and table2_acceleration say (by default every sample,
+    // the acceleration as simulated)
+    const auto read =
+        metrics::table2_peaks(r.trace[r.table2_columns[0]], r.trace[r.table2_columns[1]],
+                              r.trace[r.table2_columns[2]], s.sim.controller_rate_hz, s.table2);
+    std::copy(read.begin(), read.end(), r.peaks);
     r.ride = metrics::ride_metrics(r.trace, *run.plant, s.metrics);
     protect(r, *run.plant, s);
     for (const auto& controller : run.controllers) {

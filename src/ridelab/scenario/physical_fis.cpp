@@ -21,7 +21,30 @@ std::string signal_unit(control::Signal s) {
   return "";
 }
 
+const ControllerSpec& controller_named(const Scenario& s, const std::string& name) {
+  std::string names;
+  for (const auto& c : s.controllers) {
+    if (c.name == name) return c;
+    names += (names.empty() ? "" : ", ") + c.name;
+  }
+  throw std::invalid_argument(s.path + " has no such controller; it has " + names);
+}
+
 namespace {
+
+[[noreturn]] void no_fis(const ControllerSpec& c) {
+  throw std::invalid_argument("controller '" + c.name + "' is a " + kind_name(c.kind()) +
+                              " controller: only fuzzy, blend, fuzzy_c and fuzzy_pid ones have "
+                              "a FIS");
+}
+
+// A fuzzy, blend or fuzzy_c controller's fuzzy part (nullptr for the other kinds).
+const FuzzySpec* fuzzy_part(const ControllerSpec& c) {
+  if (const auto* f = std::get_if<FuzzySpec>(&c.params)) return f;
+  if (const auto* b = std::get_if<BlendSpec>(&c.params)) return &b->fuzzy;
+  if (const auto* f = std::get_if<FuzzyCSpec>(&c.params)) return &f->fuzzy;
+  return nullptr;
+}
 
 PhysicalFis of_fuzzy(const FuzzySpec& f, const std::string& name, const std::string& kind) {
   const fuzzy::Fis warped = warped_fis(f);
@@ -41,6 +64,13 @@ PhysicalFis of_fuzzy(const FuzzySpec& f, const std::string& name, const std::str
 }
 
 }  // namespace
+
+ControllerFis controller_fis(const ControllerSpec& c) {
+  if (const FuzzySpec* f = fuzzy_part(c)) return {warped_fis(*f), f->eval};
+  if (const auto* f = std::get_if<FuzzyPidSpec>(&c.params))
+    return {fuzzy::read_fis_file(f->fis_path), f->eval};
+  no_fis(c);
+}
 
 PhysicalFis physical_fis(const ControllerSpec& c) {
   switch (c.kind()) {
@@ -79,9 +109,7 @@ PhysicalFis physical_fis(const ControllerSpec& c) {
       return p;
     }
     default:
-      throw std::invalid_argument("controller '" + c.name + "' is a " + kind_name(c.kind()) +
-                                  " controller: only fuzzy, blend, fuzzy_c and fuzzy_pid ones "
-                                  "have a FIS");
+      no_fis(c);
   }
 }
 

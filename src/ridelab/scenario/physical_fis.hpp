@@ -10,6 +10,7 @@
 #include "ridelab/fuzzy/engine.hpp"
 #include "ridelab/fuzzy/fis.hpp"
 #include "ridelab/scenario/controller_spec.hpp"
+#include "ridelab/scenario/scenario.hpp"
 
 namespace ridelab::scenario {
 
@@ -20,6 +21,19 @@ struct PhysicalFis {
   std::vector<std::string> input_signals;              ///< the raw signal of each input
   std::string what;  ///< one line: which controller, and what the inputs and outputs are
 };
+
+/// The controller of `s` named `name`. Throws std::invalid_argument "PATH has no such
+/// controller; it has A, B, ..." for a name it does not have.
+const ControllerSpec& controller_named(const Scenario& s, const std::string& name);
+
+/// The FIS a fuzzy, blend, fuzzy_c or fuzzy_pid controller evaluates, and how (its mf_warp
+/// applied; a fuzzy_pid's schedule as its .fis gives it). Throws std::invalid_argument for
+/// another kind (naming it), FisError for a bad .fis.
+struct ControllerFis {
+  fuzzy::Fis fis;
+  fuzzy::EvalOptions eval;
+};
+ControllerFis controller_fis(const ControllerSpec& c);
 
 /// The physical FIS of a fuzzy, blend, fuzzy_c or fuzzy_pid controller. Throws
 /// std::invalid_argument for another kind (naming it) or a fuzzy_pid whose schedule cannot be

@@ -363,15 +363,22 @@ Scenario read_scenario(const std::string& path) {
   return read_scenario(path, {});
 }
 
-std::string scenario_text(const std::string& path, const std::vector<Override>& overrides) {
+std::string scenario_text(const std::string& path, const std::vector<Override>& overrides,
+                          const std::string& relative_to) {
   toml::table root = parse_scenario(path);
   for (const Override& o : overrides)
     apply_override(root, o, path);
   const std::filesystem::path base = std::filesystem::absolute(path).parent_path();
+  const std::filesystem::path to = relative_to.empty()
+                                       ? std::filesystem::path()
+                                       : std::filesystem::absolute(relative_to).lexically_normal();
   auto absolute = [&](toml::table* t, const char* key) {
     if (!t) return;
-    if (auto f = (*t)[key].value<std::string>(); f && std::filesystem::path(*f).is_relative())
-      t->insert_or_assign(key, (base / *f).lexically_normal().string());
+    const auto f = (*t)[key].value<std::string>();
+    if (!f) return;
+    std::filesystem::path file(*f);
+    if (file.is_relative()) file = (base / file).lexically_normal();
+    t->insert_or_assign(key, to.empty() ? file.string() : file.lexically_relative(to).string());
   };
   absolute(root["road"].as_table(), "file");
   if (toml::array* arr = root["controllers"].as_array())

@@ -128,7 +128,10 @@ Scenario read_scenario(const std::string& path);
 Scenario read_scenario(const std::string& path, const std::vector<Override>& overrides);
 
 /// The scenario file as TOML text with `overrides` applied and its relative file paths (.fis,
-/// road CSV) made absolute, so that the text runs from any folder. Comments are not kept.
-std::string scenario_text(const std::string& path, const std::vector<Override>& overrides);
+/// road CSV) made absolute, so that the text runs from any folder; or, with `relative_to` (a
+/// folder), every such path relative to it, for a text that will be saved there and kept with
+/// its files (a fit in data/paper-fitted/). Comments are not kept.
+std::string scenario_text(const std::string& path, const std::vector<Override>& overrides,
+                          const std::string& relative_to = "");
 
 }  // namespace ridelab::scenario
