@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
 
 #include "support/run.hpp"
 
@@ -47,6 +48,32 @@ TEST(FitCli, ReproduceFittedShowsEachFitBesideThePaperAndTheStatedModel) {
     EXPECT_NE(r.out.find(f), std::string::npos) << f;
   EXPECT_NE(r.out.find("stated %   fitted %"), std::string::npos);
   std::filesystem::remove_all(out);
+}
+
+// --write-best replaces a fit it wrote, never a user's file (with or without --force), and says
+// so before any run.
+TEST(FitCli, WriteBestNeverReplacesAFileItDidNotWrite) {
+  const std::string dir = temp("write_best");
+  std::filesystem::create_directories(dir);
+  const std::string mine = dir + "/mine.toml", fit = dir + "/fit.toml";
+  std::ofstream(mine) << "my notes\n";
+  const std::string cmd =
+      "fit data/paper.toml --system passive --fit velocity.max --seeds 1 --generations 2 "
+      "--population 4 --write-best ";
+  for (const char* force : {"", " --force"}) {
+    const auto r = test::run(cmd + mine + force);
+    EXPECT_EQ(r.code, 2) << r.out << r.err;
+    EXPECT_NE(r.err.find("is not a fit ridelab wrote"), std::string::npos) << r.err;
+    EXPECT_EQ(r.out.find("ridelab fit:"), std::string::npos);  // refused before the work
+    std::ifstream in(mine);
+    std::string text((std::istreambuf_iterator<char>(in)), {});
+    EXPECT_EQ(text, "my notes\n");
+  }
+  ASSERT_EQ(test::run(cmd + fit).code, 0);
+  const auto again = test::run(cmd + fit);  // its own fit: replaced
+  EXPECT_EQ(again.code, 0) << again.err;
+  EXPECT_NE(again.out.find("wrote " + fit), std::string::npos);
+  std::filesystem::remove_all(dir);
 }
 
 TEST(FitCli, AFitPrintsEveryCellAndBadInputIsExit2) {

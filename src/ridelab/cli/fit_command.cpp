@@ -22,6 +22,9 @@
 namespace ridelab::cli {
 namespace {
 
+// The first line of every fit --write-best writes (and the mark of one it may replace).
+constexpr const char* kFitHeader = "# A FIT, not the paper's stated model: `ridelab fit`";
+
 struct FitArgs {
   std::string scenario, system, fit, predict, out, write_best;
   std::vector<std::string> targets, alternatives, vars;
@@ -83,6 +86,23 @@ int run_fit_command(const FitArgs& a) {
   } catch (const std::invalid_argument& e) {
     std::cerr << "ridelab: error: " << e.what() << "\n";
     return kExitBadInput;
+  }
+  // --write-best replaces only a fit ridelab wrote (its first line says so), never another file,
+  // and is checked before the work
+  if (!a.write_best.empty()) {
+    std::error_code ec;
+    const auto st = std::filesystem::status(a.write_best, ec);
+    if (std::filesystem::exists(st)) {
+      std::ifstream in(a.write_best);
+      std::string first;
+      std::getline(in, first);
+      if (!std::filesystem::is_regular_file(st) || first.rfind(kFitHeader, 0) != 0) {
+        std::cerr << "ridelab: error: --write-best " << a.write_best
+                  << " exists and is not a fit ridelab wrote; ridelab never replaces it (choose "
+                     "another file)\n";
+        return kExitBadInput;
+      }
+    }
   }
   std::unique_ptr<report::OutputFolder> folder;
   if (!a.out.empty())
@@ -209,24 +229,17 @@ int run_fit_command(const FitArgs& a) {
     };
     // the best configuration as a scenario: a fit, labelled as one
     const std::string head =
-        "# A FIT, not the paper's stated model: `ridelab fit` found this configuration of\n# " +
-        a.scenario + " closest to the paper's cells for '" + a.system +
-        "'.\n# alternative: " + best.name + "; edits: " + edits_text(best.set) +
-        "; parameters: " + params_text(best) + "\n# fit rms " + percent(best.fit_rms, false) +
-        " over " + std::to_string(spec.fit.size()) + " cells; predicted rms " +
-        percent(best.predict_rms, false) + " over " + std::to_string(spec.predict.size()) +
-        " cells\n";
+        std::string(kFitHeader) + " found this configuration of\n# " + a.scenario +
+        " closest to the paper's cells for '" + a.system + "'.\n# alternative: " + best.name +
+        "; edits: " + edits_text(best.set) + "; parameters: " + params_text(best) + "\n# fit rms " +
+        percent(best.fit_rms, false) + " over " + std::to_string(spec.fit.size()) +
+        " cells; predicted rms " + percent(best.predict_rms, false) + " over " +
+        std::to_string(spec.predict.size()) + " cells\n";
     const std::string text =
         head + scenario::scenario_text(
                    a.scenario, named(fit::overrides_of(spec, best)),
                    // the files it reads relative to where it is kept: it runs from any clone
                    std::filesystem::absolute(a.write_best).parent_path().string());
-    std::error_code ec;
-    if (std::filesystem::exists(a.write_best, ec) && !a.force) {
-      std::cerr << "ridelab: error: --write-best " << a.write_best
-                << " exists; pass --force to replace it\n";
-      return kExitBadInput;
-    }
     const std::string tmp = a.write_best + ".tmp-ridelab";
     report::write_file(tmp, text);
     std::filesystem::rename(tmp, a.write_best);
@@ -270,7 +283,9 @@ void add_fit_command(CLI::App& app, std::function<int()>& run) {
       ->check(CLI::Range(2, 1000))
       ->capture_default_str();
   f->add_option("--out", a->out, "Output folder (alternatives.csv, cells.csv, fit.json)");
-  f->add_option("--write-best", a->write_best, "Write the best configuration as a scenario file");
+  f->add_option("--write-best", a->write_best,
+                "Write the best configuration as a scenario file (it replaces only a fit written "
+                "before, never another file)");
   add_force_flag(f, a->force);
   f->callback([&run, a] { run = [a] { return run_fit_command(*a); }; });
 }
