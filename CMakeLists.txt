@@ -292,7 +292,11 @@ add_library(ridelab_cluster src/ridelab/cluster/world.cpp src/ridelab/cluster/sw
 target_link_libraries(ridelab_cluster PUBLIC ridelab::core PRIVATE ridelab_warnings)
 if(MPI_C_FOUND)
   target_link_libraries(ridelab_cluster PRIVATE MPI::MPI_C)
-  target_compile_definitions(ridelab_cluster PRIVATE RIDELAB_HAVE_MPI=1)
+  # cluster/ calls MPI's C API from C++: without these, Open MPI's mpi.h also declares its
+  # deprecated C++ bindings, whose inline code GCC emits and then cannot link without
+  # libmpi_cxx (clang happened not to emit it, so only the GCC release build failed; issue 30).
+  target_compile_definitions(ridelab_cluster PRIVATE RIDELAB_HAVE_MPI=1 OMPI_SKIP_MPICXX=1
+                             MPICH_SKIP_MPICXX=1)
   find_program(RIDELAB_MPIRUN NAMES mpirun mpiexec)
 elseif(DEFINED ENV{CI})
   message(FATAL_ERROR "MPI is needed for the cluster runs and their tests (libopenmpi-dev, "

@@ -6,8 +6,11 @@
 #                   `make build` stays on GCC. Every target precompiles its third-party headers
 #                   (RIDELAB_PCH) and the ci preset compiles the test files at -O1: together
 #                   they took the ci build from 7.0 to about 4.6 minutes on 2 cores.
-#   make build      release build; the executable lands at build/ridelab, the Python module at
-#                   build/python/ridelab
+#   make build      release build (GCC) of what a user runs, in build/: build/ridelab, the Python
+#                   module build/python/ridelab, build/ridelab-bench; no unit tests
+#   Every preset has its own folder (build, build-ci, build-tsan, build-fuzz, build-dev,
+#   build-asan), so `make test` after `make reproduce`, or the other way round, never
+#   reconfigures the other's build with its compiler or flags.
 #   make python     the Python module alone (docs/python.md)
 #   make reproduce  install, build, and reproduce the paper into out/paper
 SHELL := /bin/bash
@@ -41,7 +44,7 @@ unit-test: deps
 # ThreadSanitizer on the library tests with worker threads (sweep, tune; the CLI ones take
 # minutes under TSan and add no thread the library tests do not run): only the library and those
 # tests are built under TSan; the few of them that start the command line run the ci build's
-# build/ridelab, built first (tests/CMakeLists.txt); tests/tsan.supp covers the uninstrumented
+# build-ci/ridelab, built first (tests/CMakeLists.txt); tests/tsan.supp covers the uninstrumented
 # libpagmo/TBB.
 # Three interrupt-and-resume tests are left to the unit run: two take minutes under TSan (130 s
 # and 60 s here) and start no thread the other sweep and tune tests do not; the optimiser's runs
@@ -80,4 +83,4 @@ format:
 	clang-format -i $$(git ls-files '*.cpp' '*.hpp')
 
 clean:
-	rm -rf build build-dev build-asan build-tsan build-fuzz
+	rm -rf build build-ci build-dev build-asan build-tsan build-fuzz

@@ -96,9 +96,9 @@ if(RIDELAB_TEST_CXX_FLAGS)
 endif()
 target_compile_definitions(ridelab_tests PRIVATE
   RIDELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  RIDELAB_BINARY="$<IF:$<BOOL:${RIDELAB_TSAN}>,${PROJECT_SOURCE_DIR}/build/ridelab,$<TARGET_FILE:ridelab>>")
+  RIDELAB_BINARY="$<IF:$<BOOL:${RIDELAB_TSAN}>,${PROJECT_SOURCE_DIR}/build-ci/ridelab,$<TARGET_FILE:ridelab>>")
 # Under TSan the few sweep and tune tests that start the command line run the ci build's
-# build/ridelab (make tsan builds it first): the threads they check are the library's, which the
+# build-ci/ridelab (make tsan builds it first): the threads they check are the library's, which the
 # in-process tests run instrumented, and the CLI's eleven files are not compiled twice.
 if(NOT RIDELAB_TSAN)
   add_dependencies(ridelab_tests ridelab)
