@@ -20,11 +20,12 @@ option(RIDELAB_BUILD_BENCH "Build the benchmarks (build/ridelab-bench)" ${PROJEC
 add_library(ridelab_warnings INTERFACE)
 target_compile_options(ridelab_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                        -Wconversion -Wno-sign-conversion)
-# GCC 12 reports false -Wrestrict and -Wstringop-overflow positives inside std::string's
-# operator+ at -O3 (GCC bug 105329: a memcpy "bound between 2^63 and 2^64" in char_traits.h);
-# the warnings say nothing about our code there.
+# GCC 12 reports false -Wrestrict, -Wstringop-overflow and -Warray-bounds positives inside
+# std::string's operator+ at -O3 (GCC bug 105329: a memcpy "bound between 2^63 and 2^64", or a
+# "pointer overflow", in char_traits.h); the warnings say nothing about our code there.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-  target_compile_options(ridelab_warnings INTERFACE -Wno-restrict -Wno-stringop-overflow)
+  target_compile_options(ridelab_warnings INTERFACE -Wno-restrict -Wno-stringop-overflow
+                         -Wno-array-bounds)
 endif()
 if(RIDELAB_WERROR)
   target_compile_options(ridelab_warnings INTERFACE -Werror)

@@ -33,8 +33,14 @@ python: deps
 	cmake --preset release
 	cmake --build --preset release -j $(JOBS) --target ridelab_python
 
-reproduce: build
+# The paper first, then the rest of `make build`: the command line alone is most of the build,
+# and the report is there to read while the Python module and the benchmarks are built.
+reproduce: deps
+	cmake --preset release
+	cmake --build --preset release -j $(JOBS) --target ridelab
 	build/ridelab reproduce --out out/paper
+	@echo "make reproduce: the report is out/paper/report.html; now the rest of make build"
+	cmake --build --preset release -j $(JOBS)
 
 unit-test: deps
 	cmake --preset ci

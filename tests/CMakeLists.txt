@@ -105,6 +105,16 @@ if(NOT RIDELAB_TSAN)
 endif()
 gtest_discover_tests(ridelab_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
 
+# Every command of README.md runs as written (tests/readme/check_readme.py): the tour's commands
+# in a temporary folder against this build, its Python block with the interpreter it names; the
+# two make commands are what .ci/run runs on a clean clone.
+if(NOT RIDELAB_TSAN AND TARGET ridelab_python AND EXISTS /usr/bin/python3)
+  add_test(NAME Docs.ReadmeCommandsRun
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme/check_readme.py
+                   $<TARGET_FILE:ridelab> ${PROJECT_BINARY_DIR}/python ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Docs.ReadmeCommandsRun PROPERTIES TIMEOUT 900 COST 3000)
+endif()
+
 # docs/scenario.md is what `ridelab scenario keys --format markdown` prints (scripts/
 # scenario-docs.cmake; `cmake --build build --target scenario-docs` regenerates it).
 if(NOT RIDELAB_TSAN)

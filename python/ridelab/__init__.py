@@ -21,10 +21,26 @@ import os
 import tomllib
 from typing import Any, Dict, Iterator, List, Optional, Sequence, Tuple, Union
 
-import numpy as np
+import sys
+
+try:
+    import numpy as np
+except ModuleNotFoundError as _missing:  # a pyenv or a venv of its own, without numpy
+    raise ModuleNotFoundError(
+        f"ridelab needs numpy, which {sys.executable} does not have: run Debian's "
+        "/usr/bin/python3 (its python3-numpy is what make build installs), or install numpy "
+        "into this interpreter (docs/python.md)") from _missing
 
 from ._errors import FisError, ScenarioError
-from . import _ridelab
+
+try:
+    from . import _ridelab
+except ImportError as _unloadable:  # another interpreter than the one it was built for
+    raise ImportError(
+        f"ridelab's extension (build/python/ridelab/_ridelab*.so) is built for Debian's "
+        f"/usr/bin/python3 and does not load into {sys.executable} (Python "
+        f"{sys.version.split()[0]}): {_unloadable}. Run /usr/bin/python3 (docs/python.md)"
+    ) from _unloadable
 from . import road
 
 __version__: str = _ridelab.__version__
