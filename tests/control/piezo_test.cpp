@@ -107,6 +107,93 @@ TEST(PiezoDrive, SlewsAtTheCurrentLimitThenStopsAtTheVoltageLimit) {
   EXPECT_FALSE(e.limited());
 }
 
+// The stack driven by a slow sinusoidal stroke through a lever of 300, asked for no force: the
+// drive holds the force at 0 while the voltage can follow (the stack's stroke within its free
+// stroke about the rest, +-15 um), and beyond it the voltage sits at its limit and the stack is
+// strained by k_s = Fb / d0 = 1e8 N/m per metre past it. The shares of the samples beyond the
+// limits are those of a sinusoid A sin above a level b: 1/2 - asin(b / A) / pi per side.
+TEST(PiezoLimits, OverstrokeAndOverloadSharesMatchASinusoidsTimeAboveTheLimits) {
+  PiezoSpec s = stack();
+  s.amplification = 300;
+  s.validate();
+  EXPECT_DOUBLE_EQ(s.preload(), 1500);  // the blocked force at the bias, 60 V
+  EXPECT_DOUBLE_EQ(s.tensile_limit(), 300);
+  EXPECT_DOUBLE_EQ(s.stroke_below_rest_m(), -15e-6);
+  EXPECT_DOUBLE_EQ(s.stroke_above_rest_m(), 15e-6);
+  const double pi = std::numbers::pi;
+  const auto above = [pi](double b, double a) {
+    return b >= a ? 0.0 : 0.5 - std::asin(b / a) / pi;
+  };
+  const auto run = [&](double amplitude_m, double& overstroke, double& overload, double& load_min,
+                       double& load_max) {
+    PiezoDrive d(s);
+    const int n = 100000;  // one period of 1 s at 10 us
+    const double dt = 1.0 / n;
+    int os = 0, ol = 0;
+    load_min = INFINITY;
+    load_max = -INFINITY;
+    for (int k = 0; k < n; ++k) {
+      const double x = 300 * amplitude_m * std::sin(2 * pi * k / n);  // the output's stroke
+      const double f = d.step(0, x, dt);
+      EXPECT_NEAR(d.stack_stroke_m(), x / 300, 1e-18);
+      EXPECT_NEAR(d.stack_load_N(), 1500 + 300 * f, 1e-6);
+      os += d.overstroke();
+      ol += d.overload();
+      load_min = std::min(load_min, d.stack_load_N());
+      load_max = std::max(load_max, d.stack_load_N());
+    }
+    overstroke = os / static_cast<double>(n);
+    overload = ol / static_cast<double>(n);
+  };
+  double os, ol, lo, hi;
+  // +-60 um at the stack: beyond +-15 um it is overstroked; its load leaves [-300, 3000] N past
+  // +15 + (1500 + 300) / 1e8 = 33 um (tension) and -15 - (3000 - 1500) / 1e8 = -30 um
+  run(60e-6, os, ol, lo, hi);
+  EXPECT_NEAR(os, 2 * above(15e-6, 60e-6), 5e-5);
+  EXPECT_NEAR(ol, above(33e-6, 60e-6) + above(30e-6, 60e-6), 5e-5);
+  EXPECT_NEAR(lo, 1500 - 1e8 * 45e-6, 1e-3);  // -3000 N: 45 um past the limit, in tension
+  EXPECT_NEAR(hi, 1500 + 1e8 * 45e-6, 1e-3);
+  // +-20 um: overstroked, but its load stays within the limits
+  run(20e-6, os, ol, lo, hi);
+  EXPECT_NEAR(os, 2 * above(15e-6, 20e-6), 5e-5);
+  EXPECT_GT(os, 0.4);
+  EXPECT_EQ(ol, 0);
+  // a gentle +-10 um: nothing beyond, and the load is the preload throughout
+  run(10e-6, os, ol, lo, hi);
+  EXPECT_EQ(os, 0);
+  EXPECT_EQ(ol, 0);
+  EXPECT_NEAR(lo, 1500, 1e-6);
+  EXPECT_NEAR(hi, 1500, 1e-6);
+  // a given preload and tensile limit move the load's window: no preload, no tension allowed
+  s.preload_N = 0;
+  s.tensile_limit_N = 0;
+  PiezoDrive z(s);
+  z.step(0, 0, 1e-3);
+  EXPECT_FALSE(z.overload());  // load 0: at the limit, not beyond it
+  z.step(-1, 0, 1e-3);         // a pull of 1 N at the output: 300 N of tension in the stack
+  EXPECT_NEAR(z.stack_load_N(), -300, 1e-9);
+  EXPECT_TRUE(z.overload());
+  EXPECT_FALSE(z.overstroke());
+}
+
+// Through the series spring the stack's side moves y = x + F / k: the spring's compression.
+TEST(PiezoLimits, ASeriesSpringTakesPartOfTheStroke) {
+  PiezoSpec s = stack();
+  s.amplification = 10;
+  s.mounting = control::PiezoMounting::series_spring;
+  s.spring_rate_N_per_m = 3e5;
+  s.validate();
+  PiezoDrive d(s);
+  d.step(0, 0, 1e-3);
+  const double f = d.step(0, 1e-3, 1e-3);  // 1 mm at the output: far beyond 150 um at the lever
+  const double y = 1e-3 + f / 3e5;
+  EXPECT_LT(f, 0);  // the stack pulls back
+  EXPECT_NEAR(d.stack_stroke_m(), y / 10, 1e-15);
+  EXPECT_LT(d.stack_stroke_m(), 1e-3 / 10);  // the spring took part of it
+  EXPECT_TRUE(d.overstroke());
+  EXPECT_NEAR(d.stack_load_N(), 1500 + 10 * f, 1e-9);
+}
+
 // dh/dt of the same Bouc-Wen law, in time
 struct BoucWen {
   double alpha, beta, gamma, n, amplitude, omega;
@@ -211,9 +298,11 @@ TEST(PiezoActuator, RecordsItsColumnsAndValidates) {
   std::vector<std::string> names;
   for (const auto& c : cols)
     names.push_back(c.name);
-  EXPECT_EQ(names, (std::vector<std::string>{"front_demand_N", "front_at_limit", "front_voltage_V",
-                                             "front_current_A", "front_electrical_power_W",
-                                             "front_electrical_energy_J"}));
+  EXPECT_EQ(names,
+            (std::vector<std::string>{
+                "front_demand_N", "front_at_limit", "front_voltage_V", "front_current_A",
+                "front_electrical_power_W", "front_electrical_energy_J", "front_stack_stroke_m",
+                "front_stack_load_N", "front_stack_overstroke", "front_stack_overload"}));
   act.apply(0, control::Motion{0, 0}, 1e-3);
   const double f = act.apply(1e6, control::Motion{1e-6, 0}, 1e-3);
   std::vector<double> rec(cols.size());
@@ -223,6 +312,10 @@ TEST(PiezoActuator, RecordsItsColumnsAndValidates) {
   EXPECT_EQ(rec[2], 120);  // 60 V at 60 V per ms
   EXPECT_NEAR(rec[3], 0.3, 1e-12);
   EXPECT_LT(f, 1000);
+  EXPECT_EQ(rec[6], 1e-6);             // no lever: the output's stroke is the stack's
+  EXPECT_DOUBLE_EQ(rec[7], 1500 + f);  // the default preload, half the blocked force
+  EXPECT_EQ(rec[8], 0);
+  EXPECT_EQ(rec[9], 0);
 
   struct Bad {
     void (*set)(PiezoSpec&);
@@ -249,6 +342,11 @@ TEST(PiezoActuator, RecordsItsColumnsAndValidates) {
        },
        "hysteresis_gamma"},
       {[](PiezoSpec& s) { s.hysteresis_beta = 0.01; }, "hysteresis_beta"},
+      {[](PiezoSpec& s) { s.preload_N = -1; }, "preload_N"},
+      {[](PiezoSpec& s) { s.preload_N = 3000.5; }, "preload_N"},
+      {[](PiezoSpec& s) { s.preload_N = INFINITY; }, "preload_N"},
+      {[](PiezoSpec& s) { s.tensile_limit_N = -0.1; }, "tensile_limit_N"},
+      {[](PiezoSpec& s) { s.tensile_limit_N = INFINITY; }, "tensile_limit_N"},
   };
   for (const Bad& b : bad) {
     PiezoSpec s = stack();

@@ -67,6 +67,8 @@ TEST(ActuatorKinds, TheShippedFilesReadBack) {
   EXPECT_EQ(p.actuator.piezo.max_current_A, 0.3);
   EXPECT_EQ(p.actuator.piezo.hysteresis, control::PiezoHysteresis::bouc_wen);
   EXPECT_EQ(p.actuator.piezo.hysteresis_beta, 0.0084);
+  EXPECT_EQ(p.actuator.piezo.preload_N, 1500);
+  EXPECT_EQ(p.actuator.piezo.tensile_limit_N, 300);
   const Scenario m = read_scenario(test::source_path("data/mr-damper.toml"));
   EXPECT_EQ(m.actuator.kind, control::ActuatorKind::mr_damper);
   EXPECT_TRUE(m.actuator.mr_damper == control::MrDamperSpec{});  // the published set
@@ -161,6 +163,18 @@ TEST(ActuatorKinds, EveryErrorNamesItsKeyAndLine) {
       {with(kStack + "mounting = \"series_spring\"\nspring_rate_N_per_m = 1e-320\n"),
        "actuator.spring_rate_N_per_m", 22, "gives no force through it"},
       {with("kind = \"mr_damper\"\nc0a = 21\n"), "actuator.c0a", 15, "unknown key"},
+      // the stack's mechanical limits
+      {with(kStack + "preload_N = -1\n"), "actuator.preload_N", 21,
+       "must be a finite number in [0, blocked_force_N] = [0, 3000]"},
+      {with(kStack + "preload_N = 3001\n"), "actuator.preload_N", 21,
+       "more than the blocked force overloads the stack before it moves), got 3001"},
+      {with(kStack + "preload_N = nan\n"), "actuator.preload_N", 21,
+       "must be a finite number, got nan"},
+      {with(kStack + "tensile_limit_N = -5\n"), "actuator.tensile_limit_N", 21,
+       "must be a finite number >= 0 (the tension the stack bears; 0 = none), got -5"},
+      {with(kStack + "tensile_limit_N = inf\n"), "actuator.tensile_limit_N", 21,
+       "must be a finite number"},
+      {with("kind = \"mr_damper\"\npreload_N = 100\n"), "actuator.preload_N", 15, "unknown key"},
   };
   for (const BadCase& c : cases) {
     SCOPED_TRACE(c.field + ": " + c.needle);
@@ -232,6 +246,40 @@ TEST(ActuatorKinds, TheCliRunsThePiezoFileAndShowsDemandAgainstDelivered) {
        {"actuator_tracking_rms_N", "actuator_delivered_share", "actuator_at_limit_share",
         "electrical_energy_J", "actuator_voltage_peak_V"})
     EXPECT_NE(dump.find(name), std::string::npos) << name;
+  // The stack's limits (control/piezo.hpp), from the trace's own deflection and force: through
+  // the lever of 300 the stack moves deflection / 300 from rest, beyond its free stroke outside
+  // +-15 um (30 um over the range, biased in the middle), and carries 1500 N + 300 x force (the
+  // file's preload), overloaded outside [-300 N (its tensile limit), 3000 N (blocked force)].
+  {
+    const auto& x = cols[at(h, "deflection_m")];
+    const auto& u = cols[at(h, "force_N")];
+    double os = 0, ol = 0, peak = 0;
+    for (std::size_t k = 0; k < x.size(); ++k) {
+      os += std::fabs(x[k] / 300) > 15e-6 ? 1 : 0;
+      const double load = 1500 + 300 * u[k];
+      ol += load < -300 || load > 3000 ? 1 : 0;
+      peak = std::max(peak, std::fabs(x[k] / 300));
+    }
+    const double n = static_cast<double>(x.size());
+    const auto& fz = j["systems"]["fuzzy"]["ride"];
+    EXPECT_NEAR(fz["actuator_overstroke_share"].get<double>(), os / n, 2 / n);
+    EXPECT_NEAR(fz["actuator_overload_share"].get<double>(), ol / n, 2 / n);
+    EXPECT_NEAR(fz["actuator_stack_stroke_peak_m"].get<double>(), peak, 1e-12);
+    EXPECT_GT(os / n, 0.5);  // the suspension's 54 mm are 179 um at the stack
+    EXPECT_GT(ol / n, 0.5);
+    EXPECT_LT(fz["actuator_stack_load_min_N"].get<double>(), -1e4);  // > 10 kN of tension
+  }
+  // said loudly: a warning line on the terminal, rows marked "!", and in the report
+  for (const char* sys : {"passive", "fuzzy", "pid"})
+    EXPECT_NE(r.out.find(std::string("warning: ") + sys +
+                         ": the piezo stack is driven beyond its limits: its stroke beyond its "
+                         "free stroke on"),
+              std::string::npos)
+        << sys << "\n"
+        << r.out;
+  for (const char* row : {"stack beyond free stroke [% of time]", "stack overloaded [% of time]",
+                          "stack stroke peak [m]", "stack load min..max [N]"})
+    EXPECT_NE(r.out.find(row), std::string::npos) << row;
   // the force figure: delivered and demanded
   std::ifstream dat(out / "figures" / "fuzzy_force.dat");
   std::string first;
@@ -241,7 +289,45 @@ TEST(ActuatorKinds, TheCliRunsThePiezoFileAndShowsDemandAgainstDelivered) {
   html << std::ifstream(out / "report.html").rdbuf();
   EXPECT_NE(html.str().find("demanded (- -) and delivered (-)"), std::string::npos);
   EXPECT_NE(html.str().find("a piezo stack"), std::string::npos);
+  EXPECT_NE(html.str().find("Warning: fuzzy: the piezo stack is driven beyond its limits"),
+            std::string::npos);
+  EXPECT_NE(html.str().find("stack over its limits</span>"), std::string::npos);
   std::filesystem::remove_all(out);
+
+  // a gentle road (a 0.5 mm bump) through the same stack and lever: within its limits, the
+  // shares 0 and no warning; and the load is the default preload (half the blocked force)
+  // plus 300 times the force
+  std::string gentle_text = kBase + kStack + "amplification = 300\n";
+  gentle_text.replace(gentle_text.find("height_m = 0.05"), 15, "height_m = 0.0005");
+  const std::string gentle = temp_file("gentle_piezo.toml", gentle_text);
+  const auto g = test::run("simulate " + gentle + " --no-figures --out " + out.string());
+  ASSERT_EQ(g.code, 0) << g.err;
+  EXPECT_EQ(g.out.find("driven beyond its limits"), std::string::npos) << g.out;
+  {
+    nlohmann::json gj;
+    std::ifstream(out / "metrics.json") >> gj;
+    const auto& p = gj["systems"]["passive"]["ride"];
+    EXPECT_EQ(p["actuator_overstroke_share"].get<double>(), 0);
+    EXPECT_EQ(p["actuator_overload_share"].get<double>(), 0);
+    EXPECT_GT(p["actuator_stack_stroke_peak_m"].get<double>(), 0);
+    EXPECT_LT(p["actuator_stack_stroke_peak_m"].get<double>(), 15e-6);
+    std::vector<std::string> gh;
+    const auto gc = read_csv(out / "traces" / "passive.csv", gh);
+    const auto& load = gc[at(gh, "stack_load_N")];
+    const auto& force = gc[at(gh, "force_N")];
+    for (std::size_t k = 0; k < load.size(); ++k)
+      EXPECT_NEAR(load[k], 1500 + 300 * force[k], 1e-6 * (1 + std::fabs(load[k])));
+  }
+  std::filesystem::remove_all(out);
+  // a bad limit on the command line's file: exit 2, file, line and key
+  const std::string preload =
+      temp_file("preload_piezo.toml", kBase + kStack + "preload_N = 4000\n");
+  const auto pl = test::run("simulate " + preload + " --no-figures");
+  EXPECT_EQ(pl.code, 2);
+  EXPECT_NE(pl.err.find(preload + ":21: actuator.preload_N: must be a finite number in [0, "
+                                  "blocked_force_N]"),
+            std::string::npos)
+      << pl.err;
 
   const std::string bad =
       temp_file("bad_piezo.toml", kBase + kStack + "hysteresis = \"bouc_wen\"\n");

@@ -139,11 +139,19 @@ std::vector<model::SignalInfo> Actuator::columns(const std::string& p,
       {p + "demand_N", "N", "force the controller demanded" + of},
       {p + "at_limit", "-", "1 where a limit kept the actuator from the demand" + of}};
   if (s_.kind == ActuatorKind::piezo)
-    c.insert(c.end(), {{p + "voltage_V", "V", "piezo stack voltage" + of},
-                       {p + "current_A", "A", "piezo stack current" + of},
-                       {p + "electrical_power_W", "W", "power into the stack, v i" + of},
-                       {p + "electrical_energy_J", "J",
-                        "energy the amplifier supplied, integral of max(v i, 0)" + of}});
+    c.insert(
+        c.end(),
+        {{p + "voltage_V", "V", "piezo stack voltage" + of},
+         {p + "current_A", "A", "piezo stack current" + of},
+         {p + "electrical_power_W", "W", "power into the stack, v i" + of},
+         {p + "electrical_energy_J", "J",
+          "energy the amplifier supplied, integral of max(v i, 0)" + of},
+         {p + "stack_stroke_m", "m", "piezo stack's own stroke from rest" + of},
+         {p + "stack_load_N", "N",
+          "piezo stack's load, compression positive, preload included" + of},
+         {p + "stack_overstroke", "-", "1 where the stack's stroke is beyond its free stroke" + of},
+         {p + "stack_overload", "-",
+          "1 where the stack's load is beyond [-tensile limit, blocked force]" + of}});
   if (s_.kind == ActuatorKind::mr_damper)
     c.insert(c.end(), {{p + "damper_voltage_V", "V", "MR damper's effective voltage u" + of},
                        {p + "command_voltage_V", "V", "clipped-optimal command v" + of}});
@@ -158,6 +166,10 @@ void Actuator::record(double* out) const {
     out[3] = piezo_->current_A();
     out[4] = piezo_->power_W();
     out[5] = piezo_->energy_J();
+    out[6] = piezo_->stack_stroke_m();
+    out[7] = piezo_->stack_load_N();
+    out[8] = piezo_->overstroke() ? 1.0 : 0.0;
+    out[9] = piezo_->overload() ? 1.0 : 0.0;
   }
   if (mr_) {
     out[2] = mr_->voltage_V();

@@ -23,7 +23,8 @@
 // (columns()): the demanded force demand_N and at_limit (1 where a limit stopped it giving the
 // demand: the ideal kind's rate limit or saturation, the damper's range, the stack's voltage or
 // current, the MR damper's range at this instant), and the kind's own (the stack's voltage,
-// current, power and energy; the MR damper's voltages).
+// current, power and energy, its own stroke and load and whether they broke its limits; the MR
+// damper's voltages).
 //
 // Sign convention as everywhere (model/plant.hpp): +u on the body, -u on the wheel, so u = -c v
 // opposes the relative motion like a passive damper of rate c.

@@ -29,10 +29,11 @@ double share(const PiezoSpec& s) {
 }  // namespace
 
 bool PiezoSpec::operator==(const PiezoSpec& o) const {
-  // the bias's NaN (the default) equals itself here
-  const bool same_bias = bias_voltage_V == o.bias_voltage_V ||
-                         (std::isnan(bias_voltage_V) && std::isnan(o.bias_voltage_V));
-  return blocked_force_N == o.blocked_force_N && free_stroke_m == o.free_stroke_m &&
+  // the NaNs (the defaults) equal themselves here
+  const auto same = [](double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); };
+  const bool same_bias = same(bias_voltage_V, o.bias_voltage_V);
+  return same(preload_N, o.preload_N) && same(tensile_limit_N, o.tensile_limit_N) &&
+         blocked_force_N == o.blocked_force_N && free_stroke_m == o.free_stroke_m &&
          amplification == o.amplification && capacitance_F == o.capacitance_F &&
          max_voltage_V == o.max_voltage_V && min_voltage_V == o.min_voltage_V && same_bias &&
          max_current_A == o.max_current_A && mounting == o.mounting &&
@@ -91,6 +92,18 @@ void PiezoSpec::validate() const {
                          shown_number(slew_rate_N_per_s()) +
                          " N/s (blocked_force_N, free_stroke_m, amplification, the voltage range, "
                          "max_current_A and capacitance_F together)");
+  if (!std::isnan(preload_N) &&
+      !(std::isfinite(preload_N) && preload_N >= 0 && preload_N <= blocked_force_N))
+    throw FieldError("preload_N",
+                     "must be a finite number in [0, blocked_force_N] = [0, " +
+                         shown_number(blocked_force_N) +
+                         "] (the compressive load at rest; more than the blocked force overloads "
+                         "the stack before it moves), got " +
+                         shown_number(preload_N));
+  if (!std::isnan(tensile_limit_N) && !(std::isfinite(tensile_limit_N) && tensile_limit_N >= 0))
+    throw FieldError("tensile_limit_N",
+                     "must be a finite number >= 0 (the tension the stack bears; 0 = none), got " +
+                         shown_number(tensile_limit_N));
   const bool bw = hysteresis == PiezoHysteresis::bouc_wen;
   const auto finite = [](double v, const char* key) {
     if (!std::isfinite(v)) throw FieldError(key, "must be a finite number, got " + shown_number(v));
@@ -124,6 +137,42 @@ void PiezoSpec::validate() const {
 
 double PiezoSpec::bias_V() const {
   return std::isnan(bias_voltage_V) ? 0.5 * (min_voltage_V + max_voltage_V) : bias_voltage_V;
+}
+
+double PiezoSpec::preload() const {
+  return std::isnan(preload_N)
+             ? blocked_force_N * (bias_V() - min_voltage_V) / (max_voltage_V - min_voltage_V)
+             : preload_N;
+}
+
+double PiezoSpec::tensile_limit() const {
+  return std::isnan(tensile_limit_N) ? 0.1 * blocked_force_N : tensile_limit_N;
+}
+
+double PiezoSpec::stroke_below_rest_m() const {
+  return -free_stroke_m * (bias_V() - min_voltage_V) / (max_voltage_V - min_voltage_V);
+}
+
+double PiezoSpec::stroke_above_rest_m() const {
+  return free_stroke_m * (max_voltage_V - bias_V()) / (max_voltage_V - min_voltage_V);
+}
+
+double PiezoSpec::stack_stroke_m(double x, double force) const {
+  // the series spring is compressed by y - x = F / k (control/piezo.hpp)
+  const double y = mounting == PiezoMounting::series_spring ? x + force / spring_rate_N_per_m : x;
+  return y / amplification;
+}
+
+double PiezoSpec::stack_load_N(double force) const {
+  return preload() + amplification * force;
+}
+
+bool PiezoSpec::overstroke(double s) const {
+  return s < stroke_below_rest_m() || s > stroke_above_rest_m();
+}
+
+bool PiezoSpec::overload(double load) const {
+  return load < -tensile_limit() || load > blocked_force_N;
 }
 
 double PiezoSpec::force_per_volt() const {
@@ -180,8 +229,9 @@ double bouc_wen_ramp(double h, double v0, double v1, double alpha, double beta, 
 
 void PiezoDrive::reset() {
   v_ = s_.bias_V();
-  h_ = i_ = p_ = e_ = net_ = 0;
-  limited_ = false;
+  h_ = i_ = p_ = e_ = net_ = stroke_ = 0;
+  load_ = s_.preload();
+  limited_ = overstroke_ = overload_ = false;
 }
 
 namespace {
@@ -216,7 +266,12 @@ double PiezoDrive::step(double demanded, double x, double dt) {
   net_ += net;
   e_ += positive_energy(s_.capacitance_F, v_, v);
   v_ = v;
-  return g * (v - vb - h_) - k * x + 0.0;
+  const double force = g * (v - vb - h_) - k * x + 0.0;
+  stroke_ = s_.stack_stroke_m(x, force);
+  load_ = s_.stack_load_N(force);
+  overstroke_ = s_.overstroke(stroke_);
+  overload_ = s_.overload(load_);
+  return force;
 }
 
 }  // namespace ridelab::control

@@ -30,6 +30,20 @@
 // sample the current is i = C dV/dt, the power into the stack v i (negative while it gives
 // charge back), and the energy an amplifier without recovery supplies is the integral of
 // max(v i, 0) (exact over each linear ramp). The net integral of v i is 1/2 C (V^2 - Vb^2).
+//
+// The mechanical limits, checked at every sample (not enforced: the model goes on, and the
+// metrics actuator_overstroke_share and actuator_overload_share say how long it was broken).
+// With F the output force and y the stack's side of the output (x parallel; x + F / k through
+// the series spring, whose compression is y - x), the stack itself moves s = y / a from rest and
+// carries the load L = P + a F (compression positive), P the preload its mounting holds it under
+// at rest (`preload_N`).
+// - Stroke: the stack's free stroke spans d0 over the voltage range, so about the rest it reaches
+//   [-d0 (Vb - Vmin) / (Vmax - Vmin), d0 (Vmax - Vb) / (Vmax - Vmin)] (+-15 um for a 30 um stack
+//   biased in the middle). Beyond that the suspension, not the stack, sets its length.
+// - Load: within [-T, Fb], T the tensile limit (`tensile_limit_N`), Fb the blocked force, the top
+//   of the datasheet's line: beyond it the suspension pushes the stack harder than its field can.
+//   With the default preload, the blocked force at the bias (Fb (Vb - Vmin) / (Vmax - Vmin)),
+//   every voltage at zero stroke loads the stack within [0, Fb].
 #include <cmath>
 #include <limits>
 #include <string>
@@ -57,13 +71,30 @@ struct PiezoSpec {
   PiezoHysteresis hysteresis = PiezoHysteresis::none;
   /// Bouc-Wen on the voltage (bouc_wen only): alpha [-], beta and gamma [V^-n], n [-].
   double hysteresis_alpha = 0, hysteresis_beta = 0, hysteresis_gamma = 0, hysteresis_n = 1;
+  /// The compressive preload at rest [N]; NaN = the blocked force at the bias voltage.
+  double preload_N = std::numeric_limits<double>::quiet_NaN();
+  /// The tension the stack bears [N]; NaN = 10 % of the blocked force (datasheets' figure).
+  double tensile_limit_N = std::numeric_limits<double>::quiet_NaN();
 
   bool operator==(const PiezoSpec& o) const;
   /// Throws FieldError naming the scenario key: every count > 0 and finite, min < max, the bias
   /// within [min, max], a spring rate with series_spring only, the Bouc-Wen parameters with
-  /// bouc_wen only (alpha > 0, n >= 1, beta + gamma > 0: the loop is bounded).
+  /// bouc_wen only (alpha > 0, n >= 1, beta + gamma > 0: the loop is bounded), the preload in
+  /// [0, blocked_force_N] and the tensile limit >= 0 (both finite unless NaN, the default).
   void validate() const;
   double bias_V() const;
+  double preload() const;        ///< preload_N or its default [N]
+  double tensile_limit() const;  ///< tensile_limit_N or its default [N]
+  /// The free stroke's span about the rest [m]: how far the stack's voltage range moves it
+  /// back (a negative number) and forth, unloaded.
+  double stroke_below_rest_m() const;
+  double stroke_above_rest_m() const;
+  /// The stack's own stroke from rest [m] at output stroke x carrying output force F.
+  double stack_stroke_m(double stroke_m, double force_N) const;
+  /// The stack's load [N], compression positive, preload included, at output force F.
+  double stack_load_N(double force_N) const;
+  bool overstroke(double stack_stroke_m) const;  ///< beyond the free stroke's span
+  bool overload(double stack_load_N) const;      ///< outside [-tensile limit, blocked force]
   /// The output's force per volt [N/V] and stiffness [N/m], the spring's share included: rG, rK.
   double force_per_volt() const;
   double stiffness_N_per_m() const;
@@ -89,11 +120,18 @@ class PiezoDrive {
   double net_energy_J() const noexcept { return net_; }  ///< integral of v i so far
   double hysteresis_V() const noexcept { return h_; }
   bool limited() const noexcept { return limited_; }  ///< the voltage or current limit acted
+  /// The stack's own stroke [m] and load [N] at the last sample (PiezoSpec::stack_stroke_m,
+  /// stack_load_N), and whether they broke its limits.
+  double stack_stroke_m() const noexcept { return stroke_; }
+  double stack_load_N() const noexcept { return load_; }
+  bool overstroke() const noexcept { return overstroke_; }
+  bool overload() const noexcept { return overload_; }
 
  private:
   PiezoSpec s_;
   double v_ = 0, h_ = 0, i_ = 0, p_ = 0, e_ = 0, net_ = 0;
-  bool limited_ = false;
+  double stroke_ = 0, load_ = 0;
+  bool limited_ = false, overstroke_ = false, overload_ = false;
 };
 
 /// The Bouc-Wen state after the voltage ramps from v0 to v1 (RK4 in V, steps of at most a

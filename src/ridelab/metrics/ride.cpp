@@ -83,8 +83,33 @@ CornerMetrics corner_metrics(const sim::Trace& tr, const model::Plant& plant,
   return m;
 }
 
+// A piezo stack's limits from one corner's columns (prefix p, n samples), merged into m: the
+// largest share and peak, the extremes over the corners.
+void stack_limits(RideMetrics& m, const sim::Trace& tr, const std::string& p, double n) {
+  if (!tr.has(p + "stack_overstroke")) return;
+  const auto& stroke = tr[p + "stack_stroke_m"];
+  const auto& load = tr[p + "stack_load_N"];
+  const auto& over_s = tr[p + "stack_overstroke"];
+  const auto& over_l = tr[p + "stack_overload"];
+  double os = 0, ol = 0, peak = 0;
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (std::size_t i = 0; i < stroke.size(); ++i) {
+    os += over_s[i] != 0 ? 1 : 0;
+    ol += over_l[i] != 0 ? 1 : 0;
+    peak = std::max(peak, std::fabs(stroke[i]));
+    lo = std::min(lo, load[i]);
+    hi = std::max(hi, load[i]);
+  }
+  const bool none = std::isnan(m.overstroke_share);  // fmax/fmin: NaN gives way
+  m.overstroke_share = none ? os / n : std::max(m.overstroke_share, os / n);
+  m.overload_share = none ? ol / n : std::max(m.overload_share, ol / n);
+  m.stack_stroke_peak_m = std::fmax(m.stack_stroke_peak_m, peak);
+  m.stack_load_min_N = std::fmin(m.stack_load_min_N, lo);
+  m.stack_load_max_N = std::fmax(m.stack_load_max_N, hi);
+}
+
 // The actuator columns control::Actuator records: each corner's tracking, the worst in m; the
-// piezo stack's electrical side summed.
+// piezo stack's electrical side summed, its limits' worst.
 void actuator_metrics(RideMetrics& m, const sim::Trace& tr, const model::Plant& plant) {
   const auto& info = plant.signals();
   bool first = true;
@@ -131,6 +156,7 @@ void actuator_metrics(RideMetrics& m, const sim::Trace& tr, const model::Plant& 
     for (std::size_t i = 0; i < pw.size(); ++i)
       power[i] += pw[i];
     m.electrical_energy_J = (none ? 0.0 : m.electrical_energy_J) + (en.empty() ? 0.0 : en.back());
+    stack_limits(m, tr, p, n);
   }
   if (!power.empty()) {
     double peak = 0, sum = 0;
@@ -328,7 +354,12 @@ std::vector<std::pair<std::string, double>> named_values(const RideMetrics& m) {
                      {"actuator_current_peak_A", m.current_peak_A},
                      {"electrical_power_peak_W", m.electrical_power_peak_W},
                      {"electrical_power_mean_W", m.electrical_power_mean_W},
-                     {"electrical_energy_J", m.electrical_energy_J}});
+                     {"electrical_energy_J", m.electrical_energy_J},
+                     {"actuator_overstroke_share", m.overstroke_share},
+                     {"actuator_overload_share", m.overload_share},
+                     {"actuator_stack_stroke_peak_m", m.stack_stroke_peak_m},
+                     {"actuator_stack_load_min_N", m.stack_load_min_N},
+                     {"actuator_stack_load_max_N", m.stack_load_max_N}});
   for (const CornerMetrics& c : m.corners) {
     const std::string& p = c.prefix;
     v.insert(v.end(), {{p + "travel_peak_m", c.travel_peak_m},

@@ -89,6 +89,14 @@ struct RideMetrics {
   /// over the corners).
   double voltage_peak_V = kNoValue, current_peak_A = kNoValue, electrical_power_peak_W = kNoValue,
          electrical_power_mean_W = kNoValue, electrical_energy_J = kNoValue;
+  /// A piezo stack's mechanical limits (NaN for the other kinds; control/piezo.hpp): the share of
+  /// samples its own stroke is beyond its free stroke and its load outside [-tensile limit,
+  /// blocked force]; its peak |stroke| from rest [m] and its load's extremes [N], compression
+  /// positive. With several corners: the largest share and peak, the extremes over all.
+  double overstroke_share = kNoValue, overload_share = kNoValue;
+  double stack_stroke_peak_m = kNoValue, stack_load_min_N = kNoValue, stack_load_max_N = kNoValue;
+  /// The stack broke a limit on some sample (the terminal's and report's warning).
+  bool stack_limits_broken() const { return overstroke_share > 0 || overload_share > 0; }
   /// Per corner, for plants with more than one (the half car); empty for the quarter cars.
   std::vector<CornerMetrics> corners;
   /// Pitch (the half car): peak and RMS angle [rad] and acceleration [rad/s^2]; 0 without.

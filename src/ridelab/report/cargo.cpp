@@ -54,6 +54,17 @@ std::vector<std::string> chatter_warnings(const std::string& system,
   return lines;
 }
 
+std::vector<std::string> stack_limit_warnings(const std::string& system,
+                                              const metrics::RideMetrics& m) {
+  if (!m.stack_limits_broken()) return {};
+  return {system + ": the piezo stack is driven beyond its limits: its stroke beyond its free " +
+          "stroke on " + percent(m.overstroke_share) + "% of the samples (up to " +
+          fmt(m.stack_stroke_peak_m, "%.3g") + " m from rest), its load beyond [-tensile " +
+          "limit, blocked force] on " + percent(m.overload_share) + "% (" +
+          fmt(m.stack_load_min_N, "%.3g") + " to " + fmt(m.stack_load_max_N, "%.3g") +
+          " N); a real stack would not survive this run, and its forces are not a real stack's"};
+}
+
 std::string settling_not_applicable(const scenario::Scenario& s) {
   if (std::holds_alternative<road::Iso8608Road>(s.road)) return "n/a (random road)";
   if (std::holds_alternative<road::Sine>(s.road)) return "n/a (periodic road)";
@@ -172,6 +183,19 @@ std::vector<CargoRow> cargo_rows(const std::vector<const metrics::RideMetrics*>&
         [or_dash](const M& m) { return or_dash(m.electrical_power_mean_W); });
     add("electrical energy supplied [J]",
         [or_dash](const M& m) { return or_dash(m.electrical_energy_J); });
+    // the stack's mechanical limits (control/piezo.hpp): "!" marks a broken one
+    const auto share = [](double v) {
+      return std::isnan(v) ? std::string("-") : percent(v) + (v > 0 ? " !" : "");
+    };
+    add("stack beyond free stroke [% of time]",
+        [share](const M& m) { return share(m.overstroke_share); });
+    add("stack overloaded [% of time]", [share](const M& m) { return share(m.overload_share); });
+    add("stack stroke peak [m]", [or_dash](const M& m) { return or_dash(m.stack_stroke_peak_m); });
+    add("stack load min..max [N]", [](const M& m) {
+      return std::isnan(m.stack_load_min_N)
+                 ? std::string("-")
+                 : fmt(m.stack_load_min_N, "%.3g") + ".." + fmt(m.stack_load_max_N, "%.3g");
+    });
   }
   if (first.has_pitch) {
     add("pitch peak [rad]", [](const M& m) { return fmt(m.pitch_peak_rad); });

@@ -30,4 +30,12 @@ std::string settling_not_applicable(const scenario::Scenario& s);
 /// corners, one per chattering corner ("the front force ..."); none when no force chatters.
 std::vector<std::string> chatter_warnings(const std::string& system, const metrics::RideMetrics& m);
 
+/// One line when a piezo stack broke its limits in a run (actuator_overstroke_share or
+/// actuator_overload_share > 0; control/piezo.hpp), the terminal's and the report's warning:
+/// "fuzzy: the piezo stack is driven beyond its limits: its stroke beyond its free stroke on
+/// 97.1% of the samples (up to 0.000179 m from rest), its load beyond [...] on 96.9% (-1.78e+04
+/// to 1.8e+04 N); ...". None otherwise.
+std::vector<std::string> stack_limit_warnings(const std::string& system,
+                                              const metrics::RideMetrics& m);
+
 }  // namespace ridelab::report

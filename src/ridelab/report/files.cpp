@@ -384,6 +384,9 @@ std::string summary_text(const StudyResult& r, const std::vector<ComparisonRow>*
     for (const auto& w : chatter_warnings(s.name, s.ride))
       o << "\nwarning: " << w << "\n";
   for (const auto& s : r.systems)
+    for (const auto& w : stack_limit_warnings(s.name, s.ride))
+      o << "\nwarning: " << w << " (docs/actuators.md, limits)\n";
+  for (const auto& s : r.systems)
     if (s.unfired)
       o << "\nnote: " << s.name << ": no rule fired on " << s.unfired
         << " samples; the FIS answered the midpoint of its output range there\n";

@@ -497,12 +497,20 @@ std::string report_html(const StudyResult& r, const std::vector<ComparisonRow>* 
         o << "<p class=chatter>Warning: " << esc(w)
           << ". The force flips up and down on consecutive controller samples; see "
              "docs/metrics.md, chatter.</p>\n";
+    for (const auto& s : r.systems)
+      for (const auto& w : stack_limit_warnings(s.name, s.ride))
+        o << "<p class=chatter>Warning: " << esc(w)
+          << ". The model does not stop the stack at its limits; see docs/actuators.md, "
+             "limits.</p>\n";
     o << "<table><tr><th>metric</th>";
     for (const auto& s : r.systems) {
       ms.push_back(&s.ride);
       o << "<th>" << esc(s.name);
       if (!chatter_warnings(s.name, s.ride).empty())
         o << "<br><span class=chatter title=\"the force chatters\">chatters</span>";
+      if (s.ride.stack_limits_broken())
+        o << "<br><span class=chatter title=\"the piezo stack is driven beyond its stroke or "
+             "load limits\">stack over its limits</span>";
       o << "</th>";
     }
     o << "</tr>\n";

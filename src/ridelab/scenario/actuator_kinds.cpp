@@ -77,6 +77,22 @@ void read_piezo(TableReader& r, control::ActuatorSpec& a) {
       "max_current_A", "is required: the amplifier's current limit [A]",
       {.what = "The amplifier's current limit (with the capacitance, the slew rate).",
        .range = above(0)});
+  p.preload_N =
+      r.number("preload_N", p.preload_N,
+               {.what = "Compressive load the mounting holds the stack under at rest.",
+                .range = noted(at_least(0), "at most blocked_force_N"),
+                .shown_default = "(the blocked force at the bias voltage: 50 % at the middle)"});
+  p.tensile_limit_N = r.number("tensile_limit_N", p.tensile_limit_N,
+                               {.what = "Tension the stack bears (its load below -this: overload).",
+                                .range = at_least(0),
+                                .shown_default = "(10 % of blocked_force_N)"});
+  // NaN stands for the default: a NaN given is refused, not taken for it
+  const auto finite = [&r](const char* key, double v) {
+    if (r.has(key) && !std::isfinite(v))
+      r.fail(key, "must be a finite number, got " + shown_number(v));
+  };
+  finite("preload_N", p.preload_N);
+  finite("tensile_limit_N", p.tensile_limit_N);
   p.mounting = choice<control::PiezoMounting>(
       r, "mounting", control::piezo_mountings(),
       "The stack drives the body directly, or through a spring in series.");
