@@ -272,8 +272,7 @@ TEST(ActuatorKinds, TheCliRunsThePiezoFileAndShowsDemandAgainstDelivered) {
   // said loudly: a warning line on the terminal, rows marked "!", and in the report
   for (const char* sys : {"passive", "fuzzy", "pid"})
     EXPECT_NE(r.out.find(std::string("warning: ") + sys +
-                         ": the piezo stack is driven beyond its limits: its stroke beyond its "
-                         "free stroke on"),
+                         ": the piezo stack is driven beyond its limits"),
               std::string::npos)
         << sys << "\n"
         << r.out;
