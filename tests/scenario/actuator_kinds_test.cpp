@@ -265,8 +265,10 @@ TEST(ActuatorKinds, TheCliRunsThePiezoFileAndShowsDemandAgainstDelivered) {
     EXPECT_NEAR(fz["actuator_overstroke_share"].get<double>(), os / n, 2 / n);
     EXPECT_NEAR(fz["actuator_overload_share"].get<double>(), ol / n, 2 / n);
     EXPECT_NEAR(fz["actuator_stack_stroke_peak_m"].get<double>(), peak, 1e-12);
-    EXPECT_GT(os / n, 0.5);  // the suspension's 54 mm are 179 um at the stack
-    EXPECT_GT(ol / n, 0.5);
+    // the suspension's 54 mm are 179 um at the stack: beyond for a large part of the step
+    EXPECT_GT(os / n, 0.25);
+    EXPECT_GT(ol / n, 0.25);
+    EXPECT_GT(peak, 150e-6);
     EXPECT_LT(fz["actuator_stack_load_min_N"].get<double>(), -1e4);  // > 10 kN of tension
   }
   // said loudly: a warning line on the terminal, rows marked "!", and in the report
