@@ -67,16 +67,43 @@ def _whole(value: Any, what: str, allow_none: bool = False) -> Optional[int]:
     return int(value)
 
 
+def _numbers(x: Any, what: str) -> np.ndarray:
+    """`x` as an array of numbers for the extension: anything else (None, strings, objects,
+    complex numbers) is a TypeError naming `what`, not a NaN or pybind11's signature list."""
+    try:
+        a = np.asarray(x)
+    except (TypeError, ValueError) as e:
+        if "inhomogeneous" in str(e):  # a ragged list: a shape error, as the extension's
+            raise ValueError(f"{what}: expected a 1-D or 2-D array of numbers with rows of "
+                             f"one length ({e})") from None
+        raise TypeError(f"{what}: expected numbers, got {type(x).__name__} ({e})") from None
+    if a.dtype.kind not in "biuf":
+        if a.dtype == object:
+            kinds = sorted({type(v).__name__ for v in np.ravel(a)[:1000]})
+        elif a.dtype.kind in "US":
+            kinds = [f"str ({a.dtype})"]
+        else:
+            kinds = [str(a.dtype)]
+        raise TypeError(f"{what}: expected numbers (float or int), got "
+                        f"{', '.join(kinds) or a.dtype}")
+    return a
+
+
 class Fis:
     """A fuzzy inference system read from a MATLAB .fis file or from its text.
 
     ``Fis(path_or_text)``: a string holding ``[System]`` is the text of a .fis file, any other
-    string or path-like is the path of one.
+    string or path-like is the path of one; bytes are the text in UTF-8 (other bytes: FisError).
     """
 
     def __init__(self, path_or_text: Union[PathLike, bytes]) -> None:
         if isinstance(path_or_text, bytes):
-            path_or_text = path_or_text.decode("utf-8")
+            try:
+                path_or_text = path_or_text.decode("utf-8")
+            except UnicodeDecodeError as e:
+                message = (f"not UTF-8 text: byte {e.start} is {path_or_text[e.start:e.start + 1]!r}"
+                           " (a .fis file is text)")
+                raise FisError(f"<bytes>: {message}", "<bytes>", 0, message) from None
         if isinstance(path_or_text, str) and "[System]" in path_or_text:
             self._fis = _ridelab._Fis.parse(path_or_text, "<text>")
         elif isinstance(path_or_text, (str, os.PathLike)):
@@ -127,14 +154,14 @@ class Fis:
         points = _whole(points, "points")
         if points < 2:
             raise ValueError(f"points: expected at least 2, got {points}")
-        return self._fis.evaluate(x, centroid, min(points, 2**62), out_of_range,
+        return self._fis.evaluate(_numbers(x, "x"), centroid, min(points, 2**62), out_of_range,
                                   _threads(threads))
 
     def rule_strengths(self, x: Any, out_of_range: str = "clamp",
                        threads: Optional[int] = None) -> np.ndarray:
         """The firing strength of each rule (its weight included): shape (n_rules,) or
         (n, n_rules), for `x` as in evaluate()."""
-        return self._fis.rule_strengths(x, out_of_range, _threads(threads))
+        return self._fis.rule_strengths(_numbers(x, "x"), out_of_range, _threads(threads))
 
     def write(self, path: PathLike) -> None:
         """Writes the FIS as a .fis file (through a temporary file of its own renamed into
@@ -417,7 +444,9 @@ class Scenario:
 
     def modes(self) -> Dict[str, Any]:
         """The passive vehicle's modes, as `ridelab modes` prints them: {"model", "modes":
-        [{"frequency_hz", "damped_frequency_hz", "damping_ratio", "shape", "participation"}]}."""
+        [{"frequency_hz", "damped_frequency_hz", "damping_ratio", "shape", "participation"}]}
+        (frequency_hz the damped system's natural frequency; damping_ratio None for a rigid
+        mode, docs/vehicles.md)."""
         return _ridelab.modes(self._path, self._overrides)
 
     def frontier(self, signal: str = "", r_force: float = 0.0) -> Dict[str, Any]:

@@ -132,6 +132,29 @@ def test_bad_shapes_are_value_errors(paper, x, needle):
     assert needle in str(e.value)
 
 
+@pytest.mark.parametrize("x,needle", [
+    ([None, 1, 2], "NoneType"),           # was a NaN output
+    (["a", "b", "c"], "<U1"),             # was pybind11's list of signatures
+    ([[0.0, 1.0, None], [0, 0, 0]], "NoneType"),
+    ([1j, 0, 0], "complex"),
+    ({"a": 1}, "dict"),
+])
+def test_inputs_that_are_not_numbers_are_type_errors(paper, x, needle):
+    for call in (paper.evaluate, paper.rule_strengths):
+        with pytest.raises(TypeError) as e:
+            call(x)
+        assert str(e.value).startswith("x: expected numbers") and needle in str(e.value)
+
+
+def test_bytes_that_are_not_utf8_are_fis_errors(paper):
+    text = paper.text().encode("utf-8")
+    assert ridelab.Fis(text).name == paper.name
+    bad = text.replace(b"[System]", b"[System]\n# \xff\xfe")
+    with pytest.raises(ridelab.FisError) as e:
+        ridelab.Fis(bad)
+    assert e.value.file == "<bytes>" and "not UTF-8" in str(e.value) and "\\xff" in str(e.value)
+
+
 def test_bad_options_are_value_errors(paper):
     with pytest.raises(ValueError, match="centroid"):
         paper.evaluate([0, 0, 0], centroid="middle")

@@ -113,6 +113,49 @@ std::string slurp(const fs::path& p) {
   return s.str();
 }
 
+// Without --out, each FIS gets its own folder out/<its name> (made a plain name): two plots no
+// longer replace each other's out/fis. Run in a folder of its own.
+TEST(FisPlot, TheDefaultFolderIsNamedAfterTheFis) {
+  const fs::path root =
+      fs::temp_directory_path() / ("ridelab_fis_plot_default_" + std::to_string(getpid()));
+  fs::remove_all(root);
+  fs::create_directories(root);
+  {
+    std::ifstream in(ridelab::test::source_path("data/paper.fis"));
+    std::string text((std::istreambuf_iterator<char>(in)), {});
+    text.replace(text.find("Name='paper'"), 12, "Name='my fis/1'");
+    std::ofstream(root / "odd.fis") << text;
+  }
+  const std::string here = "cd " + root.string() + " &&";
+  const auto a =
+      run("fis plot " + ridelab::test::source_path("data/paper.fis") + " --grid 5", "", here);
+  const auto b = run(
+      "fis plot " + ridelab::test::source_path("data/gain-schedule.fis") + " --grid 5", "", here);
+  const auto c = run("fis plot odd.fis --grid 5", "", here);
+  ASSERT_EQ(a.code, 0) << a.err;
+  ASSERT_EQ(b.code, 0) << b.err;
+  ASSERT_EQ(c.code, 0) << c.err;
+  EXPECT_TRUE(fs::exists(root / "out/paper/surface_1_2.dat"));
+  EXPECT_TRUE(fs::exists(root / "out/gain-schedule/surface_1_2_o3.dat"));
+  EXPECT_TRUE(fs::exists(root / "out/my_fis_1/surface_1_2.dat"));
+  EXPECT_NE(a.out.find("out/paper/surface_1_2.png\n"), std::string::npos) << a.out;
+  EXPECT_FALSE(fs::exists(root / "out/fis"));
+  fs::remove_all(root);
+}
+
+// fis view FILE --controller NAME --scenario S: the FILE would be ignored, so it is refused.
+TEST(FisView, AFileWithControllerAndScenarioIsRefused) {
+  for (const std::string extra : {" --controller fuzzy --scenario data/paper.toml",
+                                  " --controller fuzzy", " --scenario data/paper.toml"}) {
+    const auto r = run("fis view data/gain-schedule.fis" + extra + " --out /nonexistent/x");
+    EXPECT_EQ(r.code, 2) << extra << "\n" << r.err;
+    EXPECT_NE(r.err.find("ridelab: error: give a .fis FILE or --controller NAME --scenario S, "
+                         "not both"),
+              std::string::npos)
+        << r.err;
+  }
+}
+
 TEST(FisPlot, EveryOutputHeldInputsAndTheFilesItWrote) {
   const fs::path root =
       fs::temp_directory_path() / ("ridelab_fis_plot_" + std::to_string(getpid()));

@@ -76,6 +76,86 @@ TEST(FitCli, WriteBestNeverReplacesAFileItDidNotWrite) {
   std::filesystem::remove_all(dir);
 }
 
+// A file name that is not a plain name ("my fit.toml") still gives a scenario simulate runs: its
+// name is made plain (my_fit), not copied.
+TEST(FitCli, WriteBestToAFileNameWithABlankWritesAScenarioThatRuns) {
+  const std::string dir = temp("blank_name");
+  std::filesystem::create_directories(dir);
+  const std::string best = dir + "/my fit.toml", out = dir + "/run";
+  const auto r = test::run(
+      "fit data/paper.toml --system passive --fit velocity.max --seeds 1 --generations 2 "
+      "--population 4 --write-best '" +
+      best + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream in(best);
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_NE(text.find("my_fit"), std::string::npos) << text;
+  EXPECT_EQ(text.find("my fit'"), std::string::npos) << text;
+  const auto sim = test::run("simulate '" + best + "' --no-figures --out " + out);
+  EXPECT_EQ(sim.code, 0) << sim.err;
+  std::filesystem::remove_all(dir);
+}
+
+// A line break in --alternative or --var would end the header comment --write-best writes
+// them into: refused before any run, and nothing written.
+TEST(FitCli, ALineBreakInAnAlternativeOrAVarIsRefused) {
+  const std::string dir = temp("newline");
+  std::filesystem::create_directories(dir);
+  const std::string best = dir + "/best.toml";
+  for (const std::string bad :
+       {"--alternative 'x\nsimulation.duration_s = 1:measure.acceleration=backward'",
+        "--var 'controllers.pid.kp\n=1:5'"}) {
+    const auto r = test::run(
+        "fit data/paper.toml --system passive --fit velocity.max --seeds 1 --generations 2 "
+        "--population 4 --write-best " +
+        best + " " + bad);
+    EXPECT_EQ(r.code, 2) << bad << "\n" << r.out << r.err;
+    EXPECT_NE(r.err.find("holds a control character"), std::string::npos) << r.err;
+    EXPECT_EQ(r.out.find("ridelab fit:"), std::string::npos) << r.out;  // before the work
+    EXPECT_FALSE(std::filesystem::exists(best));
+  }
+  std::filesystem::remove_all(dir);
+}
+
+// reproduce --fitted reads every fit before the study runs: a broken one is exit 2 with nothing
+// written (it used to write the whole output, then fail). Run on a copy of data/.
+TEST(FitCli, ReproduceFittedChecksEveryFitBeforeItRuns) {
+  const std::filesystem::path root = temp("broken_fit");
+  std::filesystem::remove_all(root);
+  std::filesystem::create_directories(root / "data");
+  for (const char* f : {"paper.toml", "paper.fis"})
+    std::filesystem::copy_file(test::source_path(std::string("data/") + f), root / "data" / f);
+  std::filesystem::copy(test::source_path("data/paper-fitted"), root / "data/paper-fitted");
+  std::ofstream(root / "data/paper-fitted/pid.toml", std::ios::app) << "\nnonesuch_key = 1\n";
+  const std::string out = (root / "out").string();
+  const auto r =
+      test::run("reproduce --fitted --no-figures --out " + out, "", "cd " + root.string() + " &&");
+  EXPECT_EQ(r.code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("pid.toml"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("nonesuch_key"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_EQ(r.out.find("Table 2"), std::string::npos) << r.out;
+  // a fit that does not say what it fits: the same
+  std::filesystem::copy_file(test::source_path("data/paper-fitted/pid.toml"),
+                             root / "data/paper-fitted/pid.toml",
+                             std::filesystem::copy_options::overwrite_existing);
+  {
+    std::ifstream in(root / "data/paper-fitted/fuzzy.toml");
+    std::string text((std::istreambuf_iterator<char>(in)), {});
+    const auto at = text.find("description = ");
+    ASSERT_NE(at, std::string::npos);
+    text.insert(at + std::string("description = ").size() + 1, "not a ");
+    std::ofstream(root / "data/paper-fitted/fuzzy.toml") << text;
+  }
+  const auto d =
+      test::run("reproduce --fitted --no-figures --out " + out, "", "cd " + root.string() + " &&");
+  EXPECT_EQ(d.code, 2) << d.out << d.err;
+  EXPECT_NE(d.err.find("fuzzy.toml"), std::string::npos) << d.err;
+  EXPECT_NE(d.err.find("which system it fits"), std::string::npos) << d.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  std::filesystem::remove_all(root);
+}
+
 TEST(FitCli, AFitPrintsEveryCellAndBadInputIsExit2) {
   const auto r = test::run(
       "fit data/paper.toml --system passive --fit acceleration.max --predict acceleration.min "

@@ -189,6 +189,33 @@ TEST(SweepCli, DuplicateKeysAreAnError) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// --samples beyond the sweep's 10^6 cases: the message names --samples and its limit (it named
+// --vary), before anything runs.
+TEST(SweepCli, TooManySamplesNameSamplesAndTheirLimit) {
+  const fs::path out = temp_dir("many_samples");
+  for (const char* n : {"2000000", "20000000", "1000001"}) {
+    const Result r =
+        run("sweep data/paper.toml --sample 'vehicle.body_mass_kg=uniform(400,600)' "
+            "--samples " +
+            std::string(n) + " --out " + out.string());
+    EXPECT_EQ(r.code, 2) << n;
+    EXPECT_NE(r.err.find("--samples"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("1000000"), std::string::npos) << r.err;  // the limit
+    EXPECT_EQ(r.err.find("--vary"), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+  }
+  // with a grid: the samples the grid leaves room for
+  const Result grid =
+      run("sweep data/paper.toml --vary controllers.pid.kp=1,2,3,4 --sample "
+          "'vehicle.body_mass_kg=uniform(400,600)' --samples 300000 --out " +
+          out.string());
+  EXPECT_EQ(grid.code, 2);
+  EXPECT_NE(grid.err.find("--samples may be at most 250000 with this grid"), std::string::npos)
+      << grid.err;
+  EXPECT_TRUE(grid.out.empty());
+  EXPECT_FALSE(fs::exists(out));
+}
+
 TEST(SweepCli, ThreadCountsAreValidated) {
   const fs::path out = temp_dir("threads");
   const std::string sweep =

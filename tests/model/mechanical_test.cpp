@@ -46,6 +46,50 @@ TEST(Modes, QuarterCarEigenvaluesAreRootsOfEquation7) {
   }
 }
 
+// The roots of s^2 + 2 zeta wn s + wn^2, the oscillator a mode stands for.
+std::pair<cd, cd> roots(const Mode& m) {
+  const double w = kTwoPi * m.frequency_hz, z = m.damping_ratio;
+  const cd d = std::sqrt(cd(z * z - 1, 0));
+  return {-z * w + w * d, -z * w - w * d};
+}
+
+// An overdamped wheel has two real eigenvalues: one mode (not two with zeta = 1 and
+// wn = |lambda|), wn^2 their product and zeta > 1, whose roots are those of Eq. 7.
+TEST(Modes, AnOverdampedPairIsOneModeWithZetaAboveOne) {
+  QuarterCarParams p;
+  p.tyre_damping_N_s_per_m = 40000;  // about 3 x the wheel's critical damping
+  const auto ms = modes(quarter_car_model(p));
+  ASSERT_EQ(ms.size(), 2u);
+  const auto d = transfer_functions(p).delta;
+  for (const Mode& m : ms) {
+    const auto [r1, r2] = roots(m);
+    for (const cd s : {r1, r2}) {
+      cd v = 0;
+      for (double c : d)
+        v = v * s + c;
+      EXPECT_LT(std::abs(v), 1e-8 * d[0] * std::pow(std::abs(s), 4)) << m.shape << " " << s;
+    }
+  }
+  EXPECT_EQ(ms[1].shape, "wheel hop");
+  EXPECT_GT(ms[1].damping_ratio, 1.5);
+  EXPECT_EQ(ms[1].damped_frequency_hz, 0.0);
+  EXPECT_LT(ms[0].damping_ratio, 1.0);  // the body still oscillates
+}
+
+// Without a spring the body floats: a rigid mode (wn = 0), not a "bounce" at some frequency.
+TEST(Modes, ASpringRateOfZeroGivesARigidMode) {
+  QuarterCarParams p;
+  p.spring_rate_N_per_m = 0;
+  const auto ms = modes(quarter_car_model(p));
+  ASSERT_EQ(ms.size(), 2u);
+  EXPECT_EQ(ms[0].shape, "rigid bounce");
+  EXPECT_EQ(ms[0].frequency_hz, 0.0);
+  EXPECT_TRUE(std::isnan(ms[0].damping_ratio));
+  EXPECT_EQ(ms[1].shape, "wheel hop");
+  // the wheel on its tyre alone: wn^2 = k2 / m2 (the body's damper couples it a little)
+  EXPECT_NEAR(ms[1].frequency_hz, std::sqrt(p.tyre_rate_N_per_m / p.wheel_mass_kg) / kTwoPi, 0.3);
+}
+
 TEST(Modes, UndampedQuarterCarMatchesTheClosedForm) {
   QuarterCarParams p;
   p.damping_N_s_per_m = 0;

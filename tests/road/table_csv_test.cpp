@@ -195,6 +195,20 @@ TEST(CheckCovers, ASpatialTableMustReachTheDistanceDriven) {
             "10 m");
 }
 
+// Both ends alike: a profile that starts after the run does would hold its first height.
+TEST(CheckCovers, ATableThatStartsAfterTheRunIsRefusedAsOneThatEndsEarly) {
+  EXPECT_EQ(covers_error(parse("t_s,height_m\n0.5,0\n3,0.1\n"), 2),
+            "road.file: the profile starts at t = 0.5 s but the run starts at t = 0, and the "
+            "first height would be held: start the profile at t = 0 s or before (add a row)");
+  EXPECT_EQ(covers_error(parse("x_m,height_m\n5,0\n100,0.1\n", 10), 2),
+            "road.file: the profile starts at x = 5 m but the run starts at x = 0 (t = 0), and "
+            "the first height would be held: start the profile at x = 0 m or before (add a row)");
+  // at or before the start: covered
+  EXPECT_EQ(covers_error(parse("t_s,height_m\n0,0\n3,0.1\n"), 2), "");
+  EXPECT_EQ(covers_error(parse("x_m,height_m\n-5,0\n100,0.1\n", 10), 2), "");
+  EXPECT_EQ(covers_error(parse("t_s,height_m\n1e-12,0\n3,0.1\n"), 2), "");  // a rounded 0
+}
+
 TEST(CheckCovers, AnIso8608RoadShorterThanTheDriveIsAnError) {
   Iso8608Spec spec;
   spec.length_m = 150;

@@ -41,6 +41,31 @@ TEST(RoadCovers, ACsvProfileShorterThanTheRunIsRefusedAtItsFileKey) {
   fs::remove_all(folder());
 }
 
+// Both ends of a CSV profile: the message names the row of the file at fault.
+TEST(RoadCovers, ACsvProfileThatStartsLateIsRefusedNamingItsFirstRow) {
+  std::ofstream(folder() / "late.csv") << "# a road\nt_s,height_m\n0.25,0\n9,0.01\n";
+  try {
+    (void)ridelab::scenario::read_scenario(scenario("kind = \"csv\"\nfile = \"late.csv\"", 5.0));
+    ADD_FAILURE() << "accepted";
+  } catch (const ridelab::scenario::ScenarioError& e) {
+    EXPECT_EQ(e.field(), "road.file") << e.what();
+    EXPECT_EQ(e.line(), 6u) << e.what();
+    EXPECT_NE(e.message().find("late.csv:3: its first row: the profile starts at t = 0.25 s"),
+              std::string::npos)
+        << e.what();
+  }
+  std::ofstream(folder() / "short.csv") << "t_s,height_m\n0,0\n2,0.01\n";
+  try {
+    (void)ridelab::scenario::read_scenario(scenario("kind = \"csv\"\nfile = \"short.csv\"", 5.0));
+    ADD_FAILURE() << "accepted";
+  } catch (const ridelab::scenario::ScenarioError& e) {
+    EXPECT_NE(e.message().find("short.csv:3: its last row: the profile ends at t = 2 s"),
+              std::string::npos)
+        << e.what();
+  }
+  fs::remove_all(folder());
+}
+
 TEST(RoadCovers, AnIsoRoadShorterThanTheDriveIsRefusedAtItsLength) {
   const std::string path =
       scenario("kind = \"iso8608\"\nclass = \"C\"\nspeed_km_h = 72\nlength_m = 50", 5.0);

@@ -187,6 +187,28 @@ TEST(SemiActiveKinds, EveryErrorNamesItsKeyAndLine) {
   }
 }
 
+// The estimator's keys of an lqr without measure = "estimated": not "unknown", but said to apply
+// only with it, at their line.
+TEST(SemiActiveKinds, AnEstimatorKeyWithoutMeasureEstimatedSaysWhereItApplies) {
+  for (const std::string measure : {"", "measure = \"full_state\"\n"})
+    for (const std::string key : {"deflection_noise_m = 1e-4", "acceleration_noise_m_s2 = 0.05",
+                                  "measure_wheel_acceleration = true"}) {
+      try {
+        read_scenario(scenario_file(with_controller("lqr", measure + key + "\n")));
+        ADD_FAILURE() << key << " accepted";
+      } catch (const ScenarioError& e) {
+        EXPECT_EQ(e.field(), "controllers[1]." + key.substr(0, key.find(' '))) << e.what();
+        EXPECT_EQ(e.line(), measure.empty() ? 16u : 17u) << e.what();
+        EXPECT_EQ(e.message().find("unknown key"), std::string::npos) << e.what();
+        EXPECT_NE(e.message().find("applies only with measure = \"estimated\""), std::string::npos)
+            << e.what();
+      }
+    }
+  // with it, they are read
+  EXPECT_NO_THROW(read_scenario(scenario_file(
+      with_controller("lqr", "measure = \"estimated\"\ndeflection_noise_m = 1e-4\n"))));
+}
+
 TEST(SemiActiveKinds, OverridesReachTheNewKeys) {
   const std::string path = test::source_path("data/baselines-semi-active.toml");
   const Scenario s =

@@ -120,8 +120,11 @@ void add_analysis_commands(CLI::App& app, std::function<int()>& run) {
   auto mpath = std::make_shared<std::string>();
   CLI::App* modes = app.add_subcommand(
       "modes",
-      "The passive vehicle's modes as JSON: undamped and damped frequency, damping ratio, the "
-      "dominant motion and each dof's share, sorted by frequency");
+      "The passive vehicle's modes as JSON, sorted by frequency: frequency_hz, the natural "
+      "frequency wn/2pi of the damped system (wn = |lambda| for an eigenvalue pair lambda = "
+      "-zeta wn +- j wn sqrt(1 - zeta^2); not eig(M^-1 K)), damped_frequency_hz Im(lambda)/2pi "
+      "(0 when overdamped), damping_ratio zeta (above 1 when overdamped; null for a rigid mode, "
+      "frequency 0, shape \"rigid ...\"), the dominant motion and each dof's share");
   modes->add_option("scenario", *mpath, "Scenario file (.toml)")->required();
   modes->callback([&run, mpath] { run = [mpath] { return print_modes(*mpath); }; });
 

@@ -2,8 +2,24 @@
 // The ridelab command line: each subcommand registers itself on the CLI11 app.
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <string>
 
 namespace ridelab::cli {
+
+/// `s` as a plain file name, for a default output folder or a scenario name: every character
+/// but ASCII letters, digits, '-', '_' and '.' becomes '_' ("my fit" -> "my_fit"); `fallback`
+/// when nothing plain is left ("", ".", "..", only '_').
+inline std::string plain_file_name(const std::string& s, const std::string& fallback) {
+  std::string out;
+  for (const char ch : s) {
+    const auto c = static_cast<unsigned char>(ch);
+    const bool plain = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                       c == '-' || c == '_' || c == '.';
+    out += plain ? ch : '_';
+  }
+  if (out == "." || out == ".." || out.find_first_not_of('_') == std::string::npos) return fallback;
+  return out;
+}
 
 /// Exit codes: 0 success, 2 bad input (file, option, data or output path), 3 tune ran but found
 /// no feasible point, 1 internal failure; 128 + the signal when interrupted (interrupt.hpp).
@@ -34,9 +50,11 @@ void add_analyze_command(CLI::App& app, std::function<int()>& run);
 void add_tune_commands(CLI::App& app, std::function<int()>& run);
 /// Registers `modes` and `response`.
 void add_analysis_commands(CLI::App& app, std::function<int()>& run);
-/// `reproduce --fitted`: prints data/paper-fitted/*.toml (beside `stated_path`) against the paper
+/// `reproduce --fitted`: reads and checks every data/paper-fitted/*.toml (beside `stated_path`)
+/// first, throwing scenario::ScenarioError (exit 2) for the first that cannot be read or does
+/// not say which system it fits, so that nothing runs; the result prints them against the paper
 /// and the stated model (fitted.cpp).
-int print_fitted(const std::string& stated_path);
+std::function<int()> prepare_fitted(const std::string& stated_path);
 /// Registers `fit` (fit_command.cpp).
 void add_fit_command(CLI::App& app, std::function<int()>& run);
 /// Registers `frontier`.

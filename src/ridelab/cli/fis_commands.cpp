@@ -380,7 +380,7 @@ void add_fis_commands(CLI::App& app, std::function<int()>& run) {
   eval->callback([&run, eval_args] { run = [eval_args] { return run_eval(*eval_args); }; });
 
   struct PlotArgs {
-    std::string fis, out = "out/fis", controller, scenario;
+    std::string fis, out, controller, scenario;
     std::vector<std::string> outputs, holds;
     int grid = 41;
     bool force = false;
@@ -397,7 +397,10 @@ void add_fis_commands(CLI::App& app, std::function<int()>& run) {
                    "(mf_warp applied) drawn in physical units through its input and output "
                    "scaling");
   plot->add_option("--scenario", pa->scenario, "The scenario of --controller");
-  plot->add_option("--out", pa->out, "Output folder")->capture_default_str();
+  plot->add_option("--out", pa->out,
+                   "Output folder (default: out/<FIS name>, with --controller "
+                   "out/<scenario name>-<controller>; any character but letters, digits, '-', "
+                   "'_' and '.' as '_')");
   plot->add_option("--output", pa->outputs,
                    "The output whose surfaces to draw (repeat for several; default: every one)");
   plot->add_option("--hold", pa->holds,
@@ -415,6 +418,7 @@ void add_fis_commands(CLI::App& app, std::function<int()>& run) {
       EvalOptions eval;
       report::VariableAxes axes;
       std::vector<std::string> inputs = {pa->fis};
+      std::string stem;  // the default folder's name
       if (!pa->controller.empty() || !pa->scenario.empty()) {
         if (pa->controller.empty() || pa->scenario.empty())
           throw FisError(
@@ -431,11 +435,20 @@ void add_fis_commands(CLI::App& app, std::function<int()>& run) {
           throw FisError("--controller " + excerpt(pa->controller) + ": " + e.what());
         }
         inputs = scenario::input_files(sc);
+        stem = sc.name + "-" + pa->controller;
       } else {
         if (pa->fis.empty())
           throw FisError("a .fis file is needed (or --controller and --scenario)");
         fis.emplace(read_fis_file(pa->fis));
+        stem = fis->name();
       }
+      // one folder per FIS by default: two plots never replace each other's
+      const std::string out =
+          !pa->out.empty()
+              ? pa->out
+              : "out/" + plain_file_name(
+                             stem, plain_file_name(std::filesystem::path(pa->fis).stem().string(),
+                                                   "fis"));
       const Engine engine(*fis, eval);
       const Fis& f = engine.fis();
       report::SurfaceOptions so;
@@ -477,7 +490,7 @@ void add_fis_commands(CLI::App& app, std::function<int()>& run) {
                          var.name + "', " + shown_number(var.min) + " to " + shown_number(var.max));
         so.hold.emplace_back(i, v[0]);
       }
-      report::OutputFolder folder(pa->out, inputs, pa->force, "fis plot");
+      report::OutputFolder folder(out, inputs, pa->force, "fis plot");
       std::vector<report::Figure> figs = report::membership_figures(f, folder.path(), "", axes);
       for (auto& fig : report::surface_figures(engine, folder.path(), "", so))
         figs.push_back(fig);
@@ -491,7 +504,7 @@ void add_fis_commands(CLI::App& app, std::function<int()>& run) {
       if (const std::string w = folder.commit(); !w.empty())
         std::cerr << "ridelab: warning: " << w << "\n";
       for (const auto& name : files)
-        std::cout << pa->out << "/" << name << "\n";
+        std::cout << out << "/" << name << "\n";
       // one line, not one per figure
       if (const std::string missing = report::missing_figures_line(figs); !missing.empty())
         std::cerr << "ridelab: " << missing << "\n";

@@ -28,6 +28,12 @@ struct ViewArgs {
 
 int run_view(const ViewArgs& a) {
   using namespace ridelab::fuzzy;
+  // the controller's FIS comes from its scenario: a FILE beside it would be ignored
+  if (!a.fis.empty() && (!a.scenario.empty() || !a.controller.empty()))
+    throw FisError(
+        "give a .fis FILE or --controller NAME --scenario S, not both: the "
+        "controller's FIS is the one its scenario names (" +
+        excerpt(a.fis) + " would be ignored)");
   if (!viewer::available()) {
     std::cerr << "ridelab: error: " << viewer::unavailable_reason() << "\n";
     return kExitBadInput;
@@ -63,10 +69,6 @@ int run_view(const ViewArgs& a) {
     }();
     opt = p.eval;
     fis.emplace(p.fis);
-    if (!a.fis.empty() && std::filesystem::path(a.fis).lexically_normal() !=
-                              std::filesystem::path(scenario::fis_path(*c)).lexically_normal())
-      std::cerr << "ridelab: note: " << a.fis << " is not the controller's .fis ("
-                << scenario::fis_path(*c) << "); the view shows the controller's\n";
     v.input_units = p.input_units;
     v.output_units = p.output_units;
     v.title = "controller '" + c->name + "' of " + a.scenario + ", in physical units";
@@ -111,7 +113,7 @@ void add_fis_view_command(CLI::App* fis, std::function<int()>& run) {
       "MATLAB's Rule Viewer and Surface Viewer for a FIS in one self-contained page (view.html: "
       "sliders for the inputs, each rule's firing, the aggregated set and the crisp outputs, a "
       "rotatable surface), computed by ridelab's engine compiled to WebAssembly; no network");
-  view->add_option("fis", a->fis, "The .fis file (not needed with --controller)");
+  view->add_option("fis", a->fis, "The .fis file (or --controller and --scenario instead)");
   view->add_option("--controller", a->controller,
                    "The fuzzy, blend, fuzzy_c or fuzzy_pid controller of --scenario: its FIS in "
                    "physical units (mf_warp, input and output scaling folded in)");

@@ -32,6 +32,13 @@ struct FitArgs {
   bool force = false;
 };
 
+// `s` for a comment line: a control character (a line break in a path) shown as '?'.
+std::string one_line(std::string s) {
+  for (char& c : s)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+  return s;
+}
+
 std::string percent(double r, bool sign = true) {
   char buf[32];
   std::snprintf(buf, sizeof buf, sign ? "%+.2f %%" : "%.2f %%", 100 * r);
@@ -70,6 +77,15 @@ int run_fit_command(const FitArgs& a) {
         throw std::invalid_argument("--target '" + t + "': expected paper or CELL=VALUE");
       spec.targets[fit::parse_cell(t.substr(0, eq)).name()] = v;
     }
+    // their names and edits are written into --write-best's one-line header comments
+    for (const auto& [option, texts] :
+         {std::pair{"--alternative", &a.alternatives}, std::pair{"--var", &a.vars}})
+      for (const auto& t : *texts)
+        if (std::any_of(t.begin(), t.end(),
+                        [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; }))
+          throw std::invalid_argument(std::string(option) + " " + excerpt(t) +
+                                      ": holds a control character (a line break, a tab); a "
+                                      "name and its edits are one line of plain text");
     for (const auto& s : a.alternatives)
       spec.alternatives.push_back(fit::parse_alternative(s));
     for (const auto& v : a.vars)
@@ -216,7 +232,9 @@ int run_fit_command(const FitArgs& a) {
   if (!a.write_best.empty()) {
     // its own name, output folder and a description that says it is a fit, and of what
     const auto named = [&](std::vector<scenario::Override> o) {
-      const std::string stem = std::filesystem::path(a.write_best).stem().string();
+      // a scenario's name is a plain file name: "my fit.toml" is named my_fit
+      const std::string stem =
+          plain_file_name(std::filesystem::path(a.write_best).stem().string(), "fit");
       std::string d = "fit of " + a.system + ": " + best.name + " (" + params_text(best) +
                       "); not the paper's stated model";
       std::string q;
@@ -229,7 +247,7 @@ int run_fit_command(const FitArgs& a) {
     };
     // the best configuration as a scenario: a fit, labelled as one
     const std::string head =
-        std::string(kFitHeader) + " found this configuration of\n# " + a.scenario +
+        std::string(kFitHeader) + " found this configuration of\n# " + one_line(a.scenario) +
         " closest to the paper's cells for '" + a.system + "'.\n# alternative: " + best.name +
         "; edits: " + edits_text(best.set) + "; parameters: " + params_text(best) + "\n# fit rms " +
         percent(best.fit_rms, false) + " over " + std::to_string(spec.fit.size()) +

@@ -89,10 +89,13 @@ void add_sim_commands(CLI::App& app, std::function<int()>& run) {
                 "beside the paper and the stated model, labelled as fits");
   rep->callback([&run, out, no_figures, force, fitted] {
     run = [out, no_figures, force, fitted] {
+      // every fit read and checked before the study runs (a broken one costs nothing)
+      const std::function<int()> print_fits =
+          *fitted ? prepare_fitted(default_paper_scenario()) : std::function<int()>();
       const int rc =
           run_scenario(default_paper_scenario(), *out, true, !*no_figures, *force, "reproduce");
-      if (rc != kExitOk || !*fitted) return rc;
-      return print_fitted(default_paper_scenario());
+      if (rc != kExitOk || !print_fits) return rc;
+      return print_fits();
     };
   });
 

@@ -337,7 +337,7 @@ void add_sweep_commands(CLI::App& app, std::function<int()>& run) {
                   "lognormal(mu,sigma) (of the logarithm), int(lo,hi), choice(a,b,...); every "
                   "grid point of --vary gets every sample; repeat for more keys");
   swc->add_option("--samples", sw->samples, "N: samples of the --sample keys")
-      ->check(CLI::Range(std::size_t(1), std::size_t(10'000'000)));
+      ->check(CLI::Range(std::size_t(1), sweep::kMaxSamples));
   swc->add_option("--seed", sw->seed,
                   "S: the sampling's seed (default 1); each sample is the same for the same seed "
                   "and index, whatever the threads");

@@ -42,18 +42,25 @@ struct StateSpaceModel {
 };
 StateSpaceModel state_space(const MechanicalModel& m);
 
-/// One mode of the free vibration (u = 0, w = 0).
+/// One mode of the free vibration (u = 0, w = 0): a pair of eigenvalues lambda1, lambda2 of the
+/// first-order form, read as an oscillator s^2 + 2 zeta wn s + wn^2 = (s - lambda1)(s - lambda2).
+/// A complex pair lambda = -zeta wn +- j wn sqrt(1 - zeta^2) has wn = |lambda|; an overdamped
+/// pair (two real eigenvalues of one motion) has wn = sqrt(lambda1 lambda2) and zeta > 1. These
+/// are the damped system's modes: wn is not an eigenvalue of M^-1 K (the undamped system's,
+/// which differ when the damping couples the dofs).
 struct Mode {
-  double frequency_hz = 0;         ///< undamped natural frequency |lambda| / 2 pi
-  double damped_frequency_hz = 0;  ///< Im(lambda) / 2 pi (0: overdamped)
-  double damping_ratio = 0;        ///< -Re(lambda) / |lambda|
-  std::string shape;               ///< the dominant motion ("bounce", "pitch", "front wheel hop")
+  double frequency_hz = 0;         ///< natural frequency wn / 2 pi (0: a rigid mode)
+  double damped_frequency_hz = 0;  ///< Im(lambda) / 2 pi (0: overdamped or rigid)
+  double damping_ratio = 0;        ///< zeta = -(lambda1 + lambda2) / (2 wn); NaN for a rigid mode
+  /// the dominant motion ("bounce", "pitch", "front wheel hop"); "rigid ..." for a mode without
+  /// stiffness (wn = 0: a spring rate of 0)
+  std::string shape;
   /// Each dof's share of the mode shape (|v_i| in shape_coordinates times its shape scale,
   /// normalised to sum 1; the cargo's share is its motion relative to the floor).
   std::vector<std::pair<std::string, double>> participation;
 };
-/// The modes sorted by frequency. A complex pair gives one mode; a real eigenvalue (an
-/// overdamped motion) gives a mode with damping ratio 1 and no damped frequency. A mode is
+/// The modes sorted by frequency. A complex pair gives one mode; real eigenvalues (overdamped
+/// or rigid motions) are paired by the likeness of their shapes, each pair one mode. A mode is
 /// named by its dominant dof, or "A + B" when a second dof has at least half its share.
 std::vector<Mode> modes(const MechanicalModel& m);
 

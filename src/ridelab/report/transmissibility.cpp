@@ -198,7 +198,8 @@ nlohmann::ordered_json modes_json(const scenario::Scenario& s) {
     nlohmann::ordered_json o;
     o["frequency_hz"] = m.frequency_hz;
     o["damped_frequency_hz"] = m.damped_frequency_hz;
-    o["damping_ratio"] = m.damping_ratio;
+    o["damping_ratio"] = std::isfinite(m.damping_ratio) ? nlohmann::ordered_json(m.damping_ratio)
+                                                        : nlohmann::ordered_json();  // rigid
     o["shape"] = m.shape;
     nlohmann::ordered_json p = nlohmann::ordered_json::object();
     for (const auto& [dof, share] : m.participation)

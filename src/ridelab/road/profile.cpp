@@ -230,6 +230,8 @@ Table read_table_csv(std::istream& in, const std::string& path, double speed_m_p
                        "range of a double");
     t.abscissa.push_back(v[0]);
     t.height_m.push_back(v[1]);
+    if (t.first_line == 0) t.first_line = n;
+    t.last_line = n;
   }
   if (in.bad()) throw TableError(path + ": read error");
   if (!header)
@@ -247,7 +249,17 @@ void check_covers(const Profile& p, double duration_s) {
   const double tolerance = 1 - 1e-9;  // a profile written with 9 digits still covers its run
   if (const auto* t = std::get_if<Table>(&p)) {
     if (t->abscissa.empty()) return;
-    const double end = t->abscissa.back();
+    const double first = t->abscissa.front(), end = t->abscissa.back();
+    // the run starts at t = 0 (x = 0): a profile starting after it would hold its first height,
+    // as one ending early would hold its last; both are refused
+    if (first > 1e-9 * (end - first)) {
+      const std::string at = t->spatial ? "x = " + num(first) + " m" : "t = " + num(first) + " s";
+      throw std::invalid_argument("road.file: the profile starts at " + at +
+                                  " but the run starts at " +
+                                  (t->spatial ? "x = 0 (t = 0)" : "t = 0") +
+                                  ", and the first height would be held: start the profile at " +
+                                  (t->spatial ? "x = 0 m" : "t = 0 s") + " or before (add a row)");
+    }
     if (!t->spatial) {
       if (end >= duration_s * tolerance) return;
       throw std::invalid_argument(

@@ -61,12 +61,15 @@ struct Sine {
   double phase_rad = 0.0;
 };
 /// A profile from a CSV file: columns (t_s or x_m, height_m), linear interpolation, the ends
-/// held. With x, the profile is driven at `speed_m_per_s`.
+/// held (a scenario's profile must cover its run: check_covers). With x, the profile is driven
+/// at `speed_m_per_s`.
 struct Table {
   bool spatial = false;
   double speed_m_per_s = 10.0;
   std::vector<double> abscissa;  // strictly increasing
   std::vector<double> height_m;
+  /// The file's lines of the first and the last row (read_table_csv; 0: not from a file).
+  std::size_t first_line = 0, last_line = 0;
 };
 
 using Profile = std::variant<Step, Ramp, Bump, Pothole, Sine, Table, SpeedBump, Iso8608Road>;
@@ -98,11 +101,11 @@ inline constexpr std::size_t kMaxTableLineBytes = 65536;
 inline constexpr double kMaxTableHeight_m = 1e4;
 
 /// Throws std::invalid_argument when a profile that ends does not cover a run of `duration_s`
-/// from t = 0: a CSV table whose last row comes before the end of the run (the message starts
-/// "road.file: "), or an ISO 8608 road whose length_m is shorter than speed x duration (it
-/// would repeat; "road.length_m: "). The message says where the profile ends, when the run
-/// ends and what to change. Other kinds are defined everywhere. A duration that is not a finite
-/// number >= 0 is an error too.
+/// from t = 0: a CSV table whose first row comes after t = 0 (x = 0) or whose last row comes
+/// before the end of the run (the message starts "road.file: "), or an ISO 8608 road whose length_m
+/// is shorter than speed x duration (it would repeat; "road.length_m: "). The message says where
+/// the profile ends, when the run ends and what to change. Other kinds are defined everywhere. A
+/// duration that is not a finite number >= 0 is an error too.
 void check_covers(const Profile& p, double duration_s);
 
 /// Every kind's name, in Profile's order ("step", "ramp", ..., "csv" for a Table, "iso8608"):

@@ -292,6 +292,9 @@ ControllerParams read_lqr(TableReader& r, Base) {
         r.boolean("measure_wheel_acceleration", d.measure_wheel_acceleration,
                   {.what = "Measure the wheel's acceleration too (measure = \"estimated\" "
                            "only)."});
+  } else {
+    r.only_when({"deflection_noise_m", "acceleration_noise_m_s2", "measure_wheel_acceleration"},
+                "measure = \"estimated\" (this controller's measure is \"" + measure + "\")");
   }
   r.check([&] { d.validate(); });
   return c;

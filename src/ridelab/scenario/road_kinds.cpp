@@ -74,9 +74,10 @@ RoadRead read_speed_bump(TableReader& r, Context) {
   return {p, "", p.speed_m_per_s};
 }
 
-// A profile that ends before the run would hold its last height (or repeat): refused, at `key`.
-void check_covers(TableReader& r, const road::Profile& p, double duration_s,
-                  const std::string& key) {
+// A profile that starts after the run or ends before it would hold its first or last height (or
+// repeat): refused, at `key`; a CSV file's message names the row at fault ("road.csv:2: ...").
+void check_covers(TableReader& r, const road::Profile& p, double duration_s, const std::string& key,
+                  const std::string& file = "") {
   if (r.describing()) return;
   try {
     road::check_covers(p, duration_s);
@@ -84,6 +85,12 @@ void check_covers(TableReader& r, const road::Profile& p, double duration_s,
     std::string msg = e.what();
     const std::string prefix = "road." + key + ": ";
     if (msg.rfind(prefix, 0) == 0) msg = msg.substr(prefix.size());
+    if (const auto* t = std::get_if<road::Table>(&p); t && !file.empty()) {
+      const bool start = msg.find("the profile starts") != std::string::npos;
+      const std::size_t line = start ? t->first_line : t->last_line;
+      msg = file + (line ? ":" + std::to_string(line) : std::string()) + ": " +
+            (start ? "its first row: " : "its last row: ") + msg;
+    }
     r.fail(key, msg);
   }
 }
@@ -118,7 +125,7 @@ RoadRead read_csv(TableReader& r, Context c) {
     out.speed_m_per_s = given ? speed : 0;
   }
   r.check([&] { road::validate(out.profile); }, "kind");
-  check_covers(r, out.profile, c.duration_s, "file");
+  check_covers(r, out.profile, c.duration_s, "file", file);
   return out;
 }
 

@@ -349,18 +349,25 @@ class TableReader {
       if (from == field && has(to)) return to;
     return field;
   }
+  /// Keys of this table that apply only in another case (`when`: "measure = \"estimated\""),
+  /// not read in this one: finish() refuses them with that, not as unknown keys.
+  void only_when(const std::vector<std::string>& keys, const std::string& when) {
+    for (const auto& key : keys)
+      only_when_.emplace_back(key, when);
+  }
   /// Every key of the table must have been read; the message lists the keys that were.
   void finish() const { finish(asked_); }
   /// The same with the list of valid keys given.
   void finish(const std::vector<std::string>& allowed) const {
     for (const auto& [k, v] : t_) {
       const std::string key(k.str());
-      if (!seen_.count(key)) {
-        std::string list;
-        for (const auto& a : allowed)
-          list += (list.empty() ? "" : ", ") + a;
-        fail(&v, key, "unknown key; expected one of " + list);
-      }
+      if (seen_.count(key)) continue;
+      for (const auto& [conditional, when] : only_when_)
+        if (conditional == key) fail(&v, key, "applies only with " + when);
+      std::string list;
+      for (const auto& a : allowed)
+        list += (list.empty() ? "" : ", ") + a;
+      fail(&v, key, "unknown key; expected one of " + list);
     }
   }
 
@@ -420,6 +427,7 @@ class TableReader {
   std::string path_, file_;
   std::set<std::string> seen_;
   std::vector<std::string> asked_;
+  std::vector<std::pair<std::string, std::string>> only_when_;  // key, the case it applies in
   Describe* describe_ = nullptr;
 };
 

@@ -144,9 +144,9 @@ Sampler::Sampler(Sampling s) : s_(std::move(s)) {
   if (s_.keys.empty() != (s_.samples == 0))
     throw std::invalid_argument(s_.keys.empty() ? "--samples needs at least one --sample KEY=DIST"
                                                 : "--sample needs --samples N (N >= 1)");
-  if (s_.samples > 10'000'000)
-    throw std::invalid_argument("--samples: at most 10^7 samples, got " +
-                                std::to_string(s_.samples));
+  if (s_.samples > kMaxSamples)
+    throw std::invalid_argument("--samples: at most " + std::to_string(kMaxSamples) +
+                                " (the cases of one sweep), got " + std::to_string(s_.samples));
   if (s_.design != Design::lhs) return;
   const std::size_t n = s_.samples;
   strata_.resize(s_.keys.size());

@@ -52,11 +52,14 @@ struct Sampling {
   bool operator==(const Sampling&) const = default;
 };
 
+/// The most samples of one sweep (--samples): a sweep has at most 10^6 cases (sweep::Plan).
+inline constexpr std::size_t kMaxSamples = 1'000'000;
+
 /// Draws the samples. Construction precomputes the Latin hypercube's permutations (N per key).
 class Sampler {
  public:
   /// Throws std::invalid_argument for keys without samples (or samples without keys) and for
-  /// more than 10^7 samples.
+  /// more than kMaxSamples samples.
   explicit Sampler(Sampling s);
   const Sampling& sampling() const noexcept { return s_; }
   /// The u in (0, 1) of sample `s`, key `j`.

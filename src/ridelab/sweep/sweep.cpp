@@ -448,16 +448,26 @@ Plan::Plan(std::string path, std::vector<Axis> axes, Sampling sampling, std::siz
   }
   for (const SampledKey& k : sampler_.sampling().keys)
     claim(k.key, true);
+  // the messages name the options to change
   for (const Axis& a : axes_) {
     if (size_ > max_cases / a.values.size())
-      throw std::invalid_argument("the sweep would have more than " + std::to_string(max_cases) +
-                                  " cases");
+      throw std::invalid_argument("--vary: the sweep would have more than " +
+                                  std::to_string(max_cases) + " cases (the product of the " +
+                                  "--vary lists); give fewer values");
     size_ *= a.values.size();
   }
-  per_point_ = std::max<std::size_t>(1, sampler_.sampling().samples);
-  if (size_ > max_cases / per_point_)
-    throw std::invalid_argument("the sweep would have more than " + std::to_string(max_cases) +
-                                " cases (grid points x samples)");
+  const std::size_t samples = sampler_.sampling().samples;
+  per_point_ = std::max<std::size_t>(1, samples);
+  if (size_ > max_cases / per_point_) {
+    if (size_ == 1)
+      throw std::invalid_argument("--samples: at most " + std::to_string(max_cases) +
+                                  " (the cases of one sweep), got " + std::to_string(samples));
+    throw std::invalid_argument("--samples " + std::to_string(samples) + " at each of the " +
+                                std::to_string(size_) +
+                                " --vary grid points: the sweep would have more than " +
+                                std::to_string(max_cases) + " cases; --samples may be at most " +
+                                std::to_string(max_cases / size_) + " with this grid");
+  }
   size_ *= per_point_;
   strides_.assign(axes_.size(), 1);
   for (std::size_t i = axes_.size(); i-- > 1;)
