@@ -77,6 +77,8 @@ add_executable(ridelab_tests
   cli/sweep_cli_test.cpp
   cli/tune_cli_test.cpp
   cli/fit_cli_test.cpp
+  cli/out_commands_test.cpp
+  cli/interrupt_cli_test.cpp
   ${RIDELAB_THREADED_TESTS})
 endif()
 target_link_libraries(ridelab_tests PRIVATE ridelab::core GTest::gtest GTest::gtest_main

@@ -31,19 +31,27 @@ std::string describe(int s) {
   return "stopped by signal " + std::to_string(s);
 }
 
+void install(int flags) {
+  struct sigaction sa;
+  std::memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = flags;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  sigaction(SIGHUP, &sa, nullptr);
+}
+
 }  // namespace
 
 Interrupted::Interrupted(int signal) : std::runtime_error(describe(signal)), signal_(signal) {}
 
 void install_interrupt_handlers() {
-  struct sigaction sa;
-  std::memset(&sa, 0, sizeof sa);
-  sa.sa_handler = on_signal;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = SA_RESTART;
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-  sigaction(SIGHUP, &sa, nullptr);
+  install(SA_RESTART);
+}
+
+void interrupt_blocking_reads() {
+  install(0);
 }
 
 int interrupt_signal() noexcept {

@@ -22,6 +22,10 @@ class Interrupted : public std::runtime_error {
 /// SIGINT, SIGTERM and SIGHUP set the interrupt flag (the handler does nothing else). A second
 /// signal changes nothing; a third ends the process at once (an escape hatch).
 void install_interrupt_handlers();
+/// The same handlers, but a read blocked on a terminal or a pipe then returns (EINTR) instead of
+/// waiting on: for a command that reads stdin (`fis eval`), so that Ctrl-C ends it at once. It
+/// must treat a failed read as the end of its input and check the flag after it.
+void interrupt_blocking_reads();
 /// The signal received (SIGINT, SIGTERM), or 0. Async-signal-safe, lock-free.
 int interrupt_signal() noexcept;
 inline bool interrupted() noexcept {

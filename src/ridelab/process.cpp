@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <thread>
 
 #include "ridelab/interrupt.hpp"
@@ -61,13 +62,23 @@ ChildResult run_child(const std::vector<std::string>& argv, const std::string& c
     r.why = "no program to run";
     return r;
   }
-  const std::string exe = find_on_path(argv[0]);
-  if (exe.empty()) {
+  const std::string found = find_on_path(argv[0]);
+  if (found.empty()) {
     r.why = argv[0] + " is not on PATH";
     return r;
   }
   // everything the child needs, prepared before fork (the child only calls
-  // async-signal-safe functions)
+  // async-signal-safe functions); the folder and the log absolute, since the child opens the log
+  // after its chdir (a relative one would be looked for inside the folder, and not be found)
+  std::error_code ec;
+  const std::string dir =
+      cwd.empty() ? std::string(".") : std::filesystem::absolute(cwd, ec).string();
+  const std::string log_path = std::filesystem::absolute(log, ec).string();
+  const std::string exe = std::filesystem::absolute(found, ec).string();  // PATH may hold "."
+  if (ec) {
+    r.why = "cannot resolve the paths of " + argv[0] + ": " + ec.message();
+    return r;
+  }
   std::vector<char*> args;
   for (const auto& a : argv)
     args.push_back(const_cast<char*>(a.c_str()));
@@ -81,9 +92,9 @@ ChildResult run_child(const std::vector<std::string>& argv, const std::string& c
     setpgid(0, 0);  // Ctrl-C reaches ridelab, which stops the child itself
     signal(SIGINT, SIG_DFL);
     signal(SIGTERM, SIG_DFL);
-    if (chdir(cwd.c_str()) != 0) _exit(126);
+    if (chdir(dir.c_str()) != 0) _exit(126);
     const int in = open("/dev/null", O_RDONLY);
-    const int out = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int out = open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (in < 0 || out < 0) _exit(126);
     dup2(in, 0);
     dup2(out, 1);
@@ -101,7 +112,12 @@ ChildResult run_child(const std::vector<std::string>& argv, const std::string& c
       if (WIFEXITED(status)) {
         r.outcome = ChildResult::Outcome::exited;
         r.code = WEXITSTATUS(status);
-        if (r.code != 0) r.why = argv[0] + " exited with code " + std::to_string(r.code);
+        if (r.code == 126)
+          r.why = argv[0] + " could not be started in " + dir + " with its log " + log_path;
+        else if (r.code == 127)
+          r.why = argv[0] + " could not be run (" + exe + ")";
+        else if (r.code != 0)
+          r.why = argv[0] + " exited with code " + std::to_string(r.code);
       } else {
         r.outcome = ChildResult::Outcome::signalled;
         r.code = WIFSIGNALED(status) ? WTERMSIG(status) : 0;

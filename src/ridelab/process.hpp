@@ -24,7 +24,9 @@ std::string find_on_path(const std::string& program);
 double child_timeout_s();
 
 /// Runs `argv` (argv[0] looked up on PATH) in the folder `cwd`, with stdin from /dev/null and
-/// stdout and stderr into the file `log`, waiting at most `timeout_s` seconds; a child still
+/// stdout and stderr into the file `log` (`cwd`, `log` and the program as ridelab's own working
+/// directory resolves them, before the child changes into `cwd`; further arguments are the
+/// child's, relative to `cwd`), waiting at most `timeout_s` seconds; a child still
 /// running then is killed (its whole process group). When ridelab is interrupted meanwhile,
 /// the child is killed and Interrupted is thrown.
 ChildResult run_child(const std::vector<std::string>& argv, const std::string& cwd,

@@ -300,3 +300,50 @@ TEST_F(OutputFolderTest, TwoRunsOnOneFolderBothFinishAndTheLastWins) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST_F(OutputFolderTest, FilesWrittenAfterTheCommitAreListedSoTheFolderIsStillRidelabs) {
+  make_result("out", "1\n");
+  write("out/summary.csv", "s");
+  write("out/figures/a.svg", "<svg/>");
+  write("out/figures/deeper/b.png", "png");
+  // unlisted, the next run would refuse the folder as holding files ridelab did not write
+  EXPECT_NE(output_refusal(at("out"), {}, false), "");
+  ridelab::report::add_to_output(at("out"), {"summary.csv", "figures"});
+  const std::string marker = read("out/.ridelab-output");
+  for (const char* f :
+       {"\ntable.csv\n", "\nsummary.csv\n", "\nfigures/a.svg\n", "\nfigures/deeper/b.png\n"})
+    EXPECT_NE(marker.find(f), std::string::npos) << f << marker;
+  EXPECT_EQ(output_refusal(at("out"), {}, false), "");
+  // listing twice lists once; nothing else is left in the folder
+  ridelab::report::add_to_output(at("out"), {"summary.csv"});
+  EXPECT_EQ(read("out/.ridelab-output"), marker);
+  std::size_t n = 0;
+  for (const auto& e : fs::directory_iterator(root_ / "out"))
+    n += e.path().filename().string().rfind(".ridelab-output", 0) == 0;
+  EXPECT_EQ(n, 1u);
+  make_result("out", "2\n");  // and it is replaced
+  EXPECT_FALSE(fs::exists(at("out/summary.csv")));
+}
+
+TEST_F(OutputFolderTest, AddingToAFolderRidelabDidNotWriteIsAnError) {
+  write("mine/notes.txt", "mine");
+  EXPECT_THROW(ridelab::report::add_to_output(at("mine"), {"notes.txt"}), OutputError);
+  EXPECT_FALSE(fs::exists(at("mine/.ridelab-output")));
+}
+
+TEST_F(OutputFolderTest, AFileInsideTheTargetIsStagedInTheTemporaryFolder) {
+  OutputFolder f(at("out"), {}, false, "test");
+  EXPECT_EQ(f.staged(at("out/best.toml")), (fs::path(f.path()) / "best.toml").string());
+  EXPECT_EQ(f.staged(at("out/sub/../best.toml")), (fs::path(f.path()) / "best.toml").string());
+  EXPECT_EQ(f.staged(at("elsewhere/best.toml")), "");
+  EXPECT_EQ(f.staged(at("out")), "");
+  EXPECT_EQ(f.staged(at("outside.toml")), "");
+  write(fs::path(f.staged(at("out/best.toml"))).lexically_relative(root_).string(), "best");
+  f.commit();
+  EXPECT_EQ(read("out/best.toml"), "best");
+  EXPECT_NE(read("out/.ridelab-output").find("\nbest.toml\n"), std::string::npos);
+}
+
+}  // namespace

@@ -77,7 +77,7 @@ int print_response(const ResponseArgs& a) {
   // checked before any work: a refused path costs nothing
   std::unique_ptr<RowSink> sink;
   try {
-    sink = std::make_unique<RowSink>(a.out, a.force);
+    sink = std::make_unique<RowSink>(a.out, a.force, scenario::input_files(s));
   } catch (const std::runtime_error& e) {
     return bad(std::string("--out: ") + e.what());
   }

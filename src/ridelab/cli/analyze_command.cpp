@@ -101,9 +101,15 @@ int analyze(AnalyzeArgs& a) {
                      cfg.critical_acceleration_g != 0;
   cfg.rms_window_given = cfg.rms_window_s != defaults.rms_window_s;
   std::unique_ptr<report::OutputFolder> folder;
-  if (!a.out.empty())
-    folder = std::make_unique<report::OutputFolder>(a.out, std::vector<std::string>{a.trace},
-                                                    a.force, "analyze");
+  if (!a.out.empty()) {
+    // every file it reads: the trace and each --profile given as a file
+    std::vector<std::string> inputs = {a.trace};
+    for (const auto& p : a.profiles) {
+      std::error_code ec;
+      if (std::filesystem::exists(std::filesystem::symlink_status(p, ec))) inputs.push_back(p);
+    }
+    folder = std::make_unique<report::OutputFolder>(a.out, inputs, a.force, "analyze");
+  }
 
   const auto csv = scenario::read_columns(a.trace, {"t_s", a.column});
   const auto& t = csv.values[0];

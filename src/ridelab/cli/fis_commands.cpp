@@ -211,6 +211,9 @@ int run_eval(const EvalArgs& a) {
   std::optional<RuleView> view;
   if (a.rules) view.emplace(engine);
 
+  // Ctrl-C while a read waits on a terminal or a pipe: the read returns, the loop ends and the
+  // check after it stops the command (nothing is printed of a half-read input)
+  interrupt_blocking_reads();
   std::ifstream file;
   std::istream* in = &std::cin;
   const std::string source = a.input == "-" ? "<stdin>" : a.input;
@@ -233,6 +236,7 @@ int run_eval(const EvalArgs& a) {
   // one output line per input line, so that rows stay aligned: a blank or comment line gives
   // an empty line
   for (;;) {
+    throw_if_interrupted();
     const scenario::LineStatus st = scenario::read_text_line(*in, line);
     if (st == scenario::LineStatus::end) break;
     ++line_no;
@@ -263,6 +267,7 @@ int run_eval(const EvalArgs& a) {
     }
     if (!view) text += '\n';
   }
+  throw_if_interrupted();
   if (in->bad()) throw FisError("read error", source);
   if (view) text = view->result(a.format);
   std::fwrite(text.data(), 1, text.size(), stdout);
@@ -431,6 +436,7 @@ void add_fis_commands(CLI::App& app, std::function<int()>& run) {
           throw FisError("--controller " + excerpt(pa->controller) + ": " + e.what());
         }
         inputs = scenario::input_files(sc);
+        if (!pa->fis.empty()) inputs.push_back(pa->fis);  // named, even if not read
       } else {
         if (pa->fis.empty())
           throw FisError("a .fis file is needed (or --controller and --scenario)");

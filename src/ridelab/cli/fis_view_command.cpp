@@ -72,6 +72,7 @@ int run_view(const ViewArgs& a) {
     v.title = "controller '" + c->name + "' of " + a.scenario + ", in physical units";
     v.note = p.what;
     inputs = scenario::input_files(sc);
+    if (!a.fis.empty()) inputs.push_back(a.fis);  // named, even if not read
     stem = sc.name + "-" + c->name;
   } else {
     if (a.fis.empty()) throw FisError("a .fis file is needed (or --controller and --scenario)");

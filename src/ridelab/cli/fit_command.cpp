@@ -2,8 +2,11 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -55,6 +58,27 @@ std::string params_text(const fit::AlternativeResult& a) {
   return s.empty() ? "(none)" : s;
 }
 
+// Writes `text` to `path` through a temporary file beside it that no other file had: created
+// with O_EXCL under a fresh name, so that nothing of the user's is ever written into (a fixed
+// name such as NAME.tmp-ridelab could be a file of theirs), then renamed over `path`.
+void write_new_then_rename(const std::string& path, const std::string& text) {
+  const std::filesystem::path p(path);
+  std::string tmpl =
+      (p.parent_path() / ("." + p.filename().string().substr(0, 200) + ".tmp-ridelab-XXXXXX"))
+          .string();
+  const int fd = mkstemp(tmpl.data());
+  if (fd < 0) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+  ::close(fd);
+  try {
+    report::write_file(tmpl, text);
+    std::filesystem::rename(tmpl, p);
+  } catch (...) {
+    std::error_code ec;
+    std::filesystem::remove(tmpl, ec);
+    throw;
+  }
+}
+
 int run_fit_command(const FitArgs& a) {
   fit::FitSpec spec;
   try {
@@ -87,8 +111,24 @@ int run_fit_command(const FitArgs& a) {
     std::cerr << "ridelab: error: " << e.what() << "\n";
     return kExitBadInput;
   }
-  // --write-best replaces only a fit ridelab wrote (its first line says so), never another file,
-  // and is checked before the work
+  // every file the fit reads: never replaced by --out nor by --write-best
+  const std::vector<std::string> inputs = fit::input_files(spec);
+  // --write-best replaces only a fit ridelab wrote (its first line says so), never another file
+  // nor an input, and is checked before the work
+  if (!a.write_best.empty()) {
+    std::error_code ec;
+    const auto same = [&](const std::string& in) {
+      return std::filesystem::equivalent(in, a.write_best, ec) ||
+             std::filesystem::weakly_canonical(std::filesystem::absolute(in), ec) ==
+                 std::filesystem::weakly_canonical(std::filesystem::absolute(a.write_best), ec);
+    };
+    for (const auto& in : inputs)
+      if (same(in)) {
+        std::cerr << "ridelab: error: --write-best " << a.write_best << " is the input " << in
+                  << " of this fit; ridelab never replaces an input (choose another file)\n";
+        return kExitBadInput;
+      }
+  }
   if (!a.write_best.empty()) {
     std::error_code ec;
     const auto st = std::filesystem::status(a.write_best, ec);
@@ -106,8 +146,7 @@ int run_fit_command(const FitArgs& a) {
   }
   std::unique_ptr<report::OutputFolder> folder;
   if (!a.out.empty())
-    folder = std::make_unique<report::OutputFolder>(a.out, std::vector<std::string>{a.scenario},
-                                                    a.force, "fit");
+    folder = std::make_unique<report::OutputFolder>(a.out, inputs, a.force, "fit");
   fit::FitResult r;
   try {
     r = fit::run_fit(spec, [&](std::size_t alt, unsigned seed) {
@@ -210,8 +249,6 @@ int run_fit_command(const FitArgs& a) {
     report::write_file(folder->path() + "/cells.csv", cells);
     report::write_file(folder->path() + "/alternatives.csv", alts);
     report::write_file(folder->path() + "/fit.json", j.dump(2) + "\n");
-    folder->commit();
-    std::printf("\nwrote %s/ (alternatives.csv, cells.csv, fit.json)\n", a.out.c_str());
   }
   if (!a.write_best.empty()) {
     // its own name, output folder and a description that says it is a fit, and of what
@@ -240,11 +277,21 @@ int run_fit_command(const FitArgs& a) {
                    a.scenario, named(fit::overrides_of(spec, best)),
                    // the files it reads relative to where it is kept: it runs from any clone
                    std::filesystem::absolute(a.write_best).parent_path().string());
-    const std::string tmp = a.write_best + ".tmp-ridelab";
-    report::write_file(tmp, text);
-    std::filesystem::rename(tmp, a.write_best);
-    std::printf("wrote %s\n", a.write_best.c_str());
+    // inside --out: written into the folder before its marker lists it, and moved in with it
+    const std::string staged = folder ? folder->staged(a.write_best) : "";
+    if (!staged.empty()) {
+      std::filesystem::create_directories(std::filesystem::path(staged).parent_path());
+      report::write_file(staged, text);
+    } else {
+      write_new_then_rename(a.write_best, text);
+    }
   }
+  if (folder) {
+    if (const std::string w = folder->commit(); !w.empty())
+      std::cerr << "ridelab: warning: " << w << "\n";
+    std::printf("\nwrote %s/ (alternatives.csv, cells.csv, fit.json)\n", a.out.c_str());
+  }
+  if (!a.write_best.empty()) std::printf("wrote %s\n", a.write_best.c_str());
   return kExitOk;
 }
 

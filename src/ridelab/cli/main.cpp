@@ -55,6 +55,17 @@ std::string unknown_subcommand(CLI::App& app, const std::string& word, const std
   return msg + " (commands: " + list + "; --help for more)";
 }
 
+// Every command (its path: "fis codegen") that takes --out, one a line: `ridelab
+// --list-out-commands`, not in --help, for the test that runs each of them into a folder that holds
+// its inputs (tests/cli/out_commands_test.cpp), so that a new command cannot be forgotten there.
+void list_out_commands(const CLI::App& app, const std::string& path) {
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+    const std::string name = (path.empty() ? "" : path + " ") + sub->get_name();
+    if (sub->get_option_no_throw("--out")) std::cout << name << "\n";
+    list_out_commands(*sub, name);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -81,6 +92,10 @@ int main(int argc, char** argv) {
   add_frontier_commands(app, run);
   add_fit_command(app, run);
   add_scenario_commands(app, run);
+  if (argc == 2 && std::string(argv[1]) == "--list-out-commands") {
+    list_out_commands(app, "");
+    return kExitOk;
+  }
   // a mistyped command gets the nearest one, not CLI11's "A subcommand is required"
   if (argc > 1) {
     std::string msg = unknown_subcommand(app, argv[1], "ridelab");
@@ -110,15 +125,10 @@ int main(int argc, char** argv) {
     app.exit(e);  // prints the message
     return kExitBadInput;
   }
-  // Commands that poll the interrupt flag stop cleanly on Ctrl-C (keeping what they finished);
-  // the others (reading stdin, printing) keep the default: Ctrl-C ends them at once.
-  const bool polls = app.got_subcommand("reproduce") || app.got_subcommand("simulate") ||
-                     app.got_subcommand("sweep") || app.got_subcommand("tune") ||
-                     app.got_subcommand("response") || app.got_subcommand("frontier") ||
-                     app.got_subcommand("fit") ||
-                     app.get_subcommand("fis")->got_subcommand("plot") ||
-                     app.get_subcommand("road")->got_subcommand("iso8608");
-  if (polls) ridelab::install_interrupt_handlers();
+  // Every command stops cleanly on Ctrl-C and SIGTERM: the long ones poll the flag, the others
+  // see it at their next check (a folder is committed only when none came; `fis eval` stops
+  // reading stdin), and main prints the one line below; temporary results are removed.
+  ridelab::install_interrupt_handlers();
   const bool shared_out = app.got_subcommand("sweep") || app.got_subcommand("tune");
   if (world.ranks_unseen() && shared_out) {
     std::cerr << "ridelab: error: the launcher started this as one task of several, but MPI "

@@ -11,21 +11,29 @@
 #include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace ridelab::cli {
 
 // Where the rows go: stdout, or a temporary file beside `path` renamed into place by commit()
 // and removed when the object dies uncommitted (error, Ctrl-C). An existing `path` is the
-// user's: refused unless `force`, and even then only a regular file is replaced.
+// user's: refused unless `force`, and even then only a regular file is replaced, never one of
+// the command's `inputs` (the scenario and every file it reads).
 class RowSink {
  public:
-  RowSink(const std::string& path, bool force) : path_(path), force_(force) {
+  RowSink(const std::string& path, bool force, const std::vector<std::string>& inputs = {})
+      : path_(path), force_(force) {
     if (path.empty()) {
       file_ = stdout;
       return;
     }
     namespace fs = std::filesystem;
     std::error_code ec;
+    for (const auto& in : inputs)
+      if (fs::equivalent(in, path, ec) || fs::weakly_canonical(fs::absolute(in), ec) ==
+                                              fs::weakly_canonical(fs::absolute(path), ec))
+        throw std::runtime_error(path + ": is the input " + in +
+                                 "; ridelab never replaces an input, with --force or not");
     if (fs::is_directory(path, ec)) throw std::runtime_error(path + ": is a directory");
     const auto st = fs::symlink_status(path, ec);
     if (fs::exists(st) && !fs::is_regular_file(st))
@@ -39,8 +47,18 @@ class RowSink {
     tmp_ = (fs::path(path).parent_path() /
             ("." + fs::path(path).filename().string() + ".part-" + std::to_string(::getpid())))
                .string();
-    file_ = std::fopen(tmp_.c_str(), "wb");
-    if (!file_) throw std::runtime_error(path + ": cannot write: " + std::strerror(errno));
+    // a new file (O_EXCL): one of that name that is already there is not written into
+    const int fd = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+    if (fd >= 0) file_ = ::fdopen(fd, "wb");
+    if (!file_) {
+      const std::string why = std::strerror(errno);
+      if (fd >= 0) {
+        ::close(fd);
+        std::remove(tmp_.c_str());
+      }
+      tmp_.clear();
+      throw std::runtime_error(path + ": cannot write: " + why);
+    }
   }
   RowSink(const RowSink&) = delete;
   RowSink& operator=(const RowSink&) = delete;

@@ -1,6 +1,7 @@
 // `ridelab sweep`.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>  // program_invocation_name (glibc)
 #include <cstdio>
 #include <cstdlib>
@@ -164,15 +165,26 @@ std::optional<sweep::Plan> make_plan(const SweepArgs& a, std::string& error) {
 
 int run_sweep_here(const SweepArgs& a, cluster::World* world);
 
-// summary.csv of a finished table in `dir`, and each metric's distribution per controller
-// (sampling only); returns the figures drawn. Throws Interrupted on Ctrl-C.
-std::size_t summarise(const sweep::Plan& plan, const std::string& dir, bool no_figures,
-                      std::vector<sweep::SummaryRow>& summary) {
+// summary.csv of a finished table in `dir` (a committed output folder), and each metric's
+// distribution per controller (sampling only); returns the figures tried. Every file it writes
+// is listed in the folder's marker, so that the next run into `dir` still knows the folder as
+// ridelab's (also when interrupted while drawing). Throws Interrupted on Ctrl-C.
+std::vector<report::Figure> summarise(const sweep::Plan& plan, const std::string& dir,
+                                      bool no_figures, std::vector<sweep::SummaryRow>& summary) {
   summary = sweep::summarize(path_in(dir, "sweep.csv"), plan.columns().size());
   throw_if_interrupted();
   sweep::write_summary(summary, path_in(dir, "summary.csv"));
-  if (plan.sampling().empty() || no_figures) return 0;
-  return sweep::distribution_figures(summary, path_in(dir, "figures"));
+  report::add_to_output(dir, {"summary.csv"});
+  if (plan.sampling().empty() || no_figures) return {};
+  std::vector<report::Figure> figures;
+  try {
+    figures = sweep::distribution_figures(summary, path_in(dir, "figures"));
+  } catch (...) {
+    report::add_to_output(dir, {"figures"});
+    throw;
+  }
+  report::add_to_output(dir, {"figures"});
+  return figures;
 }
 
 // A rank > 0 whose sweep cannot start (its arguments are bad: rank 0 says why): it waits for rank
@@ -292,9 +304,9 @@ int run_sweep_here(const SweepArgs& a, cluster::World* world) {
   // the table is kept first: a Ctrl-C (or a job's SIGTERM) while summarising loses nothing
   folder.commit();
   std::vector<sweep::SummaryRow> summary;
-  std::size_t drawn = 0;
+  std::vector<report::Figure> figures;
   try {
-    drawn = summarise(*plan, out, a.no_figures, summary);
+    figures = summarise(*plan, out, a.no_figures, summary);
   } catch (const Interrupted& e) {
     say_interrupted(e, path_in(out, "sweep.csv") + " is complete; stopped while summarising it: " +
                            resume + " writes summary.csv");
@@ -315,8 +327,14 @@ int run_sweep_here(const SweepArgs& a, cluster::World* world) {
   print_summary(summary, *plan);
   std::printf("\nwrote %s, %s", path_in(out, "sweep.csv").c_str(),
               path_in(out, "summary.csv").c_str());
+  const auto drawn = static_cast<std::size_t>(std::count_if(
+      figures.begin(), figures.end(), [](const report::Figure& f) { return f.drawn; }));
   if (drawn > 0) std::printf(" and %zu figures in %s", drawn, path_in(out, "figures").c_str());
   std::printf("\n");
+  if (const std::string missing = report::missing_figures_line(figures); !missing.empty()) {
+    std::fflush(stdout);
+    std::fprintf(stderr, "ridelab: %s\n", missing.c_str());
+  }
   return kExitOk;
 }
 

@@ -14,6 +14,7 @@
 
 #include "ridelab/codegen/kernel_text.hpp"
 #include "ridelab/fuzzy/error.hpp"
+#include "ridelab/interrupt.hpp"
 #include "ridelab/version.hpp"
 
 // The kernel's types, once per scalar type, each in its own namespace.
@@ -595,6 +596,7 @@ void build_table(const Fis& fis, const CodegenOptions& opt, Data& d, std::string
   std::vector<double> in(n_in), out(n_out);
   std::vector<std::vector<double>> values(n_out, std::vector<double>(total));
   for (std::size_t k = 0; k < total; ++k) {
+    if ((k & 1023) == 0) throw_if_interrupted();  // a large table takes seconds
     std::size_t rest = k;
     for (std::size_t i = 0; i < n_in; ++i) {
       const std::size_t g = opt.table[i], at = rest % g;
@@ -1180,7 +1182,9 @@ Accuracy measure(const Fis& fis, const CodegenOptions& opt, const CompiledModel&
   for (std::size_t j = 0; j < m; ++j)
     acc.outputs[j].name = fis.outputs()[j].name;
   std::vector<double> want(m), got(m);
+  std::size_t checked = 0;
   for (const auto& row : cs.rows) {
+    if ((checked++ & 255) == 0) throw_if_interrupted();
     engine.evaluate(row, want, ws);
     cm.evaluate(row.data(), got.data());
     acc.worst_ops = std::max(acc.worst_ops, cm.last_ops());

@@ -240,6 +240,21 @@ std::vector<scenario::Override> overrides_of(const FitSpec& spec, const Alternat
   return edits_of(Alternative{a.name, a.set, {}}, a.parameters, a.x, &base);
 }
 
+std::vector<std::string> input_files(const FitSpec& spec) {
+  const scenario::Scenario base = scenario::read_scenario(spec.scenario_path);
+  std::vector<std::string> files = scenario::input_files(base);
+  for (const Alternative& alt : spec.alternatives) {
+    try {
+      const scenario::Scenario s = scenario::read_scenario(
+          spec.scenario_path, edits_of(Alternative{alt.name, alt.set, {}}, {}, {}, &base));
+      for (auto& f : scenario::input_files(s))
+        if (std::find(files.begin(), files.end(), f) == files.end()) files.push_back(std::move(f));
+    } catch (const std::exception&) {  // run_fit says what is wrong with it
+    }
+  }
+  return files;
+}
+
 FitResult run_fit(const FitSpec& spec, const FitProgress& progress) {
   if (spec.fit.empty()) throw std::invalid_argument("--fit: at least one cell to fit");
   if (spec.seeds < 1 || spec.seeds > 100) throw std::invalid_argument("--seeds: 1 ... 100");

@@ -113,6 +113,11 @@ using FitProgress = std::function<void(std::size_t alternative, unsigned seed)>;
 /// the same result). Interrupted on Ctrl-C.
 FitResult run_fit(const FitSpec& spec, const FitProgress& progress = {});
 
+/// Every file the fit reads: the scenario's (scenario::input_files) and those of each
+/// alternative's edits (a .fis or road file it names instead); an alternative that cannot be read
+/// is left out (run_fit then fails on it before anything is written).
+std::vector<std::string> input_files(const FitSpec& spec);
+
 /// The scenario edits of an alternative at its best parameters.
 std::vector<scenario::Override> overrides_of(const FitSpec& spec, const AlternativeResult& a);
 

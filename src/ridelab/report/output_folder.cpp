@@ -122,7 +122,73 @@ void remove_stale_siblings(const fs::path& target) {
   }
 }
 
+// The marker's text: its header, then one file a line.
+std::string marker_text(const std::string& command, const std::vector<std::string>& files) {
+  std::ostringstream m;
+  m << "# ridelab output folder, written by `ridelab " << command << "` (ridelab " << kVersion
+    << ").\n# ridelab replaces this folder only while it holds nothing but the files listed "
+       "below.\n";
+  for (const auto& f : files)
+    m << f << "\n";
+  return m.str();
+}
+
+// Writes `text` to `path` through a temporary file of a name no other file has (created with
+// O_EXCL), renamed over `path`: an existing file is never written into, only replaced whole.
+void replace_file(const fs::path& path, const std::string& text) {
+  std::string tmpl =
+      (path.parent_path() / ("." + path.filename().string() + ".tmp-XXXXXX")).string();
+  const int fd = mkstemp(tmpl.data());
+  if (fd < 0) throw OutputError("cannot write " + path.string() + ": " + std::strerror(errno));
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    done += static_cast<std::size_t>(n);
+  }
+  const bool ok = done == text.size() && ::close(fd) == 0;
+  if (!ok || ::rename(tmpl.c_str(), path.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    ::unlink(tmpl.c_str());
+    throw OutputError("cannot write " + path.string() + ": " + why);
+  }
+}
+
 }  // namespace
+
+void add_to_output(const std::string& dir, const std::vector<std::string>& paths) {
+  const fs::path d = resolved(dir);
+  std::set<std::string> listed;
+  if (!read_manifest(d, listed))
+    throw OutputError("cannot list the files written into '" + dir + "': it has no " +
+                      kOutputMarker + " of ridelab's");
+  std::ifstream in(d / kOutputMarker);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);)
+    lines.push_back(line);
+  const auto add = [&](const fs::path& rel) {
+    const std::string name = rel.generic_string();
+    if (name.find_first_of("\n\r") != std::string::npos)
+      throw OutputError("cannot list '" + name + "' in " + dir + ": its name holds a line break");
+    if (listed.insert(name).second) lines.push_back(name);
+  };
+  for (const auto& p : paths) {
+    std::error_code ec;
+    const fs::path rel = fs::path(p).lexically_normal();
+    const auto st = fs::symlink_status(d / rel, ec);
+    if (fs::is_regular_file(st)) {
+      add(rel);
+    } else if (fs::is_directory(st)) {
+      for (const auto& e : entries(d / rel))
+        if (fs::is_regular_file(fs::symlink_status(d / rel / e, ec))) add(rel / e);
+    }
+  }
+  std::string text;
+  for (const auto& l : lines)
+    text += l + "\n";
+  replace_file(d / kOutputMarker, text);
+}
 
 std::string output_refusal(const std::string& dir, const std::vector<std::string>& inputs,
                            bool force) {
@@ -214,6 +280,13 @@ OutputFolder::OutputFolder(std::string dir, std::vector<std::string> inputs, boo
                       in_quotes(tmp_));
 }
 
+std::string OutputFolder::staged(const std::string& file) const {
+  if (file.empty() || tmp_.empty()) return "";
+  const fs::path target = resolved(dir_), f = resolved(file);
+  if (f == target || !inside(f, target)) return "";
+  return (fs::path(tmp_) / f.lexically_relative(target)).string();
+}
+
 OutputFolder::~OutputFolder() {
   if (committed_ || tmp_.empty()) return;
   std::error_code ec;
@@ -225,10 +298,7 @@ std::string OutputFolder::commit() {
   std::error_code ec;
   fs::remove(tmp / kOwnerFile, ec);
   {
-    std::ostringstream m;
-    m << "# ridelab output folder, written by `ridelab " << command_ << "` (ridelab " << kVersion
-      << ").\n# ridelab replaces this folder only while it holds nothing but the files listed "
-         "below.\n";
+    std::vector<std::string> files;
     for (const auto& e : entries(tmp)) {
       const std::string name = e.generic_string();
       if (name.find_first_of("\n\r") != std::string::npos)
@@ -236,10 +306,11 @@ std::string OutputFolder::commit() {
                           "': a file name holds a line "
                           "break: " +
                           in_quotes(e));
-      if (fs::is_regular_file(fs::symlink_status(tmp / e)) && e != kOutputMarker) m << name << "\n";
+      if (fs::is_regular_file(fs::symlink_status(tmp / e)) && e != kOutputMarker)
+        files.push_back(name);
     }
     std::ofstream f(tmp / kOutputMarker, std::ios::binary);
-    f << m.str();
+    f << marker_text(command_, files);
     if (!f.flush()) throw OutputError("cannot write " + (tmp / kOutputMarker).string());
   }
   const auto keep = [&](const std::string& why) {

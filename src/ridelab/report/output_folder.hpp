@@ -35,6 +35,13 @@ inline constexpr const char* kOutputMarker = ".ridelab-output";
 /// is what is renamed into place); std::runtime_error "cannot write PATH" when it cannot.
 void write_file(const std::string& path, const std::string& text);
 
+/// Lists in the marker of `dir`, a folder ridelab committed, the files a command wrote into it
+/// after commit() (sweep's summary.csv and figures/: the table is kept first, so that an
+/// interrupt while summarising loses nothing): each of `paths`, relative to `dir`, a file or a
+/// folder whose files are all listed. Without this the next run into `dir` would refuse it as a
+/// folder that holds files ridelab did not write. OutputError when `dir` has no genuine marker.
+void add_to_output(const std::string& dir, const std::vector<std::string>& paths);
+
 /// Why `dir` must not be replaced ("it is ...", "it holds ..."), or "" when it may (see the
 /// rules above).
 std::string output_refusal(const std::string& dir, const std::vector<std::string>& inputs,
@@ -54,6 +61,10 @@ class OutputFolder {
   const std::string& path() const noexcept { return tmp_; }
   /// DIR as given.
   const std::string& target() const noexcept { return dir_; }
+  /// Where `file` is to be written inside the temporary folder when it names a path inside DIR
+  /// (`fit --out fo --write-best fo/best.toml`: written before the marker lists the folder, and
+  /// moved into place with it), else "".
+  std::string staged(const std::string& file) const;
 
   /// Writes the marker (every file under path()), checks DIR again, and swaps the result into
   /// place in one step (renameat2 RENAME_EXCHANGE; DIR is never missing, and of two runs on

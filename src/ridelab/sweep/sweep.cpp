@@ -1000,7 +1000,8 @@ void write_summary(const std::vector<SummaryRow>& rows, const std::string& path)
   fs::rename(tmp, target);
 }
 
-std::size_t distribution_figures(const std::vector<SummaryRow>& rows, const std::string& dir_s) {
+std::vector<report::Figure> distribution_figures(const std::vector<SummaryRow>& rows,
+                                                 const std::string& dir_s) {
   const fs::path dir(dir_s);
   fs::create_directories(dir);
   std::vector<std::string> order;
@@ -1009,7 +1010,7 @@ std::size_t distribution_figures(const std::vector<SummaryRow>& rows, const std:
     if (!by_metric.count(r.metric)) order.push_back(r.metric);
     by_metric[r.metric].push_back(&r);
   }
-  std::size_t drawn = 0;
+  std::vector<report::Figure> figures;
   for (const std::string& metric : order) {
     const auto& rs = by_metric[metric];
     bool varies = false;
@@ -1042,11 +1043,10 @@ std::size_t distribution_figures(const std::vector<SummaryRow>& rows, const std:
          << "  '' using 1:6:6:6:6 with candlesticks lt -1 lw 2 title 'p50', \\\n"
          << "  '' using 1:7 with points pt 7 ps 1.2 title 'p99', \\\n"
          << "  '' using 1:8 with points pt 2 ps 1.2 title 'mean'\n";
-    const report::Figure out =
-        report::detail::run_gnuplot(dir, f, report::detail::terminal_block(f.name, body.str()));
-    drawn += out.drawn;
+    figures.push_back(
+        report::detail::run_gnuplot(dir, f, report::detail::terminal_block(f.name, body.str())));
   }
-  return drawn;
+  return figures;
 }
 
 }  // namespace ridelab::sweep

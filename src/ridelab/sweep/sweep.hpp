@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "ridelab/report/figures.hpp"
 #include "ridelab/scenario/scenario.hpp"
 #include "ridelab/sweep/sample.hpp"
 
@@ -259,7 +260,9 @@ std::vector<SummaryRow> summarize(const std::string& sweep_csv, std::size_t valu
 void write_summary(const std::vector<SummaryRow>& rows, const std::string& path);
 /// One figure per metric that varies (report/figures.hpp: distribution_METRIC.dat, .gp, .svg,
 /// .png in `dir`): per controller, a box from p5 to p95 with its median, whiskers to the
-/// extremes, and the p99 and the mean as points. Returns how many were drawn.
-std::size_t distribution_figures(const std::vector<SummaryRow>& rows, const std::string& dir);
+/// extremes, and the p99 and the mean as points. Returns the figures tried, drawn or not (a
+/// missing one says why: report::missing_figures_line).
+std::vector<report::Figure> distribution_figures(const std::vector<SummaryRow>& rows,
+                                                 const std::string& dir);
 
 }  // namespace ridelab::sweep
