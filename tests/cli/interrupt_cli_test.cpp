@@ -2,8 +2,10 @@
 // interrupted mid-run, exit 130 / 143 with the one line and leave no temporary folder; a
 // temporary folder a SIGKILL left behind is removed by the next run into the same folder, and
 // nothing else that looks like one.
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -120,6 +122,37 @@ TEST_F(Interrupts, FisPlotOutStopsCleanlyOnCtrlCAndSigterm) {
     interrupt(
         "fis plot " + source_path("data/paper.fis"), "fp",
         [&] { return fs::exists(at("gnuplot-started")); }, sig, env);
+}
+
+// true once `pid` catches SIGINT (its handlers are installed: /proc/PID/status, SigCgt)
+bool catches_sigint(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("SigCgt:", 0) == 0)
+      return (std::stoull(line.substr(7), nullptr, 16) >> (SIGINT - 1)) & 1;
+  return false;
+}
+
+// `fis eval` waiting on its stdin (a pipe that stays open): Ctrl-C ends it with the one line,
+// not only after the next line of input, nor by the default action
+TEST_F(Interrupts, FisEvalWaitingOnStdinStopsOnCtrlC) {
+  const std::string fifo = at("rows");
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  const int writer = open(fifo.c_str(), O_RDWR);  // kept open: the reader never sees its end
+  ASSERT_GE(writer, 0);
+  ASSERT_EQ(::write(writer, "0 0 0\n", 6), 6);
+  Spawned p("fis eval " + source_path("data/paper.fis") + " < " + fifo, at("log.txt"));
+  ASSERT_TRUE(wait_until([&] { return catches_sigint(p.pid()); }));
+  int code = -1;
+  // a Ctrl-C just before the read starts is seen by the next one: at most a second one
+  for (int attempt = 0; attempt < 2 && code < 0; ++attempt) {
+    p.signal_group(SIGINT);
+    code = p.wait(10);
+  }
+  close(writer);
+  EXPECT_EQ(code, 130) << read("log.txt");
+  EXPECT_NE(read("log.txt").find("ridelab: interrupted (Ctrl-C)"), std::string::npos)
+      << read("log.txt");
 }
 
 TEST_F(Interrupts, WhatASigkillLeftIsRemovedByTheNextRunAndNothingElse) {

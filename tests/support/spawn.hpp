@@ -36,6 +36,8 @@ class Spawned {
       waitpid(pid_, nullptr, 0);
     }
   }
+  /// The process (ridelab itself once the shell has exec'd it).
+  pid_t pid() const noexcept { return pid_; }
   /// Sends `signal` to the whole process group (Ctrl-C: SIGINT).
   void signal_group(int signal) const { kill(-pid_, signal); }
   /// The exit code, or -1 when it did not exit within `timeout_s` (it is then killed), or
