@@ -66,7 +66,8 @@ std::string replaced(std::string text, const std::string& from, const std::strin
 // One command and what it reads. Each input ("slot") is a file in a folder of its own under the
 // sandbox: s/scenario.toml (step road from c/road.csv, the fuzzy controller's f/paper.fis),
 // i/iso.toml (an ISO 8608 road, also f/paper.fis), t/trace.csv, p/truck.toml (a shaker profile),
-// and data/ (paper.toml and paper.fis, which reproduce finds in the folder it runs from).
+// and data/ (paper.toml and paper.fis, which reproduce finds in the folder it runs from, and the
+// fits of data/paper-fitted/ that reproduce --fitted prints).
 struct Case {
   std::string command;             // as --list-out-commands names it
   std::string args;                // {s} {i} {f} {t} {p}: the inputs' paths; then --out DIR
@@ -87,7 +88,7 @@ const std::vector<Case>& cases() {
       {"fis plot", "fis plot {f} --grid 5", {"f"}},
       {"fis codegen", "fis codegen {f} --name paper_fis", {"f"}},
       {"fis view", "fis view --scenario {s} --controller fuzzy", {"s", "f", "c"}},
-      {"reproduce", "reproduce --no-figures", {"data"}},
+      {"reproduce", "reproduce --no-figures --fitted", {"data", "data/paper-fitted"}},
       {"simulate", "simulate {s} --no-figures", {"s", "f", "c"}},
       {"sweep",
        "sweep {s} --vary vehicle.body_mass_kg=400,500 --sample "
@@ -143,6 +144,8 @@ class OutCommands : public ::testing::Test {
                read_file(source_path("data/profiles/astm-d4169-truck-al1.toml")));
     write_file(root_ / "data/paper.toml", read_file(source_path("data/paper.toml")));
     write_file(root_ / "data/paper.fis", fis);
+    for (const auto& e : fs::directory_iterator(source_path("data/paper-fitted")))
+      write_file(root_ / "data/paper-fitted" / e.path().filename(), read_file(e.path()));
   }
   void TearDown() override { fs::remove_all(root_); }
 

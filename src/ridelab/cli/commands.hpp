@@ -2,6 +2,8 @@
 // The ridelab command line: each subcommand registers itself on the CLI11 app.
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <string>
+#include <vector>
 
 namespace ridelab::cli {
 
@@ -37,6 +39,8 @@ void add_analysis_commands(CLI::App& app, std::function<int()>& run);
 /// `reproduce --fitted`: prints data/paper-fitted/*.toml (beside `stated_path`) against the paper
 /// and the stated model (fitted.cpp).
 int print_fitted(const std::string& stated_path);
+/// The files print_fitted reads (the fits and their .fis), for the output folder's inputs.
+std::vector<std::string> fitted_inputs(const std::string& stated_path);
 /// Registers `fit` (fit_command.cpp).
 void add_fit_command(CLI::App& app, std::function<int()>& run);
 /// Registers `frontier`.

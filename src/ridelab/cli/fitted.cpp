@@ -14,7 +14,10 @@
 
 namespace ridelab::cli {
 
-int print_fitted(const std::string& stated_path) {
+namespace {
+
+// The fitted configurations beside `stated_path` (data/paper-fitted/*.toml), sorted.
+std::vector<std::filesystem::path> fitted_files(const std::string& stated_path) {
   const std::filesystem::path dir =
       std::filesystem::path(stated_path).parent_path() / "paper-fitted";
   std::vector<std::filesystem::path> files;
@@ -22,6 +25,28 @@ int print_fitted(const std::string& stated_path) {
   for (const auto& e : std::filesystem::directory_iterator(dir, ec))
     if (e.path().extension() == ".toml") files.push_back(e.path());
   std::sort(files.begin(), files.end());
+  return files;
+}
+
+}  // namespace
+
+std::vector<std::string> fitted_inputs(const std::string& stated_path) {
+  std::vector<std::string> inputs;
+  for (const auto& f : fitted_files(stated_path)) {
+    inputs.push_back(f.string());
+    try {
+      for (auto& in : scenario::input_files(scenario::read_scenario(f.string())))
+        inputs.push_back(std::move(in));
+    } catch (const scenario::ScenarioError&) {  // print_fitted says what is wrong with it
+    }
+  }
+  return inputs;
+}
+
+int print_fitted(const std::string& stated_path) {
+  const std::filesystem::path dir =
+      std::filesystem::path(stated_path).parent_path() / "paper-fitted";
+  const std::vector<std::filesystem::path> files = fitted_files(stated_path);
   if (files.empty()) {
     std::cerr << "ridelab: error: --fitted: no fitted configurations in " << dir.string() << "\n";
     return kExitBadInput;

@@ -17,8 +17,9 @@
 namespace ridelab::cli {
 namespace {
 
+// `also_reads`: files the command reads besides the scenario's (reproduce --fitted: the fits)
 int run_scenario(const std::string& path, std::string out, bool paper, bool figures, bool force,
-                 const char* command) {
+                 const char* command, const std::vector<std::string>& also_reads = {}) {
   const scenario::Scenario s = scenario::read_scenario(path);
   const bool from_scenario = out.empty() && !s.output_dir.empty();
   if (out.empty()) out = s.output_dir.empty() ? "out/" + s.name : s.output_dir;
@@ -27,7 +28,9 @@ int run_scenario(const std::string& path, std::string out, bool paper, bool figu
   // checked before any simulation: refused paths and unwritable ones cost nothing
   std::unique_ptr<report::OutputFolder> made;
   try {
-    made = std::make_unique<report::OutputFolder>(out, scenario::input_files(s), force, command);
+    std::vector<std::string> inputs = scenario::input_files(s);
+    inputs.insert(inputs.end(), also_reads.begin(), also_reads.end());
+    made = std::make_unique<report::OutputFolder>(out, inputs, force, command);
   } catch (const report::OutputError& e) {
     if (!from_scenario) throw;
     throw report::OutputError(std::string(e.what()) +
@@ -89,8 +92,9 @@ void add_sim_commands(CLI::App& app, std::function<int()>& run) {
                 "beside the paper and the stated model, labelled as fits");
   rep->callback([&run, out, no_figures, force, fitted] {
     run = [out, no_figures, force, fitted] {
-      const int rc =
-          run_scenario(default_paper_scenario(), *out, true, !*no_figures, *force, "reproduce");
+      const std::string stated = default_paper_scenario();
+      const int rc = run_scenario(stated, *out, true, !*no_figures, *force, "reproduce",
+                                  *fitted ? fitted_inputs(stated) : std::vector<std::string>{});
       if (rc != kExitOk || !*fitted) return rc;
       return print_fitted(default_paper_scenario());
     };
