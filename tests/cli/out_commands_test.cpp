@@ -92,8 +92,9 @@ const std::vector<Case>& cases() {
       {"simulate", "simulate {s} --no-figures", {"s", "f", "c"}},
       {"sweep",
        "sweep {s} --vary vehicle.body_mass_kg=400,500 --sample "
-       "'vehicle.wheel_mass_kg=uniform(150,250)' --samples 3 --threads 1 --no-figures",
-       {"s", "f", "c"}},
+       "'vehicle.wheel_mass_kg=uniform(150,250)' --sample 'controllers.fuzzy.fis=choice({f},{g})' "
+       "--samples 3 --threads 1 --no-figures",
+       {"s", "f", "c", "g"}},
       {"road iso8608", "road iso8608 --length-m 100", {}, true},
       {"analyze", "analyze {t} --column a --profile {p}", {"t", "p"}},
       {"tune",
@@ -119,7 +120,7 @@ class OutCommands : public ::testing::Test {
     fs::remove_all(root_);
     const std::string fis = read_file(source_path("data/paper.fis"));
     write_file(root_ / "f/paper.fis", fis);
-    write_file(root_ / "g/other.fis", fis);  // fit's alternative reads this one instead
+    write_file(root_ / "g/other.fis", fis);  // fit's alternative and a sweep's sample read it
     std::string road = "t_s,height_m\n";
     for (int k = 0; k <= 30; ++k)
       road += std::to_string(0.1 * k) + "," + (k == 0 ? "0" : "-0.05") + "\n";

@@ -241,19 +241,23 @@ int run_sweep_here(const SweepArgs& a, cluster::World* world) {
       return kExitOk;
     }
   }
-  // the inputs of every case: the first case's, and every file an axis varies (a .fis, a road)
+  // the inputs of every case: the first case's, and every file an axis varies or a sampled key
+  // chooses from (a .fis, a road)
   std::vector<std::string> inputs = scenario::input_files(first);
   const std::filesystem::path base = std::filesystem::path(a.scenario).parent_path();
-  for (const auto& axis : plan->axes()) {
-    const bool file_key =
-        axis.key == "road.file" || (axis.key.size() > 4 && axis.key.ends_with(".fis"));
-    for (std::string v : file_key ? axis.values : std::vector<std::string>{}) {
+  const auto add_files = [&](const std::string& key, const std::vector<std::string>& values) {
+    const bool file_key = key == "road.file" || (key.size() > 4 && key.ends_with(".fis"));
+    for (std::string v : file_key ? values : std::vector<std::string>{}) {
       if (v.size() >= 2 && (v.front() == '"' || v.front() == '\'') && v.back() == v.front())
         v = v.substr(1, v.size() - 2);
       if (!v.empty())
         inputs.push_back(std::filesystem::path(v).is_absolute() ? v : (base / v).string());
     }
-  }
+  };
+  for (const auto& axis : plan->axes())
+    add_files(axis.key, axis.values);
+  for (const auto& k : plan->sampling().keys)
+    add_files(k.key, k.choices);
   report::OutputFolder folder(out, inputs, a.force, "sweep");
   SweepProgress progress;
   const auto unchanged = [&] {
