@@ -286,6 +286,26 @@ TEST_F(OutCommands, ASweepIntoARelativeFolderDrawsItsFiguresAndRunsAgain) {
   EXPECT_NE(failed.err.find("figures not drawn"), std::string::npos) << failed.err;
 }
 
+// `--out FILE` is written through `.FILE.part-PID`: one of that name already there (a killed
+// run's, or the user's) is neither written into nor removed
+TEST_F(OutCommands, AFileOutputNeverWritesIntoAFileNamedLikeItsTemporary) {
+  const fs::path out = root_ / "road.csv";
+  const pid_t pid = fork();
+  if (pid == 0) {  // the child plants the file its own pid names, then becomes ridelab
+    std::ofstream(root_ / (".road.csv.part-" + std::to_string(getpid()))) << "the user's";
+    const std::string bin = ridelab::test::ridelab_binary();
+    execl(bin.c_str(), bin.c_str(), "road", "iso8608", "--length-m", "100", "--out", out.c_str(),
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  EXPECT_EQ(read_file(root_ / (".road.csv.part-" + std::to_string(pid))), "the user's");
+  EXPECT_EQ(read_file(out).rfind("x_m,height_m\n", 0), 0u);
+}
+
 // --write-best goes through a temporary file of a fresh name (a fixed NAME.tmp-ridelab could be
 // the user's), and never replaces an input, even one that is a fit ridelab wrote.
 TEST_F(OutCommands, FitWriteBestTouchesNoFileButItsOwn) {

@@ -44,11 +44,18 @@ class RowSink {
       throw std::runtime_error(path +
                                ": exists; ridelab does not replace a file it may not "
                                "have written (pass --force to replace it)");
-    tmp_ = (fs::path(path).parent_path() /
-            ("." + fs::path(path).filename().string() + ".part-" + std::to_string(::getpid())))
-               .string();
-    // a new file (O_EXCL): one of that name that is already there is not written into
-    const int fd = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+    // a new file (O_EXCL): one of that name that is already there (a killed run's, or the
+    // user's) is not written into; the next name is tried instead
+    const std::string stem =
+        (fs::path(path).parent_path() / ("." + fs::path(path).filename().string().substr(0, 200) +
+                                         ".part-" + std::to_string(::getpid())))
+            .string();
+    int fd = -1;
+    for (int n = 0; fd < 0 && n < 100; ++n) {
+      tmp_ = stem + (n ? "-" + std::to_string(n) : std::string());
+      fd = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+      if (fd < 0 && errno != EEXIST) break;
+    }
     if (fd >= 0) file_ = ::fdopen(fd, "wb");
     if (!file_) {
       const std::string why = std::strerror(errno);
