@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace ridelab::cli {
 
@@ -55,6 +56,8 @@ void add_analysis_commands(CLI::App& app, std::function<int()>& run);
 /// not say which system it fits, so that nothing runs; the result prints them against the paper
 /// and the stated model (fitted.cpp).
 std::function<int()> prepare_fitted(const std::string& stated_path);
+/// The files prepare_fitted reads (the fits and their .fis), for the output folder's inputs.
+std::vector<std::string> fitted_inputs(const std::string& stated_path);
 /// Registers `fit` (fit_command.cpp).
 void add_fit_command(CLI::App& app, std::function<int()>& run);
 /// Registers `frontier`.

@@ -17,7 +17,10 @@
 
 namespace ridelab::cli {
 
-std::function<int()> prepare_fitted(const std::string& stated_path) {
+namespace {
+
+// The fitted configurations beside `stated_path` (data/paper-fitted/*.toml), sorted.
+std::vector<std::filesystem::path> fitted_files(const std::string& stated_path) {
   const std::filesystem::path dir =
       std::filesystem::path(stated_path).parent_path() / "paper-fitted";
   std::vector<std::filesystem::path> files;
@@ -25,6 +28,28 @@ std::function<int()> prepare_fitted(const std::string& stated_path) {
   for (const auto& e : std::filesystem::directory_iterator(dir, ec))
     if (e.path().extension() == ".toml") files.push_back(e.path());
   std::sort(files.begin(), files.end());
+  return files;
+}
+
+}  // namespace
+
+std::vector<std::string> fitted_inputs(const std::string& stated_path) {
+  std::vector<std::string> inputs;
+  for (const auto& f : fitted_files(stated_path)) {
+    inputs.push_back(f.string());
+    try {
+      for (auto& in : scenario::input_files(scenario::read_scenario(f.string())))
+        inputs.push_back(std::move(in));
+    } catch (const scenario::ScenarioError&) {  // prepare_fitted says what is wrong with it
+    }
+  }
+  return inputs;
+}
+
+std::function<int()> prepare_fitted(const std::string& stated_path) {
+  const std::filesystem::path dir =
+      std::filesystem::path(stated_path).parent_path() / "paper-fitted";
+  const std::vector<std::filesystem::path> files = fitted_files(stated_path);
   if (files.empty())
     throw scenario::ScenarioError("--fitted: no fitted configurations (*.toml) in " + dir.string());
   // every file read and checked before anything runs: a broken one costs nothing
