@@ -77,6 +77,7 @@ add_executable(ridelab_tests
   cli/sweep_cli_test.cpp
   cli/tune_cli_test.cpp
   cli/fit_cli_test.cpp
+  cli/bad_input_cli_test.cpp
   ${RIDELAB_THREADED_TESTS})
 endif()
 target_link_libraries(ridelab_tests PRIVATE ridelab::core GTest::gtest GTest::gtest_main

@@ -125,9 +125,9 @@ class Fis:
         fires no rule gives the midpoint of the output range, as MATLAB does.
         """
         points = _whole(points, "points")
-        if points < 2:
-            raise ValueError(f"points: expected at least 2, got {points}")
-        return self._fis.evaluate(x, centroid, min(points, 2**62), out_of_range,
+        if not 2 <= points <= _ridelab.MAX_POINTS:
+            raise ValueError(f"points: expected 2 ... {_ridelab.MAX_POINTS}, got {points}")
+        return self._fis.evaluate(x, centroid, points, out_of_range,
                                   _threads(threads))
 
     def rule_strengths(self, x: Any, out_of_range: str = "clamp",

@@ -4,6 +4,7 @@ from typing import Any, Dict, List, Optional, Sequence, Tuple
 import numpy as np
 
 __version__: str
+MAX_POINTS: int  # the most points of a sampled centroid
 
 class _Fis:
     @staticmethod

@@ -461,6 +461,7 @@ py::object analyze(const InArray& accel, double dt, const std::vector<std::strin
 PYBIND11_MODULE(_ridelab, m) {
   m.doc() = "The C++ side of ridelab (use the ridelab package, not this module)";
   m.attr("__version__") = ridelab::kVersion;
+  m.attr("MAX_POINTS") = fuzzy::kMaxPoints;
 
   const py::module_ errors = py::module_::import("ridelab._errors");
   // the exception classes, kept for the interpreter's life (never released: see json_to_python)

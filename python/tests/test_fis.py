@@ -139,6 +139,11 @@ def test_bad_options_are_value_errors(paper):
         paper.evaluate([0, 0, 0], out_of_range="wrap")
     with pytest.raises(ValueError, match="points"):
         paper.evaluate([0, 0, 0], points=1)
+    for huge in (2**62 + 1, 2**64, 2**70):  # named as given, never clamped or wrapped
+        with pytest.raises(ValueError, match=f"points: expected 2 ... 10000000, got {huge}"):
+            paper.evaluate([0, 0, 0], points=huge)
+    with pytest.raises(ValueError, match="points: expected 2 ... 10000000, got -3"):
+        paper.evaluate([0, 0, 0], points=-3)
     with pytest.raises(ValueError, match="threads"):
         paper.evaluate([0, 0, 0], threads=-1)
     with pytest.raises(TypeError):

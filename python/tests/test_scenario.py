@@ -149,6 +149,27 @@ def test_frontier_is_ridelab_frontiers_json(source, cli, tmp_path):
         ridelab.Scenario.load(source / "data/paper.toml").frontier()
 
 
+
+@pytest.mark.parametrize("edits", [
+    {"vehicle.spring_rate_N_per_m": 0},
+    {"vehicle.damping_N_s_per_m": 0, "vehicle.tyre_damping_N_s_per_m": 0},
+])
+def test_frontier_of_a_car_that_never_settles_is_a_scenario_error(source, edits):
+    s = ridelab.Scenario.load(source / "data/iso-c-72kmh.toml")
+    for key, value in edits.items():
+        s[key] = value
+    with pytest.raises(ridelab.ScenarioError, match="not asymptotically stable"):
+        s.frontier()
+
+
+def test_a_trace_too_large_for_memory_is_refused_before_the_run(source):
+    s = ridelab.Scenario.load(source / "data/paper.toml")
+    s["simulation.duration_s"] = 5e5
+    with pytest.raises(ridelab.ScenarioError, match="duration_s") as e:
+        s.run()
+    assert "GiB" in str(e.value) and "controller_rate_hz" in str(e.value)
+
+
 def test_ctrl_c_stops_a_run_with_keyboard_interrupt(source):
     import signal
     import threading

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <sstream>
 #include <thread>
+#include <tuple>
 
 #include "support/paths.hpp"
 #include "support/run.hpp"
@@ -299,6 +300,139 @@ TEST(SweepCli, ResumeNeedsThePartialResultOfTheSameSweep) {
   EXPECT_EQ(foreign.code, 2);
   EXPECT_NE(foreign.err.find("holds no sweep.json"), std::string::npos) << foreign.err;
   EXPECT_EQ(file_text(out / "notes.txt"), "mine\n");
+  fs::remove_all(out);
+}
+
+// The lines of a text, each without its "\n".
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);)
+    out.push_back(line);
+  return out;
+}
+
+std::string joined_lines(const std::vector<std::string>& lines) {
+  std::string s;
+  for (const auto& l : lines)
+    s += l + "\n";
+  return s;
+}
+
+// Field `k` of a plain CSV line (no quotes) replaced by `value`; k = npos: the line cut to its
+// first `keep` fields.
+std::string with_field(const std::string& line, std::size_t k, const std::string& value,
+                       std::size_t keep = 0) {
+  std::vector<std::string> f(1);
+  for (const char c : line)
+    if (c == ',')
+      f.emplace_back();
+    else
+      f.back().push_back(c);
+  if (k != std::string::npos) f[k] = value;
+  if (keep) f.resize(keep);
+  std::string out;
+  for (std::size_t i = 0; i < f.size(); ++i)
+    out += (i ? "," : "") + f[i];
+  return out;
+}
+
+// --resume reads every row of sweep.partial.csv as the run wrote it: a damaged row is refused
+// (exit 2, naming the file, the line and the column, the table kept as it is); an end cut short,
+// as a run killed while writing leaves it, is run again and said so.
+TEST(SweepCli, ResumeRefusesADamagedTableAndRunsACutEndAgain) {
+  const fs::path whole = temp_dir("dmg_whole"), out = temp_dir("dmg_cut");
+  const Result full = run(joined(long_sweep(whole)));
+  ASSERT_EQ(full.code, 0) << full.err;
+  const std::string all = file_text(whole / "sweep.csv");
+  const Result cut = interrupted_sweep(out, SIGINT);
+  ASSERT_EQ(cut.code, 130) << cut.err;
+  const std::vector<std::string> rows = lines_of(file_text(out / "sweep.partial.csv"));
+  ASSERT_GE(rows.size(), 4u) << "no whole case was kept";
+  const std::size_t n_fields = std::count(rows[0].begin(), rows[0].end(), ',') + 1;
+  ASSERT_GT(n_fields, 40u);
+  // case,controllers.pid.kp,road.height_m,simulation.duration_s,controller,status,<metrics>
+  ASSERT_EQ(rows[0].rfind("case,controllers.pid.kp,road.height_m,simulation.duration_s,"
+                          "controller,status,",
+                          0),
+            0u)
+      << rows[0];
+  const std::string last_metric = rows[0].substr(rows[0].rfind(',') + 1);
+
+  struct Damage {
+    std::string what;
+    std::vector<std::string> lines;
+    std::string expected;  // in the error after "sweep.partial.csv:"
+  };
+  std::vector<Damage> damages;
+  const auto edited = [&](std::size_t line, const std::string& text) {
+    std::vector<std::string> l = rows;
+    l[line - 1] = text;
+    return l;
+  };
+  damages.push_back({"35 of the fields", edited(2, with_field(rows[1], std::string::npos, "", 35)),
+                     "2: 35 fields, expected " + std::to_string(n_fields)});
+  damages.push_back({"status XX", edited(3, with_field(rows[2], 5, "XX")),
+                     "3: deflection_m_max: expected nothing (the status 'XX' is a failed "
+                     "run's), got"});
+  damages.push_back({"a number zz0426", edited(2, with_field(rows[1], n_fields - 1, "zz0426")),
+                     "2: " + last_metric + ": expected a number (the status is ok), got 'zz0426'"});
+  damages.push_back({"another case's value", edited(2, with_field(rows[1], 1, "12345")),
+                     "2: controllers.pid.kp: expected '50' (case 0 of this sweep), got "
+                     "'12345'"});
+  damages.push_back({"a case number out of range", edited(2, with_field(rows[1], 0, "400")),
+                     "2: case: expected a case number 0 ... 399, got '400'"});
+  damages.push_back({"a case number that is not one", edited(2, with_field(rows[1], 0, "0x0")),
+                     "2: case: expected a case number 0 ... 399, got '0x0'"});
+  damages.push_back({"a controller's name", edited(4, with_field(rows[3], 4, "skyhook")),
+                     "4: controller: expected 'pid' (the scenario's controller 2), got "
+                     "'skyhook'"});
+  if (rows.size() >= 7) {  // a case's last row lost, the next case after it
+    std::vector<std::string> l = rows;
+    l.erase(l.begin() + 3);
+    damages.push_back({"a row lost", l, "2: case: case 0 has 2 rows, expected 3"});
+  }
+  for (const Damage& d : damages) {
+    const fs::path copy = temp_dir("dmg_copy");
+    fs::copy(out, copy, fs::copy_options::recursive);
+    const std::string text = joined_lines(d.lines);
+    std::ofstream(copy / "sweep.partial.csv", std::ios::binary | std::ios::trunc) << text;
+    const Result r = run(joined(long_sweep(copy)) + " --resume");
+    EXPECT_EQ(r.code, 2) << d.what << "\n" << r.err;
+    EXPECT_NE(r.err.find("ridelab: error: --resume: " + (copy / "sweep.partial.csv").string() +
+                         ":" + d.expected),
+              std::string::npos)
+        << d.what << "\n"
+        << r.err;
+    EXPECT_EQ(file_text(copy / "sweep.partial.csv"), text) << d.what;  // kept as it was
+    EXPECT_FALSE(fs::exists(copy / "sweep.csv")) << d.what;
+    fs::remove_all(copy);
+  }
+
+  // the end cut short: in the middle of the last line (no line break), or after a case's first
+  // rows; that case is run again, and the table comes out as an uninterrupted run's
+  const std::string partial = joined_lines(rows);
+  const std::string last_case = rows.back().substr(0, rows.back().find(','));
+  const std::vector<std::tuple<std::string, std::string, std::size_t>> ends = {
+      {"a line", partial.substr(0, partial.size() - 7), rows.size()},
+      {"a case", joined_lines(std::vector<std::string>(rows.begin(), rows.end() - 1)),
+       rows.size() - 1}};
+  for (const auto& [where, text, line] : ends) {
+    const fs::path copy = temp_dir("dmg_end");
+    fs::copy(out, copy, fs::copy_options::recursive);
+    std::ofstream(copy / "sweep.partial.csv", std::ios::binary | std::ios::trunc) << text;
+    const Result r = run(joined(long_sweep(copy)) + " --resume");
+    ASSERT_EQ(r.code, 0) << where << "\n" << r.err;
+    EXPECT_NE(r.err.find("ridelab: note: " + (copy / "sweep.partial.csv").string() + ":" +
+                         std::to_string(line) + ": the table ends in the middle of " + where +
+                         " (a run killed while writing it?): case " + last_case + " is run again"),
+              std::string::npos)
+        << where << "\n"
+        << r.err;
+    EXPECT_EQ(file_text(copy / "sweep.csv"), all) << where;  // byte for byte
+    fs::remove_all(copy);
+  }
+  fs::remove_all(whole);
   fs::remove_all(out);
 }
 

@@ -326,7 +326,7 @@ TEST(Sweep, AnInterruptKeepsTheFinishedCasesAndAResumeCompletesThem) {
   }
 
   const sweep::Identity id = sweep::identify(plan, plan.read(0));
-  const sweep::Prior prior = sweep::read_prior(part.string(), id);
+  const sweep::Prior prior = sweep::read_prior(part.string(), id, plan);
   EXPECT_FALSE(prior.complete);
   EXPECT_EQ(prior.cases_done, cut.cases_done);
   std::size_t calls = 0;
@@ -339,7 +339,7 @@ TEST(Sweep, AnInterruptKeepsTheFinishedCasesAndAResumeCompletesThem) {
   EXPECT_EQ(done.stats.cases_run, 200u - cut.cases_done);
   EXPECT_EQ(done.table, "sweep.csv");
   EXPECT_EQ(file_text(rest / "sweep.csv"), file_text(whole / "sweep.csv"));  // byte for byte
-  const sweep::Prior finished = sweep::read_prior(rest.string(), id);
+  const sweep::Prior finished = sweep::read_prior(rest.string(), id, plan);
   EXPECT_TRUE(finished.complete);
   for (const auto& d : {whole, part, rest})
     std::filesystem::remove_all(d);
@@ -358,10 +358,10 @@ TEST(Sweep, AResumeChecksThatItIsTheSameSweep) {
   clear_interrupt();
   EXPECT_EQ(cut.stats.signal, SIGTERM);
   const sweep::Identity id = sweep::identify(plan, plan.read(0));
-  EXPECT_NO_THROW(sweep::read_prior(dir.string(), id));
+  EXPECT_NO_THROW(sweep::read_prior(dir.string(), id, plan));
   const auto message = [&](const sweep::Identity& other, const std::string& where) {
     try {
-      sweep::read_prior(where, other);
+      sweep::read_prior(where, other, plan);
     } catch (const sweep::ResumeError& e) {
       return std::string(e.what());
     }

@@ -2,10 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <limits>
 #include <optional>
 #include <span>
 #include <stdexcept>
+
+#include <Eigen/Eigenvalues>
 
 #include "ridelab/control/h2.hpp"
 #include "ridelab/field_error.hpp"
@@ -158,6 +161,20 @@ void check_frontier_scenario(const scenario::Scenario& s) {
         s.path, 0, "vehicle.cargo.restrained",
         "unrestrained cargo makes the plant nonlinear (it can leave the floor): the frontier's "
         "exact covariances need a linear plant; set vehicle.cargo.restrained = true");
+  // the covariances of a motion that never settles are infinite (SLICOT's Lyapunov solver
+  // refuses them): a spring rate or both dampings of 0 leave a mode on the imaginary axis
+  const Eigen::VectorXcd poles =
+      Eigen::EigenSolver<Eigen::MatrixXd>(model::state_space(m->in_contact_model()).A, false)
+          .eigenvalues();
+  for (const std::complex<double>& p : poles)
+    if (!(p.real() < -1e-9 * (1 + std::abs(p))))
+      throw scenario::ScenarioError(
+          s.path, 0, "vehicle",
+          "the passive car is not asymptotically stable (a mode at s = " + shown_number(p.real()) +
+              (p.imag() == 0 ? "" : " +/- " + shown_number(std::abs(p.imag())) + "i") +
+              " rad/s never settles: a spring rate of 0, or no damping): the frontier's "
+              "covariances would be infinite; give the vehicle's springs and dampers positive "
+              "values");
 }
 
 void FrontierOptions::validate() const {

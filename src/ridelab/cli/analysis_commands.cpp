@@ -10,6 +10,7 @@
 #include "ridelab/cli/row_sink.hpp"
 #include "ridelab/field_error.hpp"
 #include "ridelab/interrupt.hpp"
+#include "ridelab/limits.hpp"
 #include "ridelab/model/vehicle.hpp"
 #include "ridelab/report/files.hpp"
 #include "ridelab/report/transmissibility.hpp"
@@ -41,7 +42,9 @@ int print_response(const ResponseArgs& a) {
   if (!(a.to_hz > a.from_hz) || !std::isfinite(a.to_hz))
     return bad("--to-hz: must be above --from-hz (" + shown_number(a.from_hz) + " Hz), got " +
                shown_number(a.to_hz));
-  if (a.points < 2) return bad("--points: at least 2 are needed, got " + std::to_string(a.points));
+  if (a.points < 2 || a.points > kMaxResponsePoints)
+    return bad("--points: expected 2 ... " + std::to_string(kMaxResponsePoints) +
+               " frequencies, got " + std::to_string(a.points));
   if (!(a.amplitude_m > 0) || !std::isfinite(a.amplitude_m))
     return bad("--amplitude-m: must be a positive amplitude [m], got " +
                shown_number(a.amplitude_m));

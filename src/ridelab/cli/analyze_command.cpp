@@ -142,6 +142,14 @@ int analyze(AnalyzeArgs& a) {
     return bad("--grms-to-hz: " + shown_number(*a.grms_to_hz) +
                " Hz is beyond the Nyquist frequency of " + a.trace + " (" + shown_number(fs / 2) +
                " Hz at " + shown_number(fs) + " Hz sampling)");
+  // a given profile must overlap the record's band, as simulate checks metrics.profiles
+  for (std::size_t i = 0; i < a.profiles.size() && i < profiles.size(); ++i)
+    if (profiles[i].frequency_hz.front() >= fs / 2)
+      return bad("--profile " + a.profiles[i] + ": " + profiles[i].name + " starts at " +
+                 shown_number(profiles[i].frequency_hz.front()) +
+                 " Hz, at or beyond the Nyquist frequency of " + a.trace + " (" +
+                 shown_number(fs / 2) + " Hz at " + shown_number(fs) +
+                 " Hz sampling): nothing to compare; choose a profile within the record's band");
   const auto m = metrics::acceleration_metrics(acc, fs);
   nlohmann::ordered_json j;
   j["file"] = a.trace;

@@ -17,6 +17,15 @@ void add_threads_option(CLI::App* app, std::size_t& threads, const std::string& 
 /// --force: allow replacing an existing folder that ridelab did not write (never a file, nor a
 /// folder that holds the inputs; report/output_folder.hpp).
 void add_force_flag(CLI::App* app, bool& force);
+/// Every integer option of `app` and its subcommands (called once, after they are declared)
+/// reads plain decimal digits only (a signed one also a leading '-'): CLI11 2.1 reads an
+/// unsigned "-5" as 2^64 - 5, "010" as octal 8, "0x10" as 16, and saturates beyond 2^64 - 1. A
+/// bad value is a parse error (exit 2) that names the option; its own range check follows.
+void check_unsigned_options(CLI::App& app);
+/// The checks themselves: "" when `text` is a whole number 0 ... 2^64 - 1 (or -2^63 ... 2^63 - 1)
+/// in decimal digits, then rewritten without leading zeros; else what was expected.
+std::string unsigned_text_problem(std::string& text);
+std::string signed_text_problem(std::string& text);
 
 /// Registers `fis eval` and `fis show` (and later `fis plot`); sets `run` to the chosen action.
 void add_fis_commands(CLI::App& app, std::function<int()>& run);

@@ -104,6 +104,18 @@ int run_fit_command(const FitArgs& a) {
       }
     }
   }
+  // and its folder must exist and take a new file: found now, not after the whole fit
+  if (!a.write_best.empty()) {
+    const std::filesystem::path dir = std::filesystem::absolute(a.write_best).parent_path();
+    std::error_code ec;
+    if (!std::filesystem::is_directory(dir, ec) || ::access(dir.c_str(), W_OK | X_OK) != 0) {
+      std::cerr << "ridelab: error: --write-best " << a.write_best << ": "
+                << (std::filesystem::is_directory(dir, ec) ? "cannot write into its folder "
+                                                           : "there is no folder ")
+                << dir.string() << " (create it first, or choose another path)\n";
+      return kExitBadInput;
+    }
+  }
   std::unique_ptr<report::OutputFolder> folder;
   if (!a.out.empty())
     folder = std::make_unique<report::OutputFolder>(a.out, std::vector<std::string>{a.scenario},

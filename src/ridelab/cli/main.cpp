@@ -2,7 +2,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <filesystem>
 #include <iostream>
@@ -55,9 +57,7 @@ std::string unknown_subcommand(CLI::App& app, const std::string& word, const std
   return msg + " (commands: " + list + "; --help for more)";
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run_main(int argc, char** argv) {
   using namespace ridelab::cli;
   // MPI when a launcher (mpirun, srun) started this process as one rank of several
   ridelab::cluster::World world(argc, argv);
@@ -81,6 +81,7 @@ int main(int argc, char** argv) {
   add_frontier_commands(app, run);
   add_fit_command(app, run);
   add_scenario_commands(app, run);
+  check_unsigned_options(app);
   // a mistyped command gets the nearest one, not CLI11's "A subcommand is required"
   if (argc > 1) {
     std::string msg = unknown_subcommand(app, argv[1], "ridelab");
@@ -165,4 +166,23 @@ int main(int argc, char** argv) {
     std::cerr << "ridelab: internal error: " << e.what() << "\n";
     return kExitInternal;
   }
+}
+
+}  // namespace
+
+// Output to a full disk (>/dev/full) fails only when it is flushed, after the command has done
+// its work and chosen its exit code: checked here, once, for every command.
+int main(int argc, char** argv) {
+  const int code = run_main(argc, argv);
+  std::cout.flush();
+  errno = 0;
+  const bool flush_failed = std::fflush(stdout) != 0;
+  const int why = errno;
+  if (!flush_failed && !std::ferror(stdout) && std::cout) return code;
+  if (code != ridelab::cli::kExitOk) return code;  // its own error was said already
+  std::cerr << "ridelab: error: cannot write the output to stdout ("
+            << (flush_failed && why != 0 ? std::strerror(why)
+                                         : "a write failed: a full disk, or a closed file")
+            << ")\n";
+  return ridelab::cli::kExitBadInput;
 }

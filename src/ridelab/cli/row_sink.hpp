@@ -12,6 +12,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "ridelab/report/output_folder.hpp"
+
 namespace ridelab::cli {
 
 // Where the rows go: stdout, or a temporary file beside `path` renamed into place by commit()
@@ -50,15 +52,12 @@ class RowSink {
       std::remove(tmp_.c_str());
     }
   }
+  // A write that fails (a full disk, >/dev/full) is the output's error (exit 2), not ridelab's.
   void write(const std::string& text) {
-    if (std::fwrite(text.data(), 1, text.size(), file_) != text.size())
-      throw std::runtime_error((path_.empty() ? "stdout" : path_) +
-                               ": cannot write: " + std::strerror(errno));
+    if (std::fwrite(text.data(), 1, text.size(), file_) != text.size()) failed(errno);
   }
   void commit() {
-    if (std::fflush(file_) != 0)
-      throw std::runtime_error((path_.empty() ? "stdout" : path_) +
-                               ": cannot write: " + std::strerror(errno));
+    if (std::fflush(file_) != 0) failed(errno);
     if (tmp_.empty()) return;
     const int closed = std::fclose(file_);
     file_ = nullptr;
@@ -67,11 +66,16 @@ class RowSink {
     if (closed != 0 || renameat2(AT_FDCWD, tmp_.c_str(), AT_FDCWD, path_.c_str(), flags) != 0) {
       const std::string why = std::strerror(errno);
       std::remove(tmp_.c_str());
-      throw std::runtime_error(path_ + ": cannot write: " + why);
+      throw report::OutputError(path_ + ": cannot write: " + why);
     }
   }
 
  private:
+  [[noreturn]] void failed(int error) const {
+    const std::string why = std::strerror(error);
+    if (path_.empty()) throw report::OutputError("cannot write the output to stdout (" + why + ")");
+    throw report::OutputError(path_ + ": cannot write: " + why);
+  }
   std::string path_, tmp_;
   bool force_ = false;
   std::FILE* file_ = nullptr;

@@ -213,11 +213,12 @@ int run_sweep_here(const SweepArgs& a, cluster::World* world) {
       std::fprintf(stderr, "sweep: reading the cases kept in %s\n",
                    path_in(out, "sweep.partial.csv").c_str());  // a large one takes seconds
     try {
-      prior = sweep::read_prior(out, id);
+      prior = sweep::read_prior(out, id, *plan);
     } catch (const sweep::ResumeError& e) {
       std::cerr << "ridelab: error: --resume: " << e.what() << "\n";
       return kExitBadInput;
     }
+    if (!prior->note.empty()) std::cerr << "ridelab: note: " << prior->note << "\n";
     if (prior->complete) {
       std::printf("ridelab: %s already holds this sweep, finished (%zu cases); nothing to resume\n",
                   path_in(out, "sweep.csv").c_str(), id.cases);

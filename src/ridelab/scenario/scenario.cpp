@@ -142,7 +142,10 @@ void read_header(TableReader& top, Scenario& s) {
 }
 
 void read_simulation(TableReader& r, sim::SimConfig& sim) {
-  sim.duration_s = r.positive("duration_s", sim.duration_s, {.what = "Length of the run."});
+  sim.duration_s = r.positive(
+      "duration_s", sim.duration_s,
+      {.what = "Length of the run; its trace (every signal at every controller sample, 8 bytes "
+               "each) must fit in 2 GiB."});
   sim.step_s = r.positive(
       "step_s", sim.step_s,
       {.what = "Integration step (RK4's; dopri5's largest first step; exact ignores it).",
@@ -454,6 +457,15 @@ Scenario read_scenario(const std::string& path, const std::vector<Override>& ove
     TableReader r(sub_table(top, "actuator", empty), "actuator", path);
     s.actuator = detail::read_actuator(r);
     r.finish();
+  }
+  {  // the trace a run records must fit in memory: refused here, not a std::bad_alloc later
+    const auto plant = model::make_plant(s.vehicle);
+    try {
+      sim::check_trace_memory(s.sim, sim::recorded_columns(*plant, s.actuator));
+    } catch (const FieldError& e) {
+      TableReader sim_table(sub_table(top, "simulation", empty), "simulation", path);
+      sim_table.fail(e.field(), e.message());
+    }
   }
   {  // [metrics]
     TableReader r(sub_table(top, "metrics", empty), "metrics", path);

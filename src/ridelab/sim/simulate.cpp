@@ -8,6 +8,7 @@
 
 #include "ridelab/field_error.hpp"
 #include "ridelab/interrupt.hpp"
+#include "ridelab/limits.hpp"
 
 #include "ridelab/model/quarter_car_cargo.hpp"
 #include "ridelab/sim/exact_zoh.hpp"
@@ -68,6 +69,35 @@ std::size_t SimConfig::samples() const {
 }
 std::size_t SimConfig::substeps() const {
   return static_cast<std::size_t>(std::llround(1.0 / (controller_rate_hz * step_s)));
+}
+
+std::size_t recorded_columns(const model::Plant& plant, const control::ActuatorSpec& actuator) {
+  std::size_t n = 1 + plant.signals().size();
+  const control::Actuator a(actuator);
+  if (a.recorded())
+    for (std::size_t i = 0; i < plant.actuators().size(); ++i)
+      n += a.columns(plant.corners()[i].prefix, "").size();
+  return n;
+}
+
+void check_trace_memory(const SimConfig& cfg, std::size_t columns) {
+  const double row_bytes = static_cast<double>(columns) * sizeof(double);
+  const double bytes = (static_cast<double>(cfg.samples()) + 1) * row_bytes;
+  const double cap = static_cast<double>(kMaxTraceBytes);
+  if (bytes <= cap) return;
+  const double longest_s = std::floor(cap / row_bytes - 1) / cfg.controller_rate_hz;
+  char size[64], limit[64];
+  std::snprintf(size, sizeof size, "%.3g GiB", bytes / (1 << 30));
+  std::snprintf(limit, sizeof limit, "%.3g GiB", cap / (1 << 30));
+  throw FieldError("duration_s",
+                   shown_number(cfg.duration_s) + " s recorded every controller period (1/" +
+                       shown_number(cfg.controller_rate_hz) + " Hz) is " +
+                       std::to_string(cfg.samples()) + " samples x " + std::to_string(columns) +
+                       " columns x 8 bytes = " + size + ", more than the " + limit +
+                       " a run's trace may take (limits.hpp): at this rate duration_s <= " +
+                       shown_number(longest_s) +
+                       " s; or lower controller_rate_hz (a sample is recorded every controller "
+                       "period), or split the run into shorter ones");
 }
 
 namespace {
@@ -179,6 +209,11 @@ void simulate_into(Trace& tr, const model::Plant& plant, const RoadDrive& drive,
       tr.add(s);
   }
   tr.clear_rows();
+  try {
+    check_trace_memory(cfg, infos.size());  // before the allocation, not a std::bad_alloc
+  } catch (const FieldError& e) {
+    throw SimulationError(e.field() + ": " + e.message());
+  }
   std::vector<std::vector<double>*> cols;
   for (std::size_t i = 0; i < infos.size(); ++i) {
     tr.column(i).reserve(n + 1);

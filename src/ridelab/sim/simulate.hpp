@@ -61,12 +61,21 @@ struct RoadDrive {
   double speed_m_per_s = 0;  ///< needed when the contacts have different offsets
 };
 
+/// The columns a run records: t_s, the plant's signals, and each recorded actuator's
+/// (control/actuator.hpp), one row per controller sample.
+std::size_t recorded_columns(const model::Plant& plant, const control::ActuatorSpec& actuator);
+/// The bytes of a run's trace, (samples + 1) rows x `columns` x 8, checked before the run against
+/// kMaxTraceBytes (limits.hpp): throws FieldError("duration_s") saying the longest duration at
+/// this controller rate, and what else to change.
+void check_trace_memory(const SimConfig& config, std::size_t columns);
+
 /// Runs one simulation from rest at static equilibrium (or from `initial`, in the order of
 /// plant.state_names()). `controllers` holds one controller per actuator (a single-corner
 /// controller instantiated once per axle); each is reset first, and sees its corner's
 /// Measurement. Throws std::invalid_argument for a wrong number of controllers, a missing
 /// speed, or a solver that does not fit the plant (exact needs a linear plant), SimulationError
-/// when the run blows up, Interrupted after Ctrl-C (the loop polls the flag).
+/// when the run blows up or its trace would not fit (check_trace_memory), Interrupted after Ctrl-C
+/// (the loop polls the flag).
 void simulate_into(Trace& trace, const model::Plant& plant, const RoadDrive& road,
                    std::span<control::Controller* const> controllers,
                    const control::ActuatorSpec& actuator, const SimConfig& config,

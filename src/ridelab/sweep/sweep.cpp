@@ -267,17 +267,21 @@ void append_rows(std::string& out, const std::vector<std::string>& values,
   }
 }
 
-// CSV records, each with its "\n"; a quoted field may hold line breaks.
-bool next_record(std::istream& in, std::string& rec) {
+// CSV records, each with its "\n"; a quoted field may hold line breaks. `whole` (if given) is
+// false for a record cut short: the file ends inside it, before its line break.
+bool next_record(std::istream& in, std::string& rec, bool* whole = nullptr) {
   if (!std::getline(in, rec)) return false;
+  bool ended = !in.eof();
   rec += '\n';
   const auto odd = [](const std::string& s) { return std::count(s.begin(), s.end(), '"') % 2; };
   bool quoted = odd(rec) != 0;
   for (std::string line; quoted && std::getline(in, line);) {
+    ended = !in.eof();
     rec += line;
     rec += '\n';
     quoted = quoted != (odd(line) != 0);
   }
+  if (whole) *whole = ended && !quoted;
   return true;
 }
 
@@ -323,15 +327,18 @@ std::size_t case_of(const std::string& rec) {
   return i > 0 && i < rec.size() && rec[i] == ',' ? c : std::string::npos;
 }
 
-// The rows of a partial table, copied into a new one in case order between the new cases.
+// The rows of a partial table (its first `bytes`, those read_prior() vouched for), copied into a
+// new one in case order between the new cases.
 class PriorRows {
  public:
-  PriorRows(const std::string& path, std::size_t status_field) : status_field_(status_field) {
+  PriorRows(const std::string& path, std::uint64_t bytes, std::size_t status_field)
+      : status_field_(status_field), left_(bytes) {
     if (path.empty()) return;
     in_.open(path, std::ios::binary);
     if (!in_) throw std::runtime_error(path + ": cannot read the partial sweep table");
     std::string header;
     std::getline(in_, header);
+    left_ -= std::min<std::uint64_t>(left_, header.size() + 1);
     advance();
   }
   // Copies the rows of every case before `c`.
@@ -347,16 +354,28 @@ class PriorRows {
     if (!has_) return;
     out << rec_;
     has_ = false;
-    if (in_.peek() != std::char_traits<char>::eof()) out << in_.rdbuf();
+    std::vector<char> buf(1 << 16);
+    while (left_ > 0 && in_) {
+      in_.read(buf.data(),
+               static_cast<std::streamsize>(std::min<std::uint64_t>(buf.size(), left_)));
+      const auto got = static_cast<std::uint64_t>(in_.gcount());
+      if (got == 0) break;
+      out.write(buf.data(), static_cast<std::streamsize>(got));
+      left_ -= got;
+    }
   }
   std::size_t failed() const { return failed_; }
 
  private:
-  void advance() { has_ = in_.is_open() && next_record(in_, rec_); }
+  void advance() {
+    has_ = in_.is_open() && left_ > 0 && next_record(in_, rec_);
+    if (has_) left_ -= std::min<std::uint64_t>(left_, rec_.size());
+  }
   std::ifstream in_;
   std::string rec_;
   bool has_ = false;
   std::size_t status_field_, failed_ = 0;
+  std::uint64_t left_;  // bytes of rows not yet read
 };
 
 std::string describe(const std::vector<Axis>& axes) {
@@ -756,7 +775,7 @@ Identity identify(const Plan& plan, const scenario::Scenario& first) {
   return id;
 }
 
-Prior read_prior(const std::string& dir, const Identity& id) {
+Prior read_prior(const std::string& dir, const Identity& id, const Plan& plan) {
   const fs::path d(dir);
   const std::string where = "'" + dir + "'";
   std::error_code ec;
@@ -817,21 +836,104 @@ Prior read_prior(const std::string& dir, const Identity& id) {
   std::string header;
   if (!std::getline(t, header) || header + "\n" != id.header)
     throw damaged("sweep.partial.csv has another header");
+  p.partial_bytes = header.size() + 1;
+  // Every row is checked as the run wrote it: its fields, its case in order and in range, that
+  // case's values, one row per controller, and numbers where the status is "ok" (nothing where
+  // it is a failure's reason). A damaged row is refused; only an end cut short (a run killed
+  // while writing) is run again.
+  const std::vector<std::string> names = fields(id.header);
+  const std::size_t n_values = plan.columns().size(), f_controller = 1 + n_values,
+                    f_status = 2 + n_values, f_metrics = 3 + n_values;
+  const std::vector<std::string>& controllers = plan.controller_names();
+  const std::size_t per_case = std::max<std::size_t>(1, controllers.size());
+  bool renamed = false;  // an axis that renames a controller: its rows are checked by count
+  for (const Axis& a : plan.columns())
+    renamed = renamed || (a.key.starts_with("controllers.") && a.key.ends_with(".name"));
+  const auto refuse = [&](std::size_t line, const std::string& column, const std::string& what) {
+    return ResumeError(p.partial_csv + ":" + std::to_string(line) + ": " +
+                       (column.empty() ? "" : column + ": ") + what +
+                       "; the table was edited or damaged: delete that case's lines to run it "
+                       "again, or run the sweep again without --resume");
+  };
   p.done.assign(id.cases, false);
   std::string rec;
-  std::size_t last = std::string::npos, n = 1;
-  while (next_record(t, rec)) {
-    ++n;
+  std::vector<std::string> expected;
+  std::size_t last = std::string::npos, rows = 0, line = 1, case_line = 0;
+  std::uint64_t case_start = p.partial_bytes;  // the offset of the current case's first row
+  bool whole = true;
+  while (next_record(t, rec, &whole)) {
+    const std::size_t at = ++line;
+    line += static_cast<std::size_t>(std::count(rec.begin(), rec.end(), '\n')) - 1;
+    if (!whole) break;  // the last line, cut short
+    const std::vector<std::string> f = fields(rec);
+    if (f.size() != names.size())
+      throw refuse(at, "",
+                   std::to_string(f.size()) + " fields, expected " + std::to_string(names.size()) +
+                       " (" + names.front() + " ... " + names.back() + ")");
     const std::size_t c = case_of(rec);
-    if (c >= id.cases || (last != std::string::npos && c < last))
-      throw damaged("sweep.partial.csv: record " + std::to_string(n) +
-                    " has no case number in order");
-    if (c != last) p.done[c] = true, ++p.cases_done;
-    last = c;
+    if (c == std::string::npos || f[0] != std::to_string(c) || c >= id.cases)
+      throw refuse(at, names[0],
+                   "expected a case number 0 ... " + std::to_string(id.cases - 1) + ", got " +
+                       excerpt(f[0]));
+    if (last != std::string::npos && c < last)
+      throw refuse(at, names[0],
+                   "case " + std::to_string(c) + " after case " + std::to_string(last) +
+                       ": the cases must be in order");
+    if (c != last) {
+      if (last != std::string::npos && rows != per_case)
+        throw refuse(case_line, names[0],
+                     "case " + std::to_string(last) + " has " + std::to_string(rows) +
+                         " rows, expected " + std::to_string(per_case) + " (one per controller)");
+      p.done[c] = true, ++p.cases_done;
+      last = c, rows = 0, case_line = at, case_start = p.partial_bytes;
+      expected = plan.values(c);
+    }
+    if (rows == per_case)
+      throw refuse(at, names[0],
+                   "case " + std::to_string(c) + " has more than " + std::to_string(per_case) +
+                       " rows (one per controller)");
+    for (std::size_t i = 0; i < n_values; ++i)
+      if (f[1 + i] != expected[i])
+        throw refuse(at, names[1 + i],
+                     "expected " + excerpt(expected[i]) + " (case " + std::to_string(c) +
+                         " of this sweep), got " + excerpt(f[1 + i]));
+    if (!renamed && !controllers.empty() && f[f_controller] != controllers[rows])
+      throw refuse(at, names[f_controller],
+                   "expected " + excerpt(controllers[rows]) + " (the scenario's controller " +
+                       std::to_string(rows) + "), got " + excerpt(f[f_controller]));
+    const bool ok = f[f_status] == "ok";
+    if (f[f_status].empty())
+      throw refuse(at, names[f_status], "expected ok or the reason a run failed, got nothing");
+    for (std::size_t k = f_metrics; k < f.size(); ++k) {
+      const std::string& v = f[k];
+      double x = 0;
+      const auto [stop, err] = std::from_chars(v.data(), v.data() + v.size(), x);
+      const bool number = !v.empty() && err == std::errc() && stop == v.data() + v.size();
+      if (ok && !number)
+        throw refuse(at, names[k], "expected a number (the status is ok), got " + excerpt(v));
+      if (!ok && !v.empty())
+        throw refuse(at, names[k],
+                     "expected nothing (the status " + excerpt(f[f_status]) +
+                         " is a failed run's), got " + excerpt(v));
+    }
+    ++rows;
+    p.partial_bytes += rec.size();
   }
-  if (p.cases_done != recorded_done)
+  // the end cut short (a line, or a case's rows): its case is dropped and run again
+  const bool short_case = last != std::string::npos && rows != per_case;
+  if (short_case) p.done[last] = false, --p.cases_done, p.partial_bytes = case_start;
+  const bool cut = short_case || !whole;
+  if (cut)
+    p.note = p.partial_csv + ":" + std::to_string(line) + ": the table ends in the middle of " +
+             (whole ? "a case" : "a line") + " (a run killed while writing it?): " +
+             (short_case ? "case " + std::to_string(last) : std::string("the case it began")) +
+             " is run again";
+  if (p.cases_done > recorded_done)
     throw damaged("sweep.partial.csv holds " + std::to_string(p.cases_done) +
                   " cases, sweep.json says " + std::to_string(recorded_done));
+  if (p.cases_done < recorded_done && !cut)
+    p.note = "sweep.partial.csv holds " + std::to_string(p.cases_done) + " cases, sweep.json " +
+             "says " + std::to_string(recorded_done) + ": the missing cases are run again";
   return p;
 }
 
@@ -844,7 +946,8 @@ Outcome run_into(const Plan& plan, const Identity& id, const std::string& folder
   if (!out) throw std::runtime_error(table.string() + ": cannot write the sweep table");
   out << id.header;
   // status: after case, the axes and controller
-  PriorRows old(prior && !prior->complete ? prior->partial_csv : "", 2 + plan.columns().size());
+  PriorRows old(prior && !prior->complete ? prior->partial_csv : "",
+                prior ? prior->partial_bytes : 0, 2 + plan.columns().size());
   const std::size_t n_metrics = metric_names().size();
   std::string text;
   const auto sink = [&](std::size_t c, std::vector<Row>&& rows) {

@@ -11,7 +11,8 @@
 //   const sweep::Identity id = sweep::identify(plan, first);
 //   sweep::Outcome o = sweep::run_into(plan, id, folder, nullptr, 0, resume_cmd, on_progress);
 //   // o.stats.signal != 0: interrupted; folder holds sweep.partial.csv (+ sweep.json), and
-//   // run_into(plan, id, folder2, &prior, ...) with prior = read_prior(folder, id) finishes it.
+//   // run_into(plan, id, folder2, &prior, ...) with prior = read_prior(folder, id, plan) finishes
+//   it.
 //
 // A case is read (scenario::read_scenario with its overrides) by the worker that runs it.
 // check() reads each axis value once beforehand (the other axes at their first value), so a
@@ -19,6 +20,7 @@
 // together with another value (e.g. a step and a controller rate that do not divide) is found
 // when its case runs and reported in the status column of its rows, like a diverging run.
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <stdexcept>
 #include <string>
@@ -206,13 +208,21 @@ class ResumeError : public std::runtime_error {
 struct Prior {
   bool complete = false;  ///< sweep.csv: nothing left to run
   std::size_t cases_done = 0;
-  std::vector<bool> done;   ///< by case (partial only)
-  std::string partial_csv;  ///< DIR/sweep.partial.csv (partial only)
+  std::vector<bool> done;           ///< by case (partial only)
+  std::string partial_csv;          ///< DIR/sweep.partial.csv (partial only)
+  std::uint64_t partial_bytes = 0;  ///< its header and the rows of `done`, the rest not read
+  std::string note;  ///< "" or what is run again (the table's end cut short), to tell the user
 };
-/// Reads DIR/sweep.json (and the partial table's case numbers). ResumeError when DIR holds no
-/// sweep written by run_into(), a sweep with another identity (the message says what differs),
-/// or a damaged one.
-Prior read_prior(const std::string& dir, const Identity& id);
+/// Reads DIR/sweep.json and checks every row of DIR/sweep.partial.csv against `plan` as the run
+/// wrote it: its count of fields, its case number (in range, in order), the case's values, one
+/// row per controller, numbers where the status is "ok" and none where it is a failure's
+/// reason. ResumeError when DIR holds no sweep written by run_into(), a sweep with another
+/// identity (the message says what differs), or a damaged one (the message names the file, the
+/// line and the column). An end cut short (the last line without its line break, or the last
+/// case without all its rows: a run killed while writing) is not an error: that case is left
+/// out of `done`, to be run again, and `note` says so; so are cases that sweep.json counts and
+/// the table lacks.
+Prior read_prior(const std::string& dir, const Identity& id, const Plan& plan);
 
 struct Outcome {
   Stats stats;                  ///< this run (stats.signal: interrupted)
