@@ -164,10 +164,12 @@ def test_frontier_of_a_car_that_never_settles_is_a_scenario_error(source, edits)
 
 def test_a_trace_too_large_for_memory_is_refused_before_the_run(source):
     s = ridelab.Scenario.load(source / "data/paper.toml")
-    s["simulation.duration_s"] = 5e5
-    with pytest.raises(ridelab.ScenarioError, match="duration_s") as e:
-        s.run()
+    with pytest.raises(ridelab.ScenarioError, match="simulation.duration_s") as e:
+        s["simulation.duration_s"] = 5e5  # checked as it is set, the edit dropped
     assert "GiB" in str(e.value) and "controller_rate_hz" in str(e.value)
+    assert s["simulation.duration_s"] == 5.0
+    s["simulation.duration_s"] = 0.1
+    assert s.run(traces=False)  # the scenario still runs
 
 
 def test_ctrl_c_stops_a_run_with_keyboard_interrupt(source):

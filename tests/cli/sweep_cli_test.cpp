@@ -120,8 +120,9 @@ bool rows_written(const fs::path& out) {
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(out.parent_path(), ec)) {
     if (e.path().filename().string().rfind(prefix, 0) != 0) continue;
-    const auto size = fs::file_size(e.path() / "sweep.csv", ec);
-    if (!ec && size > 0) return true;
+    // a row after the header (the header alone is written before any case has run)
+    const std::string table = file_text(e.path() / "sweep.csv");
+    if (std::count(table.begin(), table.end(), '\n') >= 2) return true;
   }
   return false;
 }
