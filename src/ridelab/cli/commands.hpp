@@ -21,7 +21,7 @@ void add_force_flag(CLI::App* app, bool& force);
 /// reads plain decimal digits only (a signed one also a leading '-'): CLI11 2.1 reads an
 /// unsigned "-5" as 2^64 - 5, "010" as octal 8, "0x10" as 16, and saturates beyond 2^64 - 1. A
 /// bad value is a parse error (exit 2) that names the option; its own range check follows.
-void check_unsigned_options(CLI::App& app);
+void check_integer_options(CLI::App& app);
 /// The checks themselves: "" when `text` is a whole number 0 ... 2^64 - 1 (or -2^63 ... 2^63 - 1)
 /// in decimal digits, then rewritten without leading zeros; else what was expected.
 std::string unsigned_text_problem(std::string& text);

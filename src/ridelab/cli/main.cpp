@@ -81,7 +81,7 @@ int run_main(int argc, char** argv) {
   add_frontier_commands(app, run);
   add_fit_command(app, run);
   add_scenario_commands(app, run);
-  check_unsigned_options(app);
+  check_integer_options(app);
   // a mistyped command gets the nearest one, not CLI11's "A subcommand is required"
   if (argc > 1) {
     std::string msg = unknown_subcommand(app, argv[1], "ridelab");

@@ -47,7 +47,7 @@ std::string signed_text_problem(std::string& text) {
   return "";
 }
 
-void check_unsigned_options(CLI::App& app) {
+void check_integer_options(CLI::App& app) {
   for (CLI::Option* o : app.get_options()) {
     const std::string type = o->get_type_name();  // "UINT", then its checks' descriptions
     if (type == "UINT" || type.starts_with("UINT:"))
@@ -56,7 +56,7 @@ void check_unsigned_options(CLI::App& app) {
       o->transform(CLI::Validator(signed_text_problem, "", "integer"));
   }
   for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
-    check_unsigned_options(*sub);
+    check_integer_options(*sub);
 }
 
 }  // namespace ridelab::cli
