@@ -79,6 +79,7 @@ add_executable(ridelab_tests
   cli/fit_cli_test.cpp
   cli/out_commands_test.cpp
   cli/interrupt_cli_test.cpp
+  cli/bad_input_cli_test.cpp
   ${RIDELAB_THREADED_TESTS})
 endif()
 target_link_libraries(ridelab_tests PRIVATE ridelab::core GTest::gtest GTest::gtest_main
