@@ -194,6 +194,7 @@ add_library(ridelab_core
   src/ridelab/model/frequency_response.cpp
   src/ridelab/road/profile.cpp
   src/ridelab/road/iso8608.cpp
+  src/ridelab/road/content.cpp
   src/ridelab/control/controller.cpp
   src/ridelab/control/hybrid.cpp
   src/ridelab/control/actuator.cpp
@@ -210,6 +211,7 @@ add_library(ridelab_core
   src/ridelab/sim/exact_zoh.cpp
   src/ridelab/sim/trace.cpp
   src/ridelab/sim/sine_dwell.cpp
+  src/ridelab/sim/resolution.cpp
   src/ridelab/sweep/sweep.cpp
   src/ridelab/sweep/sample.cpp
   src/ridelab/tune/optimise.cpp

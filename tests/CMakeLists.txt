@@ -33,6 +33,7 @@ add_executable(ridelab_tests
   metrics/cargo_protection_test.cpp
   cli/reproduce_test.cpp
   cli/road_cli_test.cpp
+  cli/resolution_cli_test.cpp
   cli/safety_cli_test.cpp
   report/output_folder_test.cpp
   model/mechanical_test.cpp
@@ -40,6 +41,7 @@ add_executable(ridelab_tests
   sim/vehicle_sim_test.cpp
   model/frequency_response_test.cpp
   sim/sine_dwell_test.cpp
+  sim/resolution_test.cpp
   cli/analysis_cli_test.cpp
   report/transmissibility_test.cpp
   report/envelope_test.cpp

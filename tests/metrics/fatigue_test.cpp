@@ -13,8 +13,10 @@
 #include <map>
 #include <numbers>
 #include <random>
+#include <span>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ridelab/field_error.hpp"
@@ -490,6 +492,98 @@ TEST(TestTime, ARunOfTheProfileGivesItsOwnDuration) {
   EXPECT_NEAR(e.trip_s_per_test_minute, 60 * t / e.test_time_s, 1e-9);
   RecordProperty("median_ratio_over_T", std::to_string(median));
   RecordProperty("test_time_over_T", std::to_string(e.test_time_s / t));
+}
+
+// --- the start of a record in motion ----------------------------------------------------------
+
+// Where in x's first `lead` samples the floor moves fastest and where it is stillest: the
+// running sum of the acceleration (the velocity; the record has no content below 1 Hz). An
+// oscillator started at rest there misses the relative velocity the motion before gave it.
+std::pair<std::size_t, std::size_t> fastest_and_stillest(const std::vector<double>& x,
+                                                         std::size_t lead, double fs) {
+  double v = 0, fast = -1, still = std::numeric_limits<double>::infinity();
+  std::size_t i_fast = 0, i_still = 0;
+  for (std::size_t i = 0; i < lead; ++i) {
+    v += x[i] / fs;
+    if (std::abs(v) > fast) fast = std::abs(v), i_fast = i;
+    if (std::abs(v) < still) still = std::abs(v), i_still = i;
+  }
+  return {i_fast, i_still};
+}
+
+TEST(FdsStart, SettlingTimeIsThreeTimeConstantsAtMostHalfTheRecord) {
+  EXPECT_NEAR(metrics::fds_settling_time_s(1, 10, 1000), 30 / kPi, 1e-12);
+  EXPECT_NEAR(metrics::fds_settling_time_s(20, 5, 1000), 15 / (20 * kPi), 1e-12);
+  EXPECT_DOUBLE_EQ(metrics::fds_settling_time_s(1, 10, 8), 4);
+  EXPECT_STREQ(metrics::to_string(metrics::FdsStart::rest), "rest");
+  EXPECT_STREQ(metrics::to_string(metrics::FdsStart::settled), "settled");
+}
+
+TEST(FdsStart, SettledDamageIsTheCountedPartScaledToTheRecord) {
+  // settled: the cycles after the settling time, their damage times duration / time counted
+  const double fs = 256, f = 4, q = 10, b = 5;
+  const auto x = metrics::gaussian_time_history(truck_like_g2_per_hz, fs, 60, 4);
+  const auto y = metrics::sdof_pseudo_acceleration(x, fs, f, q);
+  const auto skip =
+      static_cast<std::size_t>(std::ceil(metrics::fds_settling_time_s(f, q, 60) * fs));
+  const std::vector<double> counted(y.begin() + static_cast<std::ptrdiff_t>(skip), y.end());
+  const double expected = metrics::miner_damage(metrics::rainflow(counted), b) *
+                          static_cast<double>(y.size()) / static_cast<double>(counted.size());
+  const std::vector<double> freqs = {f};
+  const auto fds = metrics::fds_rainflow(x, fs, freqs, q, b, metrics::FdsStart::settled);
+  EXPECT_NEAR(fds.damage[0], expected, 1e-12 * expected);
+  EXPECT_EQ(fds.start, metrics::FdsStart::settled);
+  EXPECT_EQ(metrics::fds_rainflow(x, fs, freqs, q, b).start, metrics::FdsStart::rest);
+}
+
+// The case: a stationary record, cut where the floor is stillest and where it moves
+// fastest (in its first 100 s), 300 s each, the two windows sharing most of their samples. The
+// equivalent shaker time (1-8 Hz, against the record's own PSD; Q 10, b 5) at 256 Hz over seeds
+// 1-6 changed by +0.3, -1.9, +3.9, -2.2, -2.4, -4.3% with the oscillators settled; started at
+// rest it changed by +71, +91, +7.7, +2.3, +42 and +210%: the rest start kicks the slow
+// oscillators (1-1.5 Hz, where the time is governed) far above their own steady response.
+TEST(FdsStart, ShiftingAStationaryRecordBarelyChangesTheShakerTime) {
+  const double fs = 256, t = 300, lead = 100, q = 10, b = 5;
+  const auto freqs = log_grid(1, 8, 37);
+  const Spectrum psd = sampled_spectrum(truck_like_g2_per_hz, fs / 2, 0.01);
+  const auto per_second = metrics::fds_dirlik(psd, freqs, q, b, 1.0);
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    const auto x = metrics::gaussian_time_history(truck_like_g2_per_hz, fs, t + lead, seed);
+    const auto n = static_cast<std::size_t>(t * fs);
+    const auto [fast, still] = fastest_and_stillest(x, static_cast<std::size_t>(lead * fs), fs);
+    const auto time_from = [&](std::size_t i0) {
+      const std::span<const double> window(x.data() + i0, n);
+      return metrics::equivalent_test_time(
+                 metrics::fds_rainflow(window, fs, freqs, q, b, metrics::FdsStart::settled),
+                 per_second)
+          .test_time_s;
+    };
+    const double change = time_from(fast) / time_from(still) - 1;
+    EXPECT_LT(std::abs(change), 0.10) << "seed " << seed;
+    RecordProperty("change_seed_" + std::to_string(seed), std::to_string(change));
+  }
+}
+
+// A long stationary record started where the floor moves fastest: its rainflow FDS, settled,
+// stays within 15% of the closed form (Dirlik on its PSD) at every frequency from 1 to 8 Hz.
+// Measured (max over the grid of rainflow / Dirlik): seed 1 1.108, seed 3 1.125; from rest
+// 1.337 and 1.274.
+TEST(FdsStart, LongStationaryRecordStaysWithinFifteenPercentOfTheClosedForm) {
+  const double fs = 256, t = 3000, lead = 100, q = 10, b = 5;
+  const auto freqs = log_grid(1, 8, 37);
+  const Spectrum psd = sampled_spectrum(truck_like_g2_per_hz, fs / 2, 0.01);
+  const auto closed = metrics::fds_dirlik(psd, freqs, q, b, t);
+  for (std::uint64_t seed : {1, 3}) {
+    const auto x = metrics::gaussian_time_history(truck_like_g2_per_hz, fs, t + lead, seed);
+    const auto fast = fastest_and_stillest(x, static_cast<std::size_t>(lead * fs), fs).first;
+    const std::span<const double> window(x.data() + fast, static_cast<std::size_t>(t * fs));
+    const auto fds = metrics::fds_rainflow(window, fs, freqs, q, b, metrics::FdsStart::settled);
+    double worst = 0;
+    for (std::size_t k = 0; k < freqs.size(); ++k)
+      worst = std::max(worst, std::abs(fds.damage[k] / closed.damage[k] - 1));
+    EXPECT_LT(worst, 0.15) << "seed " << seed;
+    RecordProperty("worst_seed_" + std::to_string(seed), std::to_string(worst));
+  }
 }
 
 // --- the generator --------------------------------------------------------------------------

@@ -28,7 +28,7 @@ namespace {
 
 struct AnalyzeArgs {
   std::string trace, column = "body_accel_m_s2", out;
-  bool psd = false, srs = false, fds = false, force = false;
+  bool psd = false, srs = false, fds = false, force = false, from_rest = false;
   std::vector<std::string> profiles;
   metrics::CargoProtectionConfig config;
   std::optional<double> from_hz, to_hz, q, grms_from_hz, grms_to_hz;
@@ -61,6 +61,7 @@ int analyze(AnalyzeArgs& a) {
   // the options: checked before the trace is read
   metrics::CargoProtectionConfig& cfg = a.config;
   if (a.q) cfg.srs_q = cfg.fds_q = *a.q;
+  if (a.from_rest) cfg.fds_start = metrics::FdsStart::rest;
   if (a.from_hz) {
     if (!(*a.from_hz > 0 && std::isfinite(*a.from_hz)))
       return bad("--from-hz: must be a positive frequency, got " + shown_number(*a.from_hz));
@@ -228,6 +229,11 @@ void add_analyze_command(CLI::App& app, std::function<int()>& run) {
                  "at or below Nyquist)");
   an->add_option("--q", a->q, "Quality factor of the SRS and FDS oscillators (default 10)");
   an->add_option("--from-hz", a->from_hz, "Lowest SRS and FDS frequency [Hz] (default 1)");
+  an->add_flag("--from-rest", a->from_rest,
+               "The record starts from rest (nothing moved before it: a simulation from rest, a "
+               "shock test): the FDS counts every cycle from the first sample. Without it the "
+               "record is a window of a longer motion, and each FDS oscillator's first three "
+               "time constants Q / (pi f) are left to settle, not counted (docs/cargo.md)");
   an->add_option("--to-hz", a->to_hz,
                  "Highest SRS and FDS frequency [Hz] (default 500 for the SRS, 200 for the FDS, "
                  "each clipped to a tenth of the sample rate; given, it must stay below Nyquist)");

@@ -20,6 +20,8 @@ namespace {
 int run_scenario(const std::string& path, std::string out, bool paper, bool figures, bool force,
                  const char* command) {
   const scenario::Scenario s = scenario::read_scenario(path);
+  for (const std::string& w : s.warnings)
+    std::cerr << "ridelab: warning: " << w << "\n";
   const bool from_scenario = out.empty() && !s.output_dir.empty();
   if (out.empty()) out = s.output_dir.empty() ? "out/" + s.name : s.output_dir;
   while (out.size() > 1 && out.back() == '/')

@@ -48,8 +48,10 @@ std::vector<double> grid(double lo, double hi, bool given, double fs, const char
 // 23% of the damage at b = 5).
 constexpr double kFdsPointsPerPeriod = 40;
 FatigueDamageSpectrum fds_oversampled(const std::vector<double>& x, double fs,
-                                      const std::vector<double>& f, double q, double b) {
+                                      const std::vector<double>& f, double q, double b,
+                                      FdsStart start) {
   FatigueDamageSpectrum out;
+  out.start = start;
   out.frequency_hz = f;
   out.damage.assign(f.size(), 0.0);
   std::size_t k = 0;
@@ -74,7 +76,8 @@ FatigueDamageSpectrum fds_oversampled(const std::vector<double>& x, double fs,
     }
     const std::vector<double> group(f.begin() + static_cast<std::ptrdiff_t>(k),
                                     f.begin() + static_cast<std::ptrdiff_t>(end));
-    const FatigueDamageSpectrum part = fds_rainflow(fine, fs * static_cast<double>(L), group, q, b);
+    const FatigueDamageSpectrum part =
+        fds_rainflow(fine, fs * static_cast<double>(L), group, q, b, start);
     out.b = part.b, out.q = part.q;
     for (std::size_t i = k; i < end; ++i)
       out.damage[i] = part.damage[i - k];
@@ -255,7 +258,7 @@ CargoProtection cargo_protection(std::span<const double> a, double fs,
   // fatigue
   const std::vector<double> fds_f =
       grid(cfg.fds_low_hz, cfg.fds_high_hz, cfg.fds_band_given, fs, "fds_band_hz", out.notes);
-  out.fds = fds_oversampled(centred, fs, fds_f, cfg.fds_q, cfg.fatigue_b);
+  out.fds = fds_oversampled(centred, fs, fds_f, cfg.fds_q, cfg.fatigue_b, cfg.fds_start);
   out.fds_dirlik = fds_dirlik(out.psd_g2_per_hz, fds_f, cfg.fds_q, cfg.fatigue_b, out.duration_s);
   std::vector<double> ratios;  // where the PSD resolves the SDOF: half-power band >= 2 bins
   for (std::size_t k = 0; k < fds_f.size(); ++k)

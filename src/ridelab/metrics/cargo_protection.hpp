@@ -27,6 +27,9 @@ struct CargoProtectionConfig {
   double fatigue_b = 5;                      ///< Basquin exponent of the FDS
   double fds_q = 10;
   double fds_low_hz = 1, fds_high_hz = 200;  ///< the FDS grid (12 per octave)
+  /// How the FDS oscillators meet the record's start (fatigue.hpp): a record is taken as a
+  /// window of a longer motion (a logger's) unless it starts from rest (a run from rest).
+  FdsStart fds_start = FdsStart::settled;
   /// true: the band was given: reaching Nyquist is an error, beyond fs / 10 a note; false: a
   /// default band, clipped to fs / 10 (10 samples a cycle: peaks read at most 5% low).
   bool srs_band_given = false, fds_band_given = false;

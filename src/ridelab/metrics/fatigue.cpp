@@ -244,8 +244,17 @@ std::vector<double> sdof_pseudo_acceleration(std::span<const double> accel, doub
   return y;
 }
 
+const char* to_string(FdsStart start) noexcept {
+  return start == FdsStart::settled ? "settled" : "rest";
+}
+
+double fds_settling_time_s(double f_hz, double q, double duration_s) {
+  return std::min(kFdsSettlingTimeConstants * q / (std::numbers::pi * f_hz), duration_s / 2);
+}
+
 FatigueDamageSpectrum fds_rainflow(std::span<const double> accel, double fs_hz,
-                                   std::span<const double> frequency_hz, double q, double b) {
+                                   std::span<const double> frequency_hz, double q, double b,
+                                   FdsStart start) {
   check_rate(fs_hz);
   check_b(b);
   check_q(q);
@@ -255,6 +264,7 @@ FatigueDamageSpectrum fds_rainflow(std::span<const double> accel, double fs_hz,
   fds.b = b;
   fds.q = q;
   fds.duration_s = static_cast<double>(accel.size()) / fs_hz;
+  fds.start = start;
   fds.frequency_hz.assign(frequency_hz.begin(), frequency_hz.end());
   for (double f : frequency_hz) {
     double damage = 0;
@@ -264,9 +274,19 @@ FatigueDamageSpectrum fds_rainflow(std::span<const double> accel, double fs_hz,
       damage += count * std::pow(std::abs(hi - lo) / 2, b);
     };
     auto point = [&](double p) { stack.push(p, cycle); };
-    run_sdof(accel, sdof_step(fs_hz, f, q), [&](double y) { tp.push(y, point); });
+    // settled: the samples before the settling time are run but not counted
+    std::size_t skip = 0;
+    if (start == FdsStart::settled)
+      skip = static_cast<std::size_t>(std::ceil(fds_settling_time_s(f, q, fds.duration_s) * fs_hz));
+    std::size_t n = 0;
+    run_sdof(accel, sdof_step(fs_hz, f, q), [&](double y) {
+      if (n++ >= skip) tp.push(y, point);
+    });
     tp.finish(point);
     stack.finish(cycle);
+    const std::size_t counted = accel.size() - std::min(skip, accel.size());
+    if (skip > 0 && counted > 0)
+      damage *= static_cast<double>(accel.size()) / static_cast<double>(counted);
     fds.damage.push_back(damage);
   }
   return fds;

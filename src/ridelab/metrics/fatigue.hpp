@@ -83,11 +83,35 @@ std::vector<RainflowCycle> rainflow(std::span<const double> x);
 /// Miner's damage of the cycles with Basquin's N S^b = 1: sum count * (range / 2)^b.
 double miner_damage(std::span<const RainflowCycle> cycles, double b);
 
+/// How each oscillator of an FDS meets the start of the record.
+/// - rest: it starts at rest and every cycle counts. Exact for a record that starts from rest
+///   (a simulation from rest on a flat road before its bump, a shock test): the input was 0 before.
+/// - settled: the record is a window of a longer motion (a logger's record, a run on a random
+///   road). An oscillator started at rest on it rings with a transient that the motion before the
+///   record would have cancelled: the record's first samples switch on abruptly, and a slow
+///   oscillator, whose own steady response is small where the input has little power (1-1.5 Hz
+///   under a truck profile's 4-16 Hz plateau), is kicked far above it; at b = 5 a few such cycles
+///   outweigh minutes of steady ones. So each oscillator still starts at rest, but its cycles are
+///   counted only after kFdsSettlingTimeConstants envelope time constants Q / (pi f) (3 s at 1 Hz,
+///   Q = 10: the transient left is e^-3 = 5% of its size, 3e-7 of its damage at b = 5), at most
+///   half the record, and the damage counted is scaled by the record's length over the length
+///   counted: the FDS stays the damage over duration_s of a stationary motion.
+enum class FdsStart { rest, settled };
+/// Envelope time constants Q / (pi f) an FDS oscillator settles for (FdsStart::settled).
+inline constexpr double kFdsSettlingTimeConstants = 3;
+/// The time an oscillator of natural frequency f_hz and quality factor q is left to settle on a
+/// record of duration_s (FdsStart::settled): kFdsSettlingTimeConstants q / (pi f), at most half
+/// the record.
+double fds_settling_time_s(double f_hz, double q, double duration_s);
+
 struct FatigueDamageSpectrum {
   std::vector<double> frequency_hz;
   std::vector<double> damage;  ///< Miner damage of each SDOF over duration_s (see above)
   double b = kFatigueExponentDefault, q = kFdsQualityFactorDefault, duration_s = 0;
+  FdsStart start = FdsStart::rest;  ///< how the oscillators met the record's start (rainflow)
 };
+/// "rest" or "settled".
+const char* to_string(FdsStart start) noexcept;
 
 /// The pseudo-acceleration y = -(2 pi f)^2 z of the SDOF (f, q) on the base acceleration accel
 /// sampled at fs_hz, by the exact discretisation of the SDOF for an input that is linear between
@@ -105,7 +129,9 @@ std::vector<double> sdof_pseudo_acceleration(std::span<const double> accel, doub
 
 /// The FDS of a record: for each frequency, rainflow (ASTM E1049 5.4.4) of the SDOF's
 /// pseudo-acceleration (sdof_pseudo_acceleration) and Miner's sum with exponent b. duration_s is
-/// the record's length, size / fs_hz. A sampled response's peaks fall short of the true ones by
+/// the record's length, size / fs_hz; `start` says how the oscillators meet the record's start
+/// (FdsStart above; with settled, the damage of the cycles counted times duration_s over the
+/// time counted). A sampled response's peaks fall short of the true ones by
 /// up to 1 - cos(pi f / fs) in amplitude: keep fs above 20 f (1.2% at most, about 6% of damage at
 /// b = 5 in the worst case, a third of it on average) and above 40 f for a comparison at the
 /// percent level. Throws FieldError "b" (b <= 0 or not finite), "q" (q <= 0.5 or not finite),
@@ -114,7 +140,8 @@ std::vector<double> sdof_pseudo_acceleration(std::span<const double> accel, doub
 FatigueDamageSpectrum fds_rainflow(std::span<const double> accel, double fs_hz,
                                    std::span<const double> frequency_hz,
                                    double q = kFdsQualityFactorDefault,
-                                   double b = kFatigueExponentDefault);
+                                   double b = kFatigueExponentDefault,
+                                   FdsStart start = FdsStart::rest);
 
 /// The spectral moments of an SDOF's response: m_k = integral of f^k |H(f)|^2 G(f) df [unit^2
 /// Hz^k], f in Hz, |H|^2 = 1 / ((1 - r^2)^2 + (r / Q)^2), r = f / f_n (the pseudo-acceleration's

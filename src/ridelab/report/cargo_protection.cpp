@@ -116,6 +116,7 @@ nlohmann::ordered_json cargo_protection_json(const CargoProtection& c) {
   const auto [fds_f, fds_peak] = peak_of(c.fds.frequency_hz, c.fds.damage);
   j["fatigue"] = {{"b", c.fds.b},
                   {"q", c.fds.q},
+                  {"start", metrics::to_string(c.fds.start)},
                   {"band_hz",
                    {c.fds.frequency_hz.empty() ? 0.0 : c.fds.frequency_hz.front(),
                     c.fds.frequency_hz.empty() ? 0.0 : c.fds.frequency_hz.back()}},

@@ -125,6 +125,7 @@ nlohmann::json metrics_json(const StudyResult& r, const std::vector<ComparisonRo
                    {"step_s", r.scenario.sim.step_s},
                    {"controller_rate_hz", r.scenario.sim.controller_rate_hz},
                    {"solver", sim::to_string(r.scenario.sim.solver)}};
+  j["warnings"] = r.scenario.warnings;
   j["metrics_limits"] = {
       {"bump_stop_m", r.scenario.metrics.bump_stop_m},
       {"fragility_g", r.scenario.metrics.fragility_g},
@@ -383,6 +384,8 @@ std::string summary_text(const StudyResult& r, const std::vector<ComparisonRow>*
   for (const auto& s : r.systems)
     for (const auto& w : chatter_warnings(s.name, s.ride))
       o << "\nwarning: " << w << "\n";
+  for (const std::string& w : r.scenario.warnings)  // what the runs do not quite resolve
+    o << "\nwarning: " << w << "\n";
   for (const auto& s : r.systems)
     if (s.unfired)
       o << "\nnote: " << s.name << ": no rule fired on " << s.unfired

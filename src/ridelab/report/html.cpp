@@ -433,6 +433,8 @@ std::string report_html(const StudyResult& r, const std::vector<ComparisonRow>* 
   o << "<p>" << r.scenario.sim.duration_s << " s, " << sim::to_string(r.scenario.sim.solver)
     << " step " << r.scenario.sim.step_s << " s, controllers sampled at "
     << r.scenario.sim.controller_rate_hz << " Hz.</p>\n";
+  for (const std::string& w : r.scenario.warnings)  // what the run does not quite resolve
+    o << "<p class=chatter><strong>Warning:</strong> " << esc(w) << "</p>\n";
   {  // the table of contents: every section, the figures by name
     o << "<nav class=toc><h2>Contents</h2>\n<ol>\n<li><a href=\"#table2\">Table 2: peaks over "
          "the run</a></li>\n";

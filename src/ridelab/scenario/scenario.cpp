@@ -16,6 +16,7 @@
 #include "ridelab/scenario/kinds.hpp"
 #include "ridelab/scenario/profile_file.hpp"
 #include "ridelab/scenario/toml_file.hpp"
+#include "ridelab/sim/resolution.hpp"
 #include "ridelab/text.hpp"
 
 namespace ridelab::scenario {
@@ -187,6 +188,9 @@ void read_simulation(TableReader& r, sim::SimConfig& sim) {
 
 void read_metrics(TableReader& r, Scenario& s, const std::filesystem::path& base) {
   auto& m = s.metrics;
+  // a run starts from rest (the vehicle at static equilibrium, no input before t = 0): its
+  // record's FDS oscillators start at rest too and count every cycle (metrics/fatigue.hpp)
+  s.protection.fds_start = metrics::FdsStart::rest;
   m.bump_stop_m =
       r.number("bump_stop_m", m.bump_stop_m,
                {.what = "Suspension travel to the bump stop, either way.", .range = above(0)});
@@ -441,6 +445,14 @@ Scenario read_scenario(const std::string& path, const std::vector<Override>& ove
     s.road = std::move(road.profile);
     s.road_file = std::move(road.file);
     s.road_speed_m_per_s = road.speed_m_per_s;
+    // the road's content against what the step and the controller rate resolve: refused at the
+    // road's key when clearly beyond them, a warning near them (one check for every command)
+    const sim::RoadResolution resolution = sim::road_resolution(s.road, s.sim);
+    if (resolution.verdict == sim::RoadResolution::Verdict::unresolved)
+      r.fail(resolution.road_key == "speed_m_per_s" && r.has("speed_km_h") ? "speed_km_h"
+                                                                           : resolution.road_key,
+             resolution.message);
+    s.warnings = resolution.warnings;
     // a vehicle with axles apart meets the road at each axle in turn
     if (const double wheelbase = detail::wheelbase_m(s.vehicle);
         wheelbase > 0 && !(s.road_speed_m_per_s > 0))

@@ -106,6 +106,11 @@ struct Scenario {
   /// with one contact: a half car without it is an error at road.speed_m_per_s). A half car's rear
   /// tyre meets the road wheelbase / speed after the front one.
   double road_speed_m_per_s = 0;
+  /// What the scenario's runs do not quite resolve (sim/resolution.hpp: the road's content near
+  /// the step's or the controller rate's limit), one sentence each; a road the run cannot
+  /// resolve at all is refused instead. `ridelab simulate` prints them and writes them into
+  /// metrics.json ("warnings") and report.html.
+  std::vector<std::string> warnings;
 };
 
 /// Every file a scenario reads: the scenario itself, its .fis files and road profile. Output
