@@ -122,7 +122,9 @@ const char* to_string(FdsStart start) noexcept;
 /// the SRS filter too. A random first sample is then a one-sample impulse, not a step (starting
 /// at its static equilibrium would ring every slow oscillator at its size for Q / (pi f) s);
 /// an offset in the record (gravity in a logger's channel) is a step: remove it first, as
-/// cargo_protection() removes the median.
+/// cargo_protection() removes the median. On a record already in motion the rest start still
+/// lacks the relative velocity the motion before gave the oscillator, and it rings with it: see
+/// FdsStart::settled, which fds_rainflow() offers.
 /// Throws like fds_rainflow().
 std::vector<double> sdof_pseudo_acceleration(std::span<const double> accel, double fs_hz,
                                              double f_hz, double q);

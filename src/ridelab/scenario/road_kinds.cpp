@@ -247,8 +247,17 @@ constexpr auto kReaders = readers(std::make_index_sequence<std::variant_size_v<r
 
 RoadRead read_road(TableReader& r, const RoadContext& c) {
   const std::vector<std::string>& names = road::profile_kinds();
-  const std::string kind =
-      r.string("kind", "step", {.what = "The road profile.", .choices = names});
+  const std::string kind = r.string(
+      "kind", "step",
+      {.what =
+           "The road profile. Its highest frequency as driven (a sine's frequency, n_max x speed, "
+           "speed / length of a bump, speed / (2 edge) of a pothole's edges or a speed "
+           "bump's ramps, 1 / (2 duration) of a ramp, the Nyquist frequency of a csv's "
+           "rows) must be resolved: fewer than 3 RK4 steps (or exact-solver controller "
+           "periods) per period is refused at the road's key, fewer than 6, or content "
+           "above half the controller rate, is a warning (a csv: refused when its rows are "
+           "closer than half a step, a warning closer than a step; docs/metrics.md).",
+       .choices = names});
   const auto it = std::find(names.begin(), names.end(), kind);
   if (it == names.end())
     r.fail("kind", excerpt(kind) + " is not a road kind; expected " + listed(names));
