@@ -43,7 +43,7 @@ TEST(ResolutionCli, TheIssuesSineRoadIsRefusedAndNothingIsWritten) {
   fs::remove_all(dir);
   const Result r = run("simulate " + file + " --no-figures --out " + dir.string());
   EXPECT_EQ(r.code, 2) << r.out << r.err;
-  EXPECT_TRUE(has(r.err, file + ":7: road.frequency_hz: ")) << r.err;
+  EXPECT_TRUE(has(r.err, file + ":8: road.frequency_hz: ")) << r.err;
   EXPECT_TRUE(has(r.err, "simulation.step_s <=")) << r.err;
   EXPECT_FALSE(fs::exists(dir));
   // the other commands read the scenario through the same reader
@@ -89,8 +89,8 @@ TEST(ResolutionCli, ARoadNearTheLimitRunsWithAWarningEverywhere) {
 }
 
 // 120 s at 1 kHz of an 8 Hz sine that starts at its fastest velocity (a = sin: v = -cos / w):
-// a 1 Hz oscillator started at rest rings at about A / 8 for Q / pi s (about 20 times the
-// steady damage of the whole record), its steady response is A / 63.
+// a 1 Hz oscillator started at rest rings at about A / 8 for Q / pi s (measured: 32 times the
+// steady damage of the whole record; settled, 0.13% above it), its steady response is A / 63.
 TEST(ResolutionCli, AnalyzeTakesARecordAsAWindowOfAMotionUnlessFromRest) {
   std::string csv = "t_s,a\n";
   char buf[64];
@@ -117,9 +117,9 @@ TEST(ResolutionCli, AnalyzeTakesARecordAsAWindowOfAMotionUnlessFromRest) {
   const double r = 8.0, q = 10, g = 9.80665;
   const double h = 1 / std::sqrt((1 - r * r) * (1 - r * r) + (r / q) * (r / q));
   const double steady = 8 * 120 * std::pow(h / g, 5);
-  EXPECT_GT(first_damage(rest.out), 5 * steady) << rest.out;
-  EXPECT_LT(first_damage(settled.out), 3 * steady) << settled.out;
-  EXPECT_GT(first_damage(settled.out), 0.9 * steady) << settled.out;
+  EXPECT_GT(first_damage(rest.out), 10 * steady) << rest.out;
+  EXPECT_LT(first_damage(settled.out), 1.05 * steady) << settled.out;
+  EXPECT_GT(first_damage(settled.out), 0.95 * steady) << settled.out;
   const auto js = nlohmann::json::parse(run("analyze " + file + " --column a").out);
   EXPECT_EQ(js["cargo_protection"]["fatigue"]["start"], "settled");
   const auto jr = nlohmann::json::parse(run("analyze " + file + " --column a --from-rest").out);

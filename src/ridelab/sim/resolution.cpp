@@ -52,8 +52,8 @@ RoadResolution road_resolution(const road::Profile& road, const SimConfig& confi
       out.verdict = RoadResolution::Verdict::unresolved;
       out.road_key = c.key;
       out.message = content + ", but " + step_name + " takes " + shown_number(n) +
-                    " steps per period there; it needs at least " + shown_number(refuse) + " (" +
-                    shown_number(warn) +
+                    (n == 1 ? " step" : " steps") + " per period there; it needs at least " +
+                    shown_number(refuse) + " (" + shown_number(warn) +
                     " for errors below a percent): the results would be wrong, not merely "
                     "inaccurate. To resolve it, " +
                     remedies(warn);
