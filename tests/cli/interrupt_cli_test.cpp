@@ -158,9 +158,13 @@ TEST_F(Interrupts, FisEvalWaitingOnStdinStopsOnCtrlC) {
 TEST_F(Interrupts, WhatASigkillLeftIsRemovedByTheNextRunAndNothingElse) {
   {
     Spawned p(kLongCodegen + " --out " + at("cg"), at("log.txt"));
-    ASSERT_TRUE(wait_until([&] { return !temps("cg").empty() || failed(); }) &&
-                !temps("cg").empty())
-        << read("log.txt");
+    // killed once its temporary folder carries its owner's mark (a kill between the folder's
+    // mkdir and that mark, microseconds, leaves an empty folder: docs/index.md)
+    const auto marked = [&] {
+      const auto t = temps("cg");
+      return !t.empty() && fs::exists(at(t.front()) + "/.ridelab-building");
+    };
+    ASSERT_TRUE(wait_until([&] { return marked() || failed(); }) && marked()) << read("log.txt");
     p.signal_group(SIGKILL);
     EXPECT_EQ(p.wait(60), 1000 + SIGKILL);
   }

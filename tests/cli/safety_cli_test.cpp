@@ -249,8 +249,9 @@ TEST_F(Safety, CtrlCStopsALongSimulationPromptly) {
   write("sandbox/long.toml", text);
   Spawned p("simulate " + at("sandbox/long.toml") + " --no-figures --out " + at("long"),
             at("log.txt"));
-  // running, past the first second: its progress line is out
-  ASSERT_TRUE(wait_for_text("log.txt", "simulate: controller 1/")) << read("log.txt");
+  // running, past the first second: a progress line is out (of whichever controller: under
+  // load the first may spend its first second in its metrics, after its loop)
+  ASSERT_TRUE(wait_for_text("log.txt", "simulate: controller ")) << read("log.txt");
   const auto t0 = std::chrono::steady_clock::now();
   p.signal_group(SIGINT);
   EXPECT_EQ(p.wait(20), 130) << read("log.txt");

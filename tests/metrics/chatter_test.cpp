@@ -345,7 +345,7 @@ TEST(Chatter, QuarterCarNames) {
   const auto at = [&](const std::string& k) {
     return std::find(names.begin(), names.end(), k) - names.begin();
   };
-  EXPECT_EQ(names.size(), 43u);
+  EXPECT_EQ(names.size(), 48u);  // 43, and the piezo stack's limits (5)
   EXPECT_EQ(at("chatter_flip_share"), at("energy_J") + 1);
   for (const char* k :
        {"chatter_flip_count", "chatter_first_s", "chatter_last_s", "chatter_zigzag_share",

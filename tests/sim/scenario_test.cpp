@@ -221,7 +221,7 @@ std::vector<BadCase> bad_cases() {
       {with_controller("lqr", "measure = \"kalman\"\n"), "controllers[2].measure", 21,
        "expected full_state or estimated"},
       {with_controller("lqr", "deflection_noise_m = 1e-4\n"), "controllers[2].deflection_noise_m",
-       21, "unknown key"},
+       21, "applies only with measure = \"estimated\""},
       {with_controller("lqr", "measure = \"estimated\"\nacceleration_noise_m_s2 = -1\n"),
        "controllers[2].acceleration_noise_m_s2", 22, "must be a positive number"},
       {with_controller("pid", "name = \"x\"\n"), "", 21,

@@ -160,8 +160,16 @@ int run_fit_command(const FitArgs& a) {
       }
     }
   }
-  // and its folder must exist and take a new file: found now, not after the whole fit
-  if (!a.write_best.empty()) {
+  // and its folder must exist and take a new file: found now, not after the whole fit (a file
+  // inside --out is written into that folder, which OutputFolder checks and creates)
+  const auto inside_out = [&] {
+    if (a.out.empty()) return false;
+    const auto rel = std::filesystem::absolute(a.write_best)
+                         .lexically_normal()
+                         .lexically_relative(std::filesystem::absolute(a.out).lexically_normal());
+    return !rel.empty() && *rel.begin() != "..";
+  };
+  if (!a.write_best.empty() && !inside_out()) {
     const std::filesystem::path dir = std::filesystem::absolute(a.write_best).parent_path();
     std::error_code ec;
     if (!std::filesystem::is_directory(dir, ec) || ::access(dir.c_str(), W_OK | X_OK) != 0) {

@@ -1030,7 +1030,6 @@ Statistics statistics(std::vector<double> v) {
 
 std::vector<SummaryRow> summarize(const std::string& path, std::size_t value_columns,
                                   std::size_t max_bytes) {
-  const std::vector<std::string> metrics = metric_names();
   const std::size_t f_controller = 1 + value_columns, f_status = 2 + value_columns,
                     f_metric = 3 + value_columns;
   const auto open = [&] {
@@ -1040,6 +1039,24 @@ std::vector<SummaryRow> summarize(const std::string& path, std::size_t value_col
     std::getline(in, header);
     return in;
   };
+  // the metrics by their header's names, in metric_names()'s order: a table written before a
+  // metric was added (or without one) is summarised column by column all the same
+  std::vector<std::string> metrics;
+  std::vector<std::size_t> column;
+  {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw std::runtime_error(path + ": cannot read the sweep table");
+    std::string header;
+    std::getline(in, header);
+    if (!header.empty() && header.back() == '\r') header.pop_back();
+    const std::vector<std::string> names = fields(header);
+    for (const std::string& m : metric_names()) {
+      const auto it = std::find(names.begin() + std::min(names.size(), f_metric), names.end(), m);
+      if (it == names.end()) continue;
+      metrics.push_back(m);
+      column.push_back(static_cast<std::size_t>(it - names.begin()));
+    }
+  }
   // pass 0: the controllers, in order, and their rows
   std::vector<std::string> controllers;
   std::map<std::string, std::size_t> index;
@@ -1056,7 +1073,8 @@ std::vector<SummaryRow> summarize(const std::string& path, std::size_t value_col
   }
   // then as many metrics per pass as fit
   const std::size_t per_metric = std::max<std::size_t>(1, ok_rows) * sizeof(double);
-  const std::size_t chunk = std::clamp<std::size_t>(max_bytes / per_metric, 1, metrics.size());
+  const std::size_t chunk =
+      std::clamp<std::size_t>(max_bytes / per_metric, 1, std::max<std::size_t>(1, metrics.size()));
   std::vector<std::vector<Statistics>> stats(controllers.size(),
                                              std::vector<Statistics>(metrics.size()));
   for (std::size_t m0 = 0; m0 < metrics.size(); m0 += chunk) {
@@ -1071,7 +1089,7 @@ std::vector<SummaryRow> summarize(const std::string& path, std::size_t value_col
       if (at(f_status) != "ok") continue;
       auto& mine = values[index.at(at(f_controller))];
       for (std::size_t m = m0; m < m1; ++m) {
-        const std::string t = at(f_metric + m);
+        const std::string t = at(column[m]);
         double v = std::numeric_limits<double>::quiet_NaN();
         if (!t.empty() && t != "nan") {
           const auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
