@@ -39,7 +39,7 @@ reproduce: deps
 	cmake --preset release
 	cmake --build --preset release -j $(JOBS) --target ridelab
 	build/ridelab reproduce --out out/paper
-	@echo "make reproduce: the report is out/paper/report.html; now the rest of make build"
+	@echo "make reproduce: the report is out/paper/report.html ($$(date +%T)); now the rest of make build"
 	cmake --build --preset release -j $(JOBS)
 
 unit-test: deps

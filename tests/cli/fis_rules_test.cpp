@@ -156,6 +156,17 @@ TEST(FisView, AFileWithControllerAndScenarioIsRefused) {
   }
 }
 
+TEST(FisPlot, AFileWithControllerAndScenarioIsRefused) {
+  const auto r =
+      run("fis plot data/gain-schedule.fis --controller fuzzy --scenario data/paper.toml"
+          " --out /nonexistent/x");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("ridelab: error: give a .fis FILE or --controller NAME --scenario S, "
+                       "not both"),
+            std::string::npos)
+      << r.err;
+}
+
 TEST(FisPlot, EveryOutputHeldInputsAndTheFilesItWrote) {
   const fs::path root =
       fs::temp_directory_path() / ("ridelab_fis_plot_" + std::to_string(getpid()));

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <algorithm>
 
 #include <cstdio>
 #include <filesystem>
@@ -231,7 +232,9 @@ TEST_F(OutCommands, AnOutputThatHoldsAnInputIsRefusedWithAndWithoutForce) {
 // folder is one its marker lists (sweep's summary.csv and figures/, fit's --write-best inside it).
 TEST_F(OutCommands, EveryCommandRunsTwiceIntoItsOwnFolder) {
   for (const Case& c : cases()) {
-    const fs::path out = root_ / "o" / (c.command.substr(0, c.command.find(' ')) + "_out");
+    std::string name = c.command;  // one folder a command: another's is refused without --force
+    std::replace(name.begin(), name.end(), ' ', '_');
+    const fs::path out = root_ / "o" / (name + "_out");
     std::string args = args_of(c) + " --out '" + out.string() + "'";
     if (c.file) args += " --force";  // a file output: replaced only with --force (no marker)
     if (c.command == "fit") args += " --write-best '" + (out / "best.toml").string() + "'";

@@ -70,6 +70,39 @@ TEST_F(OutputFolderTest, ARidelabFolderIsReplaced) {
   EXPECT_EQ(output_refusal(at("out"), {}, false), "");
 }
 
+// `fis plot data/paper.fis` defaults to out/paper, reproduce's folder: one command's results are
+// never replaced by another's without --force (simulate and reproduce write the same study)
+TEST_F(OutputFolderTest, AnotherCommandsFolderNeedsForce) {
+  {
+    OutputFolder f(at("out"), {}, false, "reproduce");
+    std::ofstream(fs::path(f.path()) / "table2.csv") << "1\n";
+    f.commit();
+  }
+  const std::string why = output_refusal(at("out"), {}, false, "fis plot");
+  EXPECT_NE(why.find("it holds the results of `ridelab reproduce`"), std::string::npos) << why;
+  EXPECT_NE(why.find("--force"), std::string::npos) << why;
+  EXPECT_THROW(OutputFolder(at("out"), {}, false, "fis plot"), OutputError);
+  EXPECT_EQ(read("out/table2.csv"), "1\n");
+  EXPECT_EQ(output_refusal(at("out"), {}, true, "fis plot"), "");
+  EXPECT_EQ(output_refusal(at("out"), {}, false, "simulate"), "");
+  EXPECT_EQ(output_refusal(at("out"), {}, false, "reproduce"), "");
+  EXPECT_EQ(output_refusal(at("out"), {}, false), "");  // no command given: the old rule
+}
+
+// "new/." of a folder not made yet is the folder "new", not a "." inside it
+TEST_F(OutputFolderTest, ATrailingDotIsTheFolderItself) {
+  {
+    OutputFolder f(at("new") + "/.", {}, false, "test");
+    EXPECT_EQ(fs::path(f.path()).parent_path(), root_);
+    std::ofstream(fs::path(f.path()) / "table.csv") << "1\n";
+    EXPECT_EQ(f.commit(), "");
+  }
+  EXPECT_EQ(read("new/table.csv"), "1\n");
+  make_result("again/.", "2\n");
+  make_result("again/.", "3\n");
+  EXPECT_EQ(read("again/table.csv"), "3\n");
+}
+
 TEST_F(OutputFolderTest, AnEmptyFolderMayBeUsed) {
   fs::create_directories(at("empty"));
   EXPECT_EQ(output_refusal(at("empty"), {}, false), "");

@@ -429,6 +429,12 @@ void add_fis_commands(CLI::App& app, std::function<int()>& run) {
           throw FisError(
               "--controller and --scenario go together: the controller NAME of the "
               "scenario FILE");
+        // as fis view: the controller's FIS comes from its scenario, a FILE would be ignored
+        if (!pa->fis.empty())
+          throw FisError(
+              "give a .fis FILE or --controller NAME --scenario S, not both: the "
+              "controller's FIS is the one its scenario names (" +
+              excerpt(pa->fis) + " would be ignored)");
         const scenario::Scenario sc = scenario::read_scenario(pa->scenario);
         try {
           const scenario::ControllerSpec& c = scenario::controller_named(sc, pa->controller);
@@ -441,7 +447,6 @@ void add_fis_commands(CLI::App& app, std::function<int()>& run) {
         }
         inputs = scenario::input_files(sc);
         stem = sc.name + "-" + pa->controller;
-        if (!pa->fis.empty()) inputs.push_back(pa->fis);  // named, even if not read
       } else {
         if (pa->fis.empty())
           throw FisError("a .fis file is needed (or --controller and --scenario)");

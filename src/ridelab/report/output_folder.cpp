@@ -35,8 +35,33 @@ fs::path resolved(const std::string& dir) {
   while (!a.has_filename() && a.has_parent_path() && a != a.root_path())
     a = a.parent_path();
   const std::string last = a.filename().string();
-  if (last == "." || last == ".." || a == a.root_path()) return fs::weakly_canonical(a);
+  if (last == "." || last == ".." || a == a.root_path()) {
+    // "new/." of a folder not made yet is "new/" to weakly_canonical: the folder is "new"
+    fs::path r = fs::weakly_canonical(a);
+    while (!r.has_filename() && r.has_parent_path() && r != r.root_path())
+      r = r.parent_path();
+    return r;
+  }
   return fs::weakly_canonical(a.parent_path()) / a.filename();
+}
+
+// The command the marker of `dir` names (`ridelab COMMAND`), or "" when it names none.
+std::string marker_command(const fs::path& dir) {
+  std::ifstream in(dir / kOutputMarker);
+  std::string line;
+  if (!std::getline(in, line)) return "";
+  const std::string open = "written by `ridelab ";
+  const auto a = line.find(open);
+  if (a == std::string::npos) return "";
+  const auto b = line.find('`', a + open.size());
+  return b == std::string::npos ? "" : line.substr(a + open.size(), b - a - open.size());
+}
+
+// Whether a folder `written` by one command may be replaced by a run of `command`: by the same
+// command, and simulate and reproduce by each other (both write a study of a scenario).
+bool same_kind(const std::string& written, const std::string& command) {
+  const auto study = [](const std::string& c) { return c == "simulate" || c == "reproduce"; };
+  return written == command || (study(written) && study(command));
 }
 
 // True when `inner` is `outer` or lies inside it.
@@ -191,7 +216,7 @@ void add_to_output(const std::string& dir, const std::vector<std::string>& paths
 }
 
 std::string output_refusal(const std::string& dir, const std::vector<std::string>& inputs,
-                           bool force) {
+                           bool force, const std::string& command) {
   if (dir.empty()) return "the output path is empty";
   std::error_code ec;
   const fs::path p = resolved(dir);
@@ -230,7 +255,12 @@ std::string output_refusal(const std::string& dir, const std::vector<std::string
   std::set<std::string> manifest;
   if (read_manifest(real, manifest)) {
     const fs::path* foreign = foreign_entry(real, all, manifest);
-    if (!foreign || force) return "";
+    if (force) return "";
+    if (const std::string written = marker_command(real);
+        !command.empty() && !written.empty() && !same_kind(written, command))
+      return "it holds the results of `ridelab " + written + "`, and a run of `ridelab " + command +
+             "` replaces only its own; choose another --out, or pass --force to replace them";
+    if (!foreign) return "";
     return "it was written by ridelab but now also holds " + in_quotes(*foreign) +
            ", which ridelab did not write; move it away, or pass --force to replace the folder "
            "with everything in it";
@@ -248,7 +278,7 @@ OutputFolder::OutputFolder(std::string dir, std::vector<std::string> inputs, boo
       command_(std::move(command)),
       inputs_(std::move(inputs)),
       force_(force) {
-  if (const std::string why = output_refusal(dir_, inputs_, force_); !why.empty())
+  if (const std::string why = output_refusal(dir_, inputs_, force_, command_); !why.empty())
     throw OutputError("cannot write the results to '" + dir_ + "': " + why);
   const fs::path target = resolved(dir_);
   std::error_code ec;
@@ -320,7 +350,8 @@ std::string OutputFolder::commit() {
   };
   const fs::path target = resolved(dir_);
   for (int attempt = 0; attempt < 20; ++attempt) {
-    if (const std::string why = output_refusal(dir_, inputs_, force_); !why.empty()) keep(why);
+    if (const std::string why = output_refusal(dir_, inputs_, force_, command_); !why.empty())
+      keep(why);
     struct stat st;
     if (lstat(target.c_str(), &st) != 0) {
       // nothing there: a plain rename, which fails if another run got there first

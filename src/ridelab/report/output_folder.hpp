@@ -6,7 +6,8 @@
 // Every result folder carries a marker file, `.ridelab-output`, that lists the files ridelab
 // wrote there. An existing DIR may be replaced when it
 //   - is an empty folder, or
-//   - carries the marker and holds nothing but the files it lists.
+//   - carries the marker, holds nothing but the files it lists, and was written by the same
+//     command (simulate and reproduce count as one).
 // It is refused (OutputError, before any work) when it
 //   - is a regular file, a symbolic link or anything else that is not a folder,
 //   - is the current folder, a parent of it, or the root of a file system,
@@ -43,9 +44,11 @@ void write_file(const std::string& path, const std::string& text);
 void add_to_output(const std::string& dir, const std::vector<std::string>& paths);
 
 /// Why `dir` must not be replaced ("it is ...", "it holds ..."), or "" when it may (see the
-/// rules above).
+/// rules above). Given the `command` that would write it, a folder whose marker names another
+/// command (but simulate and reproduce, which write the same kind of study) is refused too
+/// without `force`: `fis plot data/paper.fis` never replaces `reproduce`'s out/paper.
 std::string output_refusal(const std::string& dir, const std::vector<std::string>& inputs,
-                           bool force);
+                           bool force, const std::string& command = "");
 
 class OutputFolder {
  public:
