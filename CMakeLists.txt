@@ -178,10 +178,17 @@ foreach(kind double float q15 q31)
     list(APPEND RIDELAB_KERNEL_TUS ${tu})
   endforeach()
 endforeach()
+# interrupt.hpp's flag (cross-cutting: set by the CLI's handler, polled by long loops from the
+# code generator up), a library of its own below everything that polls it.
+add_library(ridelab_interrupt src/ridelab/interrupt.cpp)
+target_include_directories(ridelab_interrupt PUBLIC src)
+target_link_libraries(ridelab_interrupt PRIVATE ridelab_warnings)
+
 add_library(ridelab_codegen src/ridelab/codegen/codegen.cpp ${RIDELAB_KERNEL_TUS})
 add_library(ridelab::codegen ALIAS ridelab_codegen)
 target_include_directories(ridelab_codegen PUBLIC src ${PROJECT_BINARY_DIR}/generated)
-target_link_libraries(ridelab_codegen PUBLIC ridelab::fuzzy PRIVATE ridelab_warnings m)
+target_link_libraries(ridelab_codegen PUBLIC ridelab::fuzzy ridelab_interrupt
+                      PRIVATE ridelab_warnings m)
 
 # Everything above the fuzzy layer: plants, roads, controllers, the simulator, metrics,
 # scenario files and reports. Data flows one way: scenario -> sim -> signals -> metrics -> report.
@@ -253,7 +260,6 @@ add_library(ridelab_core
   src/ridelab/report/frontier.cpp
   src/ridelab/report/cargo_protection.cpp
   src/ridelab/linalg/riccati.cpp
-  src/ridelab/interrupt.cpp
   src/ridelab/process.cpp
   src/ridelab/viewer/page.cpp
   ${PROJECT_BINARY_DIR}/generated/viewer_assets.cpp)
@@ -346,7 +352,7 @@ if(RIDELAB_BUILD_PYTHON AND NOT RIDELAB_FUZZ AND NOT RIDELAB_TSAN)
   set(PYBIND11_FINDPYTHON ON)
   find_package(pybind11 2.10 CONFIG QUIET)
   if(pybind11_FOUND)
-    set_target_properties(ridelab_fuzzy ridelab_codegen ridelab_core PROPERTIES
+    set_target_properties(ridelab_fuzzy ridelab_interrupt ridelab_codegen ridelab_core PROPERTIES
                           POSITION_INDEPENDENT_CODE ON)
     add_subdirectory(python)
   elseif(DEFINED ENV{CI})
