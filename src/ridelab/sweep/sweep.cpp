@@ -1032,10 +1032,10 @@ std::vector<SummaryRow> summarize(const std::string& path, std::size_t value_col
                                   std::size_t max_bytes) {
   const std::size_t f_controller = 1 + value_columns, f_status = 2 + value_columns,
                     f_metric = 3 + value_columns;
+  std::string header;
   const auto open = [&] {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw std::runtime_error(path + ": cannot read the sweep table");
-    std::string header;
     std::getline(in, header);
     return in;
   };
@@ -1044,10 +1044,7 @@ std::vector<SummaryRow> summarize(const std::string& path, std::size_t value_col
   std::vector<std::string> metrics;
   std::vector<std::size_t> column;
   {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw std::runtime_error(path + ": cannot read the sweep table");
-    std::string header;
-    std::getline(in, header);
+    open();
     if (!header.empty() && header.back() == '\r') header.pop_back();
     const std::vector<std::string> names = fields(header);
     for (const std::string& m : metric_names()) {
