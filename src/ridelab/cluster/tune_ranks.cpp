@@ -31,9 +31,10 @@ void check(int rc, const char* what) {
 // comes to the step within a run's time (optimise() stops starting runs), so a step still
 // unfinished kGraceS later waits for a rank that is gone (the launcher ends the job): it is
 // given up with Interrupted, the checkpoint of the step before kept. OpenMPI's mpirun follows
-// its SIGTERM with SIGKILL a second later (odls_base_sigkill_timeout): the grace is shorter, so
-// that rank 0 can still say what it kept.
-constexpr double kGraceS = 0.5;
+// its SIGTERM with SIGKILL a second later (odls_base_sigkill_timeout): the grace is a quarter of
+// that, so that rank 0 can still say what it kept on a loaded machine. Giving up on a rank that
+// was only slow costs the step being exchanged, never the checkpoint.
+constexpr double kGraceS = 0.25;
 void wait(World& world, MPI_Request& req, const char* what) {
   std::chrono::steady_clock::time_point since{};
   for (;;) {
@@ -48,7 +49,8 @@ void wait(World& world, MPI_Request& req, const char* what) {
         throw Interrupted(sig);
       }
     }
-    std::this_thread::sleep_for(std::chrono::microseconds(50));
+    // a rank waiting here leaves the cores to the ranks still running (3 ranks on 2 cores)
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
   }
 }
 #endif
