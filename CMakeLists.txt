@@ -244,6 +244,8 @@ add_library(ridelab_core
   src/ridelab/fit/fit.cpp
   src/ridelab/metrics/table2_reading.cpp
   src/ridelab/scenario/keys.cpp
+  src/ridelab/evaluation/evaluation.cpp
+  src/ridelab/evaluation/catalog.cpp
   src/ridelab/report/study.cpp
   src/ridelab/report/cargo.cpp
   src/ridelab/scenario/csv_columns.cpp
@@ -328,6 +330,7 @@ add_executable(ridelab
   src/ridelab/cli/analysis_commands.cpp
   src/ridelab/cli/frontier_commands.cpp
   src/ridelab/cli/scenario_commands.cpp
+  src/ridelab/cli/metrics_commands.cpp
   src/ridelab/cli/options.cpp)
 target_link_libraries(ridelab PRIVATE ridelab::core ridelab_cluster CLI11::CLI11 ridelab_warnings)
 ridelab_precompile(ridelab <CLI/CLI.hpp>)
@@ -339,6 +342,13 @@ set_target_properties(ridelab PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINA
 add_custom_target(scenario-docs
   COMMAND ${CMAKE_COMMAND} -DRIDELAB=$<TARGET_FILE:ridelab> -DDOC=${PROJECT_SOURCE_DIR}/docs/scenario.md
           -DMODE=write -P ${PROJECT_SOURCE_DIR}/scripts/scenario-docs.cmake
+  DEPENDS ridelab VERBATIM)
+
+# docs/metrics.md's table of every metric, from the catalog (Docs.MetricsListCurrent fails when it
+# differs).
+add_custom_target(metrics-docs
+  COMMAND ${CMAKE_COMMAND} -DRIDELAB=$<TARGET_FILE:ridelab> -DDOC=${PROJECT_SOURCE_DIR}/docs/metrics.md
+          -DMODE=write -P ${PROJECT_SOURCE_DIR}/scripts/metrics-docs.cmake
   DEPENDS ridelab VERBATIM)
 
 # The Python module (python/): `import ridelab` with PYTHONPATH=build/python. Its extension

@@ -24,7 +24,7 @@ cluster::World* g_world = nullptr;
 // A rank's batch: each case's rows at once.
 sweep::Stats zero_cost(const std::vector<std::size_t>& cases, const sweep::Sink& sink,
                        const sweep::ProgressFn&) {
-  const std::size_t metrics = sweep::metric_names().size();
+  const std::size_t metrics = sweep::metric_names(scenario::Scenario{}).size();
   for (std::size_t c : cases) {
     std::vector<sweep::Row> rows;
     for (const char* name : {"passive", "fuzzy", "pid"})

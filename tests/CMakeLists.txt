@@ -25,6 +25,7 @@ add_executable(ridelab_tests
   sim/hybrid_test.cpp
   sim/exact_zoh_test.cpp
   metrics/metrics_test.cpp
+  evaluation/catalog_test.cpp
   metrics/chatter_test.cpp
   metrics/srs_test.cpp
   metrics/nongaussian_test.cpp
@@ -127,6 +128,10 @@ if(NOT RIDELAB_TSAN)
            COMMAND ${CMAKE_COMMAND} -DRIDELAB=$<TARGET_FILE:ridelab>
                    -DDOC=${PROJECT_SOURCE_DIR}/docs/scenario.md -DMODE=check
                    -P ${PROJECT_SOURCE_DIR}/scripts/scenario-docs.cmake)
+  add_test(NAME Docs.MetricsListCurrent
+           COMMAND ${CMAKE_COMMAND} -DRIDELAB=$<TARGET_FILE:ridelab>
+                   -DDOC=${PROJECT_SOURCE_DIR}/docs/metrics.md -DMODE=check
+                   -P ${PROJECT_SOURCE_DIR}/scripts/metrics-docs.cmake)
 endif()
 
 # The report as a reader sees it: headless Chromium (Debian chromium), no console errors, the
@@ -239,6 +244,30 @@ if(TARGET ridelab_python)
     set_tests_properties(Python.${name} PROPERTIES ENVIRONMENT "${RIDELAB_PYTHON_ENV}"
                          TIMEOUT 300)
   endforeach()
+  # One path from a scenario to its numbers (evaluation/): on every shipped scenario, simulate, a
+  # one-case sweep and Python's run give the same doubles for every metric they share; on a
+  # dozen (the tunable kinds: quarter car, half car, cargo, piezo, MR damper, generated C), a
+  # one-generation tune's objectives are what Python and a sweep give at the same gains.
+  file(GLOB agreement_scenarios RELATIVE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/data/*.toml
+       ${PROJECT_SOURCE_DIR}/data/baselines/*.toml ${PROJECT_SOURCE_DIR}/data/paper-fitted/*.toml
+       ${PROJECT_SOURCE_DIR}/data/vehicles/*.toml)
+  list(SORT agreement_scenarios)
+  set(agreement ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/evaluation/check_agreement.py
+      --ridelab $<TARGET_FILE:ridelab> --python ${PROJECT_BINARY_DIR}/python)
+  add_test(NAME Evaluation.EveryCommandGivesTheSameNumbers
+           COMMAND ${agreement} --work ${PROJECT_BINARY_DIR}/agreement --tune-limit 0
+                   ${agreement_scenarios}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  add_test(NAME Evaluation.TuneGivesTheSameNumbers
+           COMMAND ${agreement} --work ${PROJECT_BINARY_DIR}/agreement-tune
+                   data/paper.toml data/paper-fitted/passive-acceleration.toml
+                   data/paper-fitted/pid.toml data/paper-fitted/fuzzy.toml data/paper-piezo.toml
+                   data/paper-codegen.toml data/mr-damper-bump.toml data/baselines-semi-active.toml
+                   data/baselines/halfcar-bump-semi.toml data/baselines/halfcar-tied-step-ideal.toml
+                   data/baselines/van-bump-ideal.toml data/vehicles/cargo-pallet-corrugated.toml
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Evaluation.EveryCommandGivesTheSameNumbers Evaluation.TuneGivesTheSameNumbers
+                       PROPERTIES ENVIRONMENT "${RIDELAB_PYTHON_ENV}" TIMEOUT 900 COST 3000)
   # examples/python as a user runs them, each into a temporary folder that is removed after
   add_test(NAME Python.ExampleScript
            COMMAND sh -c "d=$(mktemp -d) && \"$0\" \"$1\" \"$d/figures\"; r=$?; rm -rf \"$d\"; exit $r"

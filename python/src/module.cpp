@@ -377,11 +377,8 @@ py::tuple iso8608(const std::string& cls, double length_m, double step_m, std::u
   spec.seed = seed;
   try {
     spec.validate();
-  } catch (const std::invalid_argument& e) {
-    std::string m = e.what();  // "road.step_m must ..." -> "step_m must ..."
-    for (std::size_t at; (at = m.find("road.")) != std::string::npos;)
-      m.erase(at, 5);
-    throw py::value_error(m);
+  } catch (const FieldError& e) {
+    throw py::value_error(e.message());  // the arguments are named as [road]'s keys are
   }
   const auto rows = static_cast<std::size_t>(std::floor(length_m / step_m + 1e-9)) + 1;
   py::array_t<double> x(static_cast<py::ssize_t>(rows)), h(static_cast<py::ssize_t>(rows));

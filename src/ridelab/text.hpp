@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <istream>
 #include <string>
@@ -134,6 +135,25 @@ inline std::string excerpt(std::string_view s, std::size_t max = 40) {
     ++shown;
   }
   return out + "'";
+}
+
+/// The shortest decimal text that reads back as exactly `v` ("0.1", "1e-05", "3", "nan",
+/// "inf"): every number a result table, a checkpoint or a FIS file holds, so that a value
+/// read back is the value computed, bit for bit. The one formatter of its kind.
+inline std::string shortest_number(double v) {
+  char buf[64];
+#if defined(__EMSCRIPTEN__)
+  // (the viewer's WebAssembly build: its libc++ has no floating-point to_chars) the shortest
+  // %.Ng that reads back exactly
+  for (int digits = 1; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+    if (std::strtod(buf, nullptr) == v || !std::isfinite(v)) break;
+  }
+  return buf;
+#else
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+#endif
 }
 
 }  // namespace ridelab

@@ -401,7 +401,7 @@ TEST(SweepCli, ResumeRefusesADamagedTableAndRunsACutEndAgain) {
   damages.push_back({"35 of the fields", edited(2, with_field(rows[1], std::string::npos, "", 35)),
                      "2: 35 fields, expected " + std::to_string(n_fields)});
   damages.push_back({"status XX", edited(3, with_field(rows[2], 5, "XX")),
-                     "3: deflection_m_max: expected nothing (the status 'XX' is a failed "
+                     "3: deflection_max_m: expected nothing (the status 'XX' is a failed "
                      "run's), got"});
   damages.push_back({"a number zz0426", edited(2, with_field(rows[1], n_fields - 1, "zz0426")),
                      "2: " + last_metric + ": expected a number (the status is ok), got 'zz0426'"});

@@ -79,7 +79,7 @@ TEST(FuzzyC, DoubleSampledGivesTheEnginesForcesBitForBit) {
   ASSERT_EQ(engine.trace.column_count(), code.trace.column_count());
   for (std::size_t c = 0; c < engine.trace.column_count(); ++c)
     EXPECT_TRUE(engine.trace.column(c) == code.trace.column(c)) << engine.trace.info(c).name;
-  EXPECT_EQ(code.unfired, engine.unfired);
+  EXPECT_EQ(code.diagnostics.unfired_samples, engine.diagnostics.unfired_samples);
 }
 
 // 2. Q15: the inputs quantised to 16-bit codes of their ranges (deflection and velocity [-1, 1]:
@@ -157,7 +157,7 @@ TEST(FuzzyC, Q15Table2IsTheEnginesWithinTheStatedTolerance) {
   EXPECT_GT(peak, 1000.0) << "the controller must push";
   EXPECT_GT(differ, u_q15.size() / 2) << "Q15 should not be the engine bit for bit";
   EXPECT_EQ(off_grid, 0u) << "a force that is not a Q15 output code";
-  EXPECT_EQ(q15.unfired, 0u);
+  EXPECT_EQ(q15.diagnostics.unfired_samples, 0u);
 
   // open loop: both controllers on the engine run's measurements
   const scenario::Scenario& s = r.scenario;

@@ -321,10 +321,10 @@ TEST(Iso8608, GridLimit) {
     ADD_FAILURE();
   } catch (const std::invalid_argument& e) {
     EXPECT_EQ(std::string(e.what()),
-              "road.length_m / road.step_m = 1e+06 m / 0.02 m needs a grid of 67108864 points "
+              "length_m: length_m / step_m = 1e+06 m / 0.02 m needs a grid of 67108864 points "
               "(rounded up to a power of two), about 4.3 GB of memory to generate; the limit is "
-              "16777216 points (about 1.1 GB): make road.step_m at least 0.0597 m or "
-              "road.length_m at most 335000 m");
+              "16777216 points (about 1.1 GB): make step_m at least 0.0597 m or "
+              "length_m at most 335000 m");
   }
   spec.step_m = 0.0597;  // the suggestions are within the limit
   EXPECT_NO_THROW(spec.validate());

@@ -111,7 +111,7 @@ TEST(Sweep, CommandWritesOneCsv) {
   std::string header, line;
   std::getline(in, header);
   EXPECT_EQ(header.rfind("case,controllers.pid.kp,simulation.duration_s,controller,status,"
-                         "deflection_m_max",
+                         "deflection_max_m",
                          0),
             0u)
       << header;

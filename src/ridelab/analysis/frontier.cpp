@@ -1,5 +1,7 @@
 #include "ridelab/analysis/frontier.hpp"
 
+#include "ridelab/evaluation/evaluation.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <complex>
@@ -15,7 +17,6 @@
 #include "ridelab/linalg/riccati.hpp"
 #include "ridelab/metrics/iso2631.hpp"
 #include "ridelab/road/profile.hpp"
-#include "ridelab/scenario/run.hpp"
 
 namespace ridelab::analysis {
 namespace {
@@ -473,19 +474,20 @@ std::vector<ControllerPoint> place_controllers(const scenario::Scenario& s, cons
                                                const ControllerProgress& progress) {
   std::vector<ControllerPoint> out;
   const double settle = settle_time_s(s);
-  sim::Trace trace;
+  evaluation::Evaluation ev;  // the run, as every command runs it; its trace reused
   for (std::size_t i = 0; i < s.controllers.size(); ++i) {
     const scenario::ControllerSpec& spec = s.controllers[i];
     if (progress) progress(i, spec.name);
-    scenario::SystemRun run = scenario::prepare_run(s, spec);
     try {
-      run.simulate_into(trace, s);
+      evaluation::evaluate_into(ev, s, spec);
     } catch (const sim::SimulationError& e) {
       throw sim::SimulationError("controller \"" + spec.name + "\": " + e.what());
     }
     ControllerPoint p;
     p.name = spec.name;
-    p.rms = simulated_rms(trace, mechanical(*run.plant), f.signal, settle);
+    // the settled part's RMS, as the frontier's exact covariances are (the ride metrics cover
+    // the whole record)
+    p.rms = simulated_rms(ev.trace, mechanical(*ev.plant), f.signal, settle);
     const FrontierPoint at = point_at_travel(f.points, p.rms.travel_rms_m);
     p.aw_frontier_at_travel_m_s2 = at.aw_m_s2;
     p.force_frontier_at_travel_N = at.force_rms_N;

@@ -73,5 +73,7 @@ void add_fit_command(CLI::App& app, std::function<int()>& run);
 void add_frontier_commands(CLI::App& app, std::function<int()>& run);
 /// Registers `scenario keys`.
 void add_scenario_commands(CLI::App& app, std::function<int()>& run);
+/// Registers `metrics list` (metrics_commands.cpp).
+void add_metrics_commands(CLI::App& app, std::function<int()>& run);
 
 }  // namespace ridelab::cli

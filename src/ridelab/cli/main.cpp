@@ -92,6 +92,7 @@ int run_main(int argc, char** argv) {
   add_frontier_commands(app, run);
   add_fit_command(app, run);
   add_scenario_commands(app, run);
+  add_metrics_commands(app, run);
   if (argc == 2 && std::string(argv[1]) == "--list-out-commands") {
     list_out_commands(app, "");
     return kExitOk;

@@ -25,19 +25,12 @@
 namespace ridelab::cli {
 namespace {
 
-// "road.step_m must ... road.length_m ..." -> "--step-m must ... --length-m ...": the spec's
-// messages name scenario keys; here they are options.
-std::string as_options(std::string msg) {
-  for (std::size_t p = msg.find("road."); p != std::string::npos; p = msg.find("road.", p)) {
-    std::size_t e = p + 5;
-    while (e < msg.size() && (std::isalnum(static_cast<unsigned char>(msg[e])) || msg[e] == '_'))
-      ++e;
-    std::string opt = msg.substr(p + 5, e - p - 5);
-    for (char& c : opt)
-      if (c == '_') c = '-';
-    msg.replace(p, e - p, "--" + opt);
-  }
-  return msg;
+// A field of the spec as its option: step_m -> --step-m.
+std::string as_option(const std::string& field) {
+  std::string opt = "--" + field;
+  for (char& c : opt)
+    if (c == '_') c = '-';
+  return opt;
 }
 
 // A seed: a whole number 0 ... 2^64 - 1 in decimal digits, nothing else.
@@ -70,9 +63,9 @@ int print_iso8608(IsoArgs& a) {
   }
   const road::Iso8608Spec& spec = a.spec;
   try {
-    spec.validate();
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "ridelab: error: " << as_options(e.what()) << "\n";
+    spec.validate(as_option);
+  } catch (const FieldError& e) {
+    std::cerr << "ridelab: error: " << e.message() << "\n";
     return kExitBadInput;
   }
   const auto rows = static_cast<std::size_t>(std::floor(spec.length_m / spec.step_m + 1e-9)) + 1;

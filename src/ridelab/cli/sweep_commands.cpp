@@ -156,9 +156,15 @@ std::optional<sweep::Plan> make_plan(const SweepArgs& a, std::string& error) {
   }
   try {
     return std::optional<sweep::Plan>(std::in_place, a.scenario, axes, sampling);
+  } catch (const sweep::PlanError& e) {
+    using Part = sweep::PlanError::Part;
+    error = std::string(e.part() == Part::axes       ? "--vary: "
+                        : e.part() == Part::sampling ? "--sample: "
+                                                     : "--samples: ") +
+            e.what();
+    return std::nullopt;
   } catch (const std::invalid_argument& e) {
-    const std::string what = e.what();  // the sampling's messages name their option
-    error = (what.rfind("--", 0) == 0 ? "" : "--vary: ") + what;
+    error = e.what();  // the Sampler's messages name their option
     return std::nullopt;
   }
 }

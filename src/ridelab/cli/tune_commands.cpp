@@ -164,9 +164,7 @@ int run_tune(const TuneArgs& a) {
                    files->evaluations().size());
     } else {
       partial = std::make_unique<report::OutputFolder>(out, inputs, a.force, "tune");
-      std::ifstream previous(out + "/checkpoint.toml");
-      std::string text((std::istreambuf_iterator<char>(previous)), {});
-      if (text.find("\nfinished = false\n") != std::string::npos)
+      if (tune::CheckpointFiles::unfinished_in(out))
         std::fprintf(stderr,
                      "tune: note: %s/ holds an unfinished run; this one replaces it (stop now and "
                      "add --resume to continue that one instead)\n",

@@ -32,6 +32,16 @@ struct Measurement {
   std::span<const double> signals, state;
 };
 
+/// What a run of a controller tells besides its force, read once the run is over (the
+/// evaluation's diagnostics, evaluation/evaluation.hpp).
+struct Diagnostics {
+  /// Samples where no rule of its FIS fired (a fuzzy kind; 0 for the others).
+  std::size_t unfired_samples = 0;
+  /// The FIS it evaluated, for figures and the viewer; null for the kinds without one, and for
+  /// the generated C code (its fixed point or table is not the engine's surface).
+  std::shared_ptr<const fuzzy::Engine> engine;
+};
+
 class Controller {
  public:
   virtual ~Controller() = default;
@@ -39,6 +49,8 @@ class Controller {
   virtual void reset() = 0;
   /// The force to apply until the next sample; `dt_s` is the sample period.
   virtual double force_N(const Measurement& m, double dt_s) = 0;
+  /// What this run told besides the force (a kind with something to say overrides it).
+  virtual Diagnostics diagnostics() const { return {}; }
 };
 
 /// u = 0.
@@ -113,6 +125,7 @@ class Fuzzy final : public Controller {
   /// Samples where no rule fired (the FIS answered the midpoint of its output range).
   std::size_t unfired_samples() const noexcept { return unfired_; }
   const std::shared_ptr<const fuzzy::Engine>& engine() const noexcept { return engine_; }
+  Diagnostics diagnostics() const override { return {unfired_, engine_}; }
 
  private:
   std::shared_ptr<const fuzzy::Engine> engine_;

@@ -37,6 +37,9 @@ class FuzzyC final : public Controller {
   double force_N(const Measurement& m, double dt_s) override;
   /// Samples where no rule fired (the code answered the midpoint of its output range).
   std::size_t unfired_samples() const noexcept { return unfired_; }
+  /// No engine: the generated code is what it evaluated, and the engine's surfaces are not the
+  /// code's (fixed point, a table).
+  Diagnostics diagnostics() const override { return {unfired_, nullptr}; }
   const codegen::CompiledModel& model() const noexcept { return model_; }
 
  private:

@@ -27,6 +27,7 @@ class Blend final : public Controller {
   void reset() override;
   double force_N(const Measurement& m, double dt_s) override;
   const Fuzzy& fuzzy() const noexcept { return *fuzzy_; }
+  Diagnostics diagnostics() const override { return fuzzy_->diagnostics(); }
 
  private:
   std::unique_ptr<Fuzzy> fuzzy_;
@@ -55,6 +56,7 @@ class FuzzyPid final : public Controller {
   void reset() override;
   double force_N(const Measurement& m, double dt_s) override;
   const std::shared_ptr<const fuzzy::Engine>& engine() const noexcept { return engine_; }
+  Diagnostics diagnostics() const override { return {0, engine_}; }
 
  private:
   std::shared_ptr<const fuzzy::Engine> engine_;

@@ -1,5 +1,7 @@
 #include "ridelab/fit/fit.hpp"
 
+#include "ridelab/evaluation/evaluation.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -9,7 +11,6 @@
 #include "ridelab/metrics/peaks.hpp"
 #include "ridelab/report/paper.hpp"
 #include "ridelab/scenario/physical_fis.hpp"
-#include "ridelab/scenario/run.hpp"
 #include "ridelab/sim/simulate.hpp"
 #include "ridelab/text.hpp"
 #include "ridelab/tune/optimise.hpp"
@@ -17,7 +18,7 @@
 namespace ridelab::fit {
 namespace {
 
-constexpr const char* kSignals[3] = {"deflection", "velocity", "acceleration"};
+constexpr const auto& kSignals = evaluation::kTable2Signals;
 constexpr double kFailed = 1e6;  // the objective of a run that fails
 
 std::string paper_stat(const std::string& stat) {
@@ -30,15 +31,13 @@ const scenario::ControllerSpec* find(const scenario::Scenario& s, const std::str
   return nullptr;
 }
 
-// Table 2's three signals of one run, read as `m` says: the recorded series and its peaks.
+// Table 2's three signals of one run, read as the scenario's [metrics] table2_* say (the fit's
+// measure.* keys become those): the evaluation's peaks.
 std::array<metrics::Peaks, 3> read_peaks(const scenario::Scenario& s,
                                          const scenario::ControllerSpec& c) {
-  sim::Trace trace;
-  scenario::SystemRun run = scenario::prepare_run(s, c);
-  run.simulate_into(trace, s);
-  const auto cols = run.table2_columns();
-  return metrics::table2_peaks(trace[cols[0]], trace[cols[1]], trace[cols[2]],
-                               s.sim.controller_rate_hz, s.table2);
+  thread_local evaluation::Evaluation ev;  // its trace's storage reused
+  evaluation::evaluate_into(ev, s, c);
+  return ev.peaks;
 }
 
 double to_searched(const Parameter& p, double v) {

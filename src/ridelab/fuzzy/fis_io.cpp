@@ -541,19 +541,7 @@ bool split_numbers(std::string_view s, std::vector<double>& out, std::string_vie
 }
 
 std::string format_number(double v) {
-  char buf[64];
-#if defined(__EMSCRIPTEN__)
-  // (the viewer's WebAssembly build: its libc++ has no floating-point to_chars) the shortest
-  // %.Ng that reads back exactly
-  for (int digits = 1; digits <= 17; ++digits) {
-    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-    if (std::strtod(buf, nullptr) == v || !std::isfinite(v)) break;
-  }
-  return buf;
-#else
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-#endif
+  return shortest_number(v);
 }
 
 Fis parse_fis(std::string_view text, const std::string& source) {

@@ -1,5 +1,7 @@
 #include "ridelab/report/figures.hpp"
 
+#include "ridelab/text.hpp"
+
 #include "ridelab/field_error.hpp"
 
 #include <algorithm>
@@ -60,11 +62,9 @@ std::string missing_figures_line(const std::vector<Figure>& figures) {
   for (const auto& f : figures) {
     if (f.drawn) continue;
     ++missing;
-    // the reason without the figure's own file names ("...; the data and the script are in
-    // NAME.dat and NAME.gp"), so that figures missing for the same reason share it
-    std::string why = f.missing_why;
-    if (const auto p = why.find("; the data and the script are in "); p != std::string::npos)
-      why.erase(p);
+    // the reason without the figure's own file names, so that figures missing for the same
+    // reason share it
+    const std::string why = f.missing_reason.empty() ? f.missing_why : f.missing_reason;
     const auto it = std::find(reasons.begin(), reasons.end(), why);
     if (it == reasons.end()) {
       reasons.push_back(why);
@@ -102,17 +102,15 @@ Figure run_gnuplot(const fs::path& dir, Figure f, const std::string& script) {
   throw_if_interrupted();
   { std::ofstream(dir / (f.name + ".gp")) << script; }
   if (g_gnuplot_stalled.load()) {
-    f.missing_why =
-        "not tried: gnuplot ran out of time on an earlier figure; the data and the "
-        "script are in " +
-        f.name + ".dat and " + f.name + ".gp";
+    f.missing_reason = "not tried: gnuplot ran out of time on an earlier figure";
+    f.missing_why = f.missing_reason + "; the data and the script are in " + f.name + ".dat and " +
+                    f.name + ".gp";
     return f;
   }
   if (!gnuplot_available()) {
-    f.missing_why =
-        "gnuplot is not installed (Debian: apt-get install gnuplot-nox); the data and "
-        "the script are in " +
-        f.name + ".dat and " + f.name + ".gp";
+    f.missing_reason = "gnuplot is not installed (Debian: apt-get install gnuplot-nox)";
+    f.missing_why = f.missing_reason + "; the data and the script are in " + f.name + ".dat and " +
+                    f.name + ".gp";
     return f;
   }
   // bounded: a gnuplot that hangs or dies costs this figure, never the run (process.hpp)
@@ -156,9 +154,7 @@ void put(std::ostream& o, double v) {
 
 // a range's end, exactly (the shortest text that reads back the same double)
 std::string exact(double v) {
-  char b[64];
-  const auto r = std::to_chars(b, b + sizeof b, v);
-  return std::string(b, r.ptr);
+  return shortest_number(v);
 }
 
 // A variable's axis: the given one, else its name in the FIS's own units.

@@ -18,6 +18,9 @@ struct Figure {
   std::string caption;
   bool drawn = false;       // NAME.svg and NAME.png exist
   std::string missing_why;  // when not drawn
+  /// missing_why without this figure's own file names (figures missing for the same reason
+  /// share it in missing_figures_line); empty when missing_why names none.
+  std::string missing_reason;
 };
 
 namespace detail {

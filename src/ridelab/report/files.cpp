@@ -171,7 +171,7 @@ nlohmann::json metrics_json(const StudyResult& r, const std::vector<ComparisonRo
       js["cargo_protection_note"] = s.protection_note;
     }
     js["samples"] = s.trace.size();
-    if (s.unfired) js["no_rule_fired_samples"] = s.unfired;
+    if (s.diagnostics.unfired_samples) js["no_rule_fired_samples"] = s.diagnostics.unfired_samples;
   }
   if (paper)
     for (const auto& row : *paper)
@@ -253,13 +253,16 @@ std::string write_results(const StudyResult& r, const std::vector<ComparisonRow>
       }
     for (std::size_t i = 0; i < r.systems.size(); ++i) {
       const auto& sys = r.systems[i];
-      if (!sys.engine || !figures) continue;
-      const VariableAxes axes = controller_axes(r.scenario.controllers[i], sys.engine->fis());
-      for (auto& f : membership_figures(sys.engine->fis(), figdir.string(), sys.name + "_", axes))
+      if (!sys.diagnostics.engine || !figures) continue;
+      const VariableAxes axes =
+          controller_axes(r.scenario.controllers[i], sys.diagnostics.engine->fis());
+      for (auto& f :
+           membership_figures(sys.diagnostics.engine->fis(), figdir.string(), sys.name + "_", axes))
         figs.push_back(f);
       // 31 points a side: the report's overview (each cell is a path of the inlined SVG);
       // `ridelab fis plot --grid N` draws finer ones
-      for (auto& f : surface_figures(*sys.engine, figdir.string(), sys.name + "_", 31, axes))
+      for (auto& f :
+           surface_figures(*sys.diagnostics.engine, figdir.string(), sys.name + "_", 31, axes))
         figs.push_back(f);
     }
     for (const auto& f : figs) {
@@ -390,8 +393,8 @@ std::string summary_text(const StudyResult& r, const std::vector<ComparisonRow>*
     for (const auto& w : stack_limit_warnings(s.name, s.ride))
       o << "\nwarning: " << w << " (docs/actuators.md, limits)\n";
   for (const auto& s : r.systems)
-    if (s.unfired)
-      o << "\nnote: " << s.name << ": no rule fired on " << s.unfired
+    if (s.diagnostics.unfired_samples)
+      o << "\nnote: " << s.name << ": no rule fired on " << s.diagnostics.unfired_samples
         << " samples; the FIS answered the midpoint of its output range there\n";
   return wrap_lines(o.str());
 }

@@ -454,7 +454,7 @@ std::string report_html(const StudyResult& r, const std::vector<ComparisonRow>* 
         << "</a></li>\n";
     bool viewers = false;
     for (std::size_t i = 0; i < r.systems.size(); ++i)
-      viewers = viewers || (r.systems[i].engine && viewer::available());
+      viewers = viewers || (r.systems[i].diagnostics.engine && viewer::available());
     o << "</ol></li>\n";
     if (viewers)
       o << "<li><a href=\"#viewers\">The fuzzy controllers' rule and surface viewers</a></li>\n";
@@ -576,7 +576,7 @@ std::string report_html(const StudyResult& r, const std::vector<ComparisonRow>* 
   if (viewer::available())
     for (std::size_t i = 0; i < r.systems.size() && i < r.scenario.controllers.size(); ++i) {
       const auto& spec = r.scenario.controllers[i];
-      if (!r.systems[i].engine) continue;
+      if (!r.systems[i].diagnostics.engine) continue;
       try {
         const scenario::PhysicalFis p = scenario::physical_fis(spec);
         viewer::View v;

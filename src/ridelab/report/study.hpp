@@ -1,36 +1,22 @@
 #pragma once
-// Runs every controller of a scenario and reduces the traces to the paper's numbers.
-#include <array>
+// Runs every controller of a scenario through the evaluation (evaluation/evaluation.hpp), with
+// the packaging analyses, for simulate and reproduce.
+#include <cstddef>
 #include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include "ridelab/metrics/cargo_protection.hpp"
-#include "ridelab/metrics/peaks.hpp"
-#include "ridelab/metrics/ride.hpp"
+#include "ridelab/evaluation/evaluation.hpp"
 #include "ridelab/scenario/scenario.hpp"
-#include "ridelab/sim/simulate.hpp"
 
 namespace ridelab::report {
 
 /// The signals of Table 2: X1-X2 [m], V1-V2 [m/s], A1-A2 [m/s^2].
-inline constexpr const char* kSignals[] = {"deflection", "velocity", "acceleration"};
+inline constexpr const auto& kSignals = evaluation::kTable2Signals;
 
-struct SystemResult {
-  std::string name;
-  sim::Trace trace;
-  metrics::Peaks peaks[3];                      // per kSignals, at the first corner
-  std::array<std::string, 3> table2_columns;    // the columns of peaks[]
-  metrics::RideMetrics ride;                    // comfort, travel, road holding, goods
-  std::size_t unfired = 0;                      // fuzzy: samples where no rule fired
-  std::shared_ptr<const fuzzy::Engine> engine;  // fuzzy: the FIS it evaluated, for figures
-  /// The packaging analyses of the load floor's acceleration, then the cargo's when the plant
-  /// carries cargo (metrics/cargo_protection.hpp); empty with `protection_note` saying why when
-  /// the record is too short for them.
-  std::vector<metrics::CargoProtection> protection;
-  std::string protection_note;
-};
+/// One controller's run and its numbers.
+using SystemResult = evaluation::Evaluation;
 
 struct StudyResult {
   scenario::Scenario scenario;

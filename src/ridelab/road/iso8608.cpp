@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <unsupported/Eigen/FFT>
 
+#include "ridelab/field_error.hpp"
 #include "ridelab/interrupt.hpp"
 
 namespace ridelab::road {
@@ -29,9 +30,13 @@ double Iso8608Spec::grid_points() const noexcept {
   return m;
 }
 
-void Iso8608Spec::validate() const {
-  const auto require = [](bool ok, const std::string& what) {
-    if (!ok) throw std::invalid_argument(what);
+void Iso8608Spec::validate(const FieldSpelling& spelling) const {
+  // each field as the caller spells it ([road]'s keys by default)
+  const auto f = [&spelling](const char* field) {
+    return spelling ? spelling(field) : std::string(field);
+  };
+  const auto require = [](bool ok, const char* field, const std::string& what) {
+    if (!ok) throw FieldError(field, what);
   };
   const auto num = [](double v) {
     std::ostringstream s;
@@ -39,16 +44,16 @@ void Iso8608Spec::validate() const {
     s << v;
     return s.str();
   };
-  require(road_class >= 'A' && road_class <= 'H', "road.class must be one of A ... H");
-  require(std::isfinite(length_m) && length_m > 0 && length_m <= 1e6,
-          "road.length_m must be > 0 and at most 1000 km");
-  require(std::isfinite(n_min) && n_min > 0, "road.n_min must be > 0");
-  require(std::isfinite(n_max) && n_max > n_min, "road.n_max must be > road.n_min");
-  require(std::isfinite(step_m) && step_m > 0 && step_m < 0.5 / n_max,
-          "road.step_m must be > 0 and below 1 / (2 n_max) = " + std::to_string(0.5 / n_max) +
+  require(road_class >= 'A' && road_class <= 'H', "class", f("class") + " must be one of A ... H");
+  require(std::isfinite(length_m) && length_m > 0 && length_m <= 1e6, "length_m",
+          f("length_m") + " must be > 0 and at most 1000 km");
+  require(std::isfinite(n_min) && n_min > 0, "n_min", f("n_min") + " must be > 0");
+  require(std::isfinite(n_max) && n_max > n_min, "n_max", f("n_max") + " must be > " + f("n_min"));
+  require(std::isfinite(step_m) && step_m > 0 && step_m < 0.5 / n_max, "step_m",
+          f("step_m") + " must be > 0 and below 1 / (2 n_max) = " + std::to_string(0.5 / n_max) +
               " m, to resolve the shortest wavelength");
-  require(length_m * n_min >= 1,
-          "road.length_m must be at least 1 / n_min = " + std::to_string(1 / n_min) +
+  require(length_m * n_min >= 1, "length_m",
+          f("length_m") + " must be at least 1 / n_min = " + std::to_string(1 / n_min) +
               " m, so that the longest wavelength fits");
   const double m = grid_points(), max = static_cast<double>(kIso8608MaxGridPoints);
   // 3 significant digits, rounded the way that keeps the suggestion within the limit
@@ -56,15 +61,15 @@ void Iso8608Spec::validate() const {
     const double unit = std::pow(10.0, std::floor(std::log10(v)) - 2);
     return (up ? std::ceil(v / unit) : std::floor(v / unit)) * unit;
   };
-  require(m <= max, "road.length_m / road.step_m = " + num(length_m) + " m / " + num(step_m) +
-                        " m needs a grid of " + std::to_string(static_cast<long long>(m)) +
-                        " points (rounded up to a power of two), about " +
-                        num(std::ceil(m * kIso8608BytesPerPoint / 1e8) / 10) +
-                        " GB of memory to generate; the limit is " +
-                        std::to_string(kIso8608MaxGridPoints) + " points (about " +
-                        num(std::ceil(max * kIso8608BytesPerPoint / 1e8) / 10) +
-                        " GB): make road.step_m at least " + num(round3(length_m / max, true)) +
-                        " m or road.length_m at most " + num(round3(max * step_m, false)) + " m");
+  require(m <= max, "length_m",
+          f("length_m") + " / " + f("step_m") + " = " + num(length_m) + " m / " + num(step_m) +
+              " m needs a grid of " + std::to_string(static_cast<long long>(m)) +
+              " points (rounded up to a power of two), about " +
+              num(std::ceil(m * kIso8608BytesPerPoint / 1e8) / 10) +
+              " GB of memory to generate; the limit is " + std::to_string(kIso8608MaxGridPoints) +
+              " points (about " + num(std::ceil(max * kIso8608BytesPerPoint / 1e8) / 10) +
+              " GB): make " + f("step_m") + " at least " + num(round3(length_m / max, true)) +
+              " m or " + f("length_m") + " at most " + num(round3(max * step_m, false)) + " m");
 }
 
 Iso8608Profile::Iso8608Profile(const Iso8608Spec& spec) : spec_(spec) {

@@ -8,6 +8,7 @@
 // that is driven.
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -27,9 +28,13 @@ struct Iso8608Spec {
   std::uint64_t seed = 1;
   double n_min = 0.011;  ///< cycle/m, ISO 8608's range
   double n_max = 2.83;
-  /// Throws std::invalid_argument naming the bad field ("road.step_m must ..."); a grid beyond
+  /// How a caller spells a field in its messages ("step_m" in [road], "--step-m" on the
+  /// command line); empty: as [road] does.
+  using FieldSpelling = std::function<std::string(const std::string&)>;
+  /// Throws FieldError (field_error.hpp) at the bad field, its message a whole sentence with
+  /// every field spelled by `spelling` ("step_m must be > 0 and below ..."); a grid beyond
   /// kIso8608MaxGridPoints is refused with its size and the memory it would take.
-  void validate() const;
+  void validate(const FieldSpelling& spelling = {}) const;
   /// The number of grid points: length_m / step_m rounded up to a power of two (at least 2).
   /// The profile's period is grid_points() * step_m.
   double grid_points() const noexcept;

@@ -254,44 +254,52 @@ void check_covers(const Profile& p, double duration_s) {
     // as one ending early would hold its last; both are refused
     if (first > 1e-9 * (end - first)) {
       const std::string at = t->spatial ? "x = " + num(first) + " m" : "t = " + num(first) + " s";
-      throw std::invalid_argument("road.file: the profile starts at " + at +
-                                  " but the run starts at " +
-                                  (t->spatial ? "x = 0 (t = 0)" : "t = 0") +
-                                  ", and the first height would be held: start the profile at " +
-                                  (t->spatial ? "x = 0 m" : "t = 0 s") + " or before (add a row)");
+      throw CoverageError("file",
+                          "the profile starts at " + at + " but the run starts at " +
+                              (t->spatial ? "x = 0 (t = 0)" : "t = 0") +
+                              ", and the first height would be held: start the profile at " +
+                              (t->spatial ? "x = 0 m" : "t = 0 s") + " or before (add a row)",
+                          true);
     }
     if (!t->spatial) {
       if (end >= duration_s * tolerance) return;
-      throw std::invalid_argument(
-          "road.file: the profile ends at t = " + num(end) +
-          " s but the run lasts until t = " + num(duration_s) +
-          " s, and the last height would be held: extend the profile to t = " + num(duration_s) +
-          " s" +
-          (end > 0 ? " or set simulation.duration_s to at most " + num(end) : std::string()));
+      throw CoverageError(
+          "file",
+          "the profile ends at t = " + num(end) +
+              " s but the run lasts until t = " + num(duration_s) +
+              " s, and the last height would be held: extend the profile to t = " +
+              num(duration_s) + " s" +
+              (end > 0 ? " or set simulation.duration_s to at most " + num(end) : std::string()),
+          false);
     }
     const double v = t->speed_m_per_s, driven = v * duration_s;
     if (!(v > 0) || end >= driven * tolerance) return;  // a bad speed is validate()'s to report
-    throw std::invalid_argument(
-        "road.file: the profile ends at x = " + num(end) + " m (t = " + num(end / v) + " s at " +
-        num(v) + " m/s) but the run lasts until t = " + num(duration_s) + " s (x = " + num(driven) +
-        " m), and the last height would be held: extend the profile to x = " + num(driven) + " m" +
-        (end > 0 ? ", or set simulation.duration_s to at most " + num(end / v) +
-                       " or road.speed_m_per_s to at most " + num(end / duration_s)
-                 : std::string()));
+    throw CoverageError(
+        "file",
+        "the profile ends at x = " + num(end) + " m (t = " + num(end / v) + " s at " + num(v) +
+            " m/s) but the run lasts until t = " + num(duration_s) + " s (x = " + num(driven) +
+            " m), and the last height would be held: extend the profile to x = " + num(driven) +
+            " m" +
+            (end > 0 ? ", or set simulation.duration_s to at most " + num(end / v) +
+                           " or road.speed_m_per_s to at most " + num(end / duration_s)
+                     : std::string()),
+        false);
   }
   if (const auto* r = std::get_if<Iso8608Road>(&p)) {
     const double v = r->speed_m_per_s, driven = v * duration_s;
     if (!r->profile || !(v > 0)) return;
     const double length = r->profile->spec().length_m;
     if (length >= driven * tolerance) return;
-    throw std::invalid_argument(
-        "road.length_m: the ISO 8608 profile is " + num(length) +
-        " m long (its end is reached at t = " + num(length / v) + " s at " + num(v) +
-        " m/s) but the run lasts until t = " + num(duration_s) + " s (x = " + num(driven) +
-        " m), and the profile would repeat: set road.length_m to at least " + num(driven) +
-        ", or leave it out (the default is the distance driven plus 10 m), or set "
-        "simulation.duration_s to at most " +
-        num(length / v));
+    throw CoverageError(
+        "length_m",
+        "the ISO 8608 profile is " + num(length) +
+            " m long (its end is reached at t = " + num(length / v) + " s at " + num(v) +
+            " m/s) but the run lasts until t = " + num(duration_s) + " s (x = " + num(driven) +
+            " m), and the profile would repeat: set road.length_m to at least " + num(driven) +
+            ", or leave it out (the default is the distance driven plus 10 m), or set "
+            "simulation.duration_s to at most " +
+            num(length / v),
+        false);
   }
 }
 

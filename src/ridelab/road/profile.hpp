@@ -100,7 +100,26 @@ inline constexpr std::size_t kMaxTableLineBytes = 65536;
 /// The largest |height_m| a profile file may hold: 10 km, beyond any road.
 inline constexpr double kMaxTableHeight_m = 1e4;
 
-/// Throws std::invalid_argument when a profile that ends does not cover a run of `duration_s`
+/// check_covers()'s refusal: the [road] key at fault ("file", "length_m"), what is wrong, and
+/// which end of a table is short. what() is "road.KEY: MESSAGE".
+class CoverageError : public std::invalid_argument {
+ public:
+  CoverageError(std::string field, std::string message, bool at_start)
+      : std::invalid_argument("road." + field + ": " + message),
+        field_(std::move(field)),
+        message_(std::move(message)),
+        at_start_(at_start) {}
+  const std::string& field() const noexcept { return field_; }
+  const std::string& message() const noexcept { return message_; }
+  /// The table starts after the run does (else it, or an ISO 8608 road, ends before it).
+  bool at_start() const noexcept { return at_start_; }
+
+ private:
+  std::string field_, message_;
+  bool at_start_ = false;
+};
+
+/// Throws CoverageError when a profile that ends does not cover a run of `duration_s`
 /// from t = 0: a CSV table whose first row comes after t = 0 (x = 0) or whose last row comes
 /// before the end of the run (the message starts "road.file: "), or an ISO 8608 road whose length_m
 /// is shorter than speed x duration (it would repeat; "road.length_m: "). The message says where

@@ -81,17 +81,17 @@ void check_covers(TableReader& r, const road::Profile& p, double duration_s, con
   if (r.describing()) return;
   try {
     road::check_covers(p, duration_s);
-  } catch (const std::invalid_argument& e) {
-    std::string msg = e.what();
-    const std::string prefix = "road." + key + ": ";
-    if (msg.rfind(prefix, 0) == 0) msg = msg.substr(prefix.size());
+  } catch (const road::CoverageError& e) {
+    std::string msg = e.message();
     if (const auto* t = std::get_if<road::Table>(&p); t && !file.empty()) {
-      const bool start = msg.find("the profile starts") != std::string::npos;
+      const bool start = e.at_start();
       const std::size_t line = start ? t->first_line : t->last_line;
       msg = file + (line ? ":" + std::to_string(line) : std::string()) + ": " +
             (start ? "its first row: " : "its last row: ") + msg;
     }
-    r.fail(key, msg);
+    r.fail(e.field(), msg);
+  } catch (const std::invalid_argument& e) {
+    r.fail(key, e.what());
   }
 }
 
@@ -129,9 +129,8 @@ RoadRead read_csv(TableReader& r, Context c) {
   return out;
 }
 
-// Iso8608Spec::validate (road/iso8608.cpp) throws a plain std::invalid_argument without the
-// field, so the reader checks each key itself first, to point at its line; validate() stays the
-// last word (an error from it points at the [road] table).
+// The reader checks each key itself first, with the reader's own wording and the value given;
+// Iso8608Spec::validate (road/iso8608.cpp, a FieldError naming its key) stays the last word.
 void check_iso8608(TableReader& r, const road::Iso8608Spec& s) {
   const auto need = [&](bool ok, const char* key, const std::string& msg, double got) {
     if (!ok) r.fail(key, msg + ", got " + shown_number(got));

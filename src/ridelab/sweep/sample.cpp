@@ -46,9 +46,7 @@ double number(const std::string& text, const std::string& what) {
 }  // namespace
 
 std::string shortest(double v) {
-  char buf[40];
-  const auto [p, ec] = std::to_chars(buf, buf + sizeof buf, v);
-  return ec == std::errc() ? std::string(buf, p) : std::string("nan");
+  return shortest_number(v);
 }
 
 const std::vector<std::string>& design_names() {

@@ -1,6 +1,8 @@
 #include "ridelab/sweep/sweep.hpp"
 
-#include "ridelab/scenario/run.hpp"
+#include "ridelab/evaluation/catalog.hpp"
+#include "ridelab/evaluation/evaluation.hpp"
+#include "ridelab/model/vehicle.hpp"
 
 #include <toml++/toml.h>
 
@@ -47,35 +49,43 @@ std::size_t worker_count(std::size_t threads, std::size_t work) {
   return std::max<std::size_t>(1, std::min(threads, work));
 }
 
-std::vector<double> metric_values(const sim::Trace& t, const scenario::Scenario& s,
-                                  const scenario::SystemRun& run) {
-  std::vector<double> v;
-  for (const auto& column : run.table2_columns()) {
-    const metrics::Peaks p = metrics::peaks(t[column]);
-    v.insert(v.end(), {p.max, p.min, p.width});
+// The row's values in the table's columns (`names`, the catalog's for the sweep's vehicle): a
+// case whose vehicle has other metrics leaves the ones it lacks empty.
+std::vector<double> metric_values(const evaluation::Evaluation& ev,
+                                  const std::vector<std::string>& names) {
+  const auto all = ev.values();
+  std::vector<double> v(names.size(), std::numeric_limits<double>::quiet_NaN());
+  std::size_t at = 0;  // in the same order when the vehicle is the table's: one pass
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    std::size_t k = at;
+    while (k < all.size() && all[k].first != names[i])
+      ++k;
+    if (k == all.size())
+      for (k = 0; k < all.size() && all[k].first != names[i]; ++k) {
+      }
+    if (k < all.size()) {
+      v[i] = all[k].second;
+      at = k + 1;
+    }
   }
-  // the summary metrics every vehicle has (a half car's worst corner); per-corner and cargo
-  // metrics are in simulate's metrics.json
-  const std::size_t summary = metrics::named_values(metrics::RideMetrics{}).size();
-  const auto named = metrics::named_values(metrics::ride_metrics(t, *run.plant, s.metrics));
-  for (std::size_t i = 0; i < summary && i < named.size(); ++i)
-    v.push_back(named[i].second);
   return v;
 }
 
 // The rows of one case; a run that fails gets the reason in its status. Interrupted and
 // internal errors propagate.
-std::vector<Row> run_case(std::size_t c, const scenario::Scenario& s, sim::Trace& trace) {
+std::vector<Row> run_case(std::size_t c, const scenario::Scenario& s, sim::Trace& trace,
+                          const std::vector<std::string>& names) {
   std::vector<Row> rows;
   rows.reserve(s.controllers.size());
+  evaluation::Evaluation ev;
+  ev.trace = std::move(trace);  // its storage, reused
   for (const auto& spec : s.controllers) {
     Row row;
     row.case_index = c;
     row.controller = spec.name;
     try {
-      scenario::SystemRun run = scenario::prepare_run(s, spec);
-      run.simulate_into(trace, s);
-      row.values = metric_values(trace, s, run);
+      evaluation::evaluate_into(ev, s, spec);
+      row.values = metric_values(ev, names);
     } catch (const sim::SimulationError& e) {
       row.status = e.what();
     } catch (const fuzzy::FisError& e) {
@@ -85,6 +95,7 @@ std::vector<Row> run_case(std::size_t c, const scenario::Scenario& s, sim::Trace
     }
     rows.push_back(std::move(row));
   }
+  trace = std::move(ev.trace);
   return rows;
 }
 
@@ -262,7 +273,7 @@ void append_rows(std::string& out, const std::vector<std::string>& values,
       out += "," + csv_field(v);
     out += "," + csv_field(row.controller) + "," + csv_field(row.status);
     for (std::size_t m = 0; m < n_metrics; ++m)
-      out += "," + (m < row.values.size() ? report::csv_number(row.values[m]) : std::string());
+      out += "," + (m < row.values.size() ? shortest_number(row.values[m]) : std::string());
     out += "\n";
   }
 }
@@ -452,35 +463,37 @@ Plan::Plan(std::string path, std::vector<Axis> axes, Sampling sampling, std::siz
     const auto [it, fresh] = seen.emplace(place_of(key, names_, &controller), key);
     if (fresh) return;
     const std::string& other = it->second;
+    const PlanError::Part part = sampled ? PlanError::Part::sampling : PlanError::Part::axes;
     if (other == key)
-      throw std::invalid_argument(
-          key +
-          (sampled ? " is sampled twice, or both varied and sampled; give it once"
-                   : " is varied twice; give all its values in one list (" + key + "=V1,V2,...)"));
-    throw std::invalid_argument(other + " and " + key + " are the same key (controller " +
-                                std::to_string(controller) + " is '" + names_[controller] +
-                                "'); give it once");
+      throw PlanError(part,
+                      key + (sampled ? " is sampled twice, or both varied and sampled; give it once"
+                                     : " is varied twice; give all its values in one list (" + key +
+                                           "=V1,V2,...)"));
+    throw PlanError(part, other + " and " + key + " are the same key (controller " +
+                              std::to_string(controller) + " is '" + names_[controller] +
+                              "'); give it once");
   };
   for (const Axis& a : axes_) {
-    if (a.values.empty()) throw std::invalid_argument(a.key + ": no values");
+    if (a.values.empty()) throw PlanError(PlanError::Part::axes, a.key + ": no values");
     claim(a.key, false);
   }
   for (const SampledKey& k : sampler_.sampling().keys)
     claim(k.key, true);
-  // the messages name the options to change
   for (const Axis& a : axes_) {
     if (size_ > max_cases / a.values.size())
-      throw std::invalid_argument("--vary: the sweep would have more than " +
-                                  std::to_string(max_cases) + " cases (the product of the " +
-                                  "--vary lists); give fewer values");
+      throw PlanError(PlanError::Part::axes, "the sweep would have more than " +
+                                                 std::to_string(max_cases) +
+                                                 " cases (the product of the value lists); "
+                                                 "give fewer values");
     size_ *= a.values.size();
   }
   const std::size_t samples = sampler_.sampling().samples;
   per_point_ = std::max<std::size_t>(1, samples);
   if (size_ > max_cases / per_point_) {
     if (size_ == 1)
-      throw std::invalid_argument("--samples: at most " + std::to_string(max_cases) +
-                                  " (the cases of one sweep), got " + std::to_string(samples));
+      throw PlanError(PlanError::Part::samples, "at most " + std::to_string(max_cases) +
+                                                    " (the cases of one sweep), got " +
+                                                    std::to_string(samples));
     throw std::invalid_argument("--samples " + std::to_string(samples) + " at each of the " +
                                 std::to_string(size_) +
                                 " --vary grid points: the sweep would have more than " +
@@ -491,6 +504,13 @@ Plan::Plan(std::string path, std::vector<Axis> axes, Sampling sampling, std::siz
   strides_.assign(axes_.size(), 1);
   for (std::size_t i = axes_.size(); i-- > 1;)
     strides_[i - 1] = strides_[i] * axes_[i].values.size();
+  // the table's metrics: the catalog's for case 0's vehicle (a file that cannot be read is
+  // reported by check() and read(); its rows have no values)
+  try {
+    metrics_ = sweep::metric_names(read(0));
+  } catch (const std::exception&) {
+    metrics_ = sweep::metric_names(scenario::Scenario{});
+  }
 }
 
 std::vector<Axis> Plan::columns() const {
@@ -648,14 +668,8 @@ std::vector<Case> expand(const std::string& path, const std::vector<Axis>& axes,
   return cases;
 }
 
-std::vector<std::string> metric_names() {
-  std::vector<std::string> n;
-  for (const char* sig : {"deflection_m", "velocity_m_per_s", "acceleration_m_per_s2"})
-    for (const char* stat : {"max", "min", "width"})
-      n.push_back(std::string(sig) + "_" + stat);
-  for (const auto& [name, value] : metrics::named_values(metrics::RideMetrics{}))
-    n.push_back(name);
-  return n;
+std::vector<std::string> metric_names(const scenario::Scenario& s) {
+  return evaluation::metric_names(*model::make_plant(s.vehicle));
 }
 
 namespace {
@@ -672,7 +686,7 @@ std::vector<Row> run_plan_case(const Plan& plan, std::size_t c, sim::Trace& trac
     if (rows.empty()) rows.push_back({c, "", e.what(), {}});
     return rows;
   }
-  return run_case(c, s, trace);
+  return run_case(c, s, trace, plan.metric_names());
 }
 }  // namespace
 
@@ -700,9 +714,10 @@ Result run(std::vector<Case> cases, std::vector<Axis> axes, std::size_t threads,
   Result r;
   r.axes = std::move(axes);
   r.cases = std::move(cases);
-  r.metric_names = metric_names();
+  r.metric_names =
+      r.cases.empty() ? metric_names(scenario::Scenario{}) : metric_names(r.cases.front().scenario);
   const auto one = [&r](std::size_t c, sim::Trace& trace) {
-    return run_case(c, r.cases[c].scenario, trace);
+    return run_case(c, r.cases[c].scenario, trace, r.metric_names);
   };
   const auto keep = [&r](std::size_t, std::vector<Row>&& rows) {
     for (auto& row : rows)
@@ -715,18 +730,18 @@ Result run(std::vector<Case> cases, std::vector<Axis> axes, std::size_t threads,
   return r;
 }
 
-std::string csv_header(const std::vector<Axis>& axes) {
+std::string csv_header(const std::vector<Axis>& axes, const std::vector<std::string>& metrics) {
   std::string out = "case";
   for (const Axis& a : axes)
     out += "," + csv_field(a.key);
   out += ",controller,status";
-  for (const auto& m : metric_names())
+  for (const auto& m : metrics)
     out += "," + m;
   return out + "\n";
 }
 
 void write_csv(const Result& r, const std::string& path) {
-  std::string out = csv_header(r.axes);
+  std::string out = csv_header(r.axes, r.metric_names);
   for (std::size_t i = 0; i < r.rows.size();) {  // the rows of one case at a time
     std::size_t j = i;
     while (j < r.rows.size() && r.rows[j].case_index == r.rows[i].case_index)
@@ -781,7 +796,7 @@ Identity identify(const Plan& plan, const scenario::Scenario& first) {
       id.sampling += " " + k.key + "=" + k.text + ";";
   }
   id.cases = plan.size();
-  id.header = csv_header(plan.columns());
+  id.header = csv_header(plan.columns(), plan.metric_names());
   return id;
 }
 
@@ -958,7 +973,7 @@ Outcome run_into(const Plan& plan, const Identity& id, const std::string& folder
   // status: after case, the axes and controller
   PriorRows old(prior && !prior->complete ? prior->partial_csv : "",
                 prior ? prior->partial_bytes : 0, 2 + plan.columns().size());
-  const std::size_t n_metrics = metric_names().size();
+  const std::size_t n_metrics = plan.metric_names().size();
   std::string text;
   const auto sink = [&](std::size_t c, std::vector<Row>&& rows) {
     old.copy_before(c, out);
@@ -1039,19 +1054,17 @@ std::vector<SummaryRow> summarize(const std::string& path, std::size_t value_col
     std::getline(in, header);
     return in;
   };
-  // the metrics by their header's names, in metric_names()'s order: a table written before a
-  // metric was added (or without one) is summarised column by column all the same
+  // the metrics are the header's columns after the status, whichever the table's vehicle has
+  // (and a table written before a metric was added or renamed is summarised all the same)
   std::vector<std::string> metrics;
   std::vector<std::size_t> column;
   {
     open();
     if (!header.empty() && header.back() == '\r') header.pop_back();
     const std::vector<std::string> names = fields(header);
-    for (const std::string& m : metric_names()) {
-      const auto it = std::find(names.begin() + std::min(names.size(), f_metric), names.end(), m);
-      if (it == names.end()) continue;
-      metrics.push_back(m);
-      column.push_back(static_cast<std::size_t>(it - names.begin()));
+    for (std::size_t i = f_metric; i < names.size(); ++i) {
+      metrics.push_back(names[i]);
+      column.push_back(i);
     }
   }
   // pass 0: the controllers, in order, and their rows

@@ -41,6 +41,18 @@ struct Axis {
 /// Throws std::invalid_argument on a malformed text (no '=', empty key or value).
 Axis parse_axis(const std::string& text);
 
+/// A Plan refused: which part of it (the axes, the sampled keys, the number of samples) and
+/// why; the command line names its own option for the part.
+class PlanError : public std::invalid_argument {
+ public:
+  enum class Part { axes, sampling, samples };
+  PlanError(Part part, const std::string& message) : std::invalid_argument(message), part_(part) {}
+  Part part() const noexcept { return part_; }
+
+ private:
+  Part part_;
+};
+
 /// The combinations of some axes over one scenario file, the last axis varying fastest, and,
 /// with a Sampling, every combination with every sample (case = grid point x samples + sample).
 /// Case `c` is computed from its index (nothing is stored per case).
@@ -49,8 +61,8 @@ class Plan {
   /// Checks the axes and sampled keys: each axis has values, no two name the same key (also
   /// `controllers.NAME.KEY` against `controllers.INDEX.KEY` for the same controller of the
   /// file, and a key both varied and sampled), and there are at most `max_cases` cases;
-  /// std::invalid_argument naming the key otherwise. Reads the file's controller names for that
-  /// (a file that cannot be read is reported by read()).
+  /// PlanError naming the key otherwise (a bad Sampling: the Sampler's std::invalid_argument).
+  /// Reads the file's controller names for that (a file that cannot be read is reported by read()).
   Plan(std::string path, std::vector<Axis> axes, Sampling sampling = {},
        std::size_t max_cases = 1'000'000);
 
@@ -65,6 +77,9 @@ class Plan {
   std::size_t samples_per_point() const noexcept { return per_point_; }
   /// The controllers' names in the file, in order (the rows of a case that cannot be read).
   const std::vector<std::string>& controller_names() const noexcept { return names_; }
+  /// The table's metric columns: the catalog's for case 0's vehicle (evaluation/catalog.hpp),
+  /// so that a half car's sweep carries its axles', pitch and cargo metrics.
+  const std::vector<std::string>& metric_names() const noexcept { return metrics_; }
 
   /// The value of each axis in case `c`.
   std::vector<std::string> values(std::size_t c) const;
@@ -84,6 +99,7 @@ class Plan {
   Sampler sampler_;
   std::vector<std::size_t> strides_;
   std::vector<std::string> names_;
+  std::vector<std::string> metrics_;
   std::size_t size_ = 1, per_point_ = 1;
 };
 
@@ -117,11 +133,12 @@ struct Row {
   std::size_t case_index = 0;
   std::string controller;
   std::string status = "ok";   ///< "ok", or why the run failed (diverged, a bad combination)
-  std::vector<double> values;  ///< per metric_names(); empty when the run failed
+  std::vector<double> values;  ///< per the table's metric_names(); empty when the run failed
 };
 
-/// The metric columns of every row: the paper's peaks, then what the cargo feels.
-std::vector<std::string> metric_names();
+/// The metric columns of a sweep of `s`: evaluation::metric_names of its vehicle (Table 2's
+/// peaks, then the ride, per-axle, pitch and cargo metrics, then the diagnostics).
+std::vector<std::string> metric_names(const scenario::Scenario& s);
 
 /// What one run() did.
 struct Stats {
@@ -172,7 +189,7 @@ Result run(std::vector<Case> cases, std::vector<Axis> axes, std::size_t threads,
 /// `path` and renamed. Throws std::runtime_error on I/O failure.
 void write_csv(const Result& r, const std::string& path);
 /// The header line of that table (with its "\n").
-std::string csv_header(const std::vector<Axis>& axes);
+std::string csv_header(const std::vector<Axis>& axes, const std::vector<std::string>& metrics);
 
 // ---- Keeping what was finished, and resuming ----------------------------------------------
 //

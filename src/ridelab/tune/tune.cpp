@@ -2,7 +2,8 @@
 
 #include "ridelab/model/half_car.hpp"
 #include "ridelab/model/mechanical_plant.hpp"
-#include "ridelab/scenario/run.hpp"
+#include "ridelab/model/quarter_car_cargo.hpp"
+#include "ridelab/model/vehicle.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -20,6 +21,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "ridelab/evaluation/catalog.hpp"
+#include "ridelab/evaluation/evaluation.hpp"
 #include "ridelab/fuzzy/error.hpp"
 #include "ridelab/fuzzy/fis_io.hpp"
 #include "ridelab/metrics/peaks.hpp"
@@ -50,17 +53,16 @@ const std::map<std::string, std::string>& aliases() {
 
 std::string canonical(const std::string& name) {
   const auto it = aliases().find(name);
-  return it == aliases().end() ? name : it->second;
+  return it == aliases().end() ? evaluation::current_name(name) : it->second;
 }
 
-// Every metric some vehicle has: the quarter car's, and a half car's with cargo (its axles,
-// pitch and cargo); a name the scenario's vehicle lacks evaluates to NaN (an infeasible point).
+// Every metric some vehicle has (the catalog's: the quarter car's, and a half car's with cargo,
+// its axles, pitch and cargo); a name the scenario's vehicle lacks evaluates to NaN (an
+// infeasible point).
 std::vector<std::string> every_metric_name() {
-  std::vector<std::string> n = metric_names();
-  model::HalfCarParams h;
-  h.cargo = model::CargoParams{};
-  for (const auto& name : metrics::metric_names(*model::half_car_plant(h)))
-    if (std::find(n.begin(), n.end(), name) == n.end()) n.push_back(name);
+  std::vector<std::string> n;
+  for (const auto& m : evaluation::full_catalog())
+    n.push_back(m.name);
   for (const char* name : kFrontierMetrics)
     n.emplace_back(name);
   return n;
@@ -341,11 +343,7 @@ Variable parse_variable(const std::string& text) {
 }
 
 std::vector<std::string> metric_names() {
-  std::vector<std::string> n = {"deflection_width_m", "velocity_width_m_s",
-                                "acceleration_width_m_s2"};
-  for (const auto& [name, v] : metrics::named_values(metrics::RideMetrics{}))
-    n.push_back(name);
-  return n;
+  return evaluation::metric_names(*model::quarter_car_plant({}));
 }
 
 Expression::Expression(const std::string& text) : text_(text) {
@@ -484,21 +482,15 @@ Constraint parse_constraint(const std::string& text) {
 std::map<std::string, double> run_metrics(const scenario::Scenario& s,
                                           const scenario::ControllerSpec& c,
                                           const analysis::Frontier* frontier) {
-  thread_local sim::Trace trace;
-  scenario::SystemRun run = scenario::prepare_run(s, c);
-  run.simulate_into(trace, s);
-  const auto columns = run.table2_columns();
+  thread_local evaluation::Evaluation ev;  // its trace's storage reused
+  evaluation::evaluate_into(ev, s, c);
   std::map<std::string, double> m;
-  m["deflection_width_m"] = metrics::peaks(trace[columns[0]]).width;
-  m["velocity_width_m_s"] = metrics::peaks(trace[columns[1]]).width;
-  m["acceleration_width_m_s2"] = metrics::peaks(trace[columns[2]]).width;
-  for (const auto& [name, v] :
-       metrics::named_values(metrics::ride_metrics(trace, *run.plant, s.metrics)))
+  for (auto& [name, v] : ev.values())
     m[name] = v;
   if (frontier) {
-    const auto& plant = dynamic_cast<const model::MechanicalPlant&>(*run.plant);
+    const auto& plant = dynamic_cast<const model::MechanicalPlant&>(*ev.plant);
     const auto rms =
-        analysis::simulated_rms(trace, plant, frontier->signal, analysis::settle_time_s(s));
+        analysis::simulated_rms(ev.trace, plant, frontier->signal, analysis::settle_time_s(s));
     const double at = analysis::aw_at_travel(frontier->points, rms.travel_rms_m);
     m["aw_frontier_at_travel_m_s2"] = at;
     m["aw_excess_percent"] = 100 * (rms.aw_m_s2 / at - 1);  // NaN off the frontier's range
@@ -709,9 +701,9 @@ void write_tune_results(const TuneSpec& t, const TuneResult& r, const std::strin
     for (const auto& [x, f] : r.optimum.pareto) {
       std::string row;
       for (double v : x)
-        row += report::csv_number(v) + ",";
+        row += shortest_number(v) + ",";
       for (std::size_t k = 0; k < f.size(); ++k)
-        row += report::csv_number(f[k]) + (k + 1 < f.size() ? "," : "\n");
+        row += shortest_number(f[k]) + (k + 1 < f.size() ? "," : "\n");
       pc += row;
     }
     write("pareto.csv", pc);
@@ -752,7 +744,7 @@ void write_tune_results(const TuneSpec& t, const TuneResult& r, const std::strin
       {"iso_c_72kmh", road::Iso8608Road{20.0, std::make_shared<const road::Iso8608Profile>(iso)},
        20.0}};
   std::string c = "road,controller";
-  const auto names = metric_names();
+  const auto names = evaluation::metric_names(*model::make_plant(best.vehicle));
   for (const auto& n : names)
     c += "," + n;
   c += "\n";
@@ -765,7 +757,7 @@ void write_tune_results(const TuneSpec& t, const TuneResult& r, const std::strin
       try {
         const auto m = run_metrics(s, spec);
         for (const auto& n : names)
-          c += "," + report::csv_number(m.at(n));
+          c += "," + shortest_number(m.at(n));
       } catch (const sim::SimulationError&) {
         for (std::size_t k = 0; k < names.size(); ++k)
           c += ",";
@@ -906,6 +898,19 @@ void CheckpointFiles::save(const Checkpoint& s) {
   }
   done_ = std::max(done_, s.generations_done);
   write_toml(false);
+}
+
+bool CheckpointFiles::unfinished_in(const std::string& dir) {
+  const fs::path file = fs::path(dir) / kCheckpointFile;
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec) || fs::file_size(file, ec) > (1u << 20)) return false;
+  try {
+    const toml::table t = toml::parse_file(file.string());
+    const auto finished = t["finished"].value<bool>();
+    return finished && !*finished;
+  } catch (const toml::parse_error&) {
+    return false;
+  }
 }
 
 void CheckpointFiles::write_toml(bool finished) const {

@@ -26,10 +26,11 @@ struct Variable {
 };
 Variable parse_variable(const std::string& text);  // throws std::invalid_argument
 
-/// The metric names an objective or a constraint may use (metrics::named_values, plus the
-/// paper's peak-to-peak widths deflection_width_m, velocity_width_m_s, acceleration_width_m_s2),
-/// and short aliases: aw, vdv, rms_accel, peak_accel, travel_peak, travel_rms, tyre_rms,
-/// force_peak, force_rms.
+/// The quarter car's metric names (evaluation/catalog.hpp: Table 2's peaks as [metrics]
+/// table2_* reads them, the ride metrics, the diagnostics). An objective or a constraint may use
+/// these, every other vehicle's (evaluation::full_catalog), the frontier's, the old names of
+/// evaluation::renames() (with a warning) and short aliases: aw, vdv, rms_accel, peak_accel,
+/// travel_peak, travel_rms, tyre_rms, force_peak, force_rms.
 std::vector<std::string> metric_names();
 
 /// An arithmetic expression over metric names: + - * / ( ), numbers; at most
@@ -159,6 +160,9 @@ class CheckpointFiles {
   /// tune checkpoint, one from a run with other settings (naming the setting) or a damaged one.
   /// Drops log rows that checkpoint.toml does not vouch for.
   static CheckpointFiles open(const TuneSpec& spec, const std::string& dir);
+  /// DIR holds the checkpoint of a run that did not finish (what --resume would continue):
+  /// its checkpoint.toml reads and says `finished = false`. False for anything else.
+  static bool unfinished_in(const std::string& dir);
 
   /// Appends the new rows to the logs, then replaces checkpoint.toml. Does nothing while
   /// `state` holds nothing the files do not (a resumed run replaying).

@@ -1,0 +1,96 @@
+// `ridelab metrics list`: every metric of a run, from the one catalog (evaluation/catalog.hpp).
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "ridelab/cli/commands.hpp"
+#include "ridelab/evaluation/catalog.hpp"
+#include "ridelab/model/vehicle.hpp"
+#include "ridelab/scenario/scenario.hpp"
+
+namespace ridelab::cli {
+namespace {
+
+struct ListArgs {
+  std::string scenario;
+  std::string format = "table";
+};
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s)
+    q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+void markdown(std::ostream& o, const std::vector<evaluation::Metric>& list) {
+  o << "| metric | unit | group | needs | meaning |\n|---|---|---|---|---|\n";
+  for (const auto& m : list)
+    o << "| `" << m.name << "` | " << m.unit << " | " << m.group << " | "
+      << (m.needs.empty() ? "every run" : m.needs) << " | " << m.description << " |\n";
+  o << "\nRenamed (the old name still works in tune's `--objective` and `--constraint`, with "
+       "a warning; sweep.csv's header has the new names):\n\n| old name | name |\n|---|---|\n";
+  for (const auto& r : evaluation::renames())
+    o << "| `" << r.old_name << "` | `" << r.name << "` |\n";
+}
+
+int list_metrics(const ListArgs& a) {
+  const std::vector<evaluation::Metric> list =
+      a.scenario.empty()
+          ? evaluation::full_catalog()
+          : evaluation::catalog(*model::make_plant(scenario::read_scenario(a.scenario).vehicle));
+  if (a.format == "markdown") {
+    markdown(std::cout, list);
+  } else if (a.format == "csv") {
+    std::cout << "name,unit,type,group,needs,description\n";
+    for (const auto& m : list)
+      std::cout << m.name << "," << csv_field(m.unit) << "," << m.type << "," << m.group << ","
+                << csv_field(m.needs) << "," << csv_field(m.description) << "\n";
+  } else if (a.format == "json") {
+    nlohmann::json j = nlohmann::json::array();
+    for (const auto& m : list)
+      j.push_back({{"name", m.name},
+                   {"unit", m.unit},
+                   {"type", m.type},
+                   {"group", m.group},
+                   {"needs", m.needs},
+                   {"description", m.description}});
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::size_t width = 0;
+    for (const auto& m : list)
+      width = std::max(width, m.name.size());
+    for (const auto& m : list) {
+      std::string line = m.name + std::string(width + 2 - m.name.size(), ' ') + "[" + m.unit +
+                         "] " + m.description;
+      if (!m.needs.empty()) line += " (" + m.needs + ")";
+      std::cout << line << "\n";
+    }
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void add_metrics_commands(CLI::App& app, std::function<int()>& run) {
+  CLI::App* mc = app.add_subcommand(
+      "metrics", "About a run's metrics: `metrics list` gives every name, unit and meaning");
+  mc->require_subcommand(1);
+  auto args = std::make_shared<ListArgs>();
+  CLI::App* list = mc->add_subcommand(
+      "list",
+      "Every metric a run reports, in the order metrics.json, sweep's columns and tune's "
+      "objectives use, from the one catalog (docs/metrics.md holds the markdown form)");
+  list->add_option("scenario", args->scenario,
+                   "Only the metrics of this scenario's vehicle (default: every vehicle's)");
+  list->add_option("--format", args->format, "table (for a person), markdown, csv or json")
+      ->check(CLI::IsMember({"table", "markdown", "csv", "json"}))
+      ->capture_default_str();
+  list->callback([&run, args] { run = [args] { return list_metrics(*args); }; });
+}
+
+}  // namespace ridelab::cli

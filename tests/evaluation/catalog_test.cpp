@@ -1,0 +1,131 @@
+// The one metric catalog (evaluation/catalog.hpp) against what a run gives, and the kinds'
+// registries against the documentation a user reads.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include "ridelab/control/actuator.hpp"
+#include "ridelab/evaluation/catalog.hpp"
+#include "ridelab/evaluation/evaluation.hpp"
+#include "ridelab/model/half_car.hpp"
+#include "ridelab/model/quarter_car_cargo.hpp"
+#include "ridelab/model/vehicle.hpp"
+#include "ridelab/road/profile.hpp"
+#include "ridelab/scenario/controller_spec.hpp"
+#include "ridelab/scenario/scenario.hpp"
+#include "support/paths.hpp"
+
+namespace ridelab {
+namespace {
+
+bool ends_with(const std::string& s, const std::string& tail) {
+  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+// The unit a name's suffix says (the naming scheme), or "" when the suffix names none.
+std::string unit_of_suffix(const std::string& n) {
+  const std::pair<const char*, const char*> suffixes[] = {{"_m_s1_75", "m/s^1.75"},
+                                                          {"_rad_s2", "rad/s^2"},
+                                                          {"_m_s2", "m/s^2"},
+                                                          {"_m_s", "m/s"},
+                                                          {"_rad", "rad"},
+                                                          {"_m", "m"},
+                                                          {"_N", "N"},
+                                                          {"_W", "W"},
+                                                          {"_J", "J"},
+                                                          {"_V", "V"},
+                                                          {"_A", "A"},
+                                                          {"_s", "s"},
+                                                          {"_g", "g"},
+                                                          {"_share", "1"},
+                                                          {"_fraction", "1"},
+                                                          {"_factor", "1"}};
+  for (const auto& [suffix, unit] : suffixes)
+    if (ends_with(n, suffix)) return unit;
+  return "";
+}
+
+std::vector<std::unique_ptr<const model::Plant>> every_plant() {
+  std::vector<std::unique_ptr<const model::Plant>> p;
+  p.push_back(model::quarter_car_plant({}));
+  const model::CargoParams cargo;
+  p.push_back(model::quarter_car_plant({}, &cargo));
+  model::HalfCarParams h;
+  p.push_back(model::half_car_plant(h));
+  h.cargo = model::CargoParams{};
+  p.push_back(model::half_car_plant(h));
+  return p;
+}
+
+TEST(Catalog, EveryNameOnceWithTheUnitItsSuffixSays) {
+  for (const auto& plant : every_plant()) {
+    std::set<std::string> seen;
+    const auto list = evaluation::catalog(*plant);  // throws on a name missing from the table
+    ASSERT_GT(list.size(), 40u);
+    for (const auto& m : list) {
+      EXPECT_TRUE(seen.insert(m.name).second) << m.name << " twice";
+      EXPECT_FALSE(m.description.empty()) << m.name;
+      const std::string u = unit_of_suffix(m.name);
+      if (!u.empty()) EXPECT_EQ(m.unit, u) << m.name;
+      if (m.type == "flag") EXPECT_EQ(m.unit, "0/1") << m.name;
+      if (m.type == "count") EXPECT_EQ(m.unit, "count") << m.name;
+    }
+  }
+  // every vehicle's, each once
+  std::set<std::string> all;
+  for (const auto& m : evaluation::full_catalog())
+    EXPECT_TRUE(all.insert(m.name).second) << m.name;
+  for (const auto& plant : every_plant())
+    for (const auto& n : evaluation::metric_names(*plant))
+      EXPECT_TRUE(all.count(n)) << n << " is not in full_catalog()";
+}
+
+TEST(Catalog, ARunGivesTheCatalogsNamesInItsOrder) {
+  for (const char* file : {"data/paper.toml", "data/baselines/halfcar-bump-semi.toml",
+                           "data/vehicles/cargo-pallet-corrugated.toml"}) {
+    const scenario::Scenario s =
+        scenario::read_scenario(test::source_path(file), {{"simulation.duration_s", "0.2"}});
+    const evaluation::Evaluation e = evaluation::evaluate(s, s.controllers.front());
+    const auto names = evaluation::metric_names(*e.plant);
+    const auto values = e.values();
+    ASSERT_EQ(values.size(), names.size()) << file;
+    for (std::size_t i = 0; i < names.size(); ++i)
+      EXPECT_EQ(values[i].first, names[i]) << file;
+  }
+}
+
+TEST(Catalog, OldNamesAreUnderstood) {
+  for (const auto& r : evaluation::renames()) {
+    EXPECT_EQ(evaluation::current_name(r.old_name), r.name);
+    std::set<std::string> all;
+    for (const auto& m : evaluation::full_catalog())
+      all.insert(m.name);
+    EXPECT_TRUE(all.count(r.name)) << r.name;
+  }
+  EXPECT_EQ(evaluation::current_name("iso2631_aw_m_s2"), "iso2631_aw_m_s2");
+}
+
+// Every kind each registry holds is documented where a user looks for it (docs/scenario.md,
+// generated from the readers) and is read by the scenario reader.
+TEST(Registries, EveryKindIsInTheScenarioDocs) {
+  std::ifstream in(test::source_path("docs/scenario.md"));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string doc = ss.str();
+  for (const auto& k : model::vehicle_kinds())
+    EXPECT_NE(doc.find("[vehicle] model = \"" + k + "\""), std::string::npos) << k;
+  for (const auto& k : road::profile_kinds())
+    EXPECT_NE(doc.find("[road] kind = \"" + k + "\""), std::string::npos) << k;
+  for (const auto& k : control::actuator_kinds())
+    EXPECT_NE(doc.find("[actuator] kind = \"" + k + "\""), std::string::npos) << k;
+  for (const auto& k : scenario::controller_kinds())
+    EXPECT_TRUE(doc.find("[[controllers]] kind = \"" + k + "\"") != std::string::npos ||
+                doc.find("\"" + k + "\"") != std::string::npos)
+        << k;
+}
+
+}  // namespace
+}  // namespace ridelab
