@@ -200,6 +200,7 @@ add_library(ridelab_core
   src/ridelab/model/mechanical_plant.cpp
   src/ridelab/model/vehicle.cpp
   src/ridelab/model/frequency_response.cpp
+  src/ridelab/model/iso2631_wk.cpp
   src/ridelab/road/profile.cpp
   src/ridelab/road/iso8608.cpp
   src/ridelab/road/content.cpp

@@ -7,7 +7,7 @@
 
 #include "ridelab/field_error.hpp"
 #include "ridelab/linalg/riccati.hpp"
-#include "ridelab/metrics/iso2631.hpp"
+#include "ridelab/model/iso2631_wk.hpp"
 #include "ridelab/model/mechanical.hpp"
 
 namespace ridelab::control::h2 {
@@ -22,7 +22,7 @@ Index ix(std::size_t i) {
 }
 
 // One section (n2 s^2 + n1 s + n0) / (d2 s^2 + d1 s + d0) in controllable canonical form.
-StateSpace section(const metrics::WkSection& w) {
+StateSpace section(const model::WkSection& w) {
   const double b2 = w.n2 / w.d2, b1 = w.n1 / w.d2, b0 = w.n0 / w.d2;
   const double a1 = w.d1 / w.d2, a0 = w.d0 / w.d2;
   StateSpace s;
@@ -92,7 +92,7 @@ double max_of(const std::vector<double>& v) {
 }  // namespace
 
 StateSpace wk_filter() {
-  const auto sections = metrics::wk_sections();
+  const auto sections = model::wk_sections();
   StateSpace s = section(sections.front());
   for (std::size_t i = 1; i < sections.size(); ++i)
     s = series(s, section(sections[i]));

@@ -6,44 +6,25 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "ridelab/model/iso2631_wk.hpp"
+
 namespace ridelab::metrics {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-// ISO 2631-1 Table A.2, Wk
-constexpr double f1 = 0.4, f2 = 100, f3 = 12.5, f4 = 12.5, q4 = 0.63, f5 = 2.37, q5 = 0.91,
-                 f6 = 3.35, q6 = 0.91;
-const double q1 = 1 / std::sqrt(2.0);
-
-// An analogue section (n2 s^2 + n1 s + n0) / (d2 s^2 + d1 s + d0).
-struct Analog {
-  double n2, n1, n0, d2, d1, d0;
-  double prewarp_hz;
-};
 
 double w(double f) {
   return 2 * kPi * f;
 }
 
-std::vector<Analog> sections(bool with_lowpass) {
-  std::vector<Analog> s;
-  s.push_back({1, 0, 0, 1, w(f1) / q1, w(f1) * w(f1), f1});  // high pass
-  if (with_lowpass) s.push_back({0, 0, w(f2) * w(f2), 1, w(f2) / q1, w(f2) * w(f2), f2});
-  s.push_back({0, 1 / w(f3), 1, 1 / (w(f4) * w(f4)), 1 / (q4 * w(f4)), 1, f4});  // transition
-  const double g = (w(f5) / w(f6)) * (w(f5) / w(f6));                            // upward step
-  s.push_back(
-      {g / (w(f5) * w(f5)), g / (q5 * w(f5)), g, 1 / (w(f6) * w(f6)), 1 / (q6 * w(f6)), 1, f6});
-  return s;
-}
-
-std::complex<double> eval(const Analog& a, std::complex<double> s) {
+std::complex<double> eval(const model::WkSection& a, std::complex<double> s) {
   return (a.n2 * s * s + a.n1 * s + a.n0) / (a.d2 * s * s + a.d1 * s + a.d0);
 }
 
 // Bilinear transform s = K (z - 1)/(z + 1), K prewarped so that the section's corner maps
 // exactly.
-Biquad bilinear(const Analog& a, double fs) {
-  const double wp = w(a.prewarp_hz);
+Biquad bilinear(const model::WkSection& a, double fs) {
+  const double wp = w(a.corner_hz);
   const double k = wp / std::tan(wp / (2 * fs));
   const double k2 = k * k;
   const double b0 = a.n2 * k2 + a.n1 * k + a.n0, b1 = 2 * (a.n0 - a.n2 * k2),
@@ -58,16 +39,9 @@ Biquad bilinear(const Analog& a, double fs) {
 double wk_gain(double f) noexcept {
   const std::complex<double> s(0, w(f));
   std::complex<double> h = 1;
-  for (const Analog& a : sections(true))
+  for (const model::WkSection& a : model::wk_sections(true))
     h *= eval(a, s);
   return std::abs(h);
-}
-
-std::vector<WkSection> wk_sections() {
-  std::vector<WkSection> out;
-  for (const Analog& a : sections(true))
-    out.push_back({a.n2, a.n1, a.n0, a.d2, a.d1, a.d0});
-  return out;
 }
 
 WkFilter::WkFilter(double fs) {
@@ -76,8 +50,8 @@ WkFilter::WkFilter(double fs) {
         "the sampling rate must be above 25 Hz (twice the 12.5 Hz corner "
         "of Wk) and at most 1 MHz, got " +
         std::to_string(fs) + " Hz");
-  band_limited_ = fs / 2 > 1.25 * f2;
-  for (const Analog& a : sections(band_limited_))
+  band_limited_ = fs / 2 > 1.25 * model::kWkBandLimit_hz;
+  for (const model::WkSection& a : model::wk_sections(band_limited_))
     sections_.push_back(bilinear(a, fs));
 }
 

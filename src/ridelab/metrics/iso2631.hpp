@@ -19,16 +19,8 @@ inline constexpr double kWkMaxSampleRate_hz = 1e6;
 
 /// |Wk(j 2 pi f)| of the standard's analogue filter: band limiting (high pass 0.4 Hz, low pass
 /// 100 Hz, Butterworth), acceleration-velocity transition (12.5 Hz, Q 0.63) and upward step
-/// (2.37 Hz, Q 0.91 / 3.35 Hz, Q 0.91).
+/// (2.37 Hz, Q 0.91 / 3.35 Hz, Q 0.91): model::wk_sections(), the standard's sections.
 double wk_gain(double f_hz) noexcept;
-
-/// One analogue section of Wk: (n2 s^2 + n1 s + n0) / (d2 s^2 + d1 s + d0), s in rad/s.
-struct WkSection {
-  double n2, n1, n0, d2, d1, d0;
-};
-/// The standard's four sections in cascade order (high pass, low pass, transition, upward
-/// step); their product is the Wk that wk_gain() evaluates. For state-space work (LQR, H2).
-std::vector<WkSection> wk_sections();
 
 /// One second-order section, direct form II transposed.
 struct Biquad {
