@@ -74,21 +74,89 @@ function(ridelab_precompile target)
   endif()
 endfunction()
 
-configure_file(src/ridelab/version.hpp.in ${PROJECT_BINARY_DIR}/generated/ridelab/version.hpp @ONLY)
+# Layers: one library per folder of src/ridelab/ (the top-level files are the `base` layer),
+# each linking only layers below it (docs/architecture.md). A layer's headers are reachable only
+# through its include folder in the build tree, ${PROJECT_BINARY_DIR}/layers/<layer>, which holds
+# ridelab/<layer> as a symbolic link to src/ridelab/<layer>: a layer sees its own headers and
+# those of the layers it links (transitively), and an include of any other layer's header fails
+# to compile. `src` itself is no include folder of any library.
+#
+# ridelab_layer(NAME <layer> [DEPENDS <layer>...] [LIBS <target>...] [PRIVATE_LIBS <target>...]
+#               [SOURCES <file>...] [EXCLUDE <file name>...] [PCH <header>...] [NO_PCH]
+#               [EXECUTABLE <target>])
+# makes the library ridelab_<layer> (alias ridelab::<layer>) of src/ridelab/<layer>/*.cpp (globbed:
+# a file added there is picked up at the next build), plus SOURCES (generated ones), minus the
+# EXCLUDE'd names; it links the DEPENDS layers (each must be defined before, i.e. below it) and
+# LIBS publicly, ridelab_warnings and PRIVATE_LIBS privately, and precompiles RIDELAB_PCH_COMMON
+# and PCH unless NO_PCH. Every layer but base links base. A folder without a .cpp file (yet)
+# makes an INTERFACE library. EXECUTABLE makes that executable instead (the cli layer).
+set(RIDELAB_LAYERS_DIR ${PROJECT_BINARY_DIR}/layers)
+function(ridelab_layer)
+  cmake_parse_arguments(PARSE_ARGV 0 L "NO_PCH" "NAME;EXECUTABLE"
+                        "DEPENDS;LIBS;PRIVATE_LIBS;SOURCES;EXCLUDE;PCH")
+  if(L_UNPARSED_ARGUMENTS OR NOT L_NAME)
+    message(FATAL_ERROR "ridelab_layer: bad arguments ${L_UNPARSED_ARGUMENTS}")
+  endif()
+  set(include ${RIDELAB_LAYERS_DIR}/${L_NAME})
+  file(MAKE_DIRECTORY ${include}/ridelab)
+  if(L_NAME STREQUAL "base")
+    # the top-level files of src/ridelab/ (the other entries there are the layers' folders)
+    set(folder ${PROJECT_SOURCE_DIR}/src/ridelab)
+    file(GLOB headers CONFIGURE_DEPENDS ${folder}/*.hpp)
+    foreach(header ${headers})
+      get_filename_component(name ${header} NAME)
+      file(CREATE_LINK ${header} ${include}/ridelab/${name} SYMBOLIC)
+    endforeach()
+  else()
+    set(folder ${PROJECT_SOURCE_DIR}/src/ridelab/${L_NAME})
+    file(CREATE_LINK ${folder} ${include}/ridelab/${L_NAME} SYMBOLIC)
+    list(PREPEND L_DEPENDS base)
+  endif()
+  set(layers)
+  foreach(dep ${L_DEPENDS})
+    if(NOT TARGET ridelab_${dep})
+      message(FATAL_ERROR "layer ${L_NAME} links ${dep}, which is no layer below it (the layers "
+                          "are defined bottom to top)")
+    endif()
+    list(APPEND layers ridelab_${dep})
+  endforeach()
+  file(GLOB sources CONFIGURE_DEPENDS ${folder}/*.cpp)
+  foreach(name ${L_EXCLUDE})
+    list(REMOVE_ITEM sources ${folder}/${name})
+  endforeach()
+  list(APPEND sources ${L_SOURCES})
+  if(L_EXECUTABLE)
+    set(target ${L_EXECUTABLE})
+    add_executable(${target} ${sources})
+    set(scope PRIVATE)
+  else()
+    set(target ridelab_${L_NAME})
+    if(sources)
+      add_library(${target} ${sources})
+      set(scope PUBLIC)
+    else()
+      add_library(${target} INTERFACE)
+      set(scope INTERFACE)
+    endif()
+    add_library(ridelab::${L_NAME} ALIAS ${target})
+    set_property(GLOBAL APPEND PROPERTY RIDELAB_LAYER_TARGETS ${target})
+  endif()
+  target_include_directories(${target} ${scope} ${include})
+  target_link_libraries(${target} ${scope} ${layers} ${L_LIBS})
+  if(sources)
+    target_link_libraries(${target} PRIVATE ${L_PRIVATE_LIBS} ridelab_warnings)
+    if(NOT L_NO_PCH)
+      target_link_libraries(${target} PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json)
+      ridelab_precompile(${target} ${L_PCH})
+    endif()
+  endif()
+endfunction()
 
-add_library(ridelab_fuzzy
-  src/ridelab/fuzzy/term.cpp
-  src/ridelab/fuzzy/term_cells.cpp
-  src/ridelab/fuzzy/operators.cpp
-  src/ridelab/fuzzy/fis.cpp
-  src/ridelab/fuzzy/fis_io.cpp
-  src/ridelab/fuzzy/engine.cpp
-  src/ridelab/fuzzy/exact.cpp
-  src/ridelab/fuzzy/describe.cpp
-  src/ridelab/fuzzy/scale.cpp)
-add_library(ridelab::fuzzy ALIAS ridelab_fuzzy)
-target_include_directories(ridelab_fuzzy PUBLIC src ${PROJECT_BINARY_DIR}/generated)
-target_link_libraries(ridelab_fuzzy PUBLIC Boost::headers PRIVATE ridelab_warnings)
+# base: field_error.hpp, text.hpp, limits.hpp, interrupt (SIGINT/SIGTERM's flag, polled by long
+# loops from the code generator up), process (child processes), and the generated version.hpp.
+configure_file(src/ridelab/version.hpp.in ${RIDELAB_LAYERS_DIR}/base/ridelab/version.hpp @ONLY)
+ridelab_layer(NAME base LIBS Threads::Threads NO_PCH)
+ridelab_layer(NAME fuzzy LIBS Boost::headers NO_PCH)
 
 # viewer/: the FIS viewer's engine, ridelab's fuzzy/ compiled to WebAssembly by Debian's
 # emscripten (em++) into one JavaScript file with the module inside (SINGLE_FILE), embedded with
@@ -114,7 +182,8 @@ elseif(RIDELAB_EMXX)
   add_custom_command(
     OUTPUT ${RIDELAB_VIEWER_ENGINE}
     COMMAND ${CMAKE_COMMAND} -E env NODE_PATH=/usr/share/nodejs ${RIDELAB_EMXX} -std=c++20 -O2
-            -fexceptions -Wall -Werror -I${PROJECT_SOURCE_DIR}/src -isystem ${viewer_boost}
+            -fexceptions -Wall -Werror -I${RIDELAB_LAYERS_DIR}/base -I${RIDELAB_LAYERS_DIR}/fuzzy
+            -I${RIDELAB_LAYERS_DIR}/viewer -isystem ${viewer_boost}
             ${PROJECT_SOURCE_DIR}/src/ridelab/viewer/fis_wasm.cpp ${viewer_engine_sources}
             -o ${RIDELAB_VIEWER_ENGINE} -sSINGLE_FILE=1 -sMODULARIZE=1
             -sEXPORT_NAME=RidelabEngine -sENVIRONMENT=web,node -sALLOW_MEMORY_GROWTH=1
@@ -156,7 +225,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
              ${PROJECT_SOURCE_DIR}/src/ridelab/codegen/kernel_types.h
              ${PROJECT_SOURCE_DIR}/src/ridelab/codegen/kernel.h)
 configure_file(src/ridelab/codegen/kernel_text.hpp.in
-               ${PROJECT_BINARY_DIR}/generated/ridelab/codegen/kernel_text.hpp @ONLY)
+               ${PROJECT_BINARY_DIR}/generated/codegen/ridelab/codegen/kernel_text.hpp @ONLY)
 set(RIDELAB_KERNEL_TUS)
 foreach(kind double float q15 q31)
   string(TOUPPER ${kind} RIDELAB_KIND_UPPER)
@@ -178,92 +247,13 @@ foreach(kind double float q15 q31)
     list(APPEND RIDELAB_KERNEL_TUS ${tu})
   endforeach()
 endforeach()
-# interrupt.hpp's flag (cross-cutting: set by the CLI's handler, polled by long loops from the
-# code generator up), a library of its own below everything that polls it.
-add_library(ridelab_interrupt src/ridelab/interrupt.cpp)
-target_include_directories(ridelab_interrupt PUBLIC src)
-target_link_libraries(ridelab_interrupt PRIVATE ridelab_warnings)
+ridelab_layer(NAME codegen DEPENDS fuzzy SOURCES ${RIDELAB_KERNEL_TUS} PRIVATE_LIBS m NO_PCH)
+# kernel_text.hpp, the kernel as text, is codegen.cpp's own
+target_include_directories(ridelab_codegen PRIVATE ${PROJECT_BINARY_DIR}/generated/codegen)
+# page.cpp and the embedded assets; fis_wasm.cpp is compiled by emscripten only (above)
+ridelab_layer(NAME viewer DEPENDS fuzzy EXCLUDE fis_wasm.cpp
+              SOURCES ${PROJECT_BINARY_DIR}/generated/viewer_assets.cpp NO_PCH)
 
-add_library(ridelab_codegen src/ridelab/codegen/codegen.cpp ${RIDELAB_KERNEL_TUS})
-add_library(ridelab::codegen ALIAS ridelab_codegen)
-target_include_directories(ridelab_codegen PUBLIC src ${PROJECT_BINARY_DIR}/generated)
-target_link_libraries(ridelab_codegen PUBLIC ridelab::fuzzy ridelab_interrupt
-                      PRIVATE ridelab_warnings m)
-
-# Everything above the fuzzy layer: plants, roads, controllers, the simulator, metrics,
-# scenario files and reports. Data flows one way: scenario -> sim -> signals -> metrics -> report.
-add_library(ridelab_core
-  src/ridelab/model/quarter_car.cpp
-  src/ridelab/model/mechanical.cpp
-  src/ridelab/model/quarter_car_cargo.cpp
-  src/ridelab/model/half_car.cpp
-  src/ridelab/model/mechanical_plant.cpp
-  src/ridelab/model/vehicle.cpp
-  src/ridelab/model/frequency_response.cpp
-  src/ridelab/model/iso2631_wk.cpp
-  src/ridelab/road/profile.cpp
-  src/ridelab/road/iso8608.cpp
-  src/ridelab/road/content.cpp
-  src/ridelab/control/controller.cpp
-  src/ridelab/control/hybrid.cpp
-  src/ridelab/control/actuator.cpp
-  src/ridelab/control/mr_damper.cpp
-  src/ridelab/control/piezo.cpp
-  src/ridelab/control/skyhook.cpp
-  src/ridelab/control/add.cpp
-  src/ridelab/control/h2.cpp
-  src/ridelab/control/lqr.cpp
-  src/ridelab/control/fuzzy_c.cpp
-  src/ridelab/analysis/frontier.cpp
-  src/ridelab/sim/simulate.cpp
-  src/ridelab/sim/linear_rk4.cpp
-  src/ridelab/sim/exact_zoh.cpp
-  src/ridelab/sim/trace.cpp
-  src/ridelab/sim/sine_dwell.cpp
-  src/ridelab/sim/resolution.cpp
-  src/ridelab/sweep/sweep.cpp
-  src/ridelab/sweep/sample.cpp
-  src/ridelab/tune/optimise.cpp
-  src/ridelab/tune/tune.cpp
-  src/ridelab/metrics/peaks.cpp
-  src/ridelab/metrics/iso2631.cpp
-  src/ridelab/metrics/spectrum.cpp
-  src/ridelab/metrics/chatter.cpp
-  src/ridelab/metrics/cargo_protection.cpp
-  src/ridelab/metrics/ride.cpp
-  src/ridelab/metrics/srs.cpp
-  src/ridelab/metrics/nongaussian.cpp
-  src/ridelab/metrics/fatigue.cpp
-  src/ridelab/metrics/psd_profile.cpp
-  src/ridelab/scenario/scenario.cpp
-  src/ridelab/scenario/run.cpp
-  src/ridelab/scenario/controller_kinds.cpp
-  src/ridelab/scenario/road_kinds.cpp
-  src/ridelab/scenario/vehicle_kinds.cpp
-  src/ridelab/scenario/actuator_kinds.cpp
-  src/ridelab/scenario/physical_fis.cpp
-  src/ridelab/fit/fit.cpp
-  src/ridelab/metrics/table2_reading.cpp
-  src/ridelab/scenario/keys.cpp
-  src/ridelab/report/study.cpp
-  src/ridelab/report/cargo.cpp
-  src/ridelab/scenario/csv_columns.cpp
-  src/ridelab/scenario/profile_file.cpp
-  src/ridelab/scenario/toml_file.cpp
-  src/ridelab/report/paper.cpp
-  src/ridelab/report/files.cpp
-  src/ridelab/report/figures.cpp
-  src/ridelab/report/envelope.cpp
-  src/ridelab/report/terminal.cpp
-  src/ridelab/report/html.cpp
-  src/ridelab/report/output_folder.cpp
-  src/ridelab/report/transmissibility.cpp
-  src/ridelab/report/frontier.cpp
-  src/ridelab/report/cargo_protection.cpp
-  src/ridelab/linalg/riccati.cpp
-  src/ridelab/process.cpp
-  src/ridelab/viewer/page.cpp
-  ${PROJECT_BINARY_DIR}/generated/viewer_assets.cpp)
 # The shipped test profiles (data/profiles/*.toml) built into the library as text, parsed on first
 # use (scenario/profile_file.cpp): a profile added there is picked up at the next configure.
 file(GLOB RIDELAB_PROFILE_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/data/profiles/*.toml)
@@ -286,20 +276,38 @@ string(APPEND profiles_cpp "  };\n  return files;\n}\n}  // namespace ridelab::s
 file(WRITE ${PROJECT_BINARY_DIR}/generated/builtin_profiles.cpp.new "${profiles_cpp}")
 file(COPY_FILE ${PROJECT_BINARY_DIR}/generated/builtin_profiles.cpp.new
      ${PROJECT_BINARY_DIR}/generated/builtin_profiles.cpp ONLY_IF_DIFFERENT)
-target_sources(ridelab_core PRIVATE ${PROJECT_BINARY_DIR}/generated/builtin_profiles.cpp)
 
+# Data flows one way: scenario -> sim -> signals -> metrics -> report.
+ridelab_layer(NAME model LIBS Eigen3::Eigen)
+ridelab_layer(NAME road DEPENDS model)
+ridelab_layer(NAME linalg LIBS Eigen3::Eigen PRIVATE_LIBS ${SLICOT_LIBRARY} LAPACK::LAPACK)
+ridelab_layer(NAME control DEPENDS fuzzy codegen model linalg)
+ridelab_layer(NAME sim DEPENDS model road control LIBS Boost::headers)
+ridelab_layer(NAME metrics DEPENDS model sim)
+ridelab_layer(NAME scenario DEPENDS fuzzy codegen model road linalg control sim metrics
+              LIBS tomlplusplus::tomlplusplus
+              SOURCES ${PROJECT_BINARY_DIR}/generated/builtin_profiles.cpp)
+ridelab_layer(NAME evaluation DEPENDS control sim metrics scenario)
+ridelab_layer(NAME analysis DEPENDS model road linalg control sim metrics scenario evaluation)
+ridelab_layer(NAME report DEPENDS fuzzy viewer model road control sim metrics scenario evaluation
+              analysis LIBS nlohmann_json::nlohmann_json)
+ridelab_layer(NAME sweep DEPENDS fuzzy sim metrics scenario evaluation report
+              LIBS tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Boost::headers)
+ridelab_layer(NAME tune DEPENDS fuzzy model sim metrics scenario evaluation analysis report
+              LIBS tomlplusplus::tomlplusplus PRIVATE_LIBS Pagmo::pagmo)
+ridelab_layer(NAME fit DEPENDS fuzzy sim metrics scenario evaluation report tune)
+
+# Every layer but cluster and cli, for what uses the library as a whole (tests, benchmarks, fuzz
+# targets, the Python module): they see every layer's headers.
+add_library(ridelab_core INTERFACE)
 add_library(ridelab::core ALIAS ridelab_core)
-target_link_libraries(ridelab_core PUBLIC ridelab::fuzzy ridelab::codegen Eigen3::Eigen tomlplusplus::tomlplusplus
-                      nlohmann_json::nlohmann_json Threads::Threads
-                      PRIVATE Pagmo::pagmo ${SLICOT_LIBRARY} LAPACK::LAPACK ridelab_warnings)
-ridelab_precompile(ridelab_core)
+get_property(RIDELAB_LAYER_TARGETS GLOBAL PROPERTY RIDELAB_LAYER_TARGETS)
+target_link_libraries(ridelab_core INTERFACE ${RIDELAB_LAYER_TARGETS})
 
 # Past one machine (cluster/): MPI (Debian's libopenmpi-dev) when present; without it the same
 # binary runs the single-process path and says so in `ridelab --version`.
 find_package(MPI COMPONENTS C QUIET)
-add_library(ridelab_cluster src/ridelab/cluster/world.cpp src/ridelab/cluster/sweep_ranks.cpp
-                            src/ridelab/cluster/tune_ranks.cpp)
-target_link_libraries(ridelab_cluster PUBLIC ridelab::core PRIVATE ridelab_warnings)
+ridelab_layer(NAME cluster DEPENDS sweep tune NO_PCH)
 if(MPI_C_FOUND)
   target_link_libraries(ridelab_cluster PRIVATE MPI::MPI_C)
   # cluster/ calls MPI's C API from C++: without these, Open MPI's mpi.h also declares its
@@ -315,23 +323,11 @@ else()
   message(STATUS "MPI not found: ridelab runs on one machine only (libopenmpi-dev for mpirun)")
 endif()
 
-add_executable(ridelab
-  src/ridelab/cli/main.cpp
-  src/ridelab/cli/fis_commands.cpp
-  src/ridelab/cli/fis_view_command.cpp
-  src/ridelab/cli/fit_command.cpp
-  src/ridelab/cli/fitted.cpp
-  src/ridelab/cli/sim_commands.cpp
-  src/ridelab/cli/sweep_commands.cpp
-  src/ridelab/cli/road_commands.cpp
-  src/ridelab/cli/analyze_command.cpp
-  src/ridelab/cli/tune_commands.cpp
-  src/ridelab/cli/analysis_commands.cpp
-  src/ridelab/cli/frontier_commands.cpp
-  src/ridelab/cli/scenario_commands.cpp
-  src/ridelab/cli/options.cpp)
-target_link_libraries(ridelab PRIVATE ridelab::core ridelab_cluster CLI11::CLI11 ridelab_warnings)
-ridelab_precompile(ridelab <CLI/CLI.hpp>)
+# cli/: the ridelab executable
+ridelab_layer(NAME cli EXECUTABLE ridelab
+              DEPENDS fuzzy codegen viewer model road control sim metrics scenario evaluation
+                      analysis report sweep tune fit cluster
+              LIBS CLI11::CLI11 nlohmann_json::nlohmann_json PCH <CLI/CLI.hpp>)
 target_compile_definitions(ridelab PRIVATE RIDELAB_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 # The executable lands at build/ridelab whatever the generator's layout.
 set_target_properties(ridelab PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
@@ -353,8 +349,12 @@ if(RIDELAB_BUILD_PYTHON AND NOT RIDELAB_FUZZ AND NOT RIDELAB_TSAN)
   set(PYBIND11_FINDPYTHON ON)
   find_package(pybind11 2.10 CONFIG QUIET)
   if(pybind11_FOUND)
-    set_target_properties(ridelab_fuzzy ridelab_interrupt ridelab_codegen ridelab_core PROPERTIES
-                          POSITION_INDEPENDENT_CODE ON)
+    foreach(target ${RIDELAB_LAYER_TARGETS})
+      get_target_property(type ${target} TYPE)
+      if(NOT type STREQUAL "INTERFACE_LIBRARY")
+        set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+      endif()
+    endforeach()
     add_subdirectory(python)
   elseif(DEFINED ENV{CI})
     message(FATAL_ERROR "pybind11 is needed for the Python module (scripts/install-deps)")

@@ -9,7 +9,7 @@ target_link_libraries(fuzz_fis_reader PRIVATE ridelab::fuzzy)
 
 foreach(reader scenario_reader road_csv_reader trace_csv_reader)
   add_executable(fuzz_${reader} ${reader}_fuzz.cpp)
-  target_link_libraries(fuzz_${reader} PRIVATE ridelab::core)
+  target_link_libraries(fuzz_${reader} PRIVATE ridelab::scenario)
 endforeach()
 target_compile_definitions(fuzz_scenario_reader PRIVATE RIDELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -20,7 +20,7 @@ foreach(target fuzz_fis_reader fuzz_scenario_reader fuzz_road_csv_reader fuzz_tr
 endforeach()
 # the shaker test profile reader (scenario/profile_file.hpp)
 add_executable(fuzz_profile_reader profile_reader_fuzz.cpp)
-target_link_libraries(fuzz_profile_reader PRIVATE ridelab::core)
+target_link_libraries(fuzz_profile_reader PRIVATE ridelab::scenario)
 target_compile_options(fuzz_profile_reader PRIVATE ${RIDELAB_FUZZ_FLAGS})
 target_link_options(fuzz_profile_reader PRIVATE ${RIDELAB_FUZZ_FLAGS})
 set_target_properties(fuzz_profile_reader PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
@@ -34,10 +34,16 @@ set_target_properties(fuzz_codegen PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT
 
 # The libraries themselves are instrumented too, so that coverage guides the fuzzers into the
 # readers; whatever links them (the ridelab executable of this build too) links the sanitizers.
-foreach(lib ridelab_fuzzy ridelab_codegen ridelab_core)
-  target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link,address,undefined
-                         -fno-sanitize-recover=undefined)
-  target_link_options(${lib} INTERFACE -fsanitize=address,undefined)
+get_property(layer_libs GLOBAL PROPERTY RIDELAB_LAYER_TARGETS)
+set(compiled_libs)
+foreach(lib ${layer_libs})
+  get_target_property(type ${lib} TYPE)
+  if(NOT type STREQUAL "INTERFACE_LIBRARY")
+    target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link,address,undefined
+                           -fno-sanitize-recover=undefined)
+    target_link_options(${lib} INTERFACE -fsanitize=address,undefined)
+    list(APPEND compiled_libs ${lib})
+  endif()
 endforeach()
 # scenario.cpp captures a structured binding in a lambda (warped_fis: `[name, p]`), which clang
 # 14, Debian 12's, rejects (it came in clang 16); its owner is to spell the binding out. Until
@@ -56,22 +62,27 @@ if(NOT at EQUAL -1 AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang" AND CMAKE_CXX_COMP
   file(WRITE ${PROJECT_BINARY_DIR}/clang14/scenario.cpp.new "${scenario_text}")
   file(COPY_FILE ${PROJECT_BINARY_DIR}/clang14/scenario.cpp.new
        ${PROJECT_BINARY_DIR}/clang14/scenario.cpp ONLY_IF_DIFFERENT)  # no rebuild when unchanged
-  get_target_property(core_sources ridelab_core SOURCES)
-  list(TRANSFORM core_sources REPLACE "^src/ridelab/scenario/scenario\\.cpp$"
+  get_target_property(scenario_sources ridelab_scenario SOURCES)
+  list(TRANSFORM scenario_sources REPLACE "^${RIDELAB_SCENARIO_CPP}$"
        ${PROJECT_BINARY_DIR}/clang14/scenario.cpp)
-  set_property(TARGET ridelab_core PROPERTY SOURCES ${core_sources})
+  set_property(TARGET ridelab_scenario PROPERTY SOURCES ${scenario_sources})
   message(STATUS "fuzz: compiling a copy of scenario.cpp with its [name, p] binding spelled out "
                  "(clang ${CMAKE_CXX_COMPILER_VERSION} rejects it in a lambda)")
 endif()
 
 # as in the asan preset: under ASan Eigen would switch to its own aligned allocator, which
 # Debian's libpagmo (built without ASan) does not know
-target_compile_definitions(ridelab_core PUBLIC EIGEN_MALLOC_ALREADY_ALIGNED=1)
+foreach(lib ${compiled_libs})
+  target_compile_definitions(${lib} PUBLIC EIGEN_MALLOC_ALREADY_ALIGNED=1)
+endforeach()
 
-# The readers need nothing of the layers above the scenario (report, tune, sweep, analysis:
-# nothing below them includes them), so this build does not compile them, nor the ridelab
-# executable that would need them: a quarter less to compile under the sanitizers.
-get_target_property(core_sources ridelab_core SOURCES)
-list(FILTER core_sources EXCLUDE REGEX "src/ridelab/(report|tune|sweep|analysis)/")
-set_property(TARGET ridelab_core PROPERTY SOURCES ${core_sources})
-set_target_properties(ridelab PROPERTIES EXCLUDE_FROM_ALL ON)
+# The readers link the scenario layer and what it links (the layers below it): this build does not
+# compile the layers above it (evaluation, analysis, report, sweep, tune, fit, cluster), nor the
+# ridelab executable that would need them: a quarter less to compile under the sanitizers.
+foreach(lib ridelab_evaluation ridelab_analysis ridelab_report ridelab_sweep ridelab_tune
+            ridelab_fit ridelab_cluster ridelab)
+  get_target_property(type ${lib} TYPE)
+  if(NOT type STREQUAL "INTERFACE_LIBRARY")
+    set_target_properties(${lib} PROPERTIES EXCLUDE_FROM_ALL ON)
+  endif()
+endforeach()
