@@ -110,6 +110,23 @@ if(NOT RIDELAB_TSAN)
 endif()
 gtest_discover_tests(ridelab_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
 
+# The layers are enforced by the build (docs/architecture.md, ridelab_layer in CMakeLists.txt):
+# in the include context of the control layer's files a control, linalg, model or base header is
+# found and a metrics header (a layer above) is not. The second test fails when the layers'
+# include folders are gone (src as an include folder again) or control links metrics.
+set(layer_check ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only
+    "-I$<JOIN:$<TARGET_PROPERTY:ridelab_control,INCLUDE_DIRECTORIES>,$<SEMICOLON>-I>")
+add_test(NAME Layers.ControlSeesItsOwnAndLowerHeaders
+         COMMAND ${layer_check} ${CMAKE_CURRENT_SOURCE_DIR}/layers/control_includes.cpp
+         COMMAND_EXPAND_LISTS)
+add_test(NAME Layers.ControlCannotIncludeMetrics
+         COMMAND ${layer_check} -DRIDELAB_INCLUDE_ABOVE
+                 ${CMAKE_CURRENT_SOURCE_DIR}/layers/control_includes.cpp
+         COMMAND_EXPAND_LISTS)
+# clang: 'ridelab/metrics/peaks.hpp' file not found; GCC: ridelab/metrics/peaks.hpp: No such file
+set_tests_properties(Layers.ControlCannotIncludeMetrics PROPERTIES PASS_REGULAR_EXPRESSION
+                     "ridelab/metrics/peaks\\.hpp'?:? (file not found|No such file)")
+
 # Every command of README.md runs as written (tests/readme/check_readme.py): the tour's commands
 # in a temporary folder against this build, its Python block with the interpreter it names; the
 # two make commands are what .ci/run runs on a clean clone.
