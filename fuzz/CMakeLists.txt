@@ -63,8 +63,8 @@ if(NOT at EQUAL -1 AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang" AND CMAKE_CXX_COMP
   file(COPY_FILE ${PROJECT_BINARY_DIR}/clang14/scenario.cpp.new
        ${PROJECT_BINARY_DIR}/clang14/scenario.cpp ONLY_IF_DIFFERENT)  # no rebuild when unchanged
   get_target_property(scenario_sources ridelab_scenario SOURCES)
-  list(TRANSFORM scenario_sources REPLACE "^${RIDELAB_SCENARIO_CPP}$"
-       ${PROJECT_BINARY_DIR}/clang14/scenario.cpp)
+  list(REMOVE_ITEM scenario_sources ${RIDELAB_SCENARIO_CPP})
+  list(APPEND scenario_sources ${PROJECT_BINARY_DIR}/clang14/scenario.cpp)
   set_property(TARGET ridelab_scenario PROPERTY SOURCES ${scenario_sources})
   message(STATUS "fuzz: compiling a copy of scenario.cpp with its [name, p] binding spelled out "
                  "(clang ${CMAKE_CXX_COMPILER_VERSION} rejects it in a lambda)")
