@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "ridelab/report/html.hpp"
+#include "ridelab/report/svg.hpp"
 
 namespace {
 

@@ -1,5 +1,6 @@
 #include "ridelab/model/vehicle.hpp"
 
+#include <iterator>
 #include <stdexcept>
 
 #include "ridelab/field_error.hpp"
@@ -16,9 +17,15 @@ std::string kind_name(const VehicleSpec& v) {
   return vehicle_kinds()[v.index()];
 }
 
+namespace {
+// in VehicleSpec's order; a vehicle added to the variant without its name does not compile
+constexpr const char* kVehicleKinds[] = {"quarter_car", "quarter_car_cargo", "half_car"};
+static_assert(std::size(kVehicleKinds) == std::variant_size_v<VehicleSpec>,
+              "model::VehicleSpec and its kind names differ: name the new vehicle here");
+}  // namespace
+
 const std::vector<std::string>& vehicle_kinds() {
-  // in VehicleSpec's order
-  static const std::vector<std::string> names = {"quarter_car", "quarter_car_cargo", "half_car"};
+  static const std::vector<std::string> names(std::begin(kVehicleKinds), std::end(kVehicleKinds));
   return names;
 }
 

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
@@ -303,10 +304,17 @@ void check_covers(const Profile& p, double duration_s) {
   }
 }
 
+namespace {
+// in Profile's order: the one list of road kind names (the scenario's [road] kind); a kind added
+// to the variant without its name does not compile
+constexpr const char* kProfileKinds[] = {"step", "ramp", "bump",       "pothole",
+                                         "sine", "csv",  "speed_bump", "iso8608"};
+static_assert(std::size(kProfileKinds) == std::variant_size_v<Profile>,
+              "road::Profile and its kind names differ: name the new kind here");
+}  // namespace
+
 const std::vector<std::string>& profile_kinds() {
-  // in Profile's order: the one list of road kind names (the scenario's [road] kind)
-  static const std::vector<std::string> names = {"step", "ramp", "bump",       "pothole",
-                                                 "sine", "csv",  "speed_bump", "iso8608"};
+  static const std::vector<std::string> names(std::begin(kProfileKinds), std::end(kProfileKinds));
   return names;
 }
 
