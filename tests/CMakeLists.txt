@@ -10,6 +10,7 @@ if(RIDELAB_TSAN)
   add_executable(ridelab_tests ${RIDELAB_THREADED_TESTS})
 else()
 add_executable(ridelab_tests
+  base/hash_test.cpp
   fuzzy/term_test.cpp
   fuzzy/operators_test.cpp
   fuzzy/fis_io_test.cpp

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "ridelab/fuzzy/engine.hpp"
+#include "ridelab/hash.hpp"
 
 namespace ridelab::fuzzy {
 namespace {
@@ -679,7 +680,7 @@ double Engine::exact_quadrature(std::size_t j, Workspace& ws, Status& st) const 
   const bool drastic = imp == Op::drastic_product || fis_.aggregation() == Op::drastic_sum;
   // Which branch of its definition the aggregated set follows at y (hashed).
   auto signature = [&](double y) {
-    std::uint64_t h = 1469598103934665603ull;
+    Fnv1a64 h(Fnv1a64::kLegacyBasis);
     double best = -1;
     std::uint64_t arg = 0;
     for (std::size_t r = 0; r < plan.rule_slot.size(); ++r) {
@@ -697,9 +698,9 @@ double Engine::exact_quadrature(std::size_t j, Workspace& ws, Status& st) const 
           arg = r;
         }
       }
-      h = (h ^ bits) * 1099511628211ull;
+      h.mix_bits(bits);
     }
-    return (h ^ arg) * 1099511628211ull;
+    return h.mix_bits(arg).value();
   };
   auto& br = ws.breaks_;
   br.clear();

@@ -24,6 +24,7 @@
 #include <thread>
 
 #include "ridelab/fuzzy/error.hpp"
+#include "ridelab/hash.hpp"
 #include "ridelab/interrupt.hpp"
 #include "ridelab/metrics/peaks.hpp"
 #include "ridelab/metrics/ride.hpp"
@@ -768,25 +769,17 @@ Identity identify(const Plan& plan, const scenario::Scenario& first) {
   const fs::path abs = fs::absolute(plan.path()).lexically_normal();
   const fs::path canonical = fs::weakly_canonical(abs, ec);
   id.scenario = (ec ? abs : canonical).string();
-  std::uint64_t h = 14695981039346656037ull;  // FNV-1a, 64 bits
-  const auto mix = [&h](std::string_view bytes) {
-    for (const char ch : bytes) {
-      h ^= static_cast<unsigned char>(ch);
-      h *= 1099511628211ull;
-    }
-  };
+  Fnv1a64 h;
   for (const auto& f : scenario::input_files(first)) {
     std::ifstream in(f, std::ios::binary);
     if (!in.is_open()) throw scenario::ScenarioError(f + ": cannot read it");
     std::ostringstream text;
     text << in.rdbuf();
     const std::string t = text.str();
-    mix(std::to_string(t.size()) + ":");  // so that moving bytes between files changes it
-    mix(t);
+    h.mix(std::to_string(t.size()) + ":");  // so that moving bytes between files changes it
+    h.mix(t);
   }
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "fnv1a64:%016llx", static_cast<unsigned long long>(h));
-  id.inputs_hash = buf;
+  id.inputs_hash = h.text();
   id.axes = plan.axes();
   const Sampling& sm = plan.sampling();
   if (!sm.empty()) {

@@ -25,6 +25,7 @@
 #include "ridelab/evaluation/evaluation.hpp"
 #include "ridelab/fuzzy/error.hpp"
 #include "ridelab/fuzzy/fis_io.hpp"
+#include "ridelab/hash.hpp"
 #include "ridelab/metrics/peaks.hpp"
 #include "ridelab/metrics/ride.hpp"
 #include "ridelab/report/files.hpp"
@@ -205,21 +206,16 @@ std::string history_row(const HistoryRow& row) {
          report::csv_number(row.mean) + "\n";
 }
 
-// FNV-1a, 64 bits, of a file's bytes ("" when it cannot be read).
+// FNV-1a, 64 bits (from the legacy basis: hash.hpp), of a file's bytes ("" when it cannot be
+// read).
 std::string text_hash(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return "";
-  std::uint64_t h = 1469598103934665603ull;
+  Fnv1a64 h(Fnv1a64::kLegacyBasis);
   char buf[65536];
-  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
-    for (std::streamsize i = 0; i < in.gcount(); ++i) {
-      h ^= static_cast<unsigned char>(buf[i]);
-      h *= 1099511628211ull;
-    }
-  }
-  char out[32];
-  std::snprintf(out, sizeof out, "fnv1a64:%016llx", static_cast<unsigned long long>(h));
-  return out;
+  while (in.read(buf, sizeof buf) || in.gcount() > 0)
+    h.mix(std::string_view(buf, static_cast<std::size_t>(in.gcount())));
+  return h.text();
 }
 
 // What a checkpoint must match to be resumed by a command, field by field ([run]).
