@@ -7,6 +7,7 @@
 
 #include "ridelab/fuzzy/error.hpp"
 #include "ridelab/fuzzy/fis_io.hpp"
+#include "ridelab/text.hpp"
 #include "support/paths.hpp"
 
 namespace ridelab::fuzzy {
@@ -86,11 +87,11 @@ TEST(FisIo, ClauseNumbers) {
 }
 
 TEST(FisIo, FormatNumberIsShortestRoundTrip) {
-  EXPECT_EQ(format_number(0.1), "0.1");
-  EXPECT_EQ(format_number(-5000), "-5000");
-  EXPECT_EQ(format_number(1e-7), "1e-07");
+  EXPECT_EQ(shortest_number(0.1), "0.1");
+  EXPECT_EQ(shortest_number(-5000), "-5000");
+  EXPECT_EQ(shortest_number(1e-7), "1e-07");
   for (double v : {1.0 / 3, -2.0 / 7, 6.02214076e23, 5e-324})
-    EXPECT_EQ(std::strtod(format_number(v).c_str(), nullptr), v);
+    EXPECT_EQ(std::strtod(shortest_number(v).c_str(), nullptr), v);
 }
 
 void expect_round_trip(const Fis& f) {

@@ -19,6 +19,7 @@
 
 #include "ridelab/sweep/sample.hpp"
 #include "ridelab/sweep/sweep.hpp"
+#include "ridelab/text.hpp"
 #include "support/paths.hpp"
 #include "support/run.hpp"
 
@@ -112,8 +113,8 @@ TEST(Sample, EachDistributionHasItsRangeAndMoments) {
     EXPECT_NEAR(c, n / 6.0, 0.05 * n / 6.0);
   EXPECT_EQ(choices, (std::set<std::string>{"a", "\"b c\"", "d"}));
   // numbers read back exactly
-  EXPECT_EQ(shortest(0.1), "0.1");
-  EXPECT_EQ(std::stod(s.value(3, 1)), std::stod(shortest(std::stod(s.value(3, 1)))));
+  EXPECT_EQ(shortest_number(0.1), "0.1");
+  EXPECT_EQ(std::stod(s.value(3, 1)), std::stod(shortest_number(std::stod(s.value(3, 1)))));
   // what a check reads before the runs
   EXPECT_EQ(s.check_values(0), (std::vector<std::string>{"2", "5"}));
   EXPECT_EQ(s.check_values(3), (std::vector<std::string>{"-2", "3"}));

@@ -193,7 +193,7 @@ std::vector<double> parse_row(const std::string& line, const std::string& source
     throw FisError(excerpt(bad) + " is not a finite number", source, line_no);
   for (std::size_t i = 0; i < v.size(); ++i)
     if (!std::isfinite(v[i]))
-      throw FisError("value " + std::to_string(i + 1) + " ('" + format_number(v[i]) +
+      throw FisError("value " + std::to_string(i + 1) + " ('" + shortest_number(v[i]) +
                          "') is not a finite number",
                      source, line_no);
   return v;

@@ -111,11 +111,11 @@ std::vector<scenario::Override> edits_of(const Alternative& alt, const std::vect
   for (const auto& [k, v] : alt.set)
     put(k, v);
   for (std::size_t i = 0; i < ps.size(); ++i)
-    put(ps[i].key, fuzzy::format_number(x[i]));
+    put(ps[i].key, shortest_number(x[i]));
   for (const auto& [key, values] : arrays) {
     std::string arr = "[";
     for (std::size_t i = 0; i < values.size(); ++i)
-      arr += (i ? ", " : "") + fuzzy::format_number(values[i]);
+      arr += (i ? ", " : "") + shortest_number(values[i]);
     edits.push_back({key, arr + "]"});
   }
   return edits;

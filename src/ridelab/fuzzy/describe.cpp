@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "ridelab/fuzzy/fis_io.hpp"
+#include "ridelab/text.hpp"
 
 namespace ridelab::fuzzy {
 namespace {
@@ -21,7 +22,7 @@ std::string hedge_words(int code) {
     case 40:
       return "very very ";
     default:
-      return "(^" + format_number(code / 10.0) + ") ";
+      return "(^" + shortest_number(code / 10.0) + ") ";
   }
 }
 
@@ -52,7 +53,7 @@ std::string rule_text(const Fis& fis, std::size_t rule_index) {
     first = false;
   }
   if (first) s += "nothing";
-  if (r.weight != 1) s += " (weight " + format_number(r.weight) + ")";
+  if (r.weight != 1) s += " (weight " + shortest_number(r.weight) + ")";
   return s;
 }
 
@@ -72,12 +73,12 @@ std::string describe(const Fis& fis) {
     o << "\n" << title << "\n";
     for (std::size_t i = 0; i < vs.size(); ++i) {
       const Variable& v = vs[i];
-      o << "  " << i + 1 << ". " << v.name << "  range [" << format_number(v.min) << ", "
-        << format_number(v.max) << "], " << plural(v.terms.size(), "term") << "\n";
+      o << "  " << i + 1 << ". " << v.name << "  range [" << shortest_number(v.min) << ", "
+        << shortest_number(v.max) << "], " << plural(v.terms.size(), "term") << "\n";
       for (const Term& t : v.terms) {
         o << "       " << t.name << "  " << to_string(t.shape) << " [";
         for (std::size_t p = 0; p < t.params.size(); ++p)
-          o << (p ? " " : "") << format_number(t.params[p]);
+          o << (p ? " " : "") << shortest_number(t.params[p]);
         o << "]\n";
       }
     }

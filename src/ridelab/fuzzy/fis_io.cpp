@@ -540,10 +540,6 @@ bool split_numbers(std::string_view s, std::vector<double>& out, std::string_vie
   return true;
 }
 
-std::string format_number(double v) {
-  return shortest_number(v);
-}
-
 Fis parse_fis(std::string_view text, const std::string& source) {
   return Parser(text, source).parse();
 }
@@ -586,13 +582,13 @@ std::string write_fis(const Fis& fis) {
   const auto var = [&](const Variable& v, const char* kind, std::size_t i) {
     o << "\n[" << kind << i + 1 << "]\n"
       << "Name='" << v.name << "'\n"
-      << "Range=[" << format_number(v.min) << " " << format_number(v.max) << "]\n"
+      << "Range=[" << shortest_number(v.min) << " " << shortest_number(v.max) << "]\n"
       << "NumMFs=" << v.terms.size() << "\n";
     for (std::size_t k = 0; k < v.terms.size(); ++k) {
       const Term& t = v.terms[k];
       o << "MF" << k + 1 << "='" << t.name << "':'" << to_string(t.shape) << "',[";
       for (std::size_t p = 0; p < t.params.size(); ++p)
-        o << (p ? " " : "") << format_number(t.params[p]);
+        o << (p ? " " : "") << shortest_number(t.params[p]);
       o << "]\n";
     }
   };
@@ -607,7 +603,7 @@ std::string write_fis(const Fis& fis) {
     o << ",";
     for (const Clause& c : r.consequents)
       o << " " << clause_text(c);
-    o << " (" << format_number(r.weight) << ") : " << (r.connection == Connection::and_ ? 1 : 2)
+    o << " (" << shortest_number(r.weight) << ") : " << (r.connection == Connection::and_ ? 1 : 2)
       << "\n";
   }
   return o.str();

@@ -39,7 +39,4 @@ void write_fis_file(const Fis& fis, const std::string& path);
 /// sets `bad` to it; `out` then holds the numbers before it.
 bool split_numbers(std::string_view text, std::vector<double>& out, std::string_view& bad);
 
-/// Shortest decimal text that reads back as the same double ("0.1", "-5000", "1e-07").
-std::string format_number(double v);
-
 }  // namespace ridelab::fuzzy

@@ -152,11 +152,6 @@ void put(std::ostream& o, double v) {
   o << b;
 }
 
-// a range's end, exactly (the shortest text that reads back the same double)
-std::string exact(double v) {
-  return shortest_number(v);
-}
-
 // A variable's axis: the given one, else its name in the FIS's own units.
 VariableAxis axis_of(const VariableAxes& axes, std::size_t k, const fuzzy::Variable& v) {
   if (k < axes.size() && axes[k].scale != 0 && std::isfinite(axes[k].scale)) return axes[k];
@@ -350,7 +345,7 @@ std::vector<Figure> membership_figures(const fuzzy::Fis& fis, const std::string&
     gp << "set title " << quote(f.title) << "\nset xlabel " << quote(ax.label)
        << "\nset ylabel 'degree of membership'\nset grid\nset datafile separator ','\n"
        << "set key outside right top vertical title 'terms'\nset yrange [0:1.1]\nset xrange ["
-       << exact(std::min(lo, hi)) << ":" << exact(std::max(lo, hi))
+       << shortest_number(std::min(lo, hi)) << ":" << shortest_number(std::max(lo, hi))
        << "]\nset offsets 0, 0, 0, 0\nplot ";
     for (std::size_t k = 0; k < v.terms.size(); ++k)
       gp << (k ? ", \\\n     " : "") << "'" << f.name << ".dat' using 1:" << k + 2
@@ -440,8 +435,9 @@ std::vector<Figure> surface_figures(const fuzzy::Engine& engine, const std::stri
         std::ostringstream body;
         body << "set title " << quote(f.title) << "\nset xlabel " << quote(ax.label)
              << "\nset ylabel " << quote(bx.label) << "\nset cblabel " << quote(oax.label)
-             << "\nset xrange [" << exact(std::min(alo, ahi)) << ":" << exact(std::max(alo, ahi))
-             << "]\nset yrange [" << exact(std::min(blo, bhi)) << ":" << exact(std::max(blo, bhi))
+             << "\nset xrange [" << shortest_number(std::min(alo, ahi)) << ":"
+             << shortest_number(std::max(alo, ahi)) << "]\nset yrange ["
+             << shortest_number(std::min(blo, bhi)) << ":" << shortest_number(std::max(blo, bhi))
              << "]\nset view map\nset palette rgb 33,13,10\nset contour base\n"
              << "set cntrparam levels auto 10\nset cntrlabel onecolor\nset key off\n"
              << "splot '" << f.name << ".dat' using 1:2:3 with pm3d nocontours notitle, \\\n"

@@ -45,10 +45,6 @@ double number(const std::string& text, const std::string& what) {
 
 }  // namespace
 
-std::string shortest(double v) {
-  return shortest_number(v);
-}
-
 const std::vector<std::string>& design_names() {
   static const std::vector<std::string> names = {"random", "lhs"};
   return names;
@@ -175,14 +171,14 @@ std::string Sampler::at(std::size_t j, double u) const {
   const SampledKey& k = s_.keys[j];
   switch (k.dist) {
     case Distribution::uniform:
-      return shortest(std::min(k.b, k.a + u * (k.b - k.a)));
+      return shortest_number(std::min(k.b, k.a + u * (k.b - k.a)));
     case Distribution::normal:
-      return shortest(boost::math::quantile(boost::math::normal(k.a, k.b), u));
+      return shortest_number(boost::math::quantile(boost::math::normal(k.a, k.b), u));
     case Distribution::lognormal:
-      return shortest(boost::math::quantile(boost::math::lognormal(k.a, k.b), u));
+      return shortest_number(boost::math::quantile(boost::math::lognormal(k.a, k.b), u));
     case Distribution::integer: {
       const double span = k.b - k.a + 1;
-      return shortest(std::min(k.b, k.a + std::floor(u * span)));
+      return shortest_number(std::min(k.b, k.a + std::floor(u * span)));
     }
     case Distribution::choice: {
       const auto n = k.choices.size();
@@ -202,7 +198,7 @@ std::vector<std::string> Sampler::check_values(std::size_t j) const {
   switch (k.dist) {
     case Distribution::uniform:
     case Distribution::integer:
-      return {shortest(k.a), shortest(k.b)};
+      return {shortest_number(k.a), shortest_number(k.b)};
     case Distribution::normal:
     case Distribution::lognormal:
       return {at(j, 0.001), at(j, 0.999)};

@@ -77,7 +77,4 @@ class Sampler {
   std::vector<std::vector<std::uint32_t>> strata_;  ///< lhs: per key, the stratum of sample s
 };
 
-/// The shortest decimal text that reads back as `v` ("0.1", "1e-05", "3").
-std::string shortest(double v);
-
 }  // namespace ridelab::sweep

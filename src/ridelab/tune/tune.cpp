@@ -109,12 +109,12 @@ std::vector<scenario::Override> overrides_for(const TuneSpec& t, const scenario:
       scale_changed = true;
       continue;
     }
-    ov.push_back({"controllers." + t.controller + "." + k, fuzzy::format_number(x[i])});
+    ov.push_back({"controllers." + t.controller + "." + k, shortest_number(x[i])});
   }
   if (scale_changed) {
     std::string arr = "[";
     for (std::size_t i = 0; i < in_scale.size(); ++i)
-      arr += (i ? ", " : "") + fuzzy::format_number(in_scale[i]);
+      arr += (i ? ", " : "") + shortest_number(in_scale[i]);
     ov.push_back({"controllers." + t.controller + ".input_scale", arr + "]"});
   }
   return ov;
@@ -132,7 +132,7 @@ const scenario::ControllerSpec& find_controller(const scenario::Scenario& s,
 }
 
 std::string variable_text(const Variable& v) {
-  return v.key + "=" + fuzzy::format_number(v.lo) + ":" + fuzzy::format_number(v.hi);
+  return v.key + "=" + shortest_number(v.lo) + ":" + shortest_number(v.hi);
 }
 
 // ---- the checkpoint files (CheckpointFiles) ----
@@ -172,7 +172,7 @@ std::string evaluations_header(const TuneSpec& t) {
 
 // A number in its shortest exact form (read back, it gives the same bits); NaN as "nan".
 std::string exact(double v) {
-  return std::isnan(v) ? "nan" : fuzzy::format_number(v);
+  return std::isnan(v) ? "nan" : shortest_number(v);
 }
 
 std::string evaluation_row(const Evaluation& e) {
@@ -235,7 +235,7 @@ std::vector<std::pair<std::string, std::string>> identity(const TuneSpec& t) {
     objectives += (objectives.empty() ? "" : "; ") + trim_blanks(o.text());
   for (const auto& c : t.constraints)
     constraints += (constraints.empty() ? "" : "; ") + c.metric + (c.at_least ? ">=" : "<=") +
-                   fuzzy::format_number(c.bound);
+                   shortest_number(c.bound);
   return {{"ridelab", kVersion},
           {"scenario_text", text_hash(t.scenario_path)},
           {"inputs_text", inputs},
@@ -676,8 +676,8 @@ void write_tune_results(const TuneSpec& t, const TuneResult& r, const std::strin
     for (const auto& v : r.violations)
       header += " " + v.constraint + " is violated" +
                 (std::isnan(v.by) ? std::string(" (no value)")
-                                  : " by " + fuzzy::format_number(v.by) + " (" + v.metric + " = " +
-                                        fuzzy::format_number(v.value) + ")") +
+                                  : " by " + shortest_number(v.by) + " (" + v.metric + " = " +
+                                        shortest_number(v.value) + ")") +
                 ";";
   }
   // a name and an output folder of its own, so that running it does not overwrite the original
