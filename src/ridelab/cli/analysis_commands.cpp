@@ -14,6 +14,7 @@
 #include "ridelab/model/vehicle.hpp"
 #include "ridelab/report/files.hpp"
 #include "ridelab/report/transmissibility.hpp"
+#include "ridelab/scenario/physical_fis.hpp"
 #include "ridelab/scenario/scenario.hpp"
 
 namespace ridelab::cli {
@@ -51,13 +52,10 @@ int print_response(const ResponseArgs& a) {
   const scenario::Scenario s = scenario::read_scenario(a.scenario);
   scenario::ControllerSpec spec = report::default_response_controller(s);
   if (!a.controller.empty()) {
-    bool found = false;
-    for (const auto& c : s.controllers)
-      if (c.name == a.controller) spec = c, found = true;
+    const scenario::ControllerSpec* found = scenario::find_controller(s, a.controller);
+    if (found) spec = *found;
     if (!found && a.controller != "passive") {
-      std::string list;
-      for (const auto& c : s.controllers)
-        list += (list.empty() ? "" : ", ") + c.name;
+      const std::string list = scenario::controller_names(s);
       return bad("--controller: no controller \"" + a.controller + "\" in " + a.scenario +
                  " (its controllers: " + (list.empty() ? "none" : list) + ")");
     }

@@ -10,6 +10,7 @@
 #include "ridelab/fuzzy/fis_io.hpp"
 #include "ridelab/metrics/peaks.hpp"
 #include "ridelab/report/paper.hpp"
+#include "ridelab/scenario/input_scale_edit.hpp"
 #include "ridelab/scenario/physical_fis.hpp"
 #include "ridelab/sim/simulate.hpp"
 #include "ridelab/text.hpp"
@@ -23,12 +24,6 @@ constexpr double kFailed = 1e6;  // the objective of a run that fails
 
 std::string paper_stat(const std::string& stat) {
   return stat == "reduction" ? "reduction_percent" : stat;
-}
-
-const scenario::ControllerSpec* find(const scenario::Scenario& s, const std::string& name) {
-  for (const auto& c : s.controllers)
-    if (c.name == name) return &c;
-  return nullptr;
 }
 
 // Table 2's three signals of one run, read as the scenario's [metrics] table2_* say (the fit's
@@ -65,59 +60,35 @@ scenario::Override edit_of(const std::string& key, const std::string& value) {
   return {key, value};
 }
 
-// "controllers.NAME.input_scale.N": element N of that controller's input_scale (the base file's
-// array with the element replaced, every element edit of one array in one edit)
-struct ElementEdit {
-  std::string array_key, controller;
-  std::size_t index;
-};
-std::optional<ElementEdit> element_of(const std::string& key) {
-  const std::string tail = ".input_scale.";
-  const auto at = key.rfind(tail);
-  if (key.rfind("controllers.", 0) != 0 || at == std::string::npos || at <= 12) return std::nullopt;
-  const std::string idx = key.substr(at + tail.size());
-  if (idx.empty() || idx.size() > 6 || idx.find_first_not_of("0123456789") != std::string::npos)
-    return std::nullopt;
-  return ElementEdit{key.substr(0, at + tail.size() - 1), key.substr(12, at - 12),
-                     static_cast<std::size_t>(std::stoul(idx))};
-}
-
 std::vector<scenario::Override> edits_of(const Alternative& alt, const std::vector<Parameter>& ps,
                                          const std::vector<double>& x,
                                          const scenario::Scenario* base = nullptr) {
   std::vector<scenario::Override> edits;
-  std::map<std::string, std::vector<double>> arrays;  // array key -> its elements
+  // "controllers.NAME.input_scale.N": element N of that controller's input_scale (the base
+  // file's array with the element replaced, every element edit of one array in one edit)
+  scenario::InputScaleEdits arrays;
   const auto put = [&](const std::string& key, const std::string& value) {
-    const auto el = element_of(key);
+    const auto el = scenario::InputScaleEdits::element_of(key);
     if (!el) {
       edits.push_back(edit_of(key, value));
       return;
     }
-    auto it = arrays.find(el->array_key);
-    if (it == arrays.end()) {
-      const scenario::ControllerSpec* c = base ? find(*base, el->controller) : nullptr;
-      const std::vector<double>* given = c ? scenario::input_scale(*c) : nullptr;
-      if (!given)
-        throw std::invalid_argument(key + ": controller '" + el->controller +
-                                    "' has no input_scale");
-      it = arrays.emplace(el->array_key, *given).first;
-    }
+    const scenario::ControllerSpec* c =
+        base ? scenario::find_controller(*base, el->controller) : nullptr;
+    const std::vector<double>* given = c ? scenario::input_scale(*c) : nullptr;
+    if (!given)
+      throw std::invalid_argument(key + ": controller '" + el->controller + "' has no input_scale");
     double v = 0;
-    if (el->index >= it->second.size() || !parse_finite(value, v))
-      throw std::invalid_argument(key + ": input_scale has " + std::to_string(it->second.size()) +
+    if (!parse_finite(value, v) || !arrays.set(*c, el->index, v))
+      throw std::invalid_argument(key + ": input_scale has " + std::to_string(given->size()) +
                                   " elements; the value must be a number");
-    it->second[el->index] = v;
   };
   for (const auto& [k, v] : alt.set)
     put(k, v);
   for (std::size_t i = 0; i < ps.size(); ++i)
     put(ps[i].key, shortest_number(x[i]));
-  for (const auto& [key, values] : arrays) {
-    std::string arr = "[";
-    for (std::size_t i = 0; i < values.size(); ++i)
-      arr += (i ? ", " : "") + shortest_number(values[i]);
-    edits.push_back({key, arr + "]"});
-  }
+  for (auto& o : arrays.overrides())
+    edits.push_back(std::move(o));
   return edits;
 }
 
@@ -170,7 +141,7 @@ std::map<std::string, double> cells_of(const scenario::Scenario& s, const std::s
     out[std::string(kSignals[k]) + ".width"] = p[k].width;
   }
   if (system != "passive")
-    if (const scenario::ControllerSpec* base = find(s, "passive")) {
+    if (const scenario::ControllerSpec* base = scenario::find_controller(s, "passive")) {
       const auto b = read_peaks(s, *base);
       for (int k = 0; k < 3; ++k)
         out[std::string(kSignals[k]) + ".reduction"] =
@@ -266,7 +237,8 @@ FitResult run_fit(const FitSpec& spec, const FitProgress& progress) {
   std::map<std::string, double> target;
   for (const auto* list : {&spec.fit, &spec.predict})
     for (const Cell& c : *list) {
-      if (c.stat == "reduction" && (spec.system == "passive" || !find(base, "passive")))
+      if (c.stat == "reduction" &&
+          (spec.system == "passive" || !scenario::find_controller(base, "passive")))
         throw std::invalid_argument(c.name() +
                                     ": a reduction needs a controller named 'passive' in the "
                                     "scenario, and another system");

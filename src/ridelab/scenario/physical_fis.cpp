@@ -21,13 +21,22 @@ std::string signal_unit(control::Signal s) {
   return "";
 }
 
-const ControllerSpec& controller_named(const Scenario& s, const std::string& name) {
+const ControllerSpec* find_controller(const Scenario& s, std::string_view name) {
+  for (const auto& c : s.controllers)
+    if (c.name == name) return &c;
+  return nullptr;
+}
+
+std::string controller_names(const Scenario& s) {
   std::string names;
-  for (const auto& c : s.controllers) {
-    if (c.name == name) return c;
+  for (const auto& c : s.controllers)
     names += (names.empty() ? "" : ", ") + c.name;
-  }
-  throw std::invalid_argument(s.path + " has no such controller; it has " + names);
+  return names;
+}
+
+const ControllerSpec& controller_named(const Scenario& s, const std::string& name) {
+  if (const ControllerSpec* c = find_controller(s, name)) return *c;
+  throw std::invalid_argument(s.path + " has no such controller; it has " + controller_names(s));
 }
 
 namespace {

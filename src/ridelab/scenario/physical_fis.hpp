@@ -5,6 +5,7 @@
 // its velocity and gives the scheduled gains Kp, Ki, Kd (fuzzy_pid). What `ridelab tune` writes
 // as best_NAME.fis and `ridelab fis plot/view --controller` show.
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "ridelab/fuzzy/engine.hpp"
@@ -22,6 +23,11 @@ struct PhysicalFis {
   std::string what;  ///< one line: which controller, and what the inputs and outputs are
 };
 
+/// The controller of `s` named `name`; nullptr for a name it does not have. The one lookup of a
+/// controller by name.
+const ControllerSpec* find_controller(const Scenario& s, std::string_view name);
+/// The names of `s`'s controllers in order, separated by ", " ("" for none).
+std::string controller_names(const Scenario& s);
 /// The controller of `s` named `name`. Throws std::invalid_argument "PATH has no such
 /// controller; it has A, B, ..." for a name it does not have.
 const ControllerSpec& controller_named(const Scenario& s, const std::string& name);

@@ -30,6 +30,7 @@
 #include "ridelab/metrics/ride.hpp"
 #include "ridelab/report/files.hpp"
 #include "ridelab/report/output_folder.hpp"
+#include "ridelab/scenario/input_scale_edit.hpp"
 #include "ridelab/scenario/physical_fis.hpp"
 #include "ridelab/sim/simulate.hpp"
 #include "ridelab/text.hpp"
@@ -95,40 +96,28 @@ double parse_number(const std::string& s, const std::string& what) {
 std::vector<scenario::Override> overrides_for(const TuneSpec& t, const scenario::Scenario& base,
                                               const std::vector<double>& x) {
   std::vector<scenario::Override> ov;
-  const scenario::ControllerSpec* c = nullptr;
-  for (const auto& cs : base.controllers)
-    if (cs.name == t.controller) c = &cs;
-  const std::vector<double>* given = c ? scenario::input_scale(*c) : nullptr;
-  std::vector<double> in_scale = given ? *given : std::vector<double>{};
-  bool scale_changed = false;
+  const scenario::ControllerSpec* c = scenario::find_controller(base, t.controller);
+  scenario::InputScaleEdits in_scale;
   for (std::size_t i = 0; i < t.variables.size(); ++i) {
     const std::string& k = t.variables[i].key;
+    const std::string key = "controllers." + t.controller + "." + k;
     if (k.rfind("input_scale.", 0) == 0) {
-      const std::size_t idx = std::stoul(k.substr(12));
-      in_scale.at(idx) = x[i];
-      scale_changed = true;
+      if (!c || !in_scale.set(*c, std::stoul(k.substr(12)), x[i]))  // run_tune checked it
+        throw std::out_of_range(key + ": no such element");
       continue;
     }
-    ov.push_back({"controllers." + t.controller + "." + k, shortest_number(x[i])});
+    ov.push_back({key, shortest_number(x[i])});
   }
-  if (scale_changed) {
-    std::string arr = "[";
-    for (std::size_t i = 0; i < in_scale.size(); ++i)
-      arr += (i ? ", " : "") + shortest_number(in_scale[i]);
-    ov.push_back({"controllers." + t.controller + ".input_scale", arr + "]"});
-  }
+  for (auto& o : in_scale.overrides())
+    ov.push_back(std::move(o));
   return ov;
 }
 
-const scenario::ControllerSpec& find_controller(const scenario::Scenario& s,
-                                                const std::string& name) {
-  for (const auto& c : s.controllers)
-    if (c.name == name) return c;
-  std::string names;
-  for (const auto& c : s.controllers)
-    names += (names.empty() ? "" : ", ") + c.name;
+const scenario::ControllerSpec& tuned_controller(const scenario::Scenario& s,
+                                                 const std::string& name) {
+  if (const scenario::ControllerSpec* c = scenario::find_controller(s, name)) return *c;
   throw std::invalid_argument("--controller: no controller '" + name + "' in " + s.path +
-                              "; it has " + names);
+                              "; it has " + scenario::controller_names(s));
 }
 
 std::string variable_text(const Variable& v) {
@@ -535,7 +524,7 @@ TuneResult run_tune(const TuneSpec& t, const TuneHooks& hooks) {
         "repeated); for one objective use ga, pso, cmaes or de");
   t.options.validate();
   const scenario::Scenario base = scenario::read_scenario(t.scenario_path);
-  const scenario::ControllerSpec& start = find_controller(base, t.controller);
+  const scenario::ControllerSpec& start = tuned_controller(base, t.controller);
   for (const auto& v : t.variables) {
     if (v.key.rfind("input_scale.", 0) == 0) {
       const std::string idx = v.key.substr(12);
@@ -588,7 +577,7 @@ TuneResult run_tune(const TuneSpec& t, const TuneHooks& hooks) {
     try {
       const scenario::Scenario s =
           scenario::read_scenario(spec.scenario_path, overrides_for(spec, base, x));
-      const auto metrics = run_metrics(s, find_controller(s, spec.controller), frontier.get());
+      const auto metrics = run_metrics(s, tuned_controller(s, spec.controller), frontier.get());
       double penalty = 0;
       for (std::size_t k = 0; k < spec.constraints.size(); ++k) {
         const Constraint& c = spec.constraints[k];
@@ -620,7 +609,7 @@ TuneResult run_tune(const TuneSpec& t, const TuneHooks& hooks) {
   r.optimum = optimise(p, t.options, h);
   r.best = overrides_for(t, base, r.optimum.x);
   const scenario::Scenario best = scenario::read_scenario(t.scenario_path, r.best);
-  r.best_metrics = run_metrics(best, find_controller(best, t.controller), frontier.get());
+  r.best_metrics = run_metrics(best, tuned_controller(best, t.controller), frontier.get());
   for (const auto& c : t.constraints) {
     const auto found = r.best_metrics.find(c.metric);
     const double v =
@@ -709,7 +698,7 @@ void write_tune_results(const TuneSpec& t, const TuneResult& r, const std::strin
   const scenario::Scenario best = scenario::read_scenario(best_path);
   // a FIS controller's tuned FIS, its warps and scales folded in, in physical units: what
   // MATLAB's or Octave's evalfis gives the controller's output for the raw signals
-  const scenario::ControllerSpec& tuned = find_controller(best, t.controller);
+  const scenario::ControllerSpec& tuned = tuned_controller(best, t.controller);
   switch (tuned.kind()) {
     case scenario::ControllerKind::fuzzy:
     case scenario::ControllerKind::blend:
