@@ -15,6 +15,7 @@
 #include "ridelab/sim/simulate.hpp"
 #include "ridelab/text.hpp"
 #include "ridelab/tune/optimise.hpp"
+#include "ridelab/tune/tune.hpp"
 
 namespace ridelab::fit {
 namespace {
@@ -151,23 +152,17 @@ std::map<std::string, double> cells_of(const scenario::Scenario& s, const std::s
 }
 
 Parameter parse_parameter(const std::string& text) {
-  const auto eq = text.find('=');
   const auto fail = [&](const std::string& why) {
     throw std::invalid_argument("--var '" + text + "': " + why +
                                 "; expected KEY=LO:HI or KEY=LO:HI:log");
   };
-  if (eq == std::string::npos || eq == 0) fail("no KEY=");
+  const tune::VariableText parts = tune::split_variable(text, true);
+  if (!parts.has_equals || text.front() == '=') fail("no KEY=");
   Parameter p;
-  p.key = trim_blanks(text.substr(0, eq));
-  std::string rest = text.substr(eq + 1);
-  if (rest.size() > 4 && rest.substr(rest.size() - 4) == ":log") {
-    p.log = true;
-    rest.resize(rest.size() - 4);
-  }
-  const auto colon = rest.find(':');
-  if (colon == std::string::npos) fail("no LO:HI");
-  if (!parse_finite(trim_blanks(rest.substr(0, colon)), p.lo) ||
-      !parse_finite(trim_blanks(rest.substr(colon + 1)), p.hi))
+  p.key = parts.key;
+  p.log = parts.log;
+  if (!parts.has_colon) fail("no LO:HI");
+  if (!parse_finite(parts.lo, p.lo) || !parse_finite(parts.hi, p.hi))
     fail("LO and HI must be numbers");
   if (!(p.lo < p.hi)) fail("LO must be below HI");
   if (p.log && !(p.lo > 0)) fail("a log scale needs LO > 0");

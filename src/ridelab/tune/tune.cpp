@@ -312,16 +312,34 @@ void append(const fs::path& p, const std::string& text) {
 
 }  // namespace
 
+VariableText split_variable(const std::string& text, bool log_suffix) {
+  VariableText v;
+  const auto eq = text.find('=');
+  v.has_equals = eq != std::string::npos;
+  if (!v.has_equals) return v;
+  v.key = trim_blanks(text.substr(0, eq));
+  std::string rest = text.substr(eq + 1);
+  if (log_suffix && rest.size() > 4 && rest.substr(rest.size() - 4) == ":log") {
+    v.log = true;
+    rest.resize(rest.size() - 4);
+  }
+  const auto colon = rest.find(':');
+  v.has_colon = colon != std::string::npos;
+  if (!v.has_colon) return v;
+  v.lo = trim_blanks(rest.substr(0, colon));
+  v.hi = trim_blanks(rest.substr(colon + 1));
+  return v;
+}
+
 Variable parse_variable(const std::string& text) {
-  const auto eq = text.find('='), colon = text.find(':', eq == std::string::npos ? 0 : eq);
-  if (eq == std::string::npos || colon == std::string::npos)
+  const VariableText parts = split_variable(text, false);
+  if (!parts.has_equals || !parts.has_colon)
     throw std::invalid_argument("--var '" + text + "': expected KEY=LO:HI");
   Variable v;
-  v.key = trim_blanks(text.substr(0, eq));
+  v.key = parts.key;
   if (v.key.empty()) throw std::invalid_argument("--var '" + text + "': the key is empty");
-  v.lo = parse_number(trim_blanks(text.substr(eq + 1, colon - eq - 1)),
-                      "--var " + v.key + " low bound");
-  v.hi = parse_number(trim_blanks(text.substr(colon + 1)), "--var " + v.key + " high bound");
+  v.lo = parse_number(parts.lo, "--var " + v.key + " low bound");
+  v.hi = parse_number(parts.hi, "--var " + v.key + " high bound");
   if (!(v.lo < v.hi))
     throw std::invalid_argument("--var " + v.key + ": the low bound must be below the high one");
   return v;

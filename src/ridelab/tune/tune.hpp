@@ -26,6 +26,19 @@ struct Variable {
 };
 Variable parse_variable(const std::string& text);  // throws std::invalid_argument
 
+/// The parts of "KEY=LO:HI" (and, with `log_suffix`, "KEY=LO:HI:log"), trimmed, before any
+/// check: the one reader of a --var's text (tune's parse_variable, fit's parse_parameter), each
+/// command then refusing what it does not take in its own words. The key is the text before the
+/// first '=', the bounds are split at the first ':' after it, and ":log" is taken off the end
+/// first (when it is longer than that).
+struct VariableText {
+  bool has_equals = false;  ///< an '=' is there
+  bool has_colon = false;   ///< a ':' after it is there (else lo and hi are empty)
+  bool log = false;         ///< it ended in ":log" (log_suffix only)
+  std::string key, lo, hi;
+};
+VariableText split_variable(const std::string& text, bool log_suffix);
+
 /// The quarter car's metric names (evaluation/catalog.hpp: Table 2's peaks as [metrics]
 /// table2_* reads them, the ride metrics, the diagnostics). An objective or a constraint may use
 /// these, every other vehicle's (evaluation::full_catalog), the frontier's, the old names of
