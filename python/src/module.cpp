@@ -299,7 +299,6 @@ py::tuple run_scenario(const std::string& path, const Overrides& overrides, bool
       columns[py::str(sys.name)] = c;
     }
   py::list table2, table3;
-  const report::SystemResult* base = r.baseline >= 0 ? &r.systems[r.baseline] : nullptr;
   for (const auto& sys : r.systems)
     for (int k = 0; k < 3; ++k) {
       const auto& p = sys.peaks[k];
@@ -310,14 +309,14 @@ py::tuple run_scenario(const std::string& path, const Overrides& overrides, bool
       row["min"] = p.min;
       row["width"] = p.width;
       table2.append(row);
-      if (base && &sys != base) {
-        py::dict r3;
-        r3["system"] = sys.name;
-        r3["signal"] = report::kSignals[k];
-        r3["reduction_percent"] = metrics::reduction_percent(base->peaks[k].width, p.width);
-        table3.append(r3);
-      }
     }
+  for (const report::Table3Row& t : report::table3(r)) {
+    py::dict r3;
+    r3["system"] = t.system;
+    r3["signal"] = report::kSignals[t.signal];
+    r3["reduction_percent"] = t.reduction_percent;
+    table3.append(r3);
+  }
   return py::make_tuple(json_to_python(report::metrics_json(r, paper ? &rows : nullptr)), columns,
                         table2, table3);
 }

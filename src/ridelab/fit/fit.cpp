@@ -143,10 +143,9 @@ std::map<std::string, double> cells_of(const scenario::Scenario& s, const std::s
   }
   if (system != "passive")
     if (const scenario::ControllerSpec* base = scenario::find_controller(s, "passive")) {
-      const auto b = read_peaks(s, *base);
+      const auto red = report::reductions(read_peaks(s, *base), p);
       for (int k = 0; k < 3; ++k)
-        out[std::string(kSignals[k]) + ".reduction"] =
-            metrics::reduction_percent(b[k].width, p[k].width);
+        out[std::string(kSignals[k]) + ".reduction"] = red[k];
     }
   return out;
 }

@@ -137,9 +137,6 @@ nlohmann::json metrics_json(const StudyResult& r, const std::vector<ComparisonRo
     for (int k = 0; k < 3; ++k) {
       const auto& p = s.peaks[k];
       js[kSignals[k]] = {{"max", p.max}, {"min", p.min}, {"width", p.width}};
-      if (base && &s != base)
-        js[kSignals[k]]["reduction_percent"] =
-            metrics::reduction_percent(base->peaks[k].width, p.width);
     }
     auto& jr = js["ride"];
     for (const auto& [name, value] : metrics::named_values(s.ride))
@@ -173,6 +170,8 @@ nlohmann::json metrics_json(const StudyResult& r, const std::vector<ComparisonRo
     js["samples"] = s.trace.size();
     if (s.diagnostics.unfired_samples) js["no_rule_fired_samples"] = s.diagnostics.unfired_samples;
   }
+  for (const Table3Row& row : table3(r))
+    j["systems"][row.system][kSignals[row.signal]]["reduction_percent"] = row.reduction_percent;
   if (paper)
     for (const auto& row : *paper)
       j["paper_comparison"].push_back({{"system", row.system},
@@ -192,15 +191,13 @@ std::string write_results(const StudyResult& r, const std::vector<ComparisonRow>
     fs::create_directories(tmp / "traces");
     std::string t2 = "system,signal,max,min,width\n", t3 = "system,signal,reduction_percent\n";
     nlohmann::json j = metrics_json(r, paper);
-    const SystemResult* base = r.baseline >= 0 ? &r.systems[r.baseline] : nullptr;
+    for (const Table3Row& row : table3(r))
+      t3 += row.system + "," + kSignals[row.signal] + "," + num(row.reduction_percent) + "\n";
     for (const auto& s : r.systems) {
       for (int k = 0; k < 3; ++k) {
         const auto& p = s.peaks[k];
         t2 += s.name + "," + kSignals[k] + "," + num(p.max) + "," + num(p.min) + "," +
               num(p.width) + "\n";
-        if (base && &s != base)
-          t3 += s.name + "," + kSignals[k] + "," +
-                num(metrics::reduction_percent(base->peaks[k].width, p.width)) + "\n";
       }
       for (const auto& c : s.protection) {
         const fs::path dir = tmp / "cargo_protection";
@@ -216,7 +213,7 @@ std::string write_results(const StudyResult& r, const std::vector<ComparisonRow>
         write_file(tmp / "traces" / (s.name + ".csv"), trace_csv(s.trace));
     }
     write_file(tmp / "table2.csv", t2);
-    if (base) write_file(tmp / "table3.csv", t3);
+    if (r.baseline >= 0) write_file(tmp / "table3.csv", t3);
     if (paper) {
       std::string c = "system,signal,stat,paper,ridelab,difference_percent,note\n";
       for (const auto& row : *paper)
@@ -330,16 +327,10 @@ std::string summary_text(const StudyResult& r, const std::vector<ComparisonRow>*
     o << "\nTable 3: reduction of the peak-to-peak width against " << r.systems[r.baseline].name
       << " [%]\n";
     std::vector<std::pair<std::string, std::vector<std::string>>> rows;
-    for (const auto& s : r.systems) {
-      if (&s == &r.systems[r.baseline]) continue;
-      std::vector<std::string> v;
-      for (int k = 0; k < 3; ++k) {
-        std::snprintf(
-            buf, sizeof buf, "%.2f",
-            metrics::reduction_percent(r.systems[r.baseline].peaks[k].width, s.peaks[k].width));
-        v.emplace_back(buf);
-      }
-      rows.emplace_back(s.name, std::move(v));
+    for (const Table3Row& row : table3(r)) {
+      if (row.signal == 0) rows.emplace_back(row.system, std::vector<std::string>{});
+      std::snprintf(buf, sizeof buf, "%.2f", row.reduction_percent);
+      rows.back().second.emplace_back(buf);
     }
     o << column_blocks("system", {"deflection [%]", "velocity [%]", "acceleration [%]"}, rows);
   }

@@ -481,13 +481,10 @@ std::string report_html(const StudyResult& r, const std::vector<ComparisonRow>* 
     for (const char* s : kSignals)
       o << "<th>" << s << " [%]</th>";
     o << "</tr>\n";
-    for (const auto& s : r.systems) {
-      if (&s == &b) continue;
-      o << "<tr><td class=l>" << esc(s.name) << "</td>";
-      for (int k = 0; k < 3; ++k)
-        o << "<td>" << num(metrics::reduction_percent(b.peaks[k].width, s.peaks[k].width))
-          << "</td>";
-      o << "</tr>\n";
+    for (const Table3Row& t : table3(r)) {
+      if (t.signal == 0) o << "<tr><td class=l>" << esc(t.system) << "</td>";
+      o << "<td>" << num(t.reduction_percent) << "</td>";
+      if (t.signal == 2) o << "</tr>\n";
     }
     o << "</table>\n";
   }

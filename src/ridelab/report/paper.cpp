@@ -83,7 +83,7 @@ std::vector<ComparisonRow> compare_with_paper(const StudyResult& r) {
       if (s.name == name) return &s;
     return nullptr;
   };
-  const SystemResult* base = r.baseline >= 0 ? &r.systems[r.baseline] : nullptr;
+  const std::vector<Table3Row> t3 = table3(r);
   const auto add = [&](const std::string& sys, int sig, const std::string& stat, double paper,
                        double ours) {
     ComparisonRow row{
@@ -101,11 +101,11 @@ std::vector<ComparisonRow> compare_with_paper(const StudyResult& r) {
       add(sys, k, "min", p.min[k], s->peaks[k].min);
       add(sys, k, "width", p.width[k], s->peaks[k].width);
     }
-    if (base && published_reductions().count(sys)) {
-      for (int k = 0; k < 3; ++k)
-        add(sys, k, "reduction_percent", published_reductions().at(sys)[k],
-            metrics::reduction_percent(base->peaks[k].width, s->peaks[k].width));
-    }
+    if (published_reductions().count(sys))
+      for (const Table3Row& t : t3)
+        if (t.system == sys)
+          add(sys, t.signal, "reduction_percent", published_reductions().at(sys)[t.signal],
+              t.reduction_percent);
   }
   return rows;
 }

@@ -29,4 +29,25 @@ StudyResult run_study(const scenario::Scenario& s, const StudyProgress& progress
   return out;
 }
 
+std::array<double, 3> reductions(const std::array<metrics::Peaks, 3>& base,
+                                 const std::array<metrics::Peaks, 3>& s) {
+  std::array<double, 3> out{};
+  for (int k = 0; k < 3; ++k)
+    out[k] = metrics::reduction_percent(base[k].width, s[k].width);
+  return out;
+}
+
+std::vector<Table3Row> table3(const StudyResult& r) {
+  std::vector<Table3Row> rows;
+  if (r.baseline < 0) return rows;
+  const SystemResult& base = r.systems[static_cast<std::size_t>(r.baseline)];
+  for (const auto& s : r.systems) {
+    if (&s == &base) continue;
+    const auto red = reductions(base.peaks, s.peaks);
+    for (int k = 0; k < 3; ++k)
+      rows.push_back({s.name, k, red[k]});
+  }
+  return rows;
+}
+
 }  // namespace ridelab::report
