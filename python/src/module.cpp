@@ -399,20 +399,16 @@ py::object analyze(const InArray& accel, double dt, const std::vector<std::strin
                    bool all_profiles, const metrics::CargoProtectionConfig& config, bool asked) {
   if (accel.ndim() != 1) throw py::value_error("accel: expected a 1-D array");
   const std::vector<double> a(accel.data(), accel.data() + accel.shape(0));
-  if (a.size() < 8)
-    throw py::value_error("accel: " + std::to_string(a.size()) + " samples; at least 8 are needed");
-  for (std::size_t i = 0; i < a.size(); ++i)
-    if (!(std::fabs(a[i]) <= metrics::kMaxAcceleration_m_s2))
-      throw py::value_error("accel[" + std::to_string(i) + "]: " + shown_number(a[i]) +
-                            " m/s^2 is not a finite acceleration within the physical bound of " +
-                            shown_number(metrics::kMaxAcceleration_m_s2) + " m/s^2");
-  if (!(dt > 0) || !std::isfinite(dt)) throw py::value_error("dt: expected a positive step [s]");
+  try {
+    metrics::check_record_length(a.size(), "accel", "samples");
+    metrics::check_record_values(a, "accel");
+    metrics::check_record_step(dt, "dt");
+  } catch (const metrics::SampleError& e) {
+    throw py::value_error(e.field() + "[" + std::to_string(e.index()) + "]: " + e.message());
+  } catch (const FieldError& e) {
+    throw py::value_error(e.what());
+  }
   const double fs = 1.0 / dt;
-  if (!(fs > metrics::kWkMinSampleRate_hz && fs <= metrics::kWkMaxSampleRate_hz))
-    throw py::value_error("dt: " + shown_number(dt) + " s (" + shown_number(fs) +
-                          " Hz); the Wk weighting needs a sample rate above " +
-                          shown_number(metrics::kWkMinSampleRate_hz) + " Hz and at most " +
-                          shown_number(metrics::kWkMaxSampleRate_hz) + " Hz");
   std::vector<metrics::PsdProfile> profiles;
   if (all_profiles)
     profiles = scenario::builtin_profiles();

@@ -118,13 +118,14 @@ int analyze(AnalyzeArgs& a) {
   const auto fail = [&](std::size_t line, const std::string& msg) {
     return bad(a.trace + ":" + (line ? std::to_string(line) + ":" : "") + " " + msg);
   };
-  if (t.size() < 8) return fail(0, std::to_string(t.size()) + " rows; at least 8 are needed");
-  for (std::size_t i = 0; i < acc.size(); ++i)
-    if (std::fabs(acc[i]) > metrics::kMaxAcceleration_m_s2)
-      return fail(csv.lines[i], a.column + ": " + shown_number(acc[i]) +
-                                    " m/s^2 is beyond the physical bound of " +
-                                    shown_number(metrics::kMaxAcceleration_m_s2) +
-                                    " m/s^2 (a sensor fault, or not in m/s^2?)");
+  try {
+    metrics::check_record_length(t.size(), a.trace, "rows");
+    metrics::check_record_values(acc, a.column);
+  } catch (const metrics::SampleError& e) {
+    return fail(csv.lines[e.index()], e.what());
+  } catch (const FieldError& e) {
+    return fail(0, e.message());
+  }
   const double dt = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
   for (std::size_t i = 1; i < t.size(); ++i) {
     const double d = t[i] - t[i - 1];
@@ -134,12 +135,12 @@ int analyze(AnalyzeArgs& a) {
                                     shown_number(d) + " s against " + shown_number(dt) +
                                     " s on average: resample the log first");
   }
+  try {
+    metrics::check_record_step(dt, "t_s");
+  } catch (const FieldError& e) {
+    return fail(0, e.what());
+  }
   const double fs = 1.0 / dt;
-  if (!(fs > metrics::kWkMinSampleRate_hz && fs <= metrics::kWkMaxSampleRate_hz))
-    return fail(0, "t_s: the samples are " + shown_number(dt) + " s apart (" + shown_number(fs) +
-                       " Hz); the Wk weighting needs a sample rate above " +
-                       shown_number(metrics::kWkMinSampleRate_hz) + " Hz and at most " +
-                       shown_number(metrics::kWkMaxSampleRate_hz) + " Hz");
   // bands beyond what the record holds, named by the option that gave them
   if (a.to_hz && *a.to_hz >= fs / 2)
     return bad("--to-hz: " + shown_number(*a.to_hz) +

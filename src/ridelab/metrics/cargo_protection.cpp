@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "ridelab/field_error.hpp"
+#include "ridelab/metrics/iso2631.hpp"
 #include "ridelab/metrics/peaks.hpp"
 #include "ridelab/metrics/ride.hpp"
 
@@ -303,6 +304,35 @@ CargoProtection cargo_protection(std::span<const double> a, double fs,
     throw FieldError("rms_window_s", e.message());
   }
   return out;
+}
+
+void check_record_length(std::size_t count, const std::string& name, const std::string& unit) {
+  if (count < 8)
+    throw FieldError(name, std::to_string(count) + " " + unit + "; at least 8 are needed");
+}
+
+void check_record_values(std::span<const double> accel_m_s2, const std::string& name) {
+  for (std::size_t i = 0; i < accel_m_s2.size(); ++i) {
+    const double a = accel_m_s2[i];
+    if (!std::isfinite(a))
+      throw SampleError(name, shown_number(a) + " m/s^2 is not a finite acceleration", i);
+    if (std::fabs(a) > kMaxAcceleration_m_s2)
+      throw SampleError(name,
+                        shown_number(a) + " m/s^2 is beyond the physical bound of " +
+                            shown_number(kMaxAcceleration_m_s2) +
+                            " m/s^2 (a sensor fault, or not in m/s^2?)",
+                        i);
+  }
+}
+
+void check_record_step(double dt_s, const std::string& name) {
+  if (!(dt_s > 0) || !std::isfinite(dt_s)) throw FieldError(name, "expected a positive step [s]");
+  const double fs = 1.0 / dt_s;
+  if (!(fs > kWkMinSampleRate_hz && fs <= kWkMaxSampleRate_hz))
+    throw FieldError(name, "the samples are " + shown_number(dt_s) + " s apart (" +
+                               shown_number(fs) + " Hz); the Wk weighting needs a sample rate " +
+                               "above " + shown_number(kWkMinSampleRate_hz) + " Hz and at most " +
+                               shown_number(kWkMaxSampleRate_hz) + " Hz");
 }
 
 }  // namespace ridelab::metrics

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "ridelab/field_error.hpp"
 #include "ridelab/metrics/fatigue.hpp"
 #include "ridelab/metrics/nongaussian.hpp"
 #include "ridelab/metrics/psd_profile.hpp"
@@ -92,6 +93,30 @@ CargoProtection cargo_protection(std::span<const double> accel_m_s2, double fs_h
                                  const CargoProtectionConfig& config,
                                  const std::vector<PsdProfile>& profiles, std::string signal,
                                  std::string column);
+
+/// The checks of an acceleration record before its analyses, shared by `ridelab analyze` and
+/// Python's analyze (each names the record's parts its own way: `name`, the field). The record
+/// holds at least 8 samples (`count` of them, counted as `unit`: "rows", "samples"). Throws
+/// FieldError(name, "N UNIT; at least 8 are needed").
+void check_record_length(std::size_t count, const std::string& name, const std::string& unit);
+
+/// A sample of the record refused by check_record_values: its index in the record.
+class SampleError : public FieldError {
+ public:
+  SampleError(std::string field, std::string message, std::size_t index)
+      : FieldError(std::move(field), std::move(message)), index_(index) {}
+  std::size_t index() const noexcept { return index_; }
+
+ private:
+  std::size_t index_;
+};
+/// Every sample finite and within +-kMaxAcceleration_m_s2 (iso2631.hpp). Throws SampleError
+/// naming `name` and the first sample beyond.
+void check_record_values(std::span<const double> accel_m_s2, const std::string& name);
+
+/// The record's step `dt_s` positive and its sample rate within the Wk weighting's
+/// (kWkMinSampleRate_hz, kWkMaxSampleRate_hz]. Throws FieldError naming `name`.
+void check_record_step(double dt_s, const std::string& name);
 
 /// A profile's own fatigue damage per second at the grid of `trip` (fds_dirlik of its PSD sampled
 /// on a 0.005 Hz grid; a shaker plays a stationary Gaussian record), for equivalent_test_time().
