@@ -25,10 +25,12 @@
 #include "ridelab/evaluation/evaluation.hpp"
 #include "ridelab/fuzzy/error.hpp"
 #include "ridelab/fuzzy/fis_io.hpp"
+#include "ridelab/hash.hpp"
 #include "ridelab/metrics/peaks.hpp"
 #include "ridelab/metrics/ride.hpp"
 #include "ridelab/report/files.hpp"
 #include "ridelab/report/output_folder.hpp"
+#include "ridelab/scenario/input_scale_edit.hpp"
 #include "ridelab/scenario/physical_fis.hpp"
 #include "ridelab/sim/simulate.hpp"
 #include "ridelab/text.hpp"
@@ -94,44 +96,32 @@ double parse_number(const std::string& s, const std::string& what) {
 std::vector<scenario::Override> overrides_for(const TuneSpec& t, const scenario::Scenario& base,
                                               const std::vector<double>& x) {
   std::vector<scenario::Override> ov;
-  const scenario::ControllerSpec* c = nullptr;
-  for (const auto& cs : base.controllers)
-    if (cs.name == t.controller) c = &cs;
-  const std::vector<double>* given = c ? scenario::input_scale(*c) : nullptr;
-  std::vector<double> in_scale = given ? *given : std::vector<double>{};
-  bool scale_changed = false;
+  const scenario::ControllerSpec* c = scenario::find_controller(base, t.controller);
+  scenario::InputScaleEdits in_scale;
   for (std::size_t i = 0; i < t.variables.size(); ++i) {
     const std::string& k = t.variables[i].key;
+    const std::string key = "controllers." + t.controller + "." + k;
     if (k.rfind("input_scale.", 0) == 0) {
-      const std::size_t idx = std::stoul(k.substr(12));
-      in_scale.at(idx) = x[i];
-      scale_changed = true;
+      if (!c || !in_scale.set(*c, std::stoul(k.substr(12)), x[i]))  // run_tune checked it
+        throw std::out_of_range(key + ": no such element");
       continue;
     }
-    ov.push_back({"controllers." + t.controller + "." + k, fuzzy::format_number(x[i])});
+    ov.push_back({key, shortest_number(x[i])});
   }
-  if (scale_changed) {
-    std::string arr = "[";
-    for (std::size_t i = 0; i < in_scale.size(); ++i)
-      arr += (i ? ", " : "") + fuzzy::format_number(in_scale[i]);
-    ov.push_back({"controllers." + t.controller + ".input_scale", arr + "]"});
-  }
+  for (auto& o : in_scale.overrides())
+    ov.push_back(std::move(o));
   return ov;
 }
 
-const scenario::ControllerSpec& find_controller(const scenario::Scenario& s,
-                                                const std::string& name) {
-  for (const auto& c : s.controllers)
-    if (c.name == name) return c;
-  std::string names;
-  for (const auto& c : s.controllers)
-    names += (names.empty() ? "" : ", ") + c.name;
+const scenario::ControllerSpec& tuned_controller(const scenario::Scenario& s,
+                                                 const std::string& name) {
+  if (const scenario::ControllerSpec* c = scenario::find_controller(s, name)) return *c;
   throw std::invalid_argument("--controller: no controller '" + name + "' in " + s.path +
-                              "; it has " + names);
+                              "; it has " + scenario::controller_names(s));
 }
 
 std::string variable_text(const Variable& v) {
-  return v.key + "=" + fuzzy::format_number(v.lo) + ":" + fuzzy::format_number(v.hi);
+  return v.key + "=" + shortest_number(v.lo) + ":" + shortest_number(v.hi);
 }
 
 // ---- the checkpoint files (CheckpointFiles) ----
@@ -171,7 +161,7 @@ std::string evaluations_header(const TuneSpec& t) {
 
 // A number in its shortest exact form (read back, it gives the same bits); NaN as "nan".
 std::string exact(double v) {
-  return std::isnan(v) ? "nan" : fuzzy::format_number(v);
+  return std::isnan(v) ? "nan" : shortest_number(v);
 }
 
 std::string evaluation_row(const Evaluation& e) {
@@ -205,21 +195,16 @@ std::string history_row(const HistoryRow& row) {
          report::csv_number(row.mean) + "\n";
 }
 
-// FNV-1a, 64 bits, of a file's bytes ("" when it cannot be read).
+// FNV-1a, 64 bits (from the legacy basis: hash.hpp), of a file's bytes ("" when it cannot be
+// read).
 std::string text_hash(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return "";
-  std::uint64_t h = 1469598103934665603ull;
+  Fnv1a64 h(Fnv1a64::kLegacyBasis);
   char buf[65536];
-  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
-    for (std::streamsize i = 0; i < in.gcount(); ++i) {
-      h ^= static_cast<unsigned char>(buf[i]);
-      h *= 1099511628211ull;
-    }
-  }
-  char out[32];
-  std::snprintf(out, sizeof out, "fnv1a64:%016llx", static_cast<unsigned long long>(h));
-  return out;
+  while (in.read(buf, sizeof buf) || in.gcount() > 0)
+    h.mix(std::string_view(buf, static_cast<std::size_t>(in.gcount())));
+  return h.text();
 }
 
 // What a checkpoint must match to be resumed by a command, field by field ([run]).
@@ -239,7 +224,7 @@ std::vector<std::pair<std::string, std::string>> identity(const TuneSpec& t) {
     objectives += (objectives.empty() ? "" : "; ") + trim_blanks(o.text());
   for (const auto& c : t.constraints)
     constraints += (constraints.empty() ? "" : "; ") + c.metric + (c.at_least ? ">=" : "<=") +
-                   fuzzy::format_number(c.bound);
+                   shortest_number(c.bound);
   return {{"ridelab", kVersion},
           {"scenario_text", text_hash(t.scenario_path)},
           {"inputs_text", inputs},
@@ -327,16 +312,34 @@ void append(const fs::path& p, const std::string& text) {
 
 }  // namespace
 
+VariableText split_variable(const std::string& text, bool log_suffix) {
+  VariableText v;
+  const auto eq = text.find('=');
+  v.has_equals = eq != std::string::npos;
+  if (!v.has_equals) return v;
+  v.key = trim_blanks(text.substr(0, eq));
+  std::string rest = text.substr(eq + 1);
+  if (log_suffix && rest.size() > 4 && rest.substr(rest.size() - 4) == ":log") {
+    v.log = true;
+    rest.resize(rest.size() - 4);
+  }
+  const auto colon = rest.find(':');
+  v.has_colon = colon != std::string::npos;
+  if (!v.has_colon) return v;
+  v.lo = trim_blanks(rest.substr(0, colon));
+  v.hi = trim_blanks(rest.substr(colon + 1));
+  return v;
+}
+
 Variable parse_variable(const std::string& text) {
-  const auto eq = text.find('='), colon = text.find(':', eq == std::string::npos ? 0 : eq);
-  if (eq == std::string::npos || colon == std::string::npos)
+  const VariableText parts = split_variable(text, false);
+  if (!parts.has_equals || !parts.has_colon)
     throw std::invalid_argument("--var '" + text + "': expected KEY=LO:HI");
   Variable v;
-  v.key = trim_blanks(text.substr(0, eq));
+  v.key = parts.key;
   if (v.key.empty()) throw std::invalid_argument("--var '" + text + "': the key is empty");
-  v.lo = parse_number(trim_blanks(text.substr(eq + 1, colon - eq - 1)),
-                      "--var " + v.key + " low bound");
-  v.hi = parse_number(trim_blanks(text.substr(colon + 1)), "--var " + v.key + " high bound");
+  v.lo = parse_number(parts.lo, "--var " + v.key + " low bound");
+  v.hi = parse_number(parts.hi, "--var " + v.key + " high bound");
   if (!(v.lo < v.hi))
     throw std::invalid_argument("--var " + v.key + ": the low bound must be below the high one");
   return v;
@@ -539,7 +542,7 @@ TuneResult run_tune(const TuneSpec& t, const TuneHooks& hooks) {
         "repeated); for one objective use ga, pso, cmaes or de");
   t.options.validate();
   const scenario::Scenario base = scenario::read_scenario(t.scenario_path);
-  const scenario::ControllerSpec& start = find_controller(base, t.controller);
+  const scenario::ControllerSpec& start = tuned_controller(base, t.controller);
   for (const auto& v : t.variables) {
     if (v.key.rfind("input_scale.", 0) == 0) {
       const std::string idx = v.key.substr(12);
@@ -592,7 +595,7 @@ TuneResult run_tune(const TuneSpec& t, const TuneHooks& hooks) {
     try {
       const scenario::Scenario s =
           scenario::read_scenario(spec.scenario_path, overrides_for(spec, base, x));
-      const auto metrics = run_metrics(s, find_controller(s, spec.controller), frontier.get());
+      const auto metrics = run_metrics(s, tuned_controller(s, spec.controller), frontier.get());
       double penalty = 0;
       for (std::size_t k = 0; k < spec.constraints.size(); ++k) {
         const Constraint& c = spec.constraints[k];
@@ -624,7 +627,7 @@ TuneResult run_tune(const TuneSpec& t, const TuneHooks& hooks) {
   r.optimum = optimise(p, t.options, h);
   r.best = overrides_for(t, base, r.optimum.x);
   const scenario::Scenario best = scenario::read_scenario(t.scenario_path, r.best);
-  r.best_metrics = run_metrics(best, find_controller(best, t.controller), frontier.get());
+  r.best_metrics = run_metrics(best, tuned_controller(best, t.controller), frontier.get());
   for (const auto& c : t.constraints) {
     const auto found = r.best_metrics.find(c.metric);
     const double v =
@@ -680,8 +683,8 @@ void write_tune_results(const TuneSpec& t, const TuneResult& r, const std::strin
     for (const auto& v : r.violations)
       header += " " + v.constraint + " is violated" +
                 (std::isnan(v.by) ? std::string(" (no value)")
-                                  : " by " + fuzzy::format_number(v.by) + " (" + v.metric + " = " +
-                                        fuzzy::format_number(v.value) + ")") +
+                                  : " by " + shortest_number(v.by) + " (" + v.metric + " = " +
+                                        shortest_number(v.value) + ")") +
                 ";";
   }
   // a name and an output folder of its own, so that running it does not overwrite the original
@@ -713,7 +716,7 @@ void write_tune_results(const TuneSpec& t, const TuneResult& r, const std::strin
   const scenario::Scenario best = scenario::read_scenario(best_path);
   // a FIS controller's tuned FIS, its warps and scales folded in, in physical units: what
   // MATLAB's or Octave's evalfis gives the controller's output for the raw signals
-  const scenario::ControllerSpec& tuned = find_controller(best, t.controller);
+  const scenario::ControllerSpec& tuned = tuned_controller(best, t.controller);
   switch (tuned.kind()) {
     case scenario::ControllerKind::fuzzy:
     case scenario::ControllerKind::blend:
