@@ -10,6 +10,7 @@
 #include "ridelab/evaluation/catalog.hpp"
 #include "ridelab/model/vehicle.hpp"
 #include "ridelab/scenario/scenario.hpp"
+#include "ridelab/text.hpp"
 
 namespace ridelab::cli {
 namespace {
@@ -18,14 +19,6 @@ struct ListArgs {
   std::string scenario;
   std::string format = "table";
 };
-
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s)
-    q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
 
 void markdown(std::ostream& o, const std::vector<evaluation::Metric>& list) {
   o << "| metric | unit | group | needs | meaning |\n|---|---|---|---|---|\n";

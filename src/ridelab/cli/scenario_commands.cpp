@@ -8,6 +8,7 @@
 
 #include "ridelab/cli/commands.hpp"
 #include "ridelab/scenario/keys.hpp"
+#include "ridelab/text.hpp"
 
 namespace ridelab::cli {
 namespace {
@@ -165,14 +166,6 @@ void print_markdown(std::ostream& out, const std::vector<KeyDoc>& keys, bool who
           << md_cell(shown_default(k)) << " | " << md_cell(k.range) << " | "
           << md_cell(description(k)) << " |\n";
   }
-}
-
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (const char c : s)
-    out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
 }
 
 void print_csv(std::ostream& out, const std::vector<KeyDoc>& keys) {

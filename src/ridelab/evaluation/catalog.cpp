@@ -159,6 +159,10 @@ Metric metric(const std::string& name, const std::vector<std::string>& prefixes)
 
 }  // namespace
 
+std::span<const char* const> table2_metric_names() {
+  return kTable2;
+}
+
 std::vector<Metric> catalog(const model::Plant& plant) {
   std::vector<std::string> prefixes;
   if (plant.corners().size() > 1)

@@ -20,6 +20,10 @@ struct Metric {
   std::string description;  ///< one line
 };
 
+/// Table 2's nine peaks as the catalog names them: per signal (deflection, velocity,
+/// acceleration) its max, min and width, the unit last ("deflection_max_m", ...).
+std::span<const char* const> table2_metric_names();
+
 /// The metrics of a run on `plant` (its axles, pitch and cargo), in Evaluation::values() order.
 std::vector<Metric> catalog(const model::Plant& plant);
 /// Their names.

@@ -1,5 +1,6 @@
 #include "ridelab/evaluation/evaluation.hpp"
 
+#include "ridelab/evaluation/catalog.hpp"
 #include "ridelab/field_error.hpp"
 #include "ridelab/metrics/table2_reading.hpp"
 #include "ridelab/scenario/run.hpp"
@@ -10,8 +11,6 @@ namespace {
 // The packaging analyses of the floor and the cargo. Sampled at the trace's rate; a record too
 // short for them (a PSD segment, a moving-RMS window) costs them, with the reason, not the run.
 void protect(Evaluation& r, const model::Plant& plant, const scenario::Scenario& s) {
-  r.protection.clear();
-  r.protection_note.clear();
   const auto& t = r.trace.t_s();
   if (t.size() < 2) return;
   const double fs = 1.0 / (t[1] - t[0]);
@@ -44,12 +43,9 @@ void evaluate_into(Evaluation& r, const scenario::Scenario& s,
   r.peaks = metrics::table2_peaks(r.trace[r.table2_columns[0]], r.trace[r.table2_columns[1]],
                                   r.trace[r.table2_columns[2]], s.sim.controller_rate_hz, s.table2);
   r.ride = metrics::ride_metrics(r.trace, *run.plant, s.metrics);
-  if (needs.protection) {
-    protect(r, *run.plant, s);
-  } else {
-    r.protection.clear();
-    r.protection_note.clear();
-  }
+  r.protection.clear();
+  r.protection_note.clear();
+  if (needs.protection) protect(r, *run.plant, s);
   r.diagnostics = {};
   for (const auto& c : run.controllers) {
     const control::Diagnostics d = c->diagnostics();
@@ -67,13 +63,12 @@ Evaluation evaluate(const scenario::Scenario& s, const scenario::ControllerSpec&
 }
 
 std::vector<std::pair<std::string, double>> Evaluation::values() const {
-  static const char* const stats[] = {"max", "min", "width"};
-  static const char* const units[] = {"m", "m_s", "m_s2"};
+  const auto names = table2_metric_names();  // per signal: max, min, width
   std::vector<std::pair<std::string, double>> v;
-  for (int k = 0; k < 3; ++k) {
+  for (std::size_t k = 0; k < 3; ++k) {
     const double x[] = {peaks[k].max, peaks[k].min, peaks[k].width};
-    for (int i = 0; i < 3; ++i)
-      v.emplace_back(std::string(kTable2Signals[k]) + "_" + stats[i] + "_" + units[k], x[i]);
+    for (std::size_t i = 0; i < 3; ++i)
+      v.emplace_back(names[3 * k + i], x[i]);
   }
   for (auto& nv : metrics::named_values(ride))
     v.push_back(std::move(nv));

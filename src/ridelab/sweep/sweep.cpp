@@ -56,18 +56,17 @@ std::vector<double> metric_values(const evaluation::Evaluation& ev,
                                   const std::vector<std::string>& names) {
   const auto all = ev.values();
   std::vector<double> v(names.size(), std::numeric_limits<double>::quiet_NaN());
-  std::size_t at = 0;  // in the same order when the vehicle is the table's: one pass
+  // in the same order when the vehicle is the table's: one pass from where the last one was
+  auto from = all.begin();
   for (std::size_t i = 0; i < names.size(); ++i) {
-    std::size_t k = at;
-    while (k < all.size() && all[k].first != names[i])
-      ++k;
-    if (k == all.size())
-      for (k = 0; k < all.size() && all[k].first != names[i]; ++k) {
-      }
-    if (k < all.size()) {
-      v[i] = all[k].second;
-      at = k + 1;
+    const auto named = [&](const auto& nv) { return nv.first == names[i]; };
+    auto it = std::find_if(from, all.end(), named);
+    if (it == all.end()) {
+      it = std::find_if(all.begin(), from, named);
+      if (it == from) continue;  // not this vehicle's: left empty
     }
+    v[i] = it->second;
+    from = it + 1;
   }
   return v;
 }
