@@ -239,10 +239,14 @@ TEST(Optimise, SettingsBeyondTheCapsAndPagmosComplaintsAreClearErrors) {
   Options o;
   o.threads = 2;
   o.generations = kMaxGenerations + 1;
-  EXPECT_NE(message(o, sphere()).find("--generations must be 1 ... 100000"), std::string::npos);
+  // the library names the setting, not a flag (the command line spells it as its option)
+  EXPECT_EQ(message(o, sphere()).rfind("generations must be 1 ... 100000", 0), 0u);
+  o.spelling = [](const std::string& name) { return "--" + name; };
+  EXPECT_EQ(message(o, sphere()).rfind("--generations must be 1 ... 100000", 0), 0u);
+  o.spelling = {};
   o.generations = 10;
   o.population = kMaxPopulation + 1;
-  EXPECT_NE(message(o, sphere()).find("--population must be at most 10000"), std::string::npos);
+  EXPECT_NE(message(o, sphere()).find("population must be at most 10000"), std::string::npos);
   o.population = 10000;
   o.generations = 100;
   EXPECT_NE(message(o, sphere()).find("is up to 2020000 runs; a tune is limited to 1000000"),
@@ -250,7 +254,7 @@ TEST(Optimise, SettingsBeyondTheCapsAndPagmosComplaintsAreClearErrors) {
       << message(o, sphere());
   o.population = 8;
   o.threads = 5000;
-  EXPECT_NE(message(o, sphere()).find("--threads must be 0 ... 1024"), std::string::npos);
+  EXPECT_NE(message(o, sphere()).find("threads must be 0 ... 1024"), std::string::npos);
   o.threads = 2;
   o.algorithm = Algorithm::nsga2;
   EXPECT_NE(message(o, sphere()).find("nsga2 needs at least two objectives"), std::string::npos);
@@ -259,7 +263,7 @@ TEST(Optimise, SettingsBeyondTheCapsAndPagmosComplaintsAreClearErrors) {
   Problem p = sphere();
   p.lo[1] = 6;
   const std::string m = message(o, p);
-  EXPECT_EQ(m.rfind("--algorithm pso cannot run with --population 8 on 3 variables and 1 "
+  EXPECT_EQ(m.rfind("algorithm pso cannot run with population 8 on 3 variables and 1 "
                     "objective: ",
                     0),
             0u)
@@ -280,6 +284,13 @@ TuneSpec paper_pid() {
   t.options.population = 8;
   t.options.seed = 5;
   t.options.threads = 2;
+  // the messages as the command line spells its settings (cli::as_option)
+  t.options.spelling = [](const std::string& name) {
+    std::string flag = "--" + name;
+    for (char& c : flag)
+      if (c == '_') c = '-';
+    return flag;
+  };
   return t;
 }
 

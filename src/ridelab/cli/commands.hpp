@@ -22,6 +22,15 @@ inline std::string plain_file_name(const std::string& s, const std::string& fall
   return out;
 }
 
+/// A library setting or field as its option (the command line's Spelling, ridelab/spelling.hpp):
+/// step_m -> --step-m, migrate_every -> --migrate-every, var -> --var.
+inline std::string as_option(const std::string& name) {
+  std::string opt = "--" + name;
+  for (char& c : opt)
+    if (c == '_') c = '-';
+  return opt;
+}
+
 /// Exit codes: 0 success, 2 bad input (file, option, data or output path), 3 tune ran but found
 /// no feasible point, 1 internal failure; 128 + the signal when interrupted (interrupt.hpp).
 inline constexpr int kExitOk = 0;

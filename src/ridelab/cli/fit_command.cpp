@@ -111,12 +111,13 @@ int run_fit_command(const FitArgs& a) {
                                       ": holds a control character (a line break, a tab); a "
                                       "name and its edits are one line of plain text");
     for (const auto& s : a.alternatives)
-      spec.alternatives.push_back(fit::parse_alternative(s));
+      spec.alternatives.push_back(fit::parse_alternative(s, as_option));
     for (const auto& v : a.vars)
-      spec.parameters.push_back(fit::parse_parameter(v));
+      spec.parameters.push_back(fit::parse_parameter(v, as_option));
     spec.seeds = a.seeds;
     spec.generations = a.generations;
     spec.population = a.population;
+    spec.spelling = as_option;
     // the predicted cells default to every other cell of the system's row
     if (a.predict.empty()) {
       for (const auto& c : fit::parse_cells("all", a.system != "passive"))

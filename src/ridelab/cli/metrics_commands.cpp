@@ -29,6 +29,10 @@ void markdown(std::ostream& o, const std::vector<evaluation::Metric>& list) {
        "a warning; sweep.csv's header has the new names):\n\n| old name | name |\n|---|---|\n";
   for (const auto& r : evaluation::renames())
     o << "| `" << r.old_name << "` | `" << r.name << "` |\n";
+  o << "\nShort names (tune's `--objective` and `--constraint` take them too):\n\n"
+       "| short name | name |\n|---|---|\n";
+  for (const auto& a : evaluation::aliases())
+    o << "| `" << a.alias << "` | `" << a.name << "` |\n";
 }
 
 int list_metrics(const ListArgs& a) {

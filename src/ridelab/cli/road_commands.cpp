@@ -25,14 +25,6 @@
 namespace ridelab::cli {
 namespace {
 
-// A field of the spec as its option: step_m -> --step-m.
-std::string as_option(const std::string& field) {
-  std::string opt = "--" + field;
-  for (char& c : opt)
-    if (c == '_') c = '-';
-  return opt;
-}
-
 // A seed: a whole number 0 ... 2^64 - 1 in decimal digits, nothing else.
 bool parse_seed(const std::string& s, std::uint64_t& seed) {
   if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos) return false;

@@ -16,6 +16,7 @@
 #include "ridelab/cluster/world.hpp"
 #include "ridelab/interrupt.hpp"
 #include "ridelab/report/output_folder.hpp"
+#include "ridelab/tune/session.hpp"
 #include "ridelab/tune/tune.hpp"
 
 namespace ridelab::cli {
@@ -70,31 +71,17 @@ std::string resume_command(const TuneArgs& a, const std::string& out, std::size_
   return c;
 }
 
-// A rank > 0 of a distributed tune: the same validation and runs as rank 0, its islands, and
-// nothing printed or written (rank 0 reports for all).
-int run_tune_rank(tune::TuneSpec& spec, cluster::World& world) {
-  bool ready = false, refused = false;
-  tune::Peers peers = cluster::tune_peers(world, tune::identity_text(spec));
-  tune::TuneHooks hooks;
-  hooks.peers = &peers;
-  hooks.started = [&] {
-    ready = true;
-    refused = cluster::tune_ready(world, "").first >= 0;
-    if (refused) throw tune::PeerFailure("");
-  };
+// A rank > 0 of a distributed tune: nothing printed (rank 0 reports for all).
+int run_other_rank(const tune::TuneSpec& spec, cluster::World& world) {
   try {
-    (void)tune::run_tune(spec, hooks);
+    cluster::run_tune_rank(spec, world);
     return kExitOk;
   } catch (const Interrupted& e) {
-    if (!ready) (void)cluster::tune_ready(world, e.what());
     return e.exit_code();
   } catch (const tune::PeerFailure&) {
-    return refused ? kExitBadInput : kExitInternal;
-  } catch (const std::exception& e) {
-    // a failure before the run started: the others learn it (rank 0 says it); after, optimise's
-    // own exchange told them
-    if (!ready) (void)cluster::tune_ready(world, e.what());
-    return kExitBadInput;
+    return kExitInternal;
+  } catch (const std::exception&) {
+    return kExitBadInput;  // this rank's input, or another's refusal: rank 0 says it
   }
 }
 
@@ -106,7 +93,7 @@ int run_tune(const TuneArgs& a) {
     spec.scenario_path = a.scenario;
     spec.controller = a.controller;
     for (const auto& v : a.vars)
-      spec.variables.push_back(tune::parse_variable(v));
+      spec.variables.push_back(tune::parse_variable(v, as_option));
     for (const auto& text : a.objectives) {  // several objectives: ';' between them, or repeat
       std::size_t b = 0;
       for (;;) {
@@ -117,7 +104,8 @@ int run_tune(const TuneArgs& a) {
       }
     }
     for (const auto& c : a.constraints)
-      spec.constraints.push_back(tune::parse_constraint(c));
+      spec.constraints.push_back(tune::parse_constraint(c, as_option));
+    spec.options.spelling = as_option;
     spec.options.algorithm = tune::algorithm_from_string(a.algorithm);
     spec.options.generations = a.generations;
     spec.options.population = a.population;
@@ -130,51 +118,42 @@ int run_tune(const TuneArgs& a) {
     if (!ranks || world->rank() == 0) std::cerr << "ridelab: error: " << e.what() << "\n";
     return kExitBadInput;
   }
-  if (ranks && world->rank() > 0) return run_tune_rank(spec, *world);
+  if (ranks && world->rank() > 0) return run_other_rank(spec, *world);
   const std::string out = a.out.empty() ? "out/tune-" + a.controller : a.out;
   std::vector<std::string> inputs = {a.scenario};
   try {
     inputs = scenario::input_files(scenario::read_scenario(a.scenario));
   } catch (const scenario::ScenarioError&) {
-    // reported by run_tune below, with its context
+    // reported by the run below, with its context
   }
   // Under mpirun, the ranks learn at once when rank 0 cannot start (its folder is refused, or
   // the input is bad), and rank 0 when one of them cannot.
-  bool ready = !ranks;
-  const auto refuse = [&](const std::string& why) {
-    if (!ready) {
-      ready = true;
-      (void)cluster::tune_ready(*world, why);
-    }
+  std::optional<cluster::TuneStartGate> gate;
+  if (ranks) gate.emplace(*world);
+  const auto refuse = [](const std::string& why) {
     std::cerr << "ridelab: error: " << why << "\n";
     return kExitBadInput;
   };
-  // A fresh run checks DIR now and, once the input is validated, replaces it with the run's
-  // partial state (checkpoint.toml, evaluations.csv, history.csv), updated every generation;
-  // --resume continues in the DIR a run left.
-  std::unique_ptr<report::OutputFolder> partial;
-  std::optional<tune::CheckpointFiles> files;
+  std::optional<tune::Session> session;
   try {
-    if (a.resume) {
-      files = tune::CheckpointFiles::open(spec, out);
-      std::fprintf(stderr,
-                   "tune: resuming %s/: %u of %u generations done, %zu runs kept (replayed "
-                   "without simulating)\n",
-                   out.c_str(), files->generations_done(), a.generations,
-                   files->evaluations().size());
-    } else {
-      partial = std::make_unique<report::OutputFolder>(out, inputs, a.force, "tune");
-      if (tune::CheckpointFiles::unfinished_in(out))
-        std::fprintf(stderr,
-                     "tune: note: %s/ holds an unfinished run; this one replaces it (stop now and "
-                     "add --resume to continue that one instead)\n",
-                     out.c_str());
-    }
+    session.emplace(spec, tune::SessionOptions{out, inputs, a.force, a.resume},
+                    gate ? &*gate : nullptr);
   } catch (const std::invalid_argument& e) {
     return refuse(e.what());
   } catch (const report::OutputError& e) {
     return refuse(e.what());
   }
+  if (const tune::CheckpointFiles* files = session->resumed())
+    std::fprintf(stderr,
+                 "tune: resuming %s/: %u of %u generations done, %zu runs kept (replayed "
+                 "without simulating)\n",
+                 out.c_str(), files->generations_done(), a.generations,
+                 files->evaluations().size());
+  if (session->replaces_unfinished())
+    std::fprintf(stderr,
+                 "tune: note: %s/ holds an unfinished run; this one replaces it (stop now and "
+                 "add --resume to continue that one instead)\n",
+                 out.c_str());
   std::optional<tune::Peers> peers;
   std::size_t sent = 0;  // by rank 0, over every exchange
   if (ranks) peers = cluster::tune_peers(*world, tune::identity_text(spec), &sent);
@@ -189,27 +168,9 @@ int run_tune(const TuneArgs& a) {
                   p.generations, p.best, p.elapsed_s, left);
     line.show(buf, p.generation == p.generations);
   };
-  hooks.started = [&] {
-    if (!ready) {
-      ready = true;
-      const auto [rank, why] = cluster::tune_ready(*world, "");
-      if (rank >= 0) throw std::invalid_argument("rank " + std::to_string(rank) + ": " + why);
-    }
-    if (files) return;
-    tune::CheckpointFiles::write_empty(spec, partial->path());
-    partial->commit();
-    files = tune::CheckpointFiles::open(spec, out);
-  };
-  hooks.replay = files ? &files->evaluations() : nullptr;
-  hooks.checkpoint = [&](const tune::Checkpoint& c) {
-    if (files) files->save(c);
-  };
   tune::TuneResult r;
   try {
-    r = tune::run_tune(spec, hooks);
-    report::OutputFolder result(out, inputs, a.force, "tune");
-    tune::write_tune_results(spec, r, result.path());
-    result.commit();
+    r = session->run(hooks);
   } catch (const std::invalid_argument& e) {
     return refuse(e.what());
   } catch (const scenario::ScenarioError& e) {
@@ -218,27 +179,17 @@ int run_tune(const TuneArgs& a) {
     std::cerr << "ridelab: error: " << e.what() << "\n";
     return kExitInternal;
   } catch (const Interrupted& e) {
-    if (!ready) {
-      ready = true;
-      (void)cluster::tune_ready(*world, e.what());
-    }
-    if (!files) throw;  // nothing was kept; DIR is as it was
+    const auto kept = session->kept();
+    if (!kept) throw;  // nothing was kept; DIR is as it was
     std::cout.flush();
-    const unsigned done = files->generations_done();
     std::fprintf(stderr,
                  "%sridelab: %s after %u of %u generations%s; kept %s/ (checkpoint.toml, "
                  "history.csv, evaluations.csv: %zu runs); continue with: %s\n",
-                 isatty(fileno(stderr)) ? "\n" : "", e.what(), done, a.generations,
-                 done >= a.generations ? ", while writing the results" : "", out.c_str(),
-                 files->rows(), resume_command(a, out, spec.options.islands()).c_str());
+                 isatty(fileno(stderr)) ? "\n" : "", e.what(), kept->generations_done,
+                 a.generations,
+                 kept->generations_done >= a.generations ? ", while writing the results" : "",
+                 out.c_str(), kept->rows, resume_command(a, out, spec.options.islands()).c_str());
     return e.exit_code();
-  } catch (const std::exception& e) {
-    // the other ranks wait for rank 0 to start: they learn why it will not (main says it)
-    if (!ready) {
-      ready = true;
-      (void)cluster::tune_ready(*world, e.what());
-    }
-    throw;
   }
   const std::size_t runs = r.optimum.evaluations + r.optimum.replayed;
   std::string replayed;

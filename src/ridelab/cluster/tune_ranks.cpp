@@ -109,4 +109,20 @@ std::pair<int, std::string> tune_ready(World& world, const std::string& error) {
   return {-1, ""};
 }
 
+void run_tune_rank(const tune::TuneSpec& spec, World& world) {
+  TuneStartGate gate(world);
+  const tune::Peers peers = tune_peers(world, tune::identity_text(spec));
+  tune::TuneHooks hooks;
+  hooks.peers = &peers;
+  hooks.started = [&gate] { gate.start(); };
+  try {
+    (void)tune::run_tune(spec, hooks);
+  } catch (const std::exception& e) {
+    // before the start, the others wait to learn why this rank will not (rank 0 says it); after
+    // it, optimise's own exchange told them
+    if (!gate.told()) gate.refuse(e.what());
+    throw;
+  }
+}
+
 }  // namespace ridelab::cluster

@@ -10,6 +10,8 @@
 
 #include "ridelab/cluster/world.hpp"
 #include "ridelab/tune/optimise.hpp"
+#include "ridelab/tune/session.hpp"
+#include "ridelab/tune/spec.hpp"
 
 namespace ridelab::cluster {
 
@@ -22,5 +24,25 @@ tune::Peers tune_peers(World& world, const std::string& identity,
 /// not (bad input, rank 0's output folder refused). Returns the first rank that is not and its
 /// text, or {-1, ""}. Throws std::runtime_error when the exchange fails.
 std::pair<int, std::string> tune_ready(World& world, const std::string& error);
+
+/// The ranks' agreement to start (tune_ready) as a tune::Session's gate.
+class TuneStartGate : public tune::StartGate {
+ public:
+  explicit TuneStartGate(World& world) : world_(world) {}
+
+ protected:
+  std::pair<int, std::string> exchange(const std::string& why) override {
+    return tune_ready(world_, why);
+  }
+
+ private:
+  World& world_;
+};
+
+/// A rank > 0 of a distributed tune: the same validation and runs as rank 0, its islands in the
+/// exchange, and nothing written or printed (rank 0 writes and reports for all). Rethrows what
+/// stops it (tune::StartRefused when another rank could not start, tune::PeerFailure when one
+/// failed later, Interrupted), having told the others when it could not start itself.
+void run_tune_rank(const tune::TuneSpec& spec, World& world);
 
 }  // namespace ridelab::cluster

@@ -208,6 +208,25 @@ std::span<const Rename> renames() {
   return r;
 }
 
+std::span<const Alias> aliases() {
+  static const Alias a[] = {{"aw", "iso2631_aw_m_s2"},
+                            {"force_peak", "force_peak_N"},
+                            {"force_rms", "force_rms_N"},
+                            {"peak_accel", "body_accel_peak_m_s2"},
+                            {"rms_accel", "body_accel_rms_m_s2"},
+                            {"travel_peak", "travel_peak_m"},
+                            {"travel_rms", "travel_rms_m"},
+                            {"tyre_rms", "tyre_load_rms_fraction"},
+                            {"vdv", "vdv_m_s1_75"}};
+  return a;
+}
+
+std::string resolve_name(const std::string& name) {
+  for (const Alias& a : aliases())
+    if (name == a.alias) return a.name;
+  return current_name(name);
+}
+
 std::string current_name(const std::string& name) {
   for (const Rename& r : renames())
     if (name == r.old_name) {

@@ -39,6 +39,18 @@ struct Rename {
 };
 std::span<const Rename> renames();
 
+/// Short names an expression may use for a few metrics (tune's objectives and constraints):
+/// "aw" is iso2631_aw_m_s2, "vdv" vdv_m_s1_75, ... They are names, not renames: no warning.
+struct Alias {
+  const char* alias;
+  const char* name;
+};
+std::span<const Alias> aliases();
+
+/// `name` with an alias (aliases()) or an old name (renames(), warning as current_name) made the
+/// catalog's name; any other name as it is.
+std::string resolve_name(const std::string& name);
+
 /// `name`, or the name it was renamed to; the first use of each old name writes one warning to
 /// stderr ("ridelab: warning: metric 'OLD' is now 'NEW'").
 std::string current_name(const std::string& name);

@@ -150,9 +150,10 @@ std::map<std::string, double> cells_of(const scenario::Scenario& s, const std::s
   return out;
 }
 
-Parameter parse_parameter(const std::string& text) {
+Parameter parse_parameter(const std::string& text, const Spelling& spelling) {
+  const auto flag = [&](const char* name) { return spell(spelling, name); };
   const auto fail = [&](const std::string& why) {
-    throw std::invalid_argument("--var '" + text + "': " + why +
+    throw std::invalid_argument(flag("var") + " '" + text + "': " + why +
                                 "; expected KEY=LO:HI or KEY=LO:HI:log");
   };
   const tune::VariableText parts = tune::split_variable(text, true);
@@ -168,12 +169,13 @@ Parameter parse_parameter(const std::string& text) {
   return p;
 }
 
-Alternative parse_alternative(const std::string& text) {
+Alternative parse_alternative(const std::string& text, const Spelling& spelling) {
+  const auto flag = [&](const char* name) { return spell(spelling, name); };
   Alternative a;
   const auto colon = text.find(':');
   a.name = trim_blanks(text.substr(0, colon));
   if (a.name.empty())
-    throw std::invalid_argument("--alternative '" + text +
+    throw std::invalid_argument(flag("alternative") + " '" + text +
                                 "': expected NAME or NAME:KEY=VALUE;KEY=VALUE");
   if (colon == std::string::npos) return a;
   const std::string rest = text.substr(colon + 1);
@@ -188,11 +190,11 @@ Alternative parse_alternative(const std::string& text) {
     if (tilde != std::string::npos && (eq == std::string::npos || tilde < eq)) {
       std::string as_var = item;
       as_var[tilde] = '=';
-      a.parameters.push_back(parse_parameter(trim_blanks(as_var)));
+      a.parameters.push_back(parse_parameter(trim_blanks(as_var), spelling));
       continue;
     }
     if (eq == std::string::npos || trim_blanks(item.substr(0, eq)).empty())
-      throw std::invalid_argument("--alternative '" + text + "': '" + item +
+      throw std::invalid_argument(flag("alternative") + " '" + text + "': '" + item +
                                   "' is not KEY=VALUE or KEY~LO:HI[:log]");
     a.set.emplace_back(trim_blanks(item.substr(0, eq)), trim_blanks(item.substr(eq + 1)));
   }
@@ -220,13 +222,15 @@ std::vector<std::string> input_files(const FitSpec& spec) {
 }
 
 FitResult run_fit(const FitSpec& spec, const FitProgress& progress) {
-  if (spec.fit.empty()) throw std::invalid_argument("--fit: at least one cell to fit");
-  if (spec.seeds < 1 || spec.seeds > 100) throw std::invalid_argument("--seeds: 1 ... 100");
+  const auto flag = [&](const char* name) { return spell(spec.spelling, name); };
+  if (spec.fit.empty()) throw std::invalid_argument(flag("fit") + ": at least one cell to fit");
+  if (spec.seeds < 1 || spec.seeds > 100)
+    throw std::invalid_argument(flag("seeds") + ": 1 ... 100");
   const scenario::Scenario base = scenario::read_scenario(spec.scenario_path);
   try {
     (void)scenario::controller_named(base, spec.system);
   } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument("--system " + spec.system + ": " + e.what());
+    throw std::invalid_argument(flag("system") + " " + spec.system + ": " + e.what());
   }
   std::map<std::string, double> target;
   for (const auto* list : {&spec.fit, &spec.predict})
@@ -242,7 +246,7 @@ FitResult run_fit(const FitSpec& spec, const FitProgress& progress) {
         target[c.name()] = *v;
       else
         throw std::invalid_argument(c.name() + ": the paper has no such cell for '" + spec.system +
-                                    "'; give its target (--target CELL=VALUE)");
+                                    ("'; give its target (" + flag("target") + " CELL=VALUE)"));
       if (target[c.name()] == 0)
         throw std::invalid_argument(c.name() + ": a target of 0 has no relative residual");
     }
@@ -334,6 +338,7 @@ FitResult run_fit(const FitSpec& spec, const FitProgress& progress) {
         o.population = spec.population;
         o.seed = seed;
         o.threads = 1;
+        o.spelling = spec.spelling;
         const tune::Optimum opt = tune::optimise(prob, o);
         std::vector<double> x(opt.x.size());
         for (std::size_t i = 0; i < x.size(); ++i) {

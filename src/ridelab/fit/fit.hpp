@@ -14,6 +14,7 @@
 
 #include "ridelab/metrics/table2_reading.hpp"
 #include "ridelab/scenario/scenario.hpp"
+#include "ridelab/spelling.hpp"
 
 namespace ridelab::fit {
 
@@ -45,7 +46,7 @@ struct Parameter {
   bool log = false;
 };
 /// "KEY=LO:HI" or "KEY=LO:HI:log". Throws std::invalid_argument.
-Parameter parse_parameter(const std::string& text);
+Parameter parse_parameter(const std::string& text, const Spelling& spelling = {});
 
 /// One structural alternative: scenario edits ("road.kind" = "\"ramp\"") as KEY=VALUE pairs
 /// (measure.record_step_s and measure.acceleration stand for [metrics] table2_record_step_s and
@@ -57,7 +58,7 @@ struct Alternative {
   std::vector<Parameter> parameters;
 };
 /// "NAME:KEY=VALUE;KEY~LO:HI[:log];..." (NAME alone: no edits). Throws std::invalid_argument.
-Alternative parse_alternative(const std::string& text);
+Alternative parse_alternative(const std::string& text, const Spelling& spelling = {});
 
 struct FitSpec {
   std::string scenario_path, system;
@@ -67,6 +68,9 @@ struct FitSpec {
   std::vector<Alternative> alternatives;  ///< empty: one, "as stated"
   std::vector<Parameter> parameters;      ///< free in every alternative
   unsigned seeds = 3, generations = 30, population = 16;
+  /// How messages spell the settings ("var", "alternative", "fit", "seeds", "system", "target"):
+  /// `ridelab fit` gives its flags.
+  Spelling spelling;
 };
 
 struct CellResult {

@@ -32,9 +32,7 @@ double Iso8608Spec::grid_points() const noexcept {
 
 void Iso8608Spec::validate(const FieldSpelling& spelling) const {
   // each field as the caller spells it ([road]'s keys by default)
-  const auto f = [&spelling](const char* field) {
-    return spelling ? spelling(field) : std::string(field);
-  };
+  const auto f = [&spelling](const char* field) { return spell(spelling, field); };
   const auto require = [](bool ok, const char* field, const std::string& what) {
     if (!ok) throw FieldError(field, what);
   };

@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "ridelab/spelling.hpp"
+
 namespace ridelab::road {
 
 /// The largest grid a profile may have (2^24 points: 335 km at the default 0.02 m step). The
@@ -30,7 +32,7 @@ struct Iso8608Spec {
   double n_max = 2.83;
   /// How a caller spells a field in its messages ("step_m" in [road], "--step-m" on the
   /// command line); empty: as [road] does.
-  using FieldSpelling = std::function<std::string(const std::string&)>;
+  using FieldSpelling = Spelling;
   /// Throws FieldError (field_error.hpp) at the bad field, its message a whole sentence with
   /// every field spelled by `spelling` ("step_m must be > 0 and below ..."); a grid beyond
   /// kIso8608MaxGridPoints is refused with its size and the memory it would take.

@@ -144,33 +144,37 @@ std::size_t Options::islands() const {
 }
 
 void Options::validate() const {
+  const auto flag = [&](const char* name) { return spell(spelling, name); };
   if (generations < 1 || generations > kMaxGenerations)
-    throw std::invalid_argument("--generations must be 1 ... " + std::to_string(kMaxGenerations));
+    throw std::invalid_argument(flag("generations") + " must be 1 ... " +
+                                std::to_string(kMaxGenerations));
   const unsigned min_pop = algorithm == Algorithm::de ? 5 : (algorithm == Algorithm::cmaes ? 5 : 2);
   if (population < min_pop)
-    throw std::invalid_argument("--population must be at least " + std::to_string(min_pop) +
-                                " for " + to_string(algorithm));
+    throw std::invalid_argument(flag("population") + " must be at least " +
+                                std::to_string(min_pop) + " for " + to_string(algorithm));
   if (algorithm == Algorithm::nsga2 && (population < 8 || population % 4 != 0))
-    throw std::invalid_argument("--population must be a multiple of 4, at least 8, for nsga2");
+    throw std::invalid_argument(flag("population") +
+                                " must be a multiple of 4, at least 8, for nsga2");
   if (population > kMaxPopulation)
-    throw std::invalid_argument("--population must be at most " + std::to_string(kMaxPopulation) +
-                                " (individuals per island)");
+    throw std::invalid_argument(flag("population") + " must be at most " +
+                                std::to_string(kMaxPopulation) + " (individuals per island)");
   if (threads > static_cast<std::size_t>(kMaxThreads))
-    throw std::invalid_argument("--threads must be 0 ... " + std::to_string(kMaxThreads));
+    throw std::invalid_argument(flag("threads") + " must be 0 ... " + std::to_string(kMaxThreads));
   if (migrate_every > kMaxGenerations)
-    throw std::invalid_argument("--migrate-every must be 0 (never) ... " +
+    throw std::invalid_argument(flag("migrate_every") + " must be 0 (never) ... " +
                                 std::to_string(kMaxGenerations));
   if (processes < 1 || processes > 1000000)
     throw std::invalid_argument("a tune runs on 1 ... 1000000 processes");
   const unsigned long long runs = (generations + 1ull) * population * total_islands();
   if (runs > kMaxRuns)
     throw std::invalid_argument(
-        "--generations " + std::to_string(generations) + " with --population " +
-        std::to_string(population) + " on " + std::to_string(total_islands()) + " island" +
-        (total_islands() == 1 ? "" : "s") + " is up to " + std::to_string(runs) +
-        " runs; a tune is limited to " + std::to_string(kMaxRuns) +
-        " (every run is kept for --resume): fewer generations, a smaller population or fewer "
-        "--threads");
+        flag("generations") + " " + std::to_string(generations) +
+        (" with " + flag("population") + " ") + std::to_string(population) + " on " +
+        std::to_string(total_islands()) + " island" + (total_islands() == 1 ? "" : "s") +
+        " is up to " + std::to_string(runs) + " runs; a tune is limited to " +
+        std::to_string(kMaxRuns) +
+        (" (every run is kept for " + flag("resume") +
+         "): fewer generations, a smaller population or fewer " + flag("threads")));
 }
 
 namespace {
@@ -293,6 +297,7 @@ std::size_t replaced_by(const Population& pop, const Individual& immigrant, std:
 }  // namespace
 
 Optimum optimise(const Problem& p, const Options& o, const Hooks& hooks) {
+  const auto flag = [&](const char* name) { return spell(o.spelling, name); };
   o.validate();
   if (p.lo.empty() || p.lo.size() != p.hi.size())
     throw std::invalid_argument("the problem needs at least one variable with bounds");
@@ -300,9 +305,9 @@ Optimum optimise(const Problem& p, const Options& o, const Hooks& hooks) {
     throw std::invalid_argument(to_string(o.algorithm) +
                                 " is single-objective; use nsga2 for several objectives");
   if (p.objectives < 2 && o.algorithm == Algorithm::nsga2)
-    throw std::invalid_argument(
-        "nsga2 needs at least two objectives (separated by ';' in --objective, or --objective "
-        "repeated); for one objective use ga, pso, cmaes or de");
+    throw std::invalid_argument(("nsga2 needs at least two objectives (separated by ';' in " +
+                                 flag("objective") + ", or " + flag("objective") +
+                                 " repeated); for one objective use ga, pso, cmaes or de"));
   // one process alone is a run of one peer, so that both take the same path
   Peers solo;
   solo.allgather = [](const std::string& mine) { return std::vector<std::string>{mine}; };
@@ -348,11 +353,11 @@ Optimum optimise(const Problem& p, const Options& o, const Hooks& hooks) {
       }
       // every process names the first that differs from rank 0, in the same words
       if (islands != islands0)
-        throw std::invalid_argument("rank " + std::to_string(rank) + " would run " +
-                                    std::to_string(islands) + " islands and rank 0 " +
-                                    std::to_string(islands0) +
-                                    " (--threads 0 is each machine's number of cores): give "
-                                    "every rank the same --threads");
+        throw std::invalid_argument(
+            "rank " + std::to_string(rank) + " would run " + std::to_string(islands) +
+            " islands and rank 0 " + std::to_string(islands0) +
+            (" (" + flag("threads") +
+             " 0 is each machine's number of cores): give every rank the same " + flag("threads")));
       if (id != id0)
         throw std::invalid_argument(
             "rank " + std::to_string(rank) +
@@ -371,11 +376,11 @@ Optimum optimise(const Problem& p, const Options& o, const Hooks& hooks) {
     try {
       std::rethrow_exception(e);
     } catch (const std::invalid_argument& ia) {
-      throw std::invalid_argument("--algorithm " + to_string(o.algorithm) +
-                                  " cannot run with --population " + std::to_string(o.population) +
-                                  " on " + std::to_string(nx) + " variable" + (nx == 1 ? "" : "s") +
-                                  " and " + std::to_string(nobj) + " objective" +
-                                  (nobj == 1 ? "" : "s") + ": " + pagmo_text(ia.what()));
+      throw std::invalid_argument(
+          flag("algorithm") + " " + to_string(o.algorithm) +
+          (" cannot run with " + flag("population") + " ") + std::to_string(o.population) + " on " +
+          std::to_string(nx) + " variable" + (nx == 1 ? "" : "s") + " and " + std::to_string(nobj) +
+          " objective" + (nobj == 1 ? "" : "s") + ": " + pagmo_text(ia.what()));
     }
   };
   pagmo::archipelago archi;

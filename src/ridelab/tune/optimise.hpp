@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "ridelab/spelling.hpp"
+
 namespace ridelab::tune {
 
 enum class Algorithm { ga, pso, cmaes, de, nsga2 };
@@ -53,6 +55,9 @@ struct Options {
   unsigned migrate_every = 0;
   /// The processes of a distributed run (Peers), each with `islands()` islands.
   std::size_t processes = 1;
+  /// How messages spell the settings ("generations", "population", "threads", "migrate_every",
+  /// "algorithm", "objective", "resume", ...): `ridelab tune` gives its flags.
+  Spelling spelling;
   /// The number of islands of this process: `threads`, or the number of cores when it is 0.
   std::size_t islands() const;
   /// Of all processes: islands() x processes.

@@ -1,0 +1,18 @@
+#pragma once
+// How a caller spells a setting or a field in the library's messages. The library names its
+// settings by their own names ("generations", "var", "step_m"); the command line passes a
+// spelling that turns them into its flags ("--generations", "--var", "--step-m"), so that the
+// library names no flag and the user reads the words they typed.
+#include <functional>
+#include <string>
+
+namespace ridelab {
+
+/// A setting's or field's name as the caller's user knows it; empty: the name itself.
+using Spelling = std::function<std::string(const std::string& name)>;
+
+inline std::string spell(const Spelling& spelling, const std::string& name) {
+  return spelling ? spelling(name) : name;
+}
+
+}  // namespace ridelab
