@@ -54,6 +54,7 @@ __all__ = [
     "Study",
     "analyze",
     "builtin_profiles",
+    "kinds",
     "reproduce",
     "road",
     "simulate",
@@ -503,6 +504,12 @@ def reproduce() -> Dict[str, Any]:
 def builtin_profiles() -> List[str]:
     """The names of the shaker test profiles ridelab ships (data/profiles)."""
     return list(_ridelab.builtin_profiles())
+
+
+def kinds() -> Dict[str, List[str]]:
+    """Every kind a scenario can choose, by family ("vehicle", "road", "controller",
+    "actuator"), as `ridelab scenario kinds --format json` lists them."""
+    return {family: list(names) for family, names in _ridelab.kinds()}
 
 
 def analyze(accel: Any, dt: float, profiles: Optional[Sequence[str]] = None,

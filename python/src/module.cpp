@@ -38,6 +38,7 @@
 #include "ridelab/report/transmissibility.hpp"
 #include "ridelab/road/iso8608.hpp"
 #include "ridelab/scenario/profile_file.hpp"
+#include "ridelab/scenario/registries.hpp"
 #include "ridelab/scenario/scenario.hpp"
 #include "ridelab/version.hpp"
 
@@ -570,5 +571,11 @@ PYBIND11_MODULE(_ridelab, m) {
     for (const auto& p : scenario::builtin_profiles())
       names.push_back(p.name);
     return names;
+  });
+  m.def("kinds", [] {
+    std::vector<std::pair<std::string, std::vector<std::string>>> families;
+    for (const auto& f : scenario::kind_families())
+      families.emplace_back(f.family, *f.kinds);
+    return families;
   });
 }

@@ -189,3 +189,18 @@ def test_ctrl_c_stops_a_run_with_keyboard_interrupt(source):
     # the interrupt is not left pending: the next run is whole
     s["simulation.duration_s"] = 5
     assert list(s.run(traces=False)) == ["passive", "fuzzy", "pid"]
+
+
+def test_kinds_are_the_command_lines_and_each_runs(source, cli):
+    # the four registries as the command line lists them, in the same order
+    expected = json.loads(cli("scenario", "kinds", "--format", "json").stdout)
+    assert ridelab.kinds() == expected
+    assert list(expected) == ["vehicle", "road", "controller", "actuator"]
+    # every vehicle kind has a shipped scenario and its metrics in the catalog (`ridelab metrics
+    # list SCENARIO`); the quarter car is the default model
+    shipped = sorted((source / "data").rglob("*.toml"))
+    for model in expected["vehicle"]:
+        scenario = next((f for f in shipped if f'model = "{model}"' in f.read_text()), None)
+        assert scenario is not None, f"no shipped scenario has the vehicle model {model}"
+        listed = json.loads(cli("metrics", "list", scenario, "--format", "json").stdout)
+        assert any(m["name"] == "iso2631_aw_m_s2" for m in listed), (model, scenario)

@@ -15,6 +15,7 @@
 #include "ridelab/model/vehicle.hpp"
 #include "ridelab/road/profile.hpp"
 #include "ridelab/scenario/controller_spec.hpp"
+#include "ridelab/scenario/registries.hpp"
 #include "ridelab/scenario/scenario.hpp"
 #include "support/paths.hpp"
 
@@ -115,16 +116,31 @@ TEST(Registries, EveryKindIsInTheScenarioDocs) {
   std::stringstream ss;
   ss << in.rdbuf();
   const std::string doc = ss.str();
-  for (const auto& k : model::vehicle_kinds())
-    EXPECT_NE(doc.find("[vehicle] model = \"" + k + "\""), std::string::npos) << k;
-  for (const auto& k : road::profile_kinds())
-    EXPECT_NE(doc.find("[road] kind = \"" + k + "\""), std::string::npos) << k;
-  for (const auto& k : control::actuator_kinds())
-    EXPECT_NE(doc.find("[actuator] kind = \"" + k + "\""), std::string::npos) << k;
-  for (const auto& k : scenario::controller_kinds())
-    EXPECT_TRUE(doc.find("[[controllers]] kind = \"" + k + "\"") != std::string::npos ||
-                doc.find("\"" + k + "\"") != std::string::npos)
-        << k;
+  const auto& families = scenario::kind_families();
+  ASSERT_EQ(families.size(), 4u);
+  EXPECT_EQ(*families[0].kinds, model::vehicle_kinds());
+  EXPECT_EQ(*families[1].kinds, road::profile_kinds());
+  EXPECT_EQ(*families[2].kinds, scenario::controller_kinds());
+  EXPECT_EQ(*families[3].kinds, control::actuator_kinds());
+  for (const auto& f : families) {
+    EXPECT_FALSE(f.kinds->empty()) << f.family;
+    for (const auto& k : *f.kinds)
+      // docs/scenario.md's generated sections head each kind's keys with its choosing key;
+      // a controller kind may be documented as a choice in the list of kinds
+      EXPECT_TRUE(doc.find(f.key + " = \"" + k + "\"") != std::string::npos ||
+                  (f.family == "controller" && doc.find("\"" + k + "\"") != std::string::npos))
+          << f.family << " " << k << " is not in docs/scenario.md";
+  }
+}
+
+// The registries are the variants': every kind's name once, and the name of a spec is its kind.
+TEST(Registries, EachNameOnceAndTheNameOfASpecIsItsKind) {
+  for (const auto& f : scenario::kind_families()) {
+    std::set<std::string> seen(f.kinds->begin(), f.kinds->end());
+    EXPECT_EQ(seen.size(), f.kinds->size()) << f.family;
+  }
+  EXPECT_EQ(model::kind_name(model::VehicleSpec{model::HalfCarParams{}}), "half_car");
+  EXPECT_EQ(road::kind_name(road::Profile{road::Iso8608Road{}}), "iso8608");
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 
 #include "ridelab/cli/commands.hpp"
 #include "ridelab/scenario/keys.hpp"
+#include "ridelab/scenario/registries.hpp"
 #include "ridelab/text.hpp"
 
 namespace ridelab::cli {
@@ -156,7 +157,7 @@ void print_markdown(std::ostream& out, const std::vector<KeyDoc>& keys, bool who
            "edit it: regenerate it with\n`cmake --build build --target scenario-docs` (a test "
            "checks that it is current).\n"
            "A `kind` (or `model`) selects the keys below it; the ranges are enforced when the "
-           "file is read.\n";
+           "file is read.\n`ridelab scenario kinds` lists the kinds of each family.\n";
   for (const auto& sec : sections(keys)) {
     out << "\n## " << md_cell(section_title(sec.front())) << "\n\n";
     out << "| key | type | unit | default | range | description |\n"
@@ -221,6 +222,24 @@ int print_keys(const KeysArgs& a) {
   return kExitOk;
 }
 
+// `scenario kinds`: the four registries, each kind in its variant's order.
+int print_kinds(const std::string& format) {
+  if (format == "json") {
+    nlohmann::ordered_json j = nlohmann::ordered_json::object();
+    for (const auto& f : scenario::kind_families())
+      j[f.family] = *f.kinds;
+    std::cout << j.dump(2) << "\n";
+    return kExitOk;
+  }
+  for (const auto& f : scenario::kind_families()) {
+    std::string list;
+    for (const auto& k : *f.kinds)
+      list += (list.empty() ? "" : ", ") + k;
+    std::cout << f.family << " (" << f.key << "): " << list << "\n";
+  }
+  return kExitOk;
+}
+
 }  // namespace
 
 void add_scenario_commands(CLI::App& app, std::function<int()>& run) {
@@ -241,6 +260,16 @@ void add_scenario_commands(CLI::App& app, std::function<int()>& run) {
       ->check(CLI::IsMember({"table", "markdown", "csv", "json"}))
       ->capture_default_str();
   keys->callback([&run, args] { run = [args] { return print_keys(*args); }; });
+  auto kinds_format = std::make_shared<std::string>("table");
+  CLI::App* kinds = sc->add_subcommand(
+      "kinds",
+      "Every kind of vehicle, road, controller and actuator a scenario can choose, from the "
+      "registries themselves (docs/scenario.md describes each)");
+  kinds->add_option("--format", *kinds_format, "table (for a person) or json")
+      ->check(CLI::IsMember({"table", "json"}))
+      ->capture_default_str();
+  kinds->callback(
+      [&run, kinds_format] { run = [kinds_format] { return print_kinds(*kinds_format); }; });
 }
 
 }  // namespace ridelab::cli

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "ridelab/field_error.hpp"
+#include "ridelab/kind_names.hpp"
 #include "ridelab/model/quarter_car_cargo.hpp"
 
 namespace ridelab::model {
@@ -13,20 +14,22 @@ void QuarterCarCargoParams::validate() const {
   cargo.validate();
 }
 
-std::string kind_name(const VehicleSpec& v) {
-  return vehicle_kinds()[v.index()];
-}
-
 namespace {
 // in VehicleSpec's order; a vehicle added to the variant without its name does not compile
 constexpr const char* kVehicleKinds[] = {"quarter_car", "quarter_car_cargo", "half_car"};
-static_assert(std::size(kVehicleKinds) == std::variant_size_v<VehicleSpec>,
-              "model::VehicleSpec and its kind names differ: name the new vehicle here");
+
+const KindNames<VehicleSpec>& names() {
+  static const KindNames<VehicleSpec> n(kVehicleKinds);
+  return n;
+}
 }  // namespace
 
+std::string kind_name(const VehicleSpec& v) {
+  return names().of(v);
+}
+
 const std::vector<std::string>& vehicle_kinds() {
-  static const std::vector<std::string> names(std::begin(kVehicleKinds), std::end(kVehicleKinds));
-  return names;
+  return names().names();
 }
 
 void validate(const VehicleSpec& v) {

@@ -15,6 +15,7 @@
 #include "ridelab/text.hpp"
 
 #include "ridelab/field_error.hpp"
+#include "ridelab/kind_names.hpp"
 
 namespace ridelab::road {
 namespace {
@@ -309,17 +310,19 @@ namespace {
 // to the variant without its name does not compile
 constexpr const char* kProfileKinds[] = {"step", "ramp", "bump",       "pothole",
                                          "sine", "csv",  "speed_bump", "iso8608"};
-static_assert(std::size(kProfileKinds) == std::variant_size_v<Profile>,
-              "road::Profile and its kind names differ: name the new kind here");
+
+const KindNames<Profile>& names() {
+  static const KindNames<Profile> n(kProfileKinds);
+  return n;
+}
 }  // namespace
 
 const std::vector<std::string>& profile_kinds() {
-  static const std::vector<std::string> names(std::begin(kProfileKinds), std::end(kProfileKinds));
-  return names;
+  return names().names();
 }
 
 std::string kind_name(const Profile& p) {
-  return profile_kinds()[p.index()];
+  return names().of(p);
 }
 
 }  // namespace ridelab::road

@@ -8,6 +8,7 @@
 
 #include "ridelab/field_error.hpp"
 #include "ridelab/fuzzy/fis_io.hpp"
+#include "ridelab/kind_names.hpp"
 #include "ridelab/linalg/riccati.hpp"
 #include "ridelab/model/mechanical_plant.hpp"
 #include "ridelab/road/iso8608.hpp"
@@ -376,19 +377,16 @@ constexpr ControllerKindEntry kKinds[] = {
     {"lqr", read_lqr, build_lqr},
     {"fuzzy_c", read_fuzzy_c, build_fuzzy_c},
 };
-static_assert(std::size(kKinds) == std::variant_size_v<ControllerParams>,
-              "one entry per ControllerParams alternative");
+
+const KindNames<ControllerParams>& names() {
+  static const KindNames<ControllerParams> n(kKinds);
+  return n;
+}
 
 }  // namespace
 
 const std::vector<std::string>& controller_kinds() {
-  static const std::vector<std::string> names = [] {
-    std::vector<std::string> n;
-    for (const auto& k : kKinds)
-      n.emplace_back(k.name);
-    return n;
-  }();
-  return names;
+  return names().names();
 }
 
 std::string kind_name(ControllerKind k) {
