@@ -14,5 +14,10 @@ using Spelling = std::function<std::string(const std::string& name)>;
 inline std::string spell(const Spelling& spelling, const std::string& name) {
   return spelling ? spelling(name) : name;
 }
+/// The same with the library's own words when the caller gave no spelling ("output folder").
+inline std::string spell(const Spelling& spelling, const std::string& name,
+                         const std::string& own_words) {
+  return spelling ? spelling(name) : own_words;
+}
 
 }  // namespace ridelab

@@ -101,9 +101,12 @@ int print_response(const ResponseArgs& a) {
   model::FrequencyResponse r;
   try {
     r = report::scenario_response(s, spec, a.output, f, method, dwell, progress);
+  } catch (const report::UnknownSignal& e) {
+    return bad(std::string("--output: ") + e.what());
+  } catch (const report::NoExactResponse& e) {
+    return bad(e.why() + ": its response has no exact form (use --method sine)");
   } catch (const std::invalid_argument& e) {
-    const std::string what = e.what();
-    return bad((what.rfind("no signal", 0) == 0 ? "--output: " : "") + what);
+    return bad(e.what());
   }
   std::string text = "frequency_hz,magnitude,phase_deg\n";
   for (std::size_t k = 0; k < r.frequency_hz.size(); ++k)

@@ -109,7 +109,7 @@ int analyze(AnalyzeArgs& a) {
       std::error_code ec;
       if (std::filesystem::exists(std::filesystem::symlink_status(p, ec))) inputs.push_back(p);
     }
-    folder = std::make_unique<report::OutputFolder>(a.out, inputs, a.force, "analyze");
+    folder = std::make_unique<report::OutputFolder>(a.out, inputs, a.force, "analyze", as_option);
   }
 
   const auto csv = scenario::read_columns(a.trace, {"t_s", a.column});

@@ -319,7 +319,7 @@ int run_codegen(const CodegenArgs& a) {
   if (!a.table.empty()) opt.table = parse_grid(a.table);
   const Fis fis = read_fis_file(a.fis_path);
   // the folder is checked before the work, as every command's
-  report::OutputFolder folder(a.out, {a.fis_path}, a.force, "fis codegen");
+  report::OutputFolder folder(a.out, {a.fis_path}, a.force, "fis codegen", as_option);
   const codegen::Generated g = codegen::generate(fis, opt, a.fis_path);
   throw_if_interrupted();
   report::write_file(folder.path() + "/" + g.prefix + ".h", g.header);
@@ -501,7 +501,7 @@ void add_fis_commands(CLI::App& app, std::function<int()>& run) {
                          var.name + "', " + shown_number(var.min) + " to " + shown_number(var.max));
         so.hold.emplace_back(i, v[0]);
       }
-      report::OutputFolder folder(out, inputs, pa->force, "fis plot");
+      report::OutputFolder folder(out, inputs, pa->force, "fis plot", as_option);
       std::vector<report::Figure> figs = report::membership_figures(f, folder.path(), "", axes);
       for (auto& fig : report::surface_figures(engine, folder.path(), "", so))
         figs.push_back(fig);

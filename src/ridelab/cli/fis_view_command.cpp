@@ -92,7 +92,7 @@ int run_view(const ViewArgs& a) {
   for (double x : a.at)
     if (!std::isfinite(x)) throw FisError("--at: every value must be a finite number");
   const std::string out = a.out.empty() ? "out/" + stem + "-view" : a.out;
-  report::OutputFolder folder(out, inputs, a.force, "fis view");
+  report::OutputFolder folder(out, inputs, a.force, "fis view", as_option);
   v.fis_text = write_fis(f);
   v.options = opt;
   v.start = a.at;

@@ -183,7 +183,7 @@ int run_fit_command(const FitArgs& a) {
   }
   std::unique_ptr<report::OutputFolder> folder;
   if (!a.out.empty())
-    folder = std::make_unique<report::OutputFolder>(a.out, inputs, a.force, "fit");
+    folder = std::make_unique<report::OutputFolder>(a.out, inputs, a.force, "fit", as_option);
   fit::FitResult r;
   try {
     r = fit::run_fit(spec, [&](std::size_t alt, unsigned seed) {

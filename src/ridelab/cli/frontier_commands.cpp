@@ -70,7 +70,7 @@ int run_frontier(const FrontierArgs& a) {
   while (out.size() > 1 && out.back() == '/')
     out.pop_back();
   // checked before any work: refused and unwritable paths cost nothing
-  report::OutputFolder folder(out, scenario::input_files(s), a.force, "frontier");
+  report::OutputFolder folder(out, scenario::input_files(s), a.force, "frontier", as_option);
   ProgressLine line;
   bool shown = false;
   const auto progress = [&](std::size_t i, const std::string& name) {

@@ -32,7 +32,7 @@ int run_scenario(const std::string& path, std::string out, bool paper, bool figu
   try {
     std::vector<std::string> inputs = scenario::input_files(s);
     inputs.insert(inputs.end(), also_reads.begin(), also_reads.end());
-    made = std::make_unique<report::OutputFolder>(out, inputs, force, command);
+    made = std::make_unique<report::OutputFolder>(out, inputs, force, command, as_option);
   } catch (const report::OutputError& e) {
     if (!from_scenario) throw;
     throw report::OutputError(std::string(e.what()) +

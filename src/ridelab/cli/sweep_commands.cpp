@@ -265,7 +265,7 @@ int run_sweep_here(const SweepArgs& a, cluster::World* world) {
     add_files(axis.key, axis.values);
   for (const auto& k : plan->sampling().keys)
     add_files(k.key, k.choices);
-  report::OutputFolder folder(out, inputs, a.force, "sweep");
+  report::OutputFolder folder(out, inputs, a.force, "sweep", as_option);
   SweepProgress progress;
   const auto unchanged = [&] {
     return prior ? path_in(out, "sweep.partial.csv") + " is unchanged (" +

@@ -216,7 +216,9 @@ void add_to_output(const std::string& dir, const std::vector<std::string>& paths
 }
 
 std::string output_refusal(const std::string& dir, const std::vector<std::string>& inputs,
-                           bool force, const std::string& command) {
+                           bool force, const std::string& command, const Spelling& spelling) {
+  const std::string out = spell(spelling, "out", "output folder");
+  const std::string pass_force = spell(spelling, "force", "force");
   if (dir.empty()) return "the output path is empty";
   std::error_code ec;
   const fs::path p = resolved(dir);
@@ -225,16 +227,17 @@ std::string output_refusal(const std::string& dir, const std::vector<std::string
   if (lstat(p.c_str(), &st) != 0) return "";  // nothing there yet (writability: see below)
   if (S_ISLNK(st.st_mode))
     return "it is a symbolic link; ridelab writes results only into a folder it made itself "
-           "(choose another --out)";
+           "(choose another " +
+           out + ")";
   if (!S_ISDIR(st.st_mode))
-    return "it exists and is not a folder; ridelab never replaces a file (choose another "
-           "--out)";
+    return "it exists and is not a folder; ridelab never replaces a file (choose another " + out +
+           ")";
   const fs::path real = fs::canonical(p, ec);
   if (ec) return ec.message();
   const fs::path cwd = fs::canonical(fs::current_path(ec), ec);
   if (!ec && inside(cwd, real))
     return std::string("it is the current folder") + (cwd == real ? "" : " or holds it") +
-           "; ridelab will not replace it (choose a new folder for --out)";
+           "; ridelab will not replace it (choose another " + out + ")";
   for (const auto& in : inputs) {
     if (in.empty()) continue;
     // the input as named (a link in the folder is the user's too) and as resolved
@@ -243,7 +246,8 @@ std::string output_refusal(const std::string& dir, const std::vector<std::string
     for (const fs::path& f : {named, target})
       if (inside(f, real) || inside(f, p))
         return "it holds the input " + in_quotes(in) +
-               "; ridelab never replaces a folder that holds its inputs (choose another --out)";
+               "; ridelab never replaces a folder that holds its inputs (choose another " + out +
+               ")";
   }
   std::vector<fs::path> all;
   try {
@@ -259,26 +263,29 @@ std::string output_refusal(const std::string& dir, const std::vector<std::string
     if (const std::string written = marker_command(real);
         !command.empty() && !written.empty() && !same_kind(written, command))
       return "it holds the results of `ridelab " + written + "`, and a run of `ridelab " + command +
-             "` replaces only its own; choose another --out, or pass --force to replace them";
+             "` replaces only its own; choose another " + out + ", or pass " + pass_force +
+             " to replace them";
     if (!foreign) return "";
     return "it was written by ridelab but now also holds " + in_quotes(*foreign) +
-           ", which ridelab did not write; move it away, or pass --force to replace the folder "
-           "with everything in it";
+           ", which ridelab did not write; move it away, or pass " + pass_force +
+           " to replace the folder with everything in it";
   }
   if (force) return "";
   return std::string("it is a folder that ridelab did not write (it has no ") + kOutputMarker +
          " marker and holds " + std::to_string(all.size()) + " entr" +
          (all.size() == 1 ? "y" : "ies") + ", e.g. " + in_quotes(all.front()) +
-         "); choose a new folder, or pass --force to replace it";
+         "); choose a new folder, or pass " + pass_force + " to replace it";
 }
 
 OutputFolder::OutputFolder(std::string dir, std::vector<std::string> inputs, bool force,
-                           std::string command)
+                           std::string command, Spelling spelling)
     : dir_(std::move(dir)),
       command_(std::move(command)),
+      spelling_(std::move(spelling)),
       inputs_(std::move(inputs)),
       force_(force) {
-  if (const std::string why = output_refusal(dir_, inputs_, force_, command_); !why.empty())
+  if (const std::string why = output_refusal(dir_, inputs_, force_, command_, spelling_);
+      !why.empty())
     throw OutputError("cannot write the results to '" + dir_ + "': " + why);
   const fs::path target = resolved(dir_);
   std::error_code ec;
@@ -350,7 +357,8 @@ std::string OutputFolder::commit() {
   };
   const fs::path target = resolved(dir_);
   for (int attempt = 0; attempt < 20; ++attempt) {
-    if (const std::string why = output_refusal(dir_, inputs_, force_, command_); !why.empty())
+    if (const std::string why = output_refusal(dir_, inputs_, force_, command_, spelling_);
+        !why.empty())
       keep(why);
     struct stat st;
     if (lstat(target.c_str(), &st) != 0) {

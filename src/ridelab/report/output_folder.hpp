@@ -21,6 +21,8 @@
 #include <string>
 #include <vector>
 
+#include "ridelab/spelling.hpp"
+
 namespace ridelab::report {
 
 /// An output path that must not be written, with the path and the reason.
@@ -47,14 +49,18 @@ void add_to_output(const std::string& dir, const std::vector<std::string>& paths
 /// rules above). Given the `command` that would write it, a folder whose marker names another
 /// command (but simulate and reproduce, which write the same kind of study) is refused too
 /// without `force`: `fis plot data/paper.fis` never replaces `reproduce`'s out/paper.
+/// The advice names the settings "out" and "force" as `spelling` spells them (the command line:
+/// --out, --force; by default "another output folder", "force").
 std::string output_refusal(const std::string& dir, const std::vector<std::string>& inputs,
-                           bool force, const std::string& command = "");
+                           bool force, const std::string& command = "",
+                           const Spelling& spelling = {});
 
 class OutputFolder {
  public:
   /// Checks `dir` against the rules (OutputError naming it and why) and creates the temporary
   /// folder beside it. `command` names the writer in the marker ("simulate", "sweep", ...).
-  OutputFolder(std::string dir, std::vector<std::string> inputs, bool force, std::string command);
+  OutputFolder(std::string dir, std::vector<std::string> inputs, bool force, std::string command,
+               Spelling spelling = {});
   OutputFolder(const OutputFolder&) = delete;
   OutputFolder& operator=(const OutputFolder&) = delete;
   /// Removes the temporary folder unless the result was committed.
@@ -81,6 +87,7 @@ class OutputFolder {
 
  private:
   std::string dir_, tmp_, command_;
+  Spelling spelling_;
   std::vector<std::string> inputs_;
   bool force_ = false, committed_ = false;
 };

@@ -69,12 +69,11 @@ std::vector<model::FrequencyResponse> scenario_responses(
     std::string list;
     for (const auto& si : plant.signals())
       list += (list.empty() ? "" : ", ") + si.name;
-    throw std::invalid_argument("no signal \"" + signal + "\" in the " + plant.kind() +
-                                " (signals: " + list + ")");
+    throw UnknownSignal("no signal \"" + signal + "\" in the " + plant.kind() +
+                        " (signals: " + list + ")");
   }
   if (method == ResponseMethod::exact) {
-    if (const std::string why = exact_refusal(s, c); !why.empty())
-      throw std::invalid_argument(why + ": its response has no exact form (use --method sine)");
+    if (const std::string why = exact_refusal(s, c); !why.empty()) throw NoExactResponse(why);
     std::optional<model::PidLaw> law;
     if (c.kind() == scenario::ControllerKind::pid) {
       const control::PidGains& g = std::get<scenario::PidSpec>(c.params).gains;

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <nlohmann/json.hpp>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,26 @@
 #include "ridelab/sim/sine_dwell.hpp"
 
 namespace ridelab::report {
+
+/// A signal the plant does not have (the message lists those it has): the response's output.
+class UnknownSignal : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+/// ResponseMethod::exact where it does not apply: `why()` is exact_refusal()'s text.
+class NoExactResponse : public std::invalid_argument {
+ public:
+  explicit NoExactResponse(const std::string& why)
+      : std::invalid_argument(why +
+                              ": its response has no exact form (the sine method measures "
+                              "it)"),
+        why_(why) {}
+  const std::string& why() const noexcept { return why_; }
+
+ private:
+  std::string why_;
+};
 
 enum class ResponseMethod { exact, sine };
 

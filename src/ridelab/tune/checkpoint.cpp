@@ -91,9 +91,10 @@ CheckpointFiles CheckpointFiles::open(const TuneSpec& t, const std::string& dir)
   } catch (const scenario::ScenarioError&) {
     // reported with its context when the run is validated
   }
-  if (const std::string why = report::output_refusal(dir, inputs, true); !why.empty())
+  if (const std::string why = report::output_refusal(dir, inputs, true, "", t.options.spelling);
+      !why.empty())
     throw std::invalid_argument(what + ": " + why);
-  if (!report::output_refusal(dir, inputs, false).empty()) {
+  if (!report::output_refusal(dir, inputs, false, "", t.options.spelling).empty()) {
     // files a run did not write: the result could not replace the folder at the end
     std::string other;
     for (const auto& e : fs::recursive_directory_iterator(d))

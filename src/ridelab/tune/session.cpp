@@ -10,8 +10,8 @@ Session::Session(const TuneSpec& spec, SessionOptions options, StartGate* gate)
     if (options_.resume) {
       files_ = CheckpointFiles::open(spec_, options_.out);
     } else {
-      partial_ = std::make_unique<report::OutputFolder>(options_.out, options_.inputs,
-                                                        options_.force, "tune");
+      partial_ = std::make_unique<report::OutputFolder>(
+          options_.out, options_.inputs, options_.force, "tune", spec_.options.spelling);
       replaces_unfinished_ = CheckpointFiles::unfinished_in(options_.out);
     }
   } catch (const std::exception& e) {
@@ -45,7 +45,8 @@ TuneResult Session::run(TuneHooks hooks) {
   };
   try {
     TuneResult r = run_tune(spec_, hooks);
-    report::OutputFolder result(options_.out, options_.inputs, options_.force, "tune");
+    report::OutputFolder result(options_.out, options_.inputs, options_.force, "tune",
+                                spec_.options.spelling);
     write_tune_results(spec_, r, result.path());
     result.commit();
     return r;
