@@ -1,5 +1,5 @@
 // Fnv1a64 (hash.hpp) against values computed by the three copies it replaced (tune.cpp's
-// text_hash, sweep.cpp's identify, exact.cpp's piece signature), so that sweep.json's
+// text_hash, sweep/resume.cpp's identify, exact.cpp's piece signature), so that sweep.json's
 // inputs_hash and checkpoint.toml's hashes of the same files stay what they were.
 #include "ridelab/hash.hpp"
 

@@ -127,6 +127,62 @@ void print_summary(const std::vector<sweep::SummaryRow>& rows, const sweep::Plan
     }
 }
 
+// A refused plan in the terms of the command line: the option of the part it is about.
+// `prefixed`: a message of its own gets "--vary: ", "--sample: " or "--samples: " (Plan's);
+// parse_sample's are about its text and say so themselves.
+std::string plan_error_text(const sweep::PlanError& e, bool prefixed) {
+  using Kind = sweep::PlanError::Kind;
+  using Part = sweep::PlanError::Part;
+  switch (e.kind()) {
+    case Kind::key:
+      return "--sample " + e.key() + ": " + e.detail();
+    case Kind::samples_without_keys:
+      return "--samples needs at least one --sample KEY=DIST";
+    case Kind::keys_without_samples:
+      return "--sample needs --samples N (N >= 1)";
+    case Kind::samples_over_grid:
+      return "--samples " + std::to_string(e.samples()) + " at each of the " +
+             std::to_string(e.grid_points()) +
+             " --vary grid points: the sweep would have more than " +
+             std::to_string(e.max_cases()) + " cases; --samples may be at most " +
+             std::to_string(e.max_cases() / e.grid_points()) + " with this grid";
+    case Kind::message:
+      break;
+  }
+  if (!prefixed) return e.what();
+  return std::string(e.part() == Part::axes       ? "--vary: "
+                     : e.part() == Part::sampling ? "--sample: "
+                                                  : "--samples: ") +
+         e.what();
+}
+
+// A folder that cannot be resumed, and what to do about it with the command's options.
+std::string resume_error_text(const sweep::ResumeError& e) {
+  using Kind = sweep::ResumeError::Kind;
+  const std::string again =
+      "run the sweep without --resume, or give the --out of the "
+      "interrupted one";
+  switch (e.kind()) {
+    case Kind::not_a_folder:
+      return e.subject() + " is not a folder: there is no interrupted sweep there to resume (" +
+             again + ")";
+    case Kind::no_sweep:
+      return e.subject() + " holds no sweep.json: it is not a sweep that ridelab can resume (" +
+             again + ")";
+    case Kind::damaged:
+      return e.subject() + " holds a damaged sweep (" + e.detail() +
+             "); run the sweep again without --resume";
+    case Kind::other_sweep:
+      return e.subject() + " holds another sweep: " + e.detail() +
+             "; resume with the same scenario and --vary options, or choose another --out";
+    case Kind::damaged_row:
+      return e.subject() + ": " + e.detail() +
+             "; the table was edited or damaged: delete that case's lines to run it again, or "
+             "run the sweep again without --resume";
+  }
+  return e.what();
+}
+
 // The sweep's plan from its options (every rank builds the same), or nothing and `error`.
 std::optional<sweep::Plan> make_plan(const SweepArgs& a, std::string& error) {
   if (a.vary.empty() && a.sample.empty()) {
@@ -137,6 +193,9 @@ std::optional<sweep::Plan> make_plan(const SweepArgs& a, std::string& error) {
   for (const auto& v : a.sample) {
     try {
       sampling.keys.push_back(sweep::parse_sample(v));
+    } catch (const sweep::PlanError& e) {
+      error = plan_error_text(e, false);
+      return std::nullopt;
     } catch (const std::invalid_argument& e) {
       error = e.what();
       return std::nullopt;
@@ -157,14 +216,10 @@ std::optional<sweep::Plan> make_plan(const SweepArgs& a, std::string& error) {
   try {
     return std::optional<sweep::Plan>(std::in_place, a.scenario, axes, sampling);
   } catch (const sweep::PlanError& e) {
-    using Part = sweep::PlanError::Part;
-    error = std::string(e.part() == Part::axes       ? "--vary: "
-                        : e.part() == Part::sampling ? "--sample: "
-                                                     : "--samples: ") +
-            e.what();
+    error = plan_error_text(e, true);
     return std::nullopt;
   } catch (const std::invalid_argument& e) {
-    error = e.what();  // the Sampler's messages name their option
+    error = e.what();
     return std::nullopt;
   }
 }
@@ -233,7 +288,7 @@ int run_sweep_here(const SweepArgs& a, cluster::World* world) {
     try {
       prior = sweep::read_prior(out, id, *plan);
     } catch (const sweep::ResumeError& e) {
-      std::cerr << "ridelab: error: --resume: " << e.what() << "\n";
+      std::cerr << "ridelab: error: --resume: " << resume_error_text(e) << "\n";
       return kExitBadInput;
     }
     if (!prior->note.empty()) std::cerr << "ridelab: note: " << prior->note << "\n";

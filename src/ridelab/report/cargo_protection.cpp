@@ -9,6 +9,7 @@
 
 #include "ridelab/metrics/peaks.hpp"
 #include "ridelab/report/files.hpp"
+#include "ridelab/report/gnuplot.hpp"
 #include "ridelab/report/output_folder.hpp"
 
 namespace ridelab::report {
@@ -245,7 +246,7 @@ std::vector<Figure> cargo_protection_figures(const std::vector<const CargoProtec
     }
     write_file(dir / (f.name + ".dat"), dat.str());
     std::ostringstream gp;
-    gp << "set title " << detail::quote(f.title) << " noenhanced\n"
+    gp << "set title " << gnuplot::quote(f.title) << " noenhanced\n"
        << "set xlabel 'frequency [Hz]'\nset ylabel 'PSD [g^2/Hz]' noenhanced\n"
        << "set logscale xy\nset format y '10^{%L}'\nset grid xtics ytics mxtics mytics\n"
        << "set key outside right top noenhanced font ',9'\nset datafile separator ','\n"
@@ -265,13 +266,13 @@ std::vector<Figure> cargo_protection_figures(const std::vector<const CargoProtec
     for (std::size_t i = 0; i < cs.size(); ++i)
       gp << (i ? ", \\\n     " : "") << "'" << f.name << ".dat' index " << i
          << " using 1:2 with lines lw 2 lc rgb '" << colour(i) << "' title "
-         << detail::quote(label(*cs[i]));
+         << gnuplot::quote(label(*cs[i]));
     for (std::size_t i = 0; i < profiles.size(); ++i)
       gp << ", \\\n     '" << f.name << ".dat' index " << cs.size() + i
          << " using 1:2 with lines dt 2 lw 1.5 lc rgb '#" << (i % 2 ? "777777" : "333333")
-         << "' title " << detail::quote(profiles[i].name);
+         << "' title " << gnuplot::quote(profiles[i].name);
     gp << "\n";
-    out.push_back(detail::run_gnuplot(dir, f, detail::terminal_block(f.name, gp.str())));
+    out.push_back(gnuplot::run(dir, f, gnuplot::terminal_block(f.name, gp.str())));
   }
   {  // SRS
     Figure f;
@@ -294,18 +295,18 @@ std::vector<Figure> cargo_protection_figures(const std::vector<const CargoProtec
     }
     write_file(dir / (f.name + ".dat"), dat.str());
     std::ostringstream gp;
-    gp << "set title " << detail::quote(f.title) << " noenhanced\n"
+    gp << "set title " << gnuplot::quote(f.title) << " noenhanced\n"
        << "set xlabel 'natural frequency [Hz]'\nset ylabel 'peak acceleration [g]'\n"
        << "set logscale xy\nset grid xtics ytics mxtics mytics\n"
        << "set key top left noenhanced\nset datafile separator ','\nplot ";
     for (std::size_t i = 0; i < cs.size(); ++i)
       gp << (i ? ", \\\n     " : "") << "'" << f.name << ".dat' index " << i
          << " using 1:3 with lines lw 2 lc rgb '" << colour(i) << "' title "
-         << detail::quote(label(*cs[i]) + ", worst event") << ", \\\n     '" << f.name
+         << gnuplot::quote(label(*cs[i]) + ", worst event") << ", \\\n     '" << f.name
          << ".dat' index " << i << " using 1:2 with lines dt 3 lw 1.5 lc rgb '" << colour(i)
-         << "' title " << detail::quote("whole record");
+         << "' title " << gnuplot::quote("whole record");
     gp << "\n";
-    out.push_back(detail::run_gnuplot(dir, f, detail::terminal_block(f.name, gp.str())));
+    out.push_back(gnuplot::run(dir, f, gnuplot::terminal_block(f.name, gp.str())));
   }
   {  // FDS
     Figure f;
@@ -331,18 +332,18 @@ std::vector<Figure> cargo_protection_figures(const std::vector<const CargoProtec
     }
     write_file(dir / (f.name + ".dat"), dat.str());
     std::ostringstream gp;
-    gp << "set title " << detail::quote(f.title) << " noenhanced\n"
+    gp << "set title " << gnuplot::quote(f.title) << " noenhanced\n"
        << "set xlabel 'natural frequency [Hz]'\nset ylabel 'damage [g^b, Basquin constant 1]'\n"
        << "set logscale xy\nset format y '10^{%L}'\nset grid xtics ytics mxtics mytics\n"
        << "set key bottom left noenhanced\nset datafile separator ','\nplot ";
     for (std::size_t i = 0; i < cs.size(); ++i)
       gp << (i ? ", \\\n     " : "") << "'" << f.name << ".dat' index " << i
          << " using 1:2 with lines lw 2 lc rgb '" << colour(i) << "' title "
-         << detail::quote(label(*cs[i]) + " rainflow") << ", \\\n     '" << f.name << ".dat' index "
-         << i << " using 1:3 with lines dt 3 lw 1.5 lc rgb '" << colour(i) << "' title "
-         << detail::quote("Dirlik");
+         << gnuplot::quote(label(*cs[i]) + " rainflow") << ", \\\n     '" << f.name
+         << ".dat' index " << i << " using 1:3 with lines dt 3 lw 1.5 lc rgb '" << colour(i)
+         << "' title " << gnuplot::quote("Dirlik");
     gp << "\n";
-    out.push_back(detail::run_gnuplot(dir, f, detail::terminal_block(f.name, gp.str())));
+    out.push_back(gnuplot::run(dir, f, gnuplot::terminal_block(f.name, gp.str())));
   }
   {  // moving RMS histogram
     Figure f;
@@ -363,16 +364,16 @@ std::vector<Figure> cargo_protection_figures(const std::vector<const CargoProtec
     }
     write_file(dir / (f.name + ".dat"), dat.str());
     std::ostringstream gp;
-    gp << "set title " << detail::quote(f.title) << " noenhanced\n"
+    gp << "set title " << gnuplot::quote(f.title) << " noenhanced\n"
        << "set xlabel 'moving RMS [g]'\nset ylabel 'share of windows'\n"
        << "set grid ytics\nset style fill transparent solid 0.5 noborder\n"
        << "set key top right noenhanced\nset datafile separator ','\nplot ";
     for (std::size_t i = 0; i < cs.size(); ++i)
       gp << (i ? ", \\\n     " : "") << "'" << f.name << ".dat' index " << i
          << " using 1:2 with boxes lc rgb '" << colour(i) << "' title "
-         << detail::quote(label(*cs[i]));
+         << gnuplot::quote(label(*cs[i]));
     gp << "\n";
-    out.push_back(detail::run_gnuplot(dir, f, detail::terminal_block(f.name, gp.str())));
+    out.push_back(gnuplot::run(dir, f, gnuplot::terminal_block(f.name, gp.str())));
   }
   return out;
 }

@@ -3,47 +3,16 @@
 // NAME.dat (its data), NAME.gp (a gnuplot script that reads NAME.dat and writes NAME.svg and
 // NAME.png), so that a user can restyle and re-run it: `gnuplot NAME.gp`. When gnuplot is
 // missing the data and scripts are still written and the figure says why it has no image.
+// The pieces every figure is made of (Figure, the script, running gnuplot) are gnuplot.hpp.
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include "ridelab/fuzzy/engine.hpp"
+#include "ridelab/report/gnuplot.hpp"
 #include "ridelab/report/study.hpp"
 
 namespace ridelab::report {
-
-struct Figure {
-  std::string name;  // file stem inside the figure folder
-  std::string title;
-  std::string caption;
-  bool drawn = false;       // NAME.svg and NAME.png exist
-  std::string missing_why;  // when not drawn
-  /// missing_why without this figure's own file names (figures missing for the same reason
-  /// share it in missing_figures_line); empty when missing_why names none.
-  std::string missing_reason;
-};
-
-namespace detail {
-/// The pieces every figure is made of (figures.cpp), for the figure writers in other files.
-/// A gnuplot string literal.
-std::string quote(const std::string& s);
-/// The script around a plot: SVG then PNG terminals, NAME.svg and NAME.png, the body written
-/// once for each (so that it may be a multiplot).
-std::string terminal_block(const std::string& name, const std::string& plot_body, int width = 900,
-                           int height = 500);
-/// The k-th of a set of distinct colours (membership terms, series), as gnuplot's "#rrggbb".
-std::string term_colour(std::size_t k);
-/// Writes NAME.gp into `dir` and runs gnuplot on it (bounded; the figure says why it has no
-/// image when gnuplot is missing, failed or stalled). NAME.dat must be there already.
-Figure run_gnuplot(const std::filesystem::path& dir, Figure f, const std::string& script);
-}  // namespace detail
-
-/// True when a gnuplot executable is on PATH.
-bool gnuplot_available();
-
-/// One line for the terminal on the figures that were not drawn: how many, and each distinct
-/// reason once with the figures it cost ("" when every figure was drawn).
-std::string missing_figures_line(const std::vector<Figure>& figures);
 
 /// How a FIS variable's axis is labelled: the value drawn is the FIS's divided by `scale`
 /// (a controller's input_scale or 1 / output_scale), under `label` with its unit.

@@ -12,8 +12,8 @@
 
 #include "ridelab/field_error.hpp"
 #include "ridelab/model/vehicle.hpp"
-#include "ridelab/report/figures.hpp"
 #include "ridelab/report/files.hpp"
+#include "ridelab/report/gnuplot.hpp"
 #include "ridelab/report/output_folder.hpp"
 #include "ridelab/road/iso8608.hpp"
 
@@ -251,7 +251,7 @@ std::vector<std::string> write_frontier(const FrontierStudy& st, const std::stri
     for (const auto& c : st.controllers)
       if (std::isfinite(c.rms.aw_m_s2) && c.rms.travel_rms_m > 0) {
         dat << csv_number(c.rms.travel_rms_m * 1e3) << "," << csv_number(c.rms.aw_m_s2) << ","
-            << detail::quote(c.name) << "\n";
+            << gnuplot::quote(c.name) << "\n";
         ++shown;
       }
     if (shown == 0) dat << "nan,nan,\"\"\n";
@@ -261,7 +261,7 @@ std::vector<std::string> write_frontier(const FrontierStudy& st, const std::stri
         << "\n\n# block 4: optimal passive (exact) travel_mm,aw_m_s2,label\n"
         << csv_number(f.optimal_passive.travel_rms_m * 1e3) << ","
         << csv_number(f.optimal_passive.aw_m_s2) << ","
-        << detail::quote("optimal passive " + damping_text(f.optimal_passive.damping_N_s_per_m))
+        << gnuplot::quote("optimal passive " + damping_text(f.optimal_passive.damping_N_s_per_m))
         << "\n";
     write_file(figdir / "frontier.dat", dat.str());
   }
@@ -278,9 +278,9 @@ std::vector<std::string> write_frontier(const FrontierStudy& st, const std::stri
   for (const auto& c : st.controllers)
     span(c.rms.travel_rms_m, c.rms.aw_m_s2);
   std::ostringstream gp;
-  gp << "set title " << detail::quote(fig.title) << " noenhanced\n"
+  gp << "set title " << gnuplot::quote(fig.title) << " noenhanced\n"
      << "set xlabel 'RMS suspension travel [mm]'\n"
-     << "set ylabel " << detail::quote("a_w [m/s^2] of " + f.signal) << " noenhanced\n"
+     << "set ylabel " << gnuplot::quote("a_w [m/s^2] of " + f.signal) << " noenhanced\n"
      << "set logscale xy\nset grid xtics ytics mxtics mytics\nset key top right\n"
      << "set xrange [" << csv_number(x0 * 1e3 / 1.25) << ":" << csv_number(x1 * 1e3 * 1.6)
      << "]\nset yrange [" << csv_number(y0 / 1.5) << ":" << csv_number(y1 * 2.5) << "]\n"
@@ -299,7 +299,7 @@ std::vector<std::string> write_frontier(const FrontierStudy& st, const std::stri
         "'controllers (simulated)', \\\n"
      << "     'frontier.dat' index 2 using 1:2:3 with labels offset 1,0.8 left noenhanced "
         "notitle\n";
-  const Figure drawn = detail::run_gnuplot(figdir, fig, detail::terminal_block(fig.name, gp.str()));
+  const Figure drawn = gnuplot::run(figdir, fig, gnuplot::terminal_block(fig.name, gp.str()));
   if (!drawn.drawn) missing.push_back(fig.name + ": " + drawn.missing_why);
   return missing;
 }

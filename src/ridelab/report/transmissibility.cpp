@@ -174,16 +174,16 @@ std::vector<Figure> transmissibility_figures(const scenario::Scenario& s, const 
       if (!dat) throw std::runtime_error((dir / (fig.name + ".dat")).string() + ": cannot write");
     }
     std::ostringstream gp;
-    gp << "set title " << detail::quote(fig.title) << "\nset xlabel 'frequency [Hz]'\n"
-       << "set ylabel " << detail::quote("|H| [" + si.unit + "/m]")
+    gp << "set title " << gnuplot::quote(fig.title) << "\nset xlabel 'frequency [Hz]'\n"
+       << "set ylabel " << gnuplot::quote("|H| [" + si.unit + "/m]")
        << "\nset logscale xy\nset grid xtics ytics mxtics mytics\nset key top right\n"
        << "set datafile separator ','\nplot ";
     for (std::size_t i = 0; i < controllers.size(); ++i)
       gp << (i ? ", \\\n     " : "") << "'" << fig.name << ".dat' using 1:" << i + 2
          << (exact[i] ? " with lines lw 2" : " with points pt 7 ps 0.8") << " title "
-         << detail::quote(controllers[i].name + (exact[i] ? "" : " (sine dwells)"));
+         << gnuplot::quote(controllers[i].name + (exact[i] ? "" : " (sine dwells)"));
     gp << "\n";
-    figs.push_back(detail::run_gnuplot(dir, fig, detail::terminal_block(fig.name, gp.str())));
+    figs.push_back(gnuplot::run(dir, fig, gnuplot::terminal_block(fig.name, gp.str())));
   }
   return figs;
 }

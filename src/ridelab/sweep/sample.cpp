@@ -53,21 +53,29 @@ const std::vector<std::string>& design_names() {
 SampledKey parse_sample(const std::string& text) {
   const auto eq = text.find('=');
   if (eq == std::string::npos)
-    throw std::invalid_argument("'" + text +
-                                "': expected KEY=DIST(...), e.g. "
-                                "vehicle.body_mass_kg=uniform(400,600)");
+    throw PlanError(PlanError::Part::sampling, "'" + text +
+                                                   "': expected KEY=DIST(...), e.g. "
+                                                   "vehicle.body_mass_kg=uniform(400,600)");
   SampledKey k;
   k.key = trim(text.substr(0, eq));
-  if (k.key.empty()) throw std::invalid_argument("'" + text + "': the key is empty");
+  if (k.key.empty()) throw PlanError(PlanError::Part::sampling, "'" + text + "': the key is empty");
   k.text = trim(text.substr(eq + 1));
   const std::string& d = k.text;
   const auto open = d.find('(');
-  const std::string where = "--sample " + k.key;
+  // what is wrong with the key's distribution (the command line names its option)
+  const auto bad = [&k](const std::string& what) { return PlanError::about_key(k.key, what); };
+  const auto num = [&bad](const std::string& t, const std::string& what) {
+    try {
+      return number(t, what);
+    } catch (const std::invalid_argument& e) {
+      throw bad(e.what());
+    }
+  };
   const char* kinds =
       "uniform(lo,hi), normal(mu,sigma), lognormal(mu,sigma), int(lo,hi) or "
       "choice(a,b,...)";
   if (open == std::string::npos || d.back() != ')')
-    throw std::invalid_argument(where + ": '" + d + "' is not a distribution; expected " + kinds);
+    throw bad("'" + d + "' is not a distribution; expected " + kinds);
   const std::string name = trim(d.substr(0, open));
   std::vector<std::string> args;
   {
@@ -88,59 +96,52 @@ SampledKey parse_sample(const std::string& text) {
   const auto want = [&](std::size_t n) {
     if (args.size() != n ||
         std::any_of(args.begin(), args.end(), [](auto& a) { return a.empty(); }))
-      throw std::invalid_argument(where + ": " + name + "(...) takes " + std::to_string(n) +
-                                  " numbers, got '" + d + "'");
+      throw bad(name + "(...) takes " + std::to_string(n) + " numbers, got '" + d + "'");
   };
   if (name == "uniform") {
     k.dist = Distribution::uniform;
     want(2);
-    k.a = number(args[0], where + ": lo");
-    k.b = number(args[1], where + ": hi");
-    if (!(k.a < k.b))
-      throw std::invalid_argument(where + ": uniform(lo,hi) needs lo < hi, got '" + d + "'");
+    k.a = num(args[0], "lo");
+    k.b = num(args[1], "hi");
+    if (!(k.a < k.b)) throw bad("uniform(lo,hi) needs lo < hi, got '" + d + "'");
   } else if (name == "normal" || name == "lognormal") {
     k.dist = name == "normal" ? Distribution::normal : Distribution::lognormal;
     want(2);
-    k.a = number(args[0], where + ": mu");
-    k.b = number(args[1], where + ": sigma");
-    if (!(k.b > 0))
-      throw std::invalid_argument(where + ": " + name + "(mu,sigma) needs sigma > 0, got '" + d +
-                                  "'");
+    k.a = num(args[0], "mu");
+    k.b = num(args[1], "sigma");
+    if (!(k.b > 0)) throw bad(name + "(mu,sigma) needs sigma > 0, got '" + d + "'");
     if (k.dist == Distribution::lognormal && std::fabs(k.a) + 8 * k.b > 700)
-      throw std::invalid_argument(where +
-                                  ": lognormal(mu,sigma) with |mu| + 8 sigma > 700 "
-                                  "overflows a double; mu and sigma are those of the "
-                                  "logarithm");
+      throw bad(
+          "lognormal(mu,sigma) with |mu| + 8 sigma > 700 "
+          "overflows a double; mu and sigma are those of the "
+          "logarithm");
   } else if (name == "int") {
     k.dist = Distribution::integer;
     want(2);
-    k.a = number(args[0], where + ": lo");
-    k.b = number(args[1], where + ": hi");
+    k.a = num(args[0], "lo");
+    k.b = num(args[1], "hi");
     const auto integral = [](double v) { return std::floor(v) == v && std::fabs(v) <= 0x1p53; };
     if (!integral(k.a) || !integral(k.b))
-      throw std::invalid_argument(where + ": int(lo,hi) takes whole numbers (at most 2^53), got '" +
-                                  d + "'");
-    if (!(k.a <= k.b))
-      throw std::invalid_argument(where + ": int(lo,hi) needs lo <= hi, got '" + d + "'");
+      throw bad("int(lo,hi) takes whole numbers (at most 2^53), got '" + d + "'");
+    if (!(k.a <= k.b)) throw bad("int(lo,hi) needs lo <= hi, got '" + d + "'");
   } else if (name == "choice") {
     k.dist = Distribution::choice;
     if (args.empty() || std::any_of(args.begin(), args.end(), [](auto& a) { return a.empty(); }))
-      throw std::invalid_argument(where + ": choice(a,b,...) needs values, got '" + d + "'");
+      throw bad("choice(a,b,...) needs values, got '" + d + "'");
     k.choices = args;
   } else {
-    throw std::invalid_argument(where + ": '" + name + "' is not a distribution; expected " +
-                                kinds);
+    throw bad("'" + name + "' is not a distribution; expected " + kinds);
   }
   return k;
 }
 
 Sampler::Sampler(Sampling s) : s_(std::move(s)) {
   if (s_.keys.empty() != (s_.samples == 0))
-    throw std::invalid_argument(s_.keys.empty() ? "--samples needs at least one --sample KEY=DIST"
-                                                : "--sample needs --samples N (N >= 1)");
+    throw s_.keys.empty() ? PlanError::samples_without_keys() : PlanError::keys_without_samples();
   if (s_.samples > kMaxSamples)
-    throw std::invalid_argument("--samples: at most " + std::to_string(kMaxSamples) +
-                                " (the cases of one sweep), got " + std::to_string(s_.samples));
+    throw PlanError(PlanError::Part::samples, "at most " + std::to_string(kMaxSamples) +
+                                                  " (the cases of one sweep), got " +
+                                                  std::to_string(s_.samples));
   if (s_.design != Design::lhs) return;
   const std::size_t n = s_.samples;
   strata_.resize(s_.keys.size());

@@ -20,6 +20,8 @@
 #include <string>
 #include <vector>
 
+#include "ridelab/sweep/plan_error.hpp"
+
 namespace ridelab::sweep {
 
 enum class Distribution { uniform, normal, lognormal, integer, choice };
@@ -33,9 +35,10 @@ struct SampledKey {
   std::vector<std::string> choices;  ///< choice only
   bool operator==(const SampledKey&) const = default;
 };
-/// Throws std::invalid_argument naming what is wrong: no '=', an unknown distribution (the
-/// message lists them), a wrong number of arguments, a non-number, lo >= hi, sigma <= 0,
-/// int bounds that are not integers (or beyond 2^53), an empty choice.
+/// Throws PlanError (part sampling) naming what is wrong: no '=', an empty key, and about the
+/// key (PlanError::about_key): an unknown distribution (the message lists them), a wrong number
+/// of arguments, a non-number, lo >= hi, sigma <= 0, int bounds that are not integers (or beyond
+/// 2^53), an empty choice.
 SampledKey parse_sample(const std::string& text);
 
 enum class Design { random, lhs };
@@ -58,8 +61,8 @@ inline constexpr std::size_t kMaxSamples = 1'000'000;
 /// Draws the samples. Construction precomputes the Latin hypercube's permutations (N per key).
 class Sampler {
  public:
-  /// Throws std::invalid_argument for keys without samples (or samples without keys) and for
-  /// more than kMaxSamples samples.
+  /// Throws PlanError for keys without samples (or samples without keys) and for more than
+  /// kMaxSamples samples (part samples).
   explicit Sampler(Sampling s);
   const Sampling& sampling() const noexcept { return s_; }
   /// The u in (0, 1) of sample `s`, key `j`.

@@ -26,8 +26,9 @@
 #include <string>
 #include <vector>
 
-#include "ridelab/report/figures.hpp"
+#include "ridelab/report/gnuplot.hpp"
 #include "ridelab/scenario/scenario.hpp"
+#include "ridelab/sweep/plan_error.hpp"
 #include "ridelab/sweep/sample.hpp"
 
 namespace ridelab::sweep {
@@ -41,18 +42,6 @@ struct Axis {
 /// Throws std::invalid_argument on a malformed text (no '=', empty key or value).
 Axis parse_axis(const std::string& text);
 
-/// A Plan refused: which part of it (the axes, the sampled keys, the number of samples) and
-/// why; the command line names its own option for the part.
-class PlanError : public std::invalid_argument {
- public:
-  enum class Part { axes, sampling, samples };
-  PlanError(Part part, const std::string& message) : std::invalid_argument(message), part_(part) {}
-  Part part() const noexcept { return part_; }
-
- private:
-  Part part_;
-};
-
 /// The combinations of some axes over one scenario file, the last axis varying fastest, and,
 /// with a Sampling, every combination with every sample (case = grid point x samples + sample).
 /// Case `c` is computed from its index (nothing is stored per case).
@@ -61,7 +50,7 @@ class Plan {
   /// Checks the axes and sampled keys: each axis has values, no two name the same key (also
   /// `controllers.NAME.KEY` against `controllers.INDEX.KEY` for the same controller of the
   /// file, and a key both varied and sampled), and there are at most `max_cases` cases;
-  /// PlanError naming the key otherwise (a bad Sampling: the Sampler's std::invalid_argument).
+  /// PlanError naming the key otherwise (a bad Sampling: the Sampler's PlanError).
   /// Reads the file's controller names for that (a file that cannot be read is reported by read()).
   Plan(std::string path, std::vector<Axis> axes, Sampling sampling = {},
        std::size_t max_cases = 1'000'000);
@@ -216,10 +205,27 @@ struct Identity {
 /// Throws ScenarioError when an input cannot be read.
 Identity identify(const Plan& plan, const scenario::Scenario& first);
 
-/// An output folder that cannot be resumed from (missing, another sweep, damaged).
+/// An output folder that cannot be resumed from: what is wrong, where (`subject`: the folder,
+/// or for a damaged row "FILE:LINE") and the particulars (`detail`: why it is damaged, what
+/// differs, the column and what is wrong in it). what() says it in words; the command line
+/// adds what to do with its own options (cli/sweep_commands.cpp).
 class ResumeError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  enum class Kind {
+    not_a_folder,  ///< "'DIR' is not a folder: ..."
+    no_sweep,      ///< no sweep.json: not a sweep written by run_into()
+    damaged,       ///< sweep.json or a table damaged, missing or inconsistent
+    other_sweep,   ///< another sweep's (its identity differs)
+    damaged_row,   ///< a row of sweep.partial.csv
+  };
+  ResumeError(Kind kind, std::string subject, std::string detail = {});
+  Kind kind() const noexcept { return kind_; }
+  const std::string& subject() const noexcept { return subject_; }
+  const std::string& detail() const noexcept { return detail_; }
+
+ private:
+  Kind kind_;
+  std::string subject_, detail_;
 };
 
 /// The earlier result in a folder, checked against `id`.
@@ -285,8 +291,8 @@ std::vector<SummaryRow> summarize(const std::string& sweep_csv, std::size_t valu
 /// controller,metric,n,missing,mean,std,p5,p50,p95,p99,min,max, written to a temporary file
 /// beside `path` and renamed.
 void write_summary(const std::vector<SummaryRow>& rows, const std::string& path);
-/// One figure per metric that varies (report/figures.hpp: distribution_METRIC.dat, .gp, .svg,
-/// .png in `dir`): per controller, a box from p5 to p95 with its median, whiskers to the
+/// One figure per metric that varies (report/distribution.hpp: distribution_METRIC.dat, .gp,
+/// .svg, .png in `dir`): per controller, a box from p5 to p95 with its median, whiskers to the
 /// extremes, and the p99 and the mean as points. Returns the figures tried, drawn or not (a
 /// missing one says why: report::missing_figures_line).
 std::vector<report::Figure> distribution_figures(const std::vector<SummaryRow>& rows,
