@@ -9,6 +9,9 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
+#include <string>
+#include <utility>
 
 #include "ridelab/hash.hpp"
 #include "ridelab/sweep/table.hpp"
