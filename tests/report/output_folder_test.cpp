@@ -80,7 +80,11 @@ TEST_F(OutputFolderTest, AnotherCommandsFolderNeedsForce) {
   }
   const std::string why = output_refusal(at("out"), {}, false, "fis plot");
   EXPECT_NE(why.find("it holds the results of `ridelab reproduce`"), std::string::npos) << why;
-  EXPECT_NE(why.find("--force"), std::string::npos) << why;
+  EXPECT_NE(why.find("pass force"), std::string::npos) << why;  // the library's own words
+  // the command line's spelling of the settings
+  const std::string spelled = output_refusal(at("out"), {}, false, "fis plot",
+                                             [](const std::string& s) { return "--" + s; });
+  EXPECT_NE(spelled.find("choose another --out, or pass --force"), std::string::npos) << spelled;
   EXPECT_THROW(OutputFolder(at("out"), {}, false, "fis plot"), OutputError);
   EXPECT_EQ(read("out/table2.csv"), "1\n");
   EXPECT_EQ(output_refusal(at("out"), {}, true, "fis plot"), "");
@@ -134,7 +138,7 @@ TEST_F(OutputFolderTest, AFolderRidelabDidNotWriteNeedsForce) {
   write("project/notes.txt", "mine");
   std::string why = output_refusal(at("project"), {}, false);
   EXPECT_NE(why.find("did not write"), std::string::npos) << why;
-  EXPECT_NE(why.find("--force"), std::string::npos) << why;
+  EXPECT_NE(why.find("pass force"), std::string::npos) << why;
   EXPECT_NE(why.find("notes.txt"), std::string::npos) << why;
   try {
     OutputFolder f(at("project"), {}, false, "test");
