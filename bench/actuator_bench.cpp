@@ -9,7 +9,7 @@
 #include <numbers>
 #include <vector>
 
-#include "ridelab/control/actuator.hpp"
+#include "ridelab/control/actuator_spec.hpp"
 #include "ridelab/control/skyhook.hpp"
 #include "ridelab/road/profile.hpp"
 #include "ridelab/sim/simulate.hpp"
@@ -40,44 +40,41 @@ const std::vector<Sample>& samples() {
 }
 
 control::ActuatorSpec spec(int kind) {
-  control::ActuatorSpec a;
   switch (kind) {
     case 1:
-      a = control::ActuatorSpec::semi_active(300, 4000);
-      break;
+      return control::ActuatorSpec::semi_active(300, 4000);
     case 2:
-    case 3:  // the stack of data/paper-piezo.toml, without and with its Bouc-Wen hysteresis
-      a.kind = control::ActuatorKind::piezo;
-      a.piezo.blocked_force_N = 3000;
-      a.piezo.free_stroke_m = 30e-6;
-      a.piezo.capacitance_F = 5e-6;
-      a.piezo.max_voltage_V = 150;
-      a.piezo.min_voltage_V = -30;
-      a.piezo.max_current_A = 0.3;
-      a.piezo.amplification = 300;
+    case 3: {  // the stack of data/paper-piezo.toml, without and with its Bouc-Wen hysteresis
+      control::PiezoSpec p;
+      p.blocked_force_N = 3000;
+      p.free_stroke_m = 30e-6;
+      p.capacitance_F = 5e-6;
+      p.max_voltage_V = 150;
+      p.min_voltage_V = -30;
+      p.max_current_A = 0.3;
+      p.amplification = 300;
       if (kind == 3) {
-        a.piezo.hysteresis = control::PiezoHysteresis::bouc_wen;
-        a.piezo.hysteresis_alpha = 0.11;
-        a.piezo.hysteresis_beta = 0.0084;
-        a.piezo.hysteresis_gamma = 0.0084;
+        p.hysteresis = control::PiezoHysteresis::bouc_wen;
+        p.hysteresis_alpha = 0.11;
+        p.hysteresis_beta = 0.0084;
+        p.hysteresis_gamma = 0.0084;
       }
-      break;
+      return p;
+    }
     case 4:
-      a.kind = control::ActuatorKind::mr_damper;
-      break;
+      return control::MrDamperSpec{};
     default:
-      break;
+      return {};
   }
-  return a;
 }
 
 // Arg: 0 ideal, 1 semi_active, 2 piezo, 3 piezo with Bouc-Wen, 4 mr_damper
 void BM_ActuatorApply(benchmark::State& state) {
-  control::Actuator a(spec(static_cast<int>(state.range(0))));
+  const auto a = control::make_actuator(spec(static_cast<int>(state.range(0))));
   const auto& s = samples();
   std::size_t k = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(a.apply(s[k].demand, s[k].motion, 1e-3));
+    benchmark::DoNotOptimize(a->apply(s[k].demand, s[k].motion, 1e-3));
     if (++k == kSamples) k = 0;
   }
   state.SetItemsProcessed(state.iterations());

@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "ridelab/control/actuator.hpp"
+#include "ridelab/control/actuator_spec.hpp"
 #include "ridelab/control/mr_damper.hpp"
 #include "ridelab/field_error.hpp"
 #include "support/paths.hpp"
@@ -271,16 +271,14 @@ TEST(MrDamper, ValidatesEveryKey) {
   MrDamper fast(stiff);
   fast.step(0, 0, 0.1, 1e-3);
   EXPECT_THROW(fast.step(0, 1e-4, 0.1, 1e-3), control::ActuatorError);
-  control::ActuatorSpec a;
-  a.kind = control::ActuatorKind::mr_damper;
-  control::Actuator act(a);
-  const auto cols = act.columns("", "");
+  const auto act = control::make_actuator(MrDamperSpec{});
+  const auto cols = act->columns("", "");
   ASSERT_EQ(cols.size(), 4u);
   EXPECT_EQ(cols[2].name, "damper_voltage_V");
   EXPECT_EQ(cols[3].name, "command_voltage_V");
-  control::ActuatorSpec ideal;
-  ideal.mr_damper.force_scale = 2;
-  EXPECT_THROW(ideal.validate(), FieldError);
+  MrDamperSpec no_scale;
+  no_scale.force_scale = 0;
+  EXPECT_THROW(control::make_actuator(no_scale), FieldError);
 }
 
 }  // namespace

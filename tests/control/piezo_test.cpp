@@ -12,7 +12,7 @@
 #include <random>
 #include <vector>
 
-#include "ridelab/control/actuator.hpp"
+#include "ridelab/control/actuator_spec.hpp"
 #include "ridelab/control/piezo.hpp"
 #include "ridelab/field_error.hpp"
 
@@ -289,11 +289,7 @@ TEST(PiezoDrive, EnergyBookkeeping) {
 }
 
 TEST(PiezoActuator, RecordsItsColumnsAndValidates) {
-  control::ActuatorSpec a;
-  a.kind = control::ActuatorKind::piezo;
-  a.piezo = stack();
-  control::Actuator act(a);
-  EXPECT_TRUE(act.recorded());
+  control::PiezoActuator act(stack());
   const auto cols = act.columns("front_", "front actuator");
   std::vector<std::string> names;
   for (const auto& c : cols)
@@ -358,10 +354,11 @@ TEST(PiezoActuator, RecordsItsColumnsAndValidates) {
       EXPECT_EQ(e.field(), b.field) << e.what();
     }
   }
-  // the piezo's keys on another kind
-  control::ActuatorSpec ideal;
-  ideal.piezo.blocked_force_N = 1;
-  EXPECT_THROW(ideal.validate(), FieldError);
+  // through the registry: the same validation, and the kind's own columns
+  PiezoSpec bad_stack = stack();
+  bad_stack.free_stroke_m = 0;
+  EXPECT_THROW(control::make_actuator(bad_stack), FieldError);
+  EXPECT_EQ(control::make_actuator(stack())->columns("", "").size(), 10u);
 }
 
 }  // namespace

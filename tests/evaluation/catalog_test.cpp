@@ -7,7 +7,7 @@
 #include <sstream>
 #include <string>
 
-#include "ridelab/control/actuator.hpp"
+#include "ridelab/control/actuator_spec.hpp"
 #include "ridelab/evaluation/catalog.hpp"
 #include "ridelab/evaluation/evaluation.hpp"
 #include "ridelab/model/half_car.hpp"

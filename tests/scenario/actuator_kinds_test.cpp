@@ -59,31 +59,35 @@ std::string temp_file(const std::string& name, const std::string& text) {
 
 TEST(ActuatorKinds, TheShippedFilesReadBack) {
   const Scenario p = read_scenario(test::source_path("data/paper-piezo.toml"));
-  EXPECT_EQ(p.actuator.kind, control::ActuatorKind::piezo);
-  EXPECT_EQ(p.actuator.piezo.blocked_force_N, 3000);
-  EXPECT_EQ(p.actuator.piezo.free_stroke_m, 30e-6);
-  EXPECT_EQ(p.actuator.piezo.capacitance_F, 5e-6);
-  EXPECT_EQ(p.actuator.piezo.min_voltage_V, -30);
-  EXPECT_EQ(p.actuator.piezo.max_current_A, 0.3);
-  EXPECT_EQ(p.actuator.piezo.hysteresis, control::PiezoHysteresis::bouc_wen);
-  EXPECT_EQ(p.actuator.piezo.hysteresis_beta, 0.0084);
-  EXPECT_EQ(p.actuator.piezo.preload_N, 1500);
-  EXPECT_EQ(p.actuator.piezo.tensile_limit_N, 300);
+  ASSERT_NE(p.actuator.get_if<control::PiezoSpec>(), nullptr);
+  const control::PiezoSpec& pp = *p.actuator.get_if<control::PiezoSpec>();
+  EXPECT_EQ(pp.blocked_force_N, 3000);
+  EXPECT_EQ(pp.free_stroke_m, 30e-6);
+  EXPECT_EQ(pp.capacitance_F, 5e-6);
+  EXPECT_EQ(pp.min_voltage_V, -30);
+  EXPECT_EQ(pp.max_current_A, 0.3);
+  EXPECT_EQ(pp.hysteresis, control::PiezoHysteresis::bouc_wen);
+  EXPECT_EQ(pp.hysteresis_beta, 0.0084);
+  EXPECT_EQ(pp.preload_N, 1500);
+  EXPECT_EQ(pp.tensile_limit_N, 300);
   const Scenario m = read_scenario(test::source_path("data/mr-damper.toml"));
-  EXPECT_EQ(m.actuator.kind, control::ActuatorKind::mr_damper);
-  EXPECT_TRUE(m.actuator.mr_damper == control::MrDamperSpec{});  // the published set
+  ASSERT_NE(m.actuator.get_if<control::MrDamperSpec>(), nullptr);
+  EXPECT_TRUE(*m.actuator.get_if<control::MrDamperSpec>() ==
+              control::MrDamperSpec{});  // the published set
   const Scenario s = read_scenario(
       temp_file("series.toml",
                 kBase + kStack +
                     "mounting = \"series_spring\"\nspring_rate_N_per_m = 2e5\namplification = 20\n"
                     "bias_voltage_V = 0\nhysteresis = \"bouc_wen\"\nhysteresis_alpha = 0.2\n"
                     "hysteresis_beta = 0.01\nhysteresis_gamma = 0.005\nhysteresis_n = 2\n"));
-  EXPECT_EQ(s.actuator.piezo.mounting, control::PiezoMounting::series_spring);
-  EXPECT_EQ(s.actuator.piezo.spring_rate_N_per_m, 2e5);
-  EXPECT_EQ(s.actuator.piezo.amplification, 20);
-  EXPECT_EQ(s.actuator.piezo.bias_V(), 0);
-  EXPECT_EQ(s.actuator.piezo.hysteresis_gamma, 0.005);
-  EXPECT_EQ(s.actuator.piezo.hysteresis_n, 2);
+  ASSERT_NE(s.actuator.get_if<control::PiezoSpec>(), nullptr);
+  const control::PiezoSpec& sp = *s.actuator.get_if<control::PiezoSpec>();
+  EXPECT_EQ(sp.mounting, control::PiezoMounting::series_spring);
+  EXPECT_EQ(sp.spring_rate_N_per_m, 2e5);
+  EXPECT_EQ(sp.amplification, 20);
+  EXPECT_EQ(sp.bias_V(), 0);
+  EXPECT_EQ(sp.hysteresis_gamma, 0.005);
+  EXPECT_EQ(sp.hysteresis_n, 2);
 }
 
 struct BadCase {

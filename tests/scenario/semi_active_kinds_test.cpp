@@ -78,10 +78,11 @@ TEST(SemiActiveKinds, ControllersAndActuatorsReadBack) {
   EXPECT_EQ(kind_name(ControllerKind::add), "add");
   EXPECT_EQ(fis_path(s.controllers[1]), "");
   EXPECT_EQ(input_scale(s.controllers[2]), nullptr);
-  EXPECT_EQ(s.actuator.kind, control::ActuatorKind::semi_active);
-  EXPECT_EQ(s.actuator.damping_min_N_s_per_m, 250);
-  EXPECT_EQ(s.actuator.damping_max_N_s_per_m, 3500);
-  EXPECT_EQ(s.actuator.time_constant_s, 0.015);
+  const auto* sa = s.actuator.get_if<control::SemiActiveSpec>();
+  ASSERT_NE(sa, nullptr);
+  EXPECT_EQ(sa->damping_min_N_s_per_m, 250);
+  EXPECT_EQ(sa->damping_max_N_s_per_m, 3500);
+  EXPECT_EQ(sa->time_constant_s, 0.015);
   EXPECT_FALSE(s.actuator.ideal());
   for (const auto& c : s.controllers)
     EXPECT_NE(make_controller(c), nullptr) << c.name;
@@ -89,12 +90,14 @@ TEST(SemiActiveKinds, ControllersAndActuatorsReadBack) {
   // [actuator] kind = "ideal" reads today's keys; without [actuator], or without kind, ideal
   const Scenario i = read_scenario(scenario_file(
       with_actuator("kind = \"ideal\"\nmax_force_N = 5000\ntime_constant_s = 0.005\n")));
-  EXPECT_EQ(i.actuator.kind, control::ActuatorKind::ideal);
-  EXPECT_EQ(i.actuator.max_force_N, 5000);
-  EXPECT_EQ(i.actuator.time_constant_s, 0.005);
+  const auto* ia = i.actuator.get_if<control::IdealActuatorSpec>();
+  ASSERT_NE(ia, nullptr);
+  EXPECT_EQ(ia->max_force_N, 5000);
+  EXPECT_EQ(ia->time_constant_s, 0.005);
   EXPECT_TRUE(read_scenario(scenario_file(kBase)).actuator.ideal());
   EXPECT_EQ(read_scenario(scenario_file(with_actuator("rate_limit_N_per_s = 1e5\n")))
-                .actuator.rate_limit_N_per_s,
+                .actuator.get_if<control::IdealActuatorSpec>()
+                ->rate_limit_N_per_s,
             1e5);
 }
 
@@ -215,8 +218,10 @@ TEST(SemiActiveKinds, OverridesReachTheNewKeys) {
       read_scenario(path, {{"actuator.damping_max_N_s_per_m", "5000"},
                            {"actuator.time_constant_s", "0.01"},
                            {"controllers.skyhook-2500.sky_damping_N_s_per_m", "1800"}});
-  EXPECT_EQ(s.actuator.damping_max_N_s_per_m, 5000);
-  EXPECT_EQ(s.actuator.time_constant_s, 0.01);
+  const auto* sa = s.actuator.get_if<control::SemiActiveSpec>();
+  ASSERT_NE(sa, nullptr);
+  EXPECT_EQ(sa->damping_max_N_s_per_m, 5000);
+  EXPECT_EQ(sa->time_constant_s, 0.01);
   bool found = false;
   for (const auto& c : s.controllers)
     if (c.name == "skyhook-2500") {
@@ -263,10 +268,11 @@ TEST(SemiActiveKinds, TheBaselineFilesReadBack) {
     EXPECT_EQ(road::evaluate(ideal.road, t).height_m, road::evaluate(iso.road, t).height_m);
 
   const Scenario semi = read_scenario(test::source_path("data/baselines-semi-active.toml"));
-  EXPECT_EQ(semi.actuator.kind, control::ActuatorKind::semi_active);
-  EXPECT_EQ(semi.actuator.damping_min_N_s_per_m, 300);
-  EXPECT_EQ(semi.actuator.damping_max_N_s_per_m, 4000);
-  EXPECT_EQ(semi.actuator.time_constant_s, 0);
+  const auto* semi_a = semi.actuator.get_if<control::SemiActiveSpec>();
+  ASSERT_NE(semi_a, nullptr);
+  EXPECT_EQ(semi_a->damping_min_N_s_per_m, 300);
+  EXPECT_EQ(semi_a->damping_max_N_s_per_m, 4000);
+  EXPECT_EQ(semi_a->time_constant_s, 0);
   EXPECT_EQ(semi.road_speed_m_per_s, iso.road_speed_m_per_s);
 }
 

@@ -75,7 +75,9 @@ TEST(Scenario, OverridesEditBeforeReading) {
   EXPECT_EQ(std::get<model::QuarterCarParams>(s.vehicle).body_mass_kg, 420);
   EXPECT_EQ(std::get<PidSpec>(s.controllers[2].params).gains.kp, 1500.5);
   EXPECT_EQ(std::get<FuzzySpec>(s.controllers[1].params).eval.points, 1001u);
-  EXPECT_EQ(s.actuator.max_force_N, 5000);  // [actuator] had no keys: created
+  ASSERT_NE(s.actuator.get_if<control::IdealActuatorSpec>(), nullptr);
+  EXPECT_EQ(s.actuator.get_if<control::IdealActuatorSpec>()->max_force_N,
+            5000);  // [actuator] had no keys: created
   ASSERT_TRUE(std::holds_alternative<road::Ramp>(s.road)) << "a bare word is a string";
   EXPECT_EQ(std::get<road::Ramp>(s.road).duration_s, 0.02);
 }

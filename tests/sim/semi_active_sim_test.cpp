@@ -242,7 +242,7 @@ void expect_clipped_skyhook(const sim::Trace& tr, const std::string& prefix, dou
 
 TEST(SemiActiveSim, TheDamperClipsTheDemandWithItsCornersVelocity) {
   const scenario::Scenario s = semi_active_scenario(3.0);
-  ASSERT_EQ(s.actuator.kind, control::ActuatorKind::semi_active);
+  ASSERT_NE(s.actuator.get_if<control::SemiActiveSpec>(), nullptr);
   auto run = scenario::prepare_run(s, named(s, "skyhook-2500"));
   sim::Trace tr;
   run.simulate_into(tr, s);

@@ -326,19 +326,15 @@ TEST(Road, RatesAreTheDerivativesOfTheHeights) {
 }
 
 TEST(Actuator, LagRateLimitAndSaturation) {
-  control::ActuatorSpec s;
-  s.max_force_N = 100;
-  control::Actuator sat(s);
-  EXPECT_EQ(sat.apply(500, 1e-3), 100);
-  EXPECT_EQ(sat.apply(-500, 1e-3), -100);
-  control::ActuatorSpec r;
-  r.rate_limit_N_per_s = 1000;
-  control::Actuator rate(r);
-  EXPECT_DOUBLE_EQ(rate.apply(500, 1e-3), 1.0);
-  control::ActuatorSpec l;
-  l.time_constant_s = 0.01;
-  control::Actuator lag(l);
-  EXPECT_NEAR(lag.apply(100, 0.01), 100 * (1 - std::exp(-1.0)), 1e-12);
+  control::IdealActuator sat({.max_force_N = 100});
+  EXPECT_EQ(sat.apply(500, {}, 1e-3), 100);
+  EXPECT_EQ(sat.apply(-500, {}, 1e-3), -100);
+  EXPECT_TRUE(sat.limited());
+  control::IdealActuator rate({.rate_limit_N_per_s = 1000});
+  EXPECT_DOUBLE_EQ(rate.apply(500, {}, 1e-3), 1.0);
+  control::IdealActuator lag({.time_constant_s = 0.01});
+  EXPECT_NEAR(lag.apply(100, {}, 0.01), 100 * (1 - std::exp(-1.0)), 1e-12);
+  EXPECT_FALSE(lag.limited());
 }
 
 }  // namespace

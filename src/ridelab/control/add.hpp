@@ -4,6 +4,7 @@
 // semiactive suspensions", ASME J. Dyn. Sys., Meas., Control 127(2):218-229, 2005. A two-state
 // law for a variable damper, optimal for the body's vertical acceleration without road preview.
 #include "ridelab/control/controller.hpp"
+#include "ridelab/control/semi_active.hpp"  // validate_damping_range
 
 namespace ridelab::control {
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "ridelab/control/actuator.hpp"  // the actuator the controllers drive
+#include "ridelab/control/actuator_spec.hpp"  // the actuators the controllers drive
 #include "ridelab/fuzzy/engine.hpp"
 
 namespace ridelab::control {

@@ -5,8 +5,6 @@
 #include <cstdio>
 #include <limits>
 
-#include "ridelab/control/actuator.hpp"
-
 #include "ridelab/field_error.hpp"
 
 namespace ridelab::control {
@@ -186,6 +184,56 @@ double MrDamper::step(double demanded, double x, double v, double dt) {
   limited_ = demanded < std::min(f0, f1) || demanded > std::max(f0, f1);
   cmd_ = (demanded - f) * f > 0 ? s_.max_voltage_V : 0.0;
   return f;
+}
+
+std::string MrDamperSpec::summary() const {
+  return "an MR damper (Spencer et al. 1997, force scale " + shown_number(force_scale) +
+         ", clipped-optimal command; docs/actuators.md): the force figures show the "
+         "demand against what it delivered";
+}
+
+namespace {
+const MrDamperSpec& validated(const MrDamperSpec& s) {
+  s.validate();
+  return s;
+}
+}  // namespace
+
+MrDamperActuator::MrDamperActuator(const MrDamperSpec& s) : mr_(validated(s)) {
+  reset();
+}
+
+void MrDamperActuator::reset() {
+  demand_ = 0;
+  limited_ = false;
+  mr_.reset();
+}
+
+double MrDamperActuator::apply(double demanded, const Motion& m, double dt) {
+  demand_ = demanded;
+  const double f = mr_.step(demanded, m.deflection_m, m.velocity_m_per_s, dt);
+  limited_ = mr_.limited();
+  return f;
+}
+
+std::vector<model::SignalInfo> MrDamperActuator::columns(const std::string& p,
+                                                         const std::string& label) const {
+  const std::string of = column_label(label);
+  std::vector<model::SignalInfo> c = tracking_columns(p, label);
+  c.insert(c.end(), {{p + "damper_voltage_V", "V", "MR damper's effective voltage u" + of},
+                     {p + "command_voltage_V", "V", "clipped-optimal command v" + of}});
+  return c;
+}
+
+void MrDamperActuator::record(double* out) const {
+  out[0] = demand_;
+  out[1] = limited_ ? 1.0 : 0.0;
+  out[2] = mr_.voltage_V();
+  out[3] = mr_.command_V();
+}
+
+std::unique_ptr<Actuator> make_actuator(const MrDamperSpec& s) {
+  return std::make_unique<MrDamperActuator>(s);
 }
 
 }  // namespace ridelab::control

@@ -28,8 +28,11 @@
 // steps sized to the Bouc-Wen element's stiffness), with the command held. The force at the
 // sample is held over the next period as every actuator's.
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
+
+#include "ridelab/control/actuator.hpp"
 
 namespace ridelab::control {
 
@@ -52,6 +55,8 @@ struct MrDamperSpec {
   /// the coefficients >= 0 (c0a + c1a, A, eta, max_voltage_V and force_scale > 0), n >= 1,
   /// beta + gamma > 0.
   void validate() const;
+  /// One line on it for the report's assumptions.
+  std::string summary() const;
 };
 
 /// The scenario key of each MrDamperSpec field, in the struct's order, with what the scenario
@@ -97,5 +102,30 @@ class MrDamper {
   double x_ = 0, v_ = 0, y_ = 0, z_ = 0, u_ = 0, cmd_ = 0;
   bool limited_ = false;
 };
+
+/// The "mr_damper" actuator (actuator.hpp): one MrDamper. It records demand_N, at_limit (the
+/// demand outside the damper's range at this instant), then the effective and the command
+/// voltage. A model too stiff to integrate throws ActuatorError from apply().
+class MrDamperActuator final : public Actuator {
+ public:
+  /// Throws FieldError as MrDamperSpec::validate().
+  explicit MrDamperActuator(const MrDamperSpec& s);
+  void reset() override;
+  /// The damper's step along the motion (deflection and velocity).
+  double apply(double demanded_N, const Motion& motion, double dt_s) override;
+  std::vector<model::SignalInfo> columns(const std::string& prefix,
+                                         const std::string& label) const override;
+  void record(double* out) const override;
+  bool limited() const noexcept override { return limited_; }
+  const MrDamper& damper() const noexcept { return mr_; }
+
+ private:
+  MrDamper mr_;
+  double demand_ = 0;
+  bool limited_ = false;
+};
+
+/// The factory's entry for the kind (actuator_spec.hpp make_actuator).
+std::unique_ptr<Actuator> make_actuator(const MrDamperSpec& s);
 
 }  // namespace ridelab::control

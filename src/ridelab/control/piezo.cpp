@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "ridelab/control/actuator.hpp"
-
 #include "ridelab/field_error.hpp"
 
 namespace ridelab::control {
@@ -272,6 +270,83 @@ double PiezoDrive::step(double demanded, double x, double dt) {
   overstroke_ = s_.overstroke(stroke_);
   overload_ = s_.overload(load_);
   return force;
+}
+
+std::string PiezoSpec::summary() const {
+  return "a piezo stack (blocked force " + shown_number(blocked_force_N) + " N, free stroke " +
+         shown_number(free_stroke_m * 1e6) + " um, lever x" + shown_number(amplification) +
+         ", its voltage and current limits; docs/actuators.md): the force figures show "
+         "the demand against what it delivered";
+}
+
+namespace {
+const PiezoSpec& validated(const PiezoSpec& s) {
+  s.validate();
+  return s;
+}
+}  // namespace
+
+PiezoActuator::PiezoActuator(const PiezoSpec& s) : s_(validated(s)), drive_(s_) {
+  reset();
+}
+
+void PiezoActuator::reset() {
+  demand_ = 0;
+  limited_ = false;
+  drive_.reset();
+}
+
+double PiezoActuator::apply(double demanded, const Motion& m, double dt) {
+  demand_ = demanded;
+  const double f = drive_.step(demanded, m.deflection_m, dt);
+  limited_ = drive_.limited();
+  return f;
+}
+
+std::vector<model::SignalInfo> PiezoActuator::columns(const std::string& p,
+                                                      const std::string& label) const {
+  const std::string of = column_label(label);
+  std::vector<model::SignalInfo> c = tracking_columns(p, label);
+  c.insert(
+      c.end(),
+      {{p + "voltage_V", "V", "piezo stack voltage" + of},
+       {p + "current_A", "A", "piezo stack current" + of},
+       {p + "electrical_power_W", "W", "power into the stack, v i" + of},
+       {p + "electrical_energy_J", "J",
+        "energy the amplifier supplied, integral of max(v i, 0)" + of},
+       {p + "stack_stroke_m", "m", "piezo stack's own stroke from rest" + of},
+       {p + "stack_load_N", "N", "piezo stack's load, compression positive, preload included" + of},
+       {p + "stack_overstroke", "-", "1 where the stack's stroke is beyond its free stroke" + of},
+       {p + "stack_overload", "-",
+        "1 where the stack's load is beyond [-tensile limit, blocked force]" + of}});
+  return c;
+}
+
+void PiezoActuator::record(double* out) const {
+  out[0] = demand_;
+  out[1] = limited_ ? 1.0 : 0.0;
+  out[2] = drive_.voltage_V();
+  out[3] = drive_.current_A();
+  out[4] = drive_.power_W();
+  out[5] = drive_.energy_J();
+  out[6] = drive_.stack_stroke_m();
+  out[7] = drive_.stack_load_N();
+  out[8] = drive_.overstroke() ? 1.0 : 0.0;
+  out[9] = drive_.overload() ? 1.0 : 0.0;
+}
+
+std::string PiezoActuator::divergence_note(double rate_hz) const {
+  // only a stiffness that, held over a period, could make a wheel of some 20 kg unstable
+  if (s_.stiffness_N_per_m() / (rate_hz * rate_hz) / 20 < 0.5) return "";
+  return "; the piezo stack's stiffness at its output, " + shown_number(s_.stiffness_N_per_m()) +
+         " N/m, acts as a force held over each controller period (" + shown_number(rate_hz) +
+         " Hz): a stiffness this large makes that loop unstable (the stack would lock the "
+         "suspension); a larger amplification (the stiffness falls as 1/a^2) or a softer series "
+         "spring avoids it (docs/actuators.md)";
+}
+
+std::unique_ptr<Actuator> make_actuator(const PiezoSpec& s) {
+  return std::make_unique<PiezoActuator>(s);
 }
 
 }  // namespace ridelab::control

@@ -46,8 +46,11 @@
 //   every voltage at zero stroke loads the stack within [0, Fb].
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
+
+#include "ridelab/control/actuator.hpp"
 
 namespace ridelab::control {
 
@@ -102,6 +105,8 @@ struct PiezoSpec {
   double force_N(double voltage_V, double stroke_m) const;
   /// |dF/dt| at the current limit and a fixed stroke [N/s]: rG I / C.
   double slew_rate_N_per_s() const;
+  /// One line on it for the report's assumptions.
+  std::string summary() const;
 };
 
 /// One stack's drive and state. reset() is the rest: the bias voltage, no hysteresis.
@@ -133,6 +138,36 @@ class PiezoDrive {
   double stroke_ = 0, load_ = 0;
   bool limited_ = false, overstroke_ = false, overload_ = false;
 };
+
+/// The "piezo" actuator (actuator.hpp): one PiezoDrive. It records demand_N, at_limit (the
+/// voltage or current limit acted), then the stack's voltage, current, power, energy, its own
+/// stroke and load and whether they broke its limits.
+class PiezoActuator final : public Actuator {
+ public:
+  /// Throws FieldError as PiezoSpec::validate().
+  explicit PiezoActuator(const PiezoSpec& s);
+  void reset() override;
+  /// The drive's step at the motion's deflection (the output's stroke).
+  double apply(double demanded_N, const Motion& motion, double dt_s) override;
+  std::vector<model::SignalInfo> columns(const std::string& prefix,
+                                         const std::string& label) const override;
+  void record(double* out) const override;
+  bool limited() const noexcept override { return limited_; }
+  /// The stack's stiffness at its output held over a controller period (a force that follows
+  /// the stroke of the sample before): said when it is large enough to make a wheel of some
+  /// 20 kg unstable.
+  std::string divergence_note(double controller_rate_hz) const override;
+  const PiezoDrive& drive() const noexcept { return drive_; }
+
+ private:
+  PiezoSpec s_;
+  PiezoDrive drive_;
+  double demand_ = 0;
+  bool limited_ = false;
+};
+
+/// The factory's entry for the kind (actuator_spec.hpp make_actuator).
+std::unique_ptr<Actuator> make_actuator(const PiezoSpec& s);
 
 /// The Bouc-Wen state after the voltage ramps from v0 to v1 (RK4 in V, steps of at most a
 /// fraction of the loop's scale): the integration PiezoDrive uses.

@@ -26,30 +26,6 @@ namespace ridelab::report {
 
 namespace {
 
-// One line on the scenario's actuator for the assumptions list.
-std::string actuator_summary(const control::ActuatorSpec& a) {
-  switch (a.kind) {
-    case control::ActuatorKind::ideal:
-      return a.ideal() ? "an ideal force source"
-                       : "lag / rate limit / saturation as in the scenario";
-    case control::ActuatorKind::semi_active:
-      return "a semi-active damper of " + shown_number(a.damping_min_N_s_per_m) + " to " +
-             shown_number(a.damping_max_N_s_per_m) + " N s/m";
-    case control::ActuatorKind::piezo:
-      return "a piezo stack (blocked force " + shown_number(a.piezo.blocked_force_N) +
-             " N, free stroke " + shown_number(a.piezo.free_stroke_m * 1e6) + " um, lever x" +
-             shown_number(a.piezo.amplification) +
-             ", its voltage and current limits; docs/actuators.md): the force figures show "
-             "the demand against what it delivered";
-    case control::ActuatorKind::mr_damper:
-      return "an MR damper (Spencer et al. 1997, force scale " +
-             shown_number(a.mr_damper.force_scale) +
-             ", clipped-optimal command; docs/actuators.md): the force figures show the "
-             "demand against what it delivered";
-  }
-  return "?";
-}
-
 // The figures folder as the page links it (relative to report.html beside it).
 std::string figure_dir_name(const std::string& dir) {
   return std::filesystem::path(dir).filename().string();
@@ -395,7 +371,7 @@ std::string report_html(const StudyResult& r, const std::vector<ComparisonRow>* 
     << " Hz with a zero-order "
        "hold; A1-A2 reaches a controller as measured at the previous sample.</li>\n"
        "<li>Actuator: "
-    << actuator_summary(r.scenario.actuator) << ".</li>\n";
+    << r.scenario.actuator.summary() << ".</li>\n";
   if (paper)
     o << "<li>Fuzzy memberships: MATLAB's default evenly spaced triangles (the paper's Figure 2 is "
          "not in its text); inputs outside a variable's range are clamped.</li>\n"

@@ -27,10 +27,9 @@ std::string exact_refusal(const scenario::Scenario& s, const scenario::Controlle
   // any controller, the passive one too: a damper, a stack or an MR damper acts on the car
   // even when nothing is demanded of it
   if (!s.actuator.ideal())
-    return s.actuator.kind == control::ActuatorKind::ideal
+    return s.actuator.get_if<control::IdealActuatorSpec>()
                ? "the actuator is not ideal (lag, rate limit or saturation)"
-               : "the actuator is a " + control::to_string(s.actuator.kind) +
-                     " one, not an ideal force source";
+               : "the actuator is a " + s.actuator.name() + " one, not an ideal force source";
   return "";
 }
 

@@ -1,8 +1,9 @@
-// The actuator kinds, registered once: each kind's reader (its own keys of [actuator] into a
-// control::ActuatorSpec), in control::ActuatorKind's order; names from control::actuator_kinds().
-#include <cstdio>
-#include <cstdlib>
-#include <iterator>
+// The actuator kinds' readers: each kind's own keys of [actuator] into its own spec, one
+// overload of read() per alternative of control::ActuatorKind (a kind without one does not
+// compile); names from control::actuator_kinds() (control/actuator_spec.hpp).
+#include <array>
+#include <utility>
+#include <variant>
 
 #include "ridelab/scenario/kinds.hpp"
 
@@ -14,7 +15,7 @@ Doc lag() {
           .range = at_least(0)};
 }
 
-void read_ideal(TableReader& r, control::ActuatorSpec& a) {
+void read(TableReader& r, control::IdealActuatorSpec& a) {
   a.time_constant_s = r.number("time_constant_s", a.time_constant_s, lag());
   a.rate_limit_N_per_s = r.number(
       "rate_limit_N_per_s", a.rate_limit_N_per_s,
@@ -24,7 +25,7 @@ void read_ideal(TableReader& r, control::ActuatorSpec& a) {
                {.what = "Largest force either way.", .range = noted(above(0), "inf: none")});
 }
 
-void read_semi_active(TableReader& r, control::ActuatorSpec& a) {
+void read(TableReader& r, control::SemiActiveSpec& a) {
   a.damping_min_N_s_per_m = r.required_number(
       "damping_min_N_s_per_m", {.what = "Lowest damping of the variable damper.",
                                 .range = noted(at_least(0), "at most damping_max_N_s_per_m")});
@@ -44,8 +45,7 @@ E choice(TableReader& r, const std::string& key, const std::vector<std::string>&
   r.fail(key, excerpt(v) + " is not one of " + listed(names));
 }
 
-void read_piezo(TableReader& r, control::ActuatorSpec& a) {
-  control::PiezoSpec& p = a.piezo;
+void read(TableReader& r, control::PiezoSpec& p) {
   p.blocked_force_N = r.required_number(
       "blocked_force_N", "is required: the stack's blocked force [N]",
       {.what = "The stack's force at zero stroke (datasheet, over the voltage range).",
@@ -142,19 +142,18 @@ void read_piezo(TableReader& r, control::ActuatorSpec& a) {
   }
 }
 
-void read_mr_damper(TableReader& r, control::ActuatorSpec& a) {
+void read(TableReader& r, control::MrDamperSpec& m) {
   for (const control::MrKey& k : control::mr_damper_keys())
-    a.mr_damper.*k.field =
-        r.number(k.key, a.mr_damper.*k.field, {.what = k.what, .unit = k.unit, .range = [&] {
-                                                 Range range{k.lo, k.hi, k.lo_open};
-                                                 range.note = k.note;
-                                                 return range;
-                                               }()});
+    m.*k.field = r.number(k.key, m.*k.field, {.what = k.what, .unit = k.unit, .range = [&] {
+                                                Range range{k.lo, k.hi, k.lo_open};
+                                                range.note = k.note;
+                                                return range;
+                                              }()});
   // the published beta and gamma are per m^2, for n = 2: another n needs its own
-  if (a.mr_damper.n != control::MrDamperSpec{}.n && a.mr_damper.n >= 1 && a.mr_damper.n <= 10)
+  if (m.n != control::MrDamperSpec{}.n && m.n >= 1 && m.n <= 10)
     for (const char* key : {"gamma_per_m2", "beta_per_m2"})
       if (!r.has(key))
-        r.fail("n", std::string("= ") + shown_number(a.mr_damper.n) + " needs its own " + key +
+        r.fail("n", std::string("= ") + shown_number(m.n) + " needs its own " + key +
                         " (the default is Spencer et al.'s for n = 2, in 1/m^2; for n it is in "
                         "1/m^n)");
   const std::string tracking =
@@ -167,27 +166,28 @@ void read_mr_damper(TableReader& r, control::ActuatorSpec& a) {
                            "(Dyke et al. 1996)");
 }
 
-struct ActuatorKindEntry {
-  control::ActuatorKind kind;
-  void (*read)(TableReader&, control::ActuatorSpec&);
-};
+using Reader = control::ActuatorKind (*)(TableReader&);
 
-// In control::ActuatorKind's order (checked at each read).
-constexpr ActuatorKindEntry kKinds[] = {
-    {control::ActuatorKind::ideal, read_ideal},
-    {control::ActuatorKind::semi_active, read_semi_active},
-    {control::ActuatorKind::piezo, read_piezo},
-    {control::ActuatorKind::mr_damper, read_mr_damper},
-};
+// The kind's spec from its defaults and its own keys.
+template <class K>
+control::ActuatorKind read_kind(TableReader& r) {
+  K k;
+  read(r, k);
+  return k;
+}
+
+template <std::size_t... I>
+constexpr std::array<Reader, sizeof...(I)> readers(std::index_sequence<I...>) {
+  return {read_kind<std::variant_alternative_t<I, control::ActuatorKind>>...};
+}
+// In control::ActuatorKind's order, as control::actuator_kinds() names them.
+constexpr auto kReaders =
+    readers(std::make_index_sequence<std::variant_size_v<control::ActuatorKind>>{});
 
 }  // namespace
 
 control::ActuatorSpec read_actuator(TableReader& r) {
   const std::vector<std::string>& names = control::actuator_kinds();
-  if (names.size() != std::size(kKinds)) {  // an internal invariant
-    std::fprintf(stderr, "ridelab: the scenario's actuator kinds do not match control's\n");
-    std::abort();
-  }
   const std::string kind =
       r.string("kind", names.front(), {.what = "The actuator.", .choices = names});
   std::size_t i = 0;
@@ -195,13 +195,7 @@ control::ActuatorSpec read_actuator(TableReader& r) {
     ++i;
   if (i == names.size())
     r.fail("kind", excerpt(kind) + " is not an actuator kind; expected " + listed(names));
-  if (static_cast<std::size_t>(kKinds[i].kind) != i) {  // an internal invariant
-    std::fprintf(stderr, "ridelab: actuator kind '%s' out of order\n", kind.c_str());
-    std::abort();
-  }
-  control::ActuatorSpec a;
-  a.kind = kKinds[i].kind;
-  kKinds[i].read(r, a);
+  const control::ActuatorSpec a = kReaders[i](r);
   r.check([&] { a.validate(); });
   return a;
 }

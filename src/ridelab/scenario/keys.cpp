@@ -6,7 +6,7 @@
 #include <cstdlib>
 #include <set>
 
-#include "ridelab/control/actuator.hpp"
+#include "ridelab/control/actuator_spec.hpp"
 #include "ridelab/model/vehicle.hpp"
 #include "ridelab/road/profile.hpp"
 #include "ridelab/scenario/kinds.hpp"

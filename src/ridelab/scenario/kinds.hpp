@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <string>
 
-#include "ridelab/control/actuator.hpp"
+#include "ridelab/control/actuator_spec.hpp"
 #include "ridelab/model/vehicle.hpp"
 #include "ridelab/road/profile.hpp"
 #include "ridelab/scenario/controller_spec.hpp"
@@ -42,9 +42,9 @@ RoadRead read_road(TableReader& r, const RoadContext& c);
 ControllerParams read_controller(TableReader& r, const std::string& kind,
                                  const std::filesystem::path& base);
 
-/// [actuator]: `kind` (default "ideal", one of control::actuator_kinds()) and its keys: "ideal"
-/// time_constant_s, rate_limit_N_per_s, max_force_N (all optional); "semi_active"
-/// damping_min_N_s_per_m, damping_max_N_s_per_m (required), time_constant_s; validated.
+/// [actuator]: `kind` (default "ideal", one of control::actuator_kinds()) and that kind's own
+/// keys into its spec (actuator_kinds.cpp: one reader per alternative of
+/// control::ActuatorKind); validated.
 control::ActuatorSpec read_actuator(TableReader& r);
 
 // The tables scenario.cpp reads itself, one function each so that scenario_keys() can run them.

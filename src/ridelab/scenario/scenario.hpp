@@ -75,10 +75,9 @@ struct Scenario {
   model::VehicleSpec vehicle;
   /// [road]: `kind`, one of road::profile_kinds() (road_kinds.cpp reads each; default "step").
   road::Profile road = road::Step{};
-  /// [actuator]: `kind`, one of control::actuator_kinds() (actuator_kinds.cpp reads each):
-  /// - "ideal" (the default): time_constant_s, rate_limit_N_per_s, max_force_N;
-  /// - "semi_active": damping_min_N_s_per_m, damping_max_N_s_per_m (required), time_constant_s.
-  /// One actuator for every controller of the scenario, one per corner.
+  /// [actuator]: `kind`, one of control::actuator_kinds() (actuator_kinds.cpp reads each kind's
+  /// own keys into its spec, control/actuator_spec.hpp; default "ideal"). One actuator for
+  /// every controller of the scenario, one per corner.
   control::ActuatorSpec actuator;
   sim::SimConfig sim;
   std::vector<ControllerSpec> controllers;

@@ -4,6 +4,7 @@
 #include <boost/numeric/odeint.hpp>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <optional>
 
 #include "ridelab/field_error.hpp"
@@ -73,10 +74,9 @@ std::size_t SimConfig::substeps() const {
 
 std::size_t recorded_columns(const model::Plant& plant, const control::ActuatorSpec& actuator) {
   std::size_t n = 1 + plant.signals().size();
-  const control::Actuator a(actuator);
-  if (a.recorded())
-    for (std::size_t i = 0; i < plant.actuators().size(); ++i)
-      n += a.columns(plant.corners()[i].prefix, "").size();
+  const auto a = control::make_actuator(actuator);
+  for (std::size_t i = 0; i < plant.actuators().size(); ++i)
+    n += a->columns(plant.corners()[i].prefix, "").size();
   return n;
 }
 
@@ -115,20 +115,6 @@ void check_state(const std::vector<double>& x, double t, const model::Plant& pla
       throw SimulationError(buf + hint);
     }
   }
-}
-
-// What a divergence most likely means for this actuator, said after the state that ran away.
-std::string divergence_hint(const control::ActuatorSpec& a, double rate_hz) {
-  // only a stiffness that, held over a period, could make a wheel of some 20 kg unstable
-  if (a.kind != control::ActuatorKind::piezo ||
-      a.piezo.stiffness_N_per_m() / (rate_hz * rate_hz) / 20 < 0.5)
-    return "";
-  return "; the piezo stack's stiffness at its output, " +
-         shown_number(a.piezo.stiffness_N_per_m()) +
-         " N/m, acts as a force held over each controller period (" + shown_number(rate_hz) +
-         " Hz): a stiffness this large makes that loop unstable (the stack would lock the "
-         "suspension); a larger amplification (the stiffness falls as 1/a^2) or a softer series "
-         "spring avoids it (docs/actuators.md)";
 }
 
 // The road at time t for every contact, each delayed behind the leading one.
@@ -179,10 +165,14 @@ void simulate_into(Trace& tr, const model::Plant& plant, const RoadDrive& drive,
                                    " is not (unrestrained cargo): use rk4");
   const RoadSampler road(plant, drive);
   const std::size_t nc = road.size();
-  const std::string hint = divergence_hint(actuator_spec, cfg.controller_rate_hz);
   for (auto* c : controllers)
     c->reset();
-  std::vector<control::Actuator> actuators(nu, control::Actuator(actuator_spec));
+  std::vector<std::unique_ptr<control::Actuator>> actuators;
+  for (std::size_t i = 0; i < nu; ++i)
+    actuators.push_back(control::make_actuator(actuator_spec));
+  // what a divergence most likely means for this actuator, said after the state that ran away
+  const std::string hint =
+      nu > 0 ? actuators.front()->divergence_note(cfg.controller_rate_hz) : std::string();
   const std::size_t n = cfg.samples();
   const double dt = 1.0 / cfg.controller_rate_hz;
   const std::size_t m = cfg.substeps();
@@ -193,11 +183,12 @@ void simulate_into(Trace& tr, const model::Plant& plant, const RoadDrive& drive,
   std::vector<model::SignalInfo> infos = {{"t_s", "s", "time"}};
   infos.insert(infos.end(), plant.signals().begin(), plant.signals().end());
   std::vector<std::size_t> first_column(nu, 0);
+  std::vector<char> recorded(nu, 0);  // an exact ideal actuator has no columns
   for (std::size_t i = 0; i < nu; ++i) {
     first_column[i] = infos.size();
-    if (!actuators[i].recorded()) continue;
     const model::Corner& c = plant.corners()[i];
-    const auto more = actuators[i].columns(c.prefix, nu > 1 ? c.actuator + " actuator" : "");
+    const auto more = actuators[i]->columns(c.prefix, nu > 1 ? c.actuator + " actuator" : "");
+    recorded[i] = !more.empty();
     infos.insert(infos.end(), more.begin(), more.end());
   }
   bool same = tr.column_count() == infos.size();
@@ -272,7 +263,7 @@ void simulate_into(Trace& tr, const model::Plant& plant, const RoadDrive& drive,
       }
       // a damper gives what it can at this motion, a stack what its line allows (actuator.hpp)
       try {
-        u[i] = actuators[i].apply(demanded, {meas.deflection_m, meas.velocity_m_per_s}, dt);
+        u[i] = actuators[i]->apply(demanded, {meas.deflection_m, meas.velocity_m_per_s}, dt);
       } catch (const control::ActuatorError& e) {
         char at[80];
         std::snprintf(at, sizeof at, "at t = %.6g s: ", t);
@@ -283,10 +274,10 @@ void simulate_into(Trace& tr, const model::Plant& plant, const RoadDrive& drive,
         std::snprintf(buf, sizeof buf,
                       "the %s actuator gave a non-finite force (%g) at t = %.6g s for a demand of "
                       "%g N",
-                      control::to_string(actuator_spec.kind).c_str(), u[i], t, demanded);
+                      actuator_spec.name().c_str(), u[i], t, demanded);
         throw SimulationError(buf);
       }
-      if (actuators[i].recorded()) actuators[i].record(extra.data() + first_column[i]);
+      if (recorded[i]) actuators[i]->record(extra.data() + first_column[i]);
     }
     plant.observe_both(x.data(), u_prev.data(), u.data(), r.data(), seen.data(), y.data());
     cols[0]->push_back(t);

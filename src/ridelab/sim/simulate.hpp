@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "ridelab/control/actuator_spec.hpp"
 #include "ridelab/control/controller.hpp"
 #include "ridelab/model/plant.hpp"
 #include "ridelab/model/quarter_car.hpp"
@@ -62,7 +63,8 @@ struct RoadDrive {
 };
 
 /// The columns a run records: t_s, the plant's signals, and each recorded actuator's
-/// (control/actuator.hpp), one row per controller sample.
+/// (control/actuator.hpp: its own columns, none for an exact ideal one), one row per
+/// controller sample.
 std::size_t recorded_columns(const model::Plant& plant, const control::ActuatorSpec& actuator);
 /// The bytes of a run's trace, (samples + 1) rows x `columns` x 8, checked before the run against
 /// kMaxTraceBytes (limits.hpp): throws FieldError("duration_s") saying the longest duration at
