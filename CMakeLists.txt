@@ -171,7 +171,8 @@ if(RIDELAB_FUZZ OR RIDELAB_TSAN OR RIDELAB_SANITIZE)
   # no viewer engine
 elseif(RIDELAB_EMXX)
   file(GLOB viewer_engine_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/ridelab/fuzzy/*.cpp)
-  file(GLOB viewer_engine_headers CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/ridelab/fuzzy/*.hpp)
+  file(GLOB viewer_engine_headers CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/ridelab/fuzzy/*.hpp
+       ${PROJECT_SOURCE_DIR}/src/ridelab/fuzzy/detail/*.hpp)
   set(RIDELAB_VIEWER_ENGINE ${PROJECT_BINARY_DIR}/generated/viewer/engine.js)
   # -O2, not -Oz: -Oz made the module 17 % smaller but changed the last digit of a Sugeno output
   # against the native engine (the page must print fis eval's digits).

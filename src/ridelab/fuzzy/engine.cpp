@@ -1,5 +1,7 @@
 #include "ridelab/fuzzy/engine.hpp"
 
+#include "ridelab/fuzzy/detail/engine_core.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -8,6 +10,8 @@
 #include "ridelab/fuzzy/error.hpp"
 
 namespace ridelab::fuzzy {
+
+using detail::EngineCore;
 
 std::string_view to_string(DefuzzMode m) noexcept {
   return m == DefuzzMode::sampled ? "sampled" : "exact";
@@ -82,7 +86,7 @@ void smooth_breakpoints(const Term& t, std::vector<double>& out) {
 
 }  // namespace
 
-Engine::Engine(Fis fis, EvalOptions options) : fis_(std::move(fis)), options_(options) {
+EngineCore::EngineCore(Fis fis, EvalOptions options) : fis_(std::move(fis)), options_(options) {
   if (options_.points < 2 || options_.points > kMaxPoints)
     throw FisError("the number of sample points must be between 2 and " +
                    std::to_string(kMaxPoints) + ", got " + std::to_string(options_.points));
@@ -211,8 +215,7 @@ Engine::Engine(Fis fis, EvalOptions options) : fis_(std::move(fis)), options_(op
   plan_rule_code();
 }
 
-Workspace Engine::make_workspace() const {
-  Workspace ws;
+void EngineCore::prepare(Workspace& ws) const {
   ws.inputs_.resize(fis_.inputs().size());
   ws.cell_.resize(fis_.inputs().size());
   ws.strengths_.resize(fis_.rules().size());
@@ -246,16 +249,15 @@ Workspace Engine::make_workspace() const {
     ws.set_begin_.reserve(max_sets_ + 1);
     ws.cursor_.reserve(max_sets_);
   }
-  return ws;
 }
 
-std::span<const double> Engine::sample_points(std::size_t output) const noexcept {
+std::span<const double> EngineCore::sample_points(std::size_t output) const noexcept {
   if (output >= outputs_.size()) return {};
   return outputs_[output].x;
 }
 
-inline void Engine::rule_strength(std::uint32_t r, const double* lit,
-                                  Workspace& ws) const noexcept {
+inline void EngineCore::rule_strength(std::uint32_t r, const double* lit,
+                                      Workspace& ws) const noexcept {
   const RuleCode& rc = rule_code_[r];
   const std::uint32_t* idx = rule_literal_.data();
   double v;
@@ -319,7 +321,7 @@ void and_min_rules(const std::uint32_t* e, std::size_t n, std::size_t stride, co
 
 }  // namespace
 
-void Engine::firing_strengths(std::span<const double> x, Workspace& ws) const noexcept {
+void EngineCore::firing_strengths(std::span<const double> x, Workspace& ws) const noexcept {
   // literal_ holds every term's membership, then the negated or hedged clauses
   double* mu = ws.literal_.data();
   const TermCells* cells = cells_.data();
@@ -391,7 +393,7 @@ void Engine::firing_strengths(std::span<const double> x, Workspace& ws) const no
   }
 }
 
-void Engine::plan_rule_guards() {
+void EngineCore::plan_rule_guards() {
   const auto& rules = fis_.rules();
   const Op and_op = fis_.and_method();
   if (and_op != Op::min && and_op != Op::prod && and_op != Op::algebraic_product) return;
@@ -468,7 +470,7 @@ void Engine::plan_rule_guards() {
     }
 }
 
-void Engine::plan_rule_code() {
+void EngineCore::plan_rule_code() {
   if (!guarded_ || !min_max_) return;
   // One Mamdani output folded by max: its slot weights are folded as the rules are evaluated.
   fused_fold_ = fis_.type() == FisType::mamdani && outputs_.size() == 1 && folds() &&
@@ -498,8 +500,8 @@ void Engine::plan_rule_code() {
   combo_begin_ = std::move(other_begin);
 }
 
-Status Engine::evaluate(std::span<const double> inputs, std::span<double> outputs,
-                        Workspace& ws) const {
+Status EngineCore::evaluate(std::span<const double> inputs, std::span<double> outputs,
+                            Workspace& ws) const {
   const auto& in = fis_.inputs();
   if (inputs.size() != in.size() || outputs.size() != fis_.outputs().size())
     throw std::invalid_argument("Engine::evaluate: expected " + std::to_string(in.size()) +
@@ -535,14 +537,14 @@ Status Engine::evaluate(std::span<const double> inputs, std::span<double> output
   return worst;
 }
 
-void Engine::clear_slots(Workspace& ws) noexcept {
+void EngineCore::clear_slots(Workspace& ws) noexcept {
   // slot_w_ is 0 but for the slots the last fold made active (of whichever output)
   for (std::size_t a = 0; a < ws.active_n_; ++a)
     ws.slot_w_[ws.active_[a]] = 0.0;
   ws.active_n_ = 0;
 }
 
-void Engine::fold_onto_slots(const OutputPlan& plan, Workspace& ws) const noexcept {
+void EngineCore::fold_onto_slots(const OutputPlan& plan, Workspace& ws) const noexcept {
   if (ws.folded_) return;  // done by firing_strengths
   // max is exact and order-free, so only the fired rules need visiting
   clear_slots(ws);
@@ -555,20 +557,21 @@ void Engine::fold_onto_slots(const OutputPlan& plan, Workspace& ws) const noexce
   }
 }
 
-bool Engine::folds() const noexcept {
+bool EngineCore::folds() const noexcept {
   const Op imp = fis_.implication();
   return fis_.aggregation() == Op::max &&
          (imp == Op::min || imp == Op::prod || imp == Op::algebraic_product);
 }
 
-double Engine::slot_membership(const OutputPlan& plan, int slot, std::size_t output,
-                               double y) const noexcept {
+double EngineCore::slot_membership(const OutputPlan& plan, int slot, std::size_t output,
+                                   double y) const noexcept {
   const Slot& sl = plan.slots[static_cast<std::size_t>(slot)];
   const Term& t = fis_.outputs()[output].terms[static_cast<std::size_t>(sl.term)];
   return clause_degree(membership(t, y), sl.negated, sl.hedge_code);
 }
 
-double Engine::aggregated_membership(const Workspace& ws, std::size_t j, double y) const noexcept {
+double EngineCore::aggregated_membership(const Workspace& ws, std::size_t j,
+                                         double y) const noexcept {
   if (fis_.type() != FisType::mamdani || j >= outputs_.size()) return 0.0;
   const auto& plan = outputs_[j];
   const Op agg = fis_.aggregation();
@@ -584,7 +587,7 @@ double Engine::aggregated_membership(const Workspace& ws, std::size_t j, double 
   return fold_finish(agg, f);
 }
 
-double Engine::mamdani_sampled(std::size_t j, Workspace& ws, Status& st) const noexcept {
+double EngineCore::mamdani_sampled(std::size_t j, Workspace& ws, Status& st) const noexcept {
   const auto& plan = outputs_[j];
   const std::size_t n = options_.points;
   double* mu = ws.samples_.data() + j * n;
@@ -677,8 +680,8 @@ double Engine::mamdani_sampled(std::size_t j, Workspace& ws, Status& st) const n
   }
 }
 
-double Engine::sugeno(std::size_t j, std::span<const double> x, const Workspace& ws,
-                      Status& st) const noexcept {
+double EngineCore::sugeno(std::size_t j, std::span<const double> x, const Workspace& ws,
+                          Status& st) const noexcept {
   const auto& plan = outputs_[j];
   const auto& var = fis_.outputs()[j];
   double sw = 0.0, swz = 0.0;
@@ -700,6 +703,40 @@ double Engine::sugeno(std::size_t j, std::span<const double> x, const Workspace&
     return (var.min + var.max) / 2;
   }
   return fis_.defuzz() == Defuzz::wtsum ? swz : swz / sw;
+}
+
+Engine::Engine(Fis fis, EvalOptions options)
+    : core_(std::make_shared<const EngineCore>(std::move(fis), options)) {}
+
+const Fis& Engine::fis() const noexcept {
+  return core_->fis();
+}
+const EvalOptions& Engine::options() const noexcept {
+  return core_->options();
+}
+
+Workspace Engine::make_workspace() const {
+  Workspace ws;
+  core_->prepare(ws);
+  return ws;
+}
+
+Status Engine::evaluate(std::span<const double> inputs, std::span<double> outputs,
+                        Workspace& ws) const {
+  return core_->evaluate(inputs, outputs, ws);
+}
+
+std::span<const double> Engine::sample_points(std::size_t output) const noexcept {
+  return core_->sample_points(output);
+}
+
+double Engine::aggregated_membership(const Workspace& ws, std::size_t output,
+                                     double y) const noexcept {
+  return core_->aggregated_membership(ws, output, y);
+}
+
+bool Engine::exact_is_analytic(std::size_t output) const noexcept {
+  return core_->exact_is_analytic(output);
 }
 
 }  // namespace ridelab::fuzzy

@@ -11,10 +11,12 @@
 #include <span>
 #include <vector>
 
-#include "ridelab/fuzzy/engine.hpp"
+#include "ridelab/fuzzy/detail/engine_core.hpp"
 #include "ridelab/hash.hpp"
 
 namespace ridelab::fuzzy {
+
+using detail::EngineCore;
 namespace {
 
 // Value at y of the piecewise-linear function through `k[0..n)`, constant outside.
@@ -139,7 +141,7 @@ void clipped_integrals(std::span<const Piece> f, double w, double ref, double& a
 
 }  // namespace
 
-void Engine::plan_segments(std::size_t j) {
+void EngineCore::plan_segments(std::size_t j) {
   auto& plan = outputs_[j];
   const auto& var = fis_.outputs()[j];
   const double lo = var.min, hi = var.max;
@@ -224,8 +226,8 @@ void Engine::plan_segments(std::size_t j) {
 
 // Each P_k from the values of A and M at four evenly spaced heights of its interval (exact for
 // degree 3: Newton's forward differences), less their values at h_k.
-void Engine::add_clip_terms(std::span<const Piece> f, double ref, double sign, std::uint32_t i,
-                            std::uint32_t j, std::vector<ClipTerm>& out) {
+void EngineCore::add_clip_terms(std::span<const Piece> f, double ref, double sign, std::uint32_t i,
+                                std::uint32_t j, std::vector<ClipTerm>& out) {
   std::vector<double> h{0.0};
   for (const Piece& g : f)
     for (const double y : {g.ya, g.yb})
@@ -258,7 +260,8 @@ void Engine::add_clip_terms(std::span<const Piece> f, double ref, double sign, s
   }
 }
 
-bool Engine::pairwise_centroid(std::size_t j, Workspace& ws, double& area, double& moment) const {
+bool EngineCore::pairwise_centroid(std::size_t j, Workspace& ws, double& area,
+                                   double& moment) const {
   const auto& plan = outputs_[j];
   fold_onto_slots(plan, ws);
   const double* w = ws.slot_w_.data();
@@ -288,7 +291,7 @@ bool Engine::pairwise_centroid(std::size_t j, Workspace& ws, double& area, doubl
   return true;
 }
 
-bool Engine::max_envelope(std::size_t j, Workspace& ws, double& area, double& moment) const {
+bool EngineCore::max_envelope(std::size_t j, Workspace& ws, double& area, double& moment) const {
   const auto& plan = outputs_[j];
   const double lo = fis_.outputs()[j].min, hi = fis_.outputs()[j].max;
   const bool clip = fis_.implication() == Op::min;
@@ -422,12 +425,12 @@ bool Engine::max_envelope(std::size_t j, Workspace& ws, double& area, double& mo
   return true;
 }
 
-double Engine::mamdani_exact(std::size_t j, Workspace& ws, Status& st) const {
+double EngineCore::mamdani_exact(std::size_t j, Workspace& ws, Status& st) const {
   ws.pieces_.clear();
   return outputs_[j].analytic ? exact_analytic(j, ws, st) : exact_quadrature(j, ws, st);
 }
 
-double Engine::exact_analytic(std::size_t j, Workspace& ws, Status& st) const {
+double EngineCore::exact_analytic(std::size_t j, Workspace& ws, Status& st) const {
   const auto& var = fis_.outputs()[j];
   const double lo = var.min, hi = var.max;
   const Op agg = fis_.aggregation();
@@ -456,7 +459,7 @@ double Engine::exact_analytic(std::size_t j, Workspace& ws, Status& st) const {
   return defuzz_pieces(ws, lo, hi, tot.area, tot.moment, st);
 }
 
-void Engine::sum_of_sets(std::size_t j, Workspace& ws, double& area, double& moment) const {
+void EngineCore::sum_of_sets(std::size_t j, Workspace& ws, double& area, double& moment) const {
   const auto& plan = outputs_[j];
   const auto& var = fis_.outputs()[j];
   const double lo = var.min, hi = var.max;
@@ -588,8 +591,8 @@ void Engine::sum_of_sets(std::size_t j, Workspace& ws, double& area, double& mom
   moment += tot.moment;
 }
 
-double Engine::defuzz_pieces(Workspace& ws, double lo, double hi, double area, double moment,
-                             Status& st) const {
+double EngineCore::defuzz_pieces(Workspace& ws, double lo, double hi, double area, double moment,
+                                 Status& st) const {
   if (!(area > 0)) {
     st = Status::no_rule_fired;
     return (lo + hi) / 2;
@@ -660,7 +663,7 @@ double Engine::defuzz_pieces(Workspace& ws, double lo, double hi, double area, d
 // starts or stops, where another rule takes over the maximum) are located first: the "branch
 // signature" of the set is sampled on a grid and each change is bisected to 1e-15 of its cell.
 // Quadrature then meets its tolerance quickly on every piece, and the cost stays bounded.
-double Engine::exact_quadrature(std::size_t j, Workspace& ws, Status& st) const {
+double EngineCore::exact_quadrature(std::size_t j, Workspace& ws, Status& st) const {
   using Quad = boost::math::quadrature::gauss_kronrod<double, 31>;
   constexpr unsigned kDepth = 14;
   constexpr double kTol = 1e-11;
