@@ -85,4 +85,27 @@ void BM_LinearRk4Step10(benchmark::State& state) {
 }
 BENCHMARK(BM_LinearRk4Step10);
 
+// The same ten steps in one call (LinearRk4::steps, what the simulator calls per period): the
+// state kept in registers between the steps. `rates:0` takes the road's heights only (rates
+// all 0, as on the paper's step), whose columns steps() skips.
+void BM_LinearRk4Period(benchmark::State& state) {
+  const auto plant = model::quarter_car_plant(model::QuarterCarParams{});
+  const sim::LinearRk4 rk4(*plant, kPeriod_s / kSubsteps);
+  auto road = road_table();
+  if (state.range(0) == 0)
+    for (auto& r : road)
+      r.rate_m_per_s = 0;
+  const auto& force = force_table();
+  double x[4] = {0.01, 0.0, 0.0, 0.0};
+  std::size_t p = 0;
+  for (auto _ : state) {
+    const double u[1] = {force[p]};
+    rk4.steps(x, u, &road[p * 2 * kSubsteps], kSubsteps);
+    benchmark::DoNotOptimize(x);
+    if (++p == kPeriods) p = 0;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_LinearRk4Period)->ArgName("rates")->Arg(1)->Arg(0);
+
 }  // namespace

@@ -4,13 +4,20 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <cstring>
+#include <random>
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "ridelab/control/controller.hpp"
 #include "ridelab/fuzzy/fis_io.hpp"
 #include "ridelab/metrics/peaks.hpp"
+#include "ridelab/model/half_car.hpp"
 #include "ridelab/model/quarter_car.hpp"
+#include "ridelab/model/quarter_car_cargo.hpp"
+#include "ridelab/model/vehicle.hpp"
+#include "ridelab/road/evaluate_many.hpp"
 #include "ridelab/road/profile.hpp"
+#include "ridelab/sim/linear_rk4.hpp"
 #include "ridelab/sim/simulate.hpp"
 #include "support/paths.hpp"
 
@@ -188,29 +195,92 @@ TEST(Simulator, PassiveTraceMatchesTheAnalyticSolution) {
 // every recorded signal agrees to 1e-12 of its range.
 TEST(Simulator, MatrixRk4AgreesWithOdeintStepping) {
   const QuarterCarParams p;
-  for (const road::Profile& rd :
-       {road::Profile{road::Bump{0.1, 1.0, 0.5, 8.0}}, road::Profile{road::Sine{0.02, 7.0, 0.3}}}) {
-    sim::SimConfig cfg;
-    cfg.duration_s = 1.5;
-    control::Pid pid(control::PidGains{});
-    cfg.solver = sim::Solver::rk4;
-    const sim::Trace a = sim::simulate(p, rd, pid, {}, cfg);
-    cfg.solver = sim::Solver::rk4_odeint;
-    const sim::Trace b = sim::simulate(p, rd, pid, {}, cfg);
-    ASSERT_EQ(a.size(), b.size());
-    const auto check = [&](const std::vector<double>& u, const std::vector<double>& v,
-                           const char* name) {
-      const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
-      const double range = std::max(*hi - *lo, 1e-300);
-      double worst = 0;
-      for (std::size_t i = 0; i < u.size(); ++i)
-        worst = std::max(worst, std::fabs(u[i] - v[i]) / range);
-      EXPECT_LT(worst, 1e-12) << name << " on " << road::kind_name(rd);
-    };
-    check(a["body_m"], b["body_m"], "body");
-    check(a["wheel_velocity_m_s"], b["wheel_velocity_m_s"], "wheel velocity");
-    check(a["body_accel_m_s2"], b["body_accel_m_s2"], "body acceleration");
-    check(a["force_N"], b["force_N"], "force");
+  // step_s 1e-5: 100 steps per period, taken in chunks of 64 and 36 (simulate.cpp)
+  for (const double step_s : {1e-4, 1e-5})
+    for (const road::Profile& rd : {road::Profile{road::Bump{0.1, 1.0, 0.5, 8.0}},
+                                    road::Profile{road::Sine{0.02, 7.0, 0.3}}}) {
+      sim::SimConfig cfg;
+      cfg.duration_s = step_s < 1e-4 ? 0.3 : 1.5;
+      cfg.step_s = step_s;
+      control::Pid pid(control::PidGains{});
+      cfg.solver = sim::Solver::rk4;
+      const sim::Trace a = sim::simulate(p, rd, pid, {}, cfg);
+      cfg.solver = sim::Solver::rk4_odeint;
+      const sim::Trace b = sim::simulate(p, rd, pid, {}, cfg);
+      ASSERT_EQ(a.size(), b.size());
+      const auto check = [&](const std::vector<double>& u, const std::vector<double>& v,
+                             const char* name) {
+        const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+        const double range = std::max(*hi - *lo, 1e-300);
+        double worst = 0;
+        for (std::size_t i = 0; i < u.size(); ++i)
+          worst = std::max(worst, std::fabs(u[i] - v[i]) / range);
+        EXPECT_LT(worst, 1e-12) << name << " on " << road::kind_name(rd);
+      };
+      check(a["body_m"], b["body_m"], "body");
+      check(a["wheel_velocity_m_s"], b["wheel_velocity_m_s"], "wheel velocity");
+      check(a["body_accel_m_s2"], b["body_accel_m_s2"], "body acceleration");
+      check(a["force_N"], b["force_N"], "force");
+    }
+}
+
+// LinearRk4::steps, what the simulator calls per controller period, against as many step()
+// calls, bit for bit: every vehicle shape (and the run-time sizes of none), road rates
+// nonzero, all +0 or -0 (their columns skipped), heights 0.
+TEST(LinearRk4, StepsGiveTheSameBitsAsSteppingOneByOne) {
+  std::vector<std::unique_ptr<const model::Plant>> plants;
+  plants.push_back(model::quarter_car_plant(QuarterCarParams{}));
+  plants.push_back(model::half_car_plant(model::HalfCarParams{}));
+  plants.push_back(model::make_plant(model::QuarterCarCargoParams{}));
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> d(-1, 1);
+  for (const auto& plant : plants) {
+    const std::size_t n = plant->state_size(), m = plant->actuators().size(),
+                      c = plant->contacts().size();
+    const sim::LinearRk4 rk4(*plant, 1e-4);
+    for (int variant = 0; variant < 4; ++variant)
+      for (const std::size_t q : {1, 3, 10}) {
+        std::vector<double> x(n), u(m);
+        for (auto& v : x)
+          v = 0.01 * d(rng);
+        for (auto& v : u)
+          v = 300 * d(rng);
+        std::vector<model::RoadInput> road((2 * q + 1) * c);
+        for (auto& r : road) {
+          r = {0.05 * d(rng), 0.5 * d(rng)};
+          if (variant == 1) r.rate_m_per_s = 0.0;
+          if (variant == 2) r.rate_m_per_s = -0.0;
+          if (variant == 3) r = {0.0, 0.0};
+        }
+        std::vector<double> a = x, b = x;
+        rk4.steps(a.data(), u.data(), road.data(), q);
+        for (std::size_t k = 0; k < q; ++k)
+          rk4.step(b.data(), u.data(),
+                   {&road[2 * k * c], &road[(2 * k + 1) * c], &road[(2 * k + 2) * c]});
+        EXPECT_EQ(std::memcmp(a.data(), b.data(), n * sizeof(double)), 0)
+            << plant->kind() << ", variant " << variant << ", " << q << " steps";
+      }
+  }
+}
+
+TEST(Road, EvaluateManyGivesEvaluatesBits) {
+  const road::Profile profiles[] = {road::Step{-0.1, 0.01},
+                                    road::Ramp{0.05, 0.01, 0.02},
+                                    road::Bump{0.1, 1.0, 0.5, 8.0},
+                                    road::Sine{0.02, 7.0, 0.3},
+                                    road::Pothole{},
+                                    road::SpeedBump{}};
+  std::vector<double> times;
+  for (int i = -3; i < 400; ++i)
+    times.push_back(i * 2.5e-4);
+  for (const auto& p : profiles) {
+    std::vector<model::RoadInput> out(2 * times.size());
+    road::evaluate_many(p, times, out.data(), 2);
+    for (std::size_t i = 0; i < times.size(); ++i) {
+      const model::RoadInput one = road::evaluate(p, times[i]);
+      EXPECT_EQ(std::memcmp(&out[2 * i], &one, sizeof one), 0)
+          << road::kind_name(p) << " at " << times[i];
+    }
   }
 }
 

@@ -1,5 +1,7 @@
 #include "ridelab/road/profile.hpp"
 
+#include "ridelab/road/evaluate_many.hpp"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -102,47 +104,65 @@ void validate(const Profile& p) {
       p);
 }
 
+namespace {
+
+// The road of one kind of profile at time t: evaluate()'s and evaluate_many()'s one definition.
+struct RoadAt {
+  double t;
+  template <class T>
+  model::RoadInput operator()(const T& r) const noexcept {
+    if constexpr (std::is_same_v<T, Step>) {
+      return {t >= r.start_s ? r.height_m : 0.0, 0.0};
+    } else if constexpr (std::is_same_v<T, Ramp>) {
+      if (t <= r.start_s) return {0.0, 0.0};
+      if (t >= r.start_s + r.duration_s) return {r.height_m, 0.0};
+      return {r.height_m * (t - r.start_s) / r.duration_s, r.height_m / r.duration_s};
+    } else if constexpr (std::is_same_v<T, Bump>) {
+      const double u = (r.speed_m_per_s * t - r.start_m) / r.length_m;
+      if (u <= 0 || u >= 1) return {0.0, 0.0};
+      // W = h/2 (1 - cos(2 pi u))
+      return {0.5 * r.height_m * (1 - std::cos(2 * kPi * u)),
+              r.height_m * kPi * std::sin(2 * kPi * u) * r.speed_m_per_s / r.length_m};
+    } else if constexpr (std::is_same_v<T, Pothole>) {
+      return plateau(-r.depth_m, r.length_m, r.edge_m, r.speed_m_per_s * t - r.start_m,
+                     r.speed_m_per_s);
+    } else if constexpr (std::is_same_v<T, SpeedBump>) {
+      return plateau(r.height_m, r.length_m, r.ramp_m, r.speed_m_per_s * t - r.start_m,
+                     r.speed_m_per_s);
+    } else if constexpr (std::is_same_v<T, Iso8608Road>) {
+      double h = 0, slope = 0;
+      r.profile->at(r.speed_m_per_s * t, h, slope);
+      return {h, slope * r.speed_m_per_s};
+    } else if constexpr (std::is_same_v<T, Sine>) {
+      const double w = 2 * kPi * r.frequency_hz;
+      return {r.amplitude_m * std::sin(w * t + r.phase_rad),
+              r.amplitude_m * w * std::cos(w * t + r.phase_rad)};
+    } else {
+      const double s = r.spatial ? r.speed_m_per_s * t : t;
+      const double scale = r.spatial ? r.speed_m_per_s : 1.0;
+      const auto& a = r.abscissa;
+      if (s <= a.front()) return {r.height_m.front(), 0.0};
+      if (s >= a.back()) return {r.height_m.back(), 0.0};
+      const auto it = std::upper_bound(a.begin(), a.end(), s);
+      const std::size_t i = static_cast<std::size_t>(it - a.begin()) - 1;
+      const double slope = (r.height_m[i + 1] - r.height_m[i]) / (a[i + 1] - a[i]);
+      return {r.height_m[i] + slope * (s - a[i]), slope * scale};
+    }
+  }
+};
+
+}  // namespace
+
 model::RoadInput evaluate(const Profile& p, double t) noexcept {
-  return std::visit(
-      [t](const auto& r) -> model::RoadInput {
-        using T = std::decay_t<decltype(r)>;
-        if constexpr (std::is_same_v<T, Step>) {
-          return {t >= r.start_s ? r.height_m : 0.0, 0.0};
-        } else if constexpr (std::is_same_v<T, Ramp>) {
-          if (t <= r.start_s) return {0.0, 0.0};
-          if (t >= r.start_s + r.duration_s) return {r.height_m, 0.0};
-          return {r.height_m * (t - r.start_s) / r.duration_s, r.height_m / r.duration_s};
-        } else if constexpr (std::is_same_v<T, Bump>) {
-          const double u = (r.speed_m_per_s * t - r.start_m) / r.length_m;
-          if (u <= 0 || u >= 1) return {0.0, 0.0};
-          // W = h/2 (1 - cos(2 pi u))
-          return {0.5 * r.height_m * (1 - std::cos(2 * kPi * u)),
-                  r.height_m * kPi * std::sin(2 * kPi * u) * r.speed_m_per_s / r.length_m};
-        } else if constexpr (std::is_same_v<T, Pothole>) {
-          return plateau(-r.depth_m, r.length_m, r.edge_m, r.speed_m_per_s * t - r.start_m,
-                         r.speed_m_per_s);
-        } else if constexpr (std::is_same_v<T, SpeedBump>) {
-          return plateau(r.height_m, r.length_m, r.ramp_m, r.speed_m_per_s * t - r.start_m,
-                         r.speed_m_per_s);
-        } else if constexpr (std::is_same_v<T, Iso8608Road>) {
-          double h = 0, slope = 0;
-          r.profile->at(r.speed_m_per_s * t, h, slope);
-          return {h, slope * r.speed_m_per_s};
-        } else if constexpr (std::is_same_v<T, Sine>) {
-          const double w = 2 * kPi * r.frequency_hz;
-          return {r.amplitude_m * std::sin(w * t + r.phase_rad),
-                  r.amplitude_m * w * std::cos(w * t + r.phase_rad)};
-        } else {
-          const double s = r.spatial ? r.speed_m_per_s * t : t;
-          const double scale = r.spatial ? r.speed_m_per_s : 1.0;
-          const auto& a = r.abscissa;
-          if (s <= a.front()) return {r.height_m.front(), 0.0};
-          if (s >= a.back()) return {r.height_m.back(), 0.0};
-          const auto it = std::upper_bound(a.begin(), a.end(), s);
-          const std::size_t i = static_cast<std::size_t>(it - a.begin()) - 1;
-          const double slope = (r.height_m[i + 1] - r.height_m[i]) / (a[i + 1] - a[i]);
-          return {r.height_m[i] + slope * (s - a[i]), slope * scale};
-        }
+  return std::visit(RoadAt{t}, p);
+}
+
+void evaluate_many(const Profile& p, std::span<const double> times_s, model::RoadInput* out,
+                   std::size_t stride) noexcept {
+  std::visit(
+      [&](const auto& r) {
+        for (std::size_t i = 0; i < times_s.size(); ++i)
+          out[i * stride] = RoadAt{times_s[i]}(r);
       },
       p);
 }

@@ -26,60 +26,98 @@ class LinearRk4 {
   /// each contact at the step's start, middle and end (`road[s][j]`: stage s, contact j).
   void step(double* x, const double* forces_N,
             const std::array<const model::RoadInput*, 3>& road) const noexcept {
-    // the sizes as template arguments for the vehicles ridelab has: the loops unroll
-    switch (shape_) {
-      case Shape::quarter_car:
-        return step_sized<4, 1, 1>(x, forces_N, road);
-      case Shape::quarter_car_cargo:
-        return step_sized<6, 1, 1>(x, forces_N, road);
-      case Shape::half_car:
-        return step_sized<8, 2, 2>(x, forces_N, road);
-      case Shape::half_car_cargo:
-        return step_sized<10, 2, 2>(x, forces_N, road);
-      case Shape::other:
-        return step_sized<0, 0, 0>(x, forces_N, road);
-    }
+    const model::RoadInput* at[3] = {road[0], road[1], road[2]};
+    dispatch<false>(x, forces_N, at, 1);
+  }
+
+  /// `steps` steps of length h in a row with the forces held (one controller period), the same
+  /// numbers as as many step() calls: `road` holds each contact's road at the 2 steps + 1 stage
+  /// times, `road[p * contacts() + j]` at t0 + p h / 2 for contact j (point 2k + 2, step k's
+  /// end, is step k + 1's start). The state stays in registers between the steps, and a
+  /// period whose road rates are all zero (a step, a held height) skips their columns: each of
+  /// those terms is a coefficient times +-0, which leaves a sum started at +0 unchanged (under
+  /// round to nearest such a sum is never -0), so the bits are those of the full product.
+  void steps(double* x, const double* forces_N, const model::RoadInput* road,
+             std::size_t steps) const noexcept {
+    const model::RoadInput* at[3] = {road, road + c_, road + 2 * c_};
+    bool rates = false;
+    for (std::size_t p = 0; p < (2 * steps + 1) * c_; ++p)
+      rates |= road[p].rate_m_per_s != 0;
+    if (rates)
+      dispatch<true>(x, forces_N, at, steps);
+    else
+      dispatch<true, false>(x, forces_N, at, steps);
   }
 
   static constexpr std::size_t kMaxWidth = 96;
 
  private:
   enum class Shape { quarter_car, quarter_car_cargo, half_car, half_car_cargo, other };
+  // The sizes as template arguments for the vehicles ridelab has: the loops unroll. `Stride`:
+  // `at` advances 2 contacts() per step (steps()), or the three pointers are separate (step()).
+  template <bool Stride, bool Rates = true>
+  void dispatch(double* x, const double* u, const model::RoadInput* const (&at)[3],
+                std::size_t steps) const noexcept {
+    switch (shape_) {
+      case Shape::quarter_car:
+        return steps_sized<4, 1, 1, Stride, Rates>(x, u, at, steps);
+      case Shape::quarter_car_cargo:
+        return steps_sized<6, 1, 1, Stride, Rates>(x, u, at, steps);
+      case Shape::half_car:
+        return steps_sized<8, 2, 2, Stride, Rates>(x, u, at, steps);
+      case Shape::half_car_cargo:
+        return steps_sized<10, 2, 2, Stride, Rates>(x, u, at, steps);
+      case Shape::other:
+        return steps_sized<0, 0, 0, Stride, Rates>(x, u, at, steps);
+    }
+  }
   // N == 0: the sizes at run time
-  template <std::size_t N, std::size_t M, std::size_t C>
-  void step_sized(double* x, const double* u,
-                  const std::array<const model::RoadInput*, 3>& road) const noexcept;
+  template <std::size_t N, std::size_t M, std::size_t C, bool Stride, bool Rates>
+  void steps_sized(double* x, const double* u, const model::RoadInput* const (&at)[3],
+                   std::size_t steps) const noexcept;
   std::size_t n_ = 0, m_ = 0, c_ = 0, width_ = 0;
   std::vector<double> g_;  // n x width, column-major over [x; u; (W, W') per stage, contact]
   Shape shape_ = Shape::other;
 };
 
-template <std::size_t N, std::size_t M, std::size_t C>
-void LinearRk4::step_sized(double* x, const double* u,
-                           const std::array<const model::RoadInput*, 3>& road) const noexcept {
+template <std::size_t N, std::size_t M, std::size_t C, bool Stride, bool Rates>
+void LinearRk4::steps_sized(double* x, const double* u, const model::RoadInput* const (&at)[3],
+                            std::size_t steps) const noexcept {
   const std::size_t n = N ? N : n_, m = N ? M : m_, c = N ? C : c_;
-  // column-major: each input's column over the states is contiguous, so the states update
-  // side by side (vectorised across rows, no long dependency chain per row)
-  const double* g = g_.data();
-  double next[kMaxWidth];
+  double state[kMaxWidth];
   for (std::size_t i = 0; i < n; ++i)
-    next[i] = 0;
-  const auto add = [&](double input) {
+    state[i] = x[i];
+  for (std::size_t k = 0; k < steps; ++k) {
+    // column-major: each input's column over the states is contiguous, so the states update
+    // side by side (vectorised across rows, no long dependency chain per row)
+    const double* g = g_.data();
+    double next[kMaxWidth];
     for (std::size_t i = 0; i < n; ++i)
-      next[i] += g[i] * input;
-    g += n;
-  };
-  for (std::size_t j = 0; j < n; ++j)
-    add(x[j]);
-  for (std::size_t j = 0; j < m; ++j)
-    add(u[j]);
-  for (std::size_t st = 0; st < 3; ++st)
-    for (std::size_t j = 0; j < c; ++j) {
-      add(road[st][j].height_m);
-      add(road[st][j].rate_m_per_s);
-    }
+      next[i] = 0;
+    const auto add = [&](double input) {
+      for (std::size_t i = 0; i < n; ++i)
+        next[i] += g[i] * input;
+      g += n;
+    };
+    for (std::size_t j = 0; j < n; ++j)
+      add(state[j]);
+    for (std::size_t j = 0; j < m; ++j)
+      add(u[j]);
+    const std::size_t offset = Stride ? 2 * k * c : 0;
+    for (std::size_t st = 0; st < 3; ++st)
+      for (std::size_t j = 0; j < c; ++j) {
+        const model::RoadInput& r = at[st][offset + j];
+        add(r.height_m);
+        if constexpr (Rates)
+          add(r.rate_m_per_s);
+        else
+          g += n;
+      }
+    for (std::size_t i = 0; i < n; ++i)
+      state[i] = next[i];
+  }
   for (std::size_t i = 0; i < n; ++i)
-    x[i] = next[i];
+    x[i] = state[i];
 }
 
 }  // namespace ridelab::sim

@@ -11,6 +11,7 @@
 #include "ridelab/limits.hpp"
 
 #include "ridelab/model/quarter_car_cargo.hpp"
+#include "ridelab/road/evaluate_many.hpp"
 #include "ridelab/sim/exact_zoh.hpp"
 #include "ridelab/sim/linear_rk4.hpp"
 
@@ -153,6 +154,15 @@ class RoadSampler {
     for (std::size_t j = 0; j < delay_.size(); ++j)
       out[j] = road::evaluate(*profile_, t - delay_[j]);
   }
+  /// at() at each of the times, out[i * size() + j] for contact j: the same values, the
+  /// profile's kind dispatched once per contact. `shifted` holds times.size() doubles.
+  void at(std::span<const double> times, model::RoadInput* out, double* shifted) const noexcept {
+    for (std::size_t j = 0; j < delay_.size(); ++j) {
+      for (std::size_t i = 0; i < times.size(); ++i)
+        shifted[i] = times[i] - delay_[j];
+      road::evaluate_many(*profile_, {shifted, times.size()}, out + j, delay_.size());
+    }
+  }
   std::size_t size() const noexcept { return delay_.size(); }
 
  private:
@@ -224,10 +234,21 @@ void simulate_into(Trace& tr, const model::Plant& plant, const RoadDrive& drive,
   std::vector<double> x(nx, 0.0);
   if (!initial.empty()) x.assign(initial.begin(), initial.end());
   std::vector<double> u(nu, 0.0), u_prev(nu, 0.0), seen(ny), y(ny);
-  std::vector<model::RoadInput> r(nc), mid(nc), end(nc);
+  std::vector<model::RoadInput> r(nc), end(nc);
   const bool matrices = plant.linear() && cfg.solver == Solver::rk4;
   std::optional<LinearRk4> linear_rk4;
-  if (matrices) linear_rk4.emplace(plant, h);
+  // the matrix RK4 takes the road at the stage times of up to kChunk steps at once: point 0 is
+  // the chunk's start, then each step's middle and end (times: the points after the start)
+  constexpr std::size_t kChunk = 64;
+  const std::size_t chunk = std::min(m, kChunk);
+  std::vector<model::RoadInput> stages;
+  std::vector<double> stage_times, shifted;
+  if (matrices) {
+    linear_rk4.emplace(plant, h);
+    stages.resize((2 * chunk + 1) * nc);
+    stage_times.resize(2 * chunk);
+    shifted.resize(2 * chunk);
+  }
   std::optional<ExactZoh> exact;
   if (cfg.solver == Solver::exact) {
     const auto ss = model::state_space(*plant.linear());
@@ -305,15 +326,18 @@ void simulate_into(Trace& tr, const model::Plant& plant, const RoadDrive& drive,
       plant.derivatives(s.data(), u.data(), rr.data(), ds.data());
     };
     if (matrices) {
-      // the road at each step's start, middle and end; the end is the next step's start
-      std::vector<model::RoadInput>* a = &r;
-      for (std::size_t j = 0; j < m; ++j) {
-        const double tj = t + static_cast<double>(j) * h;
-        road.at(tj + h / 2, mid.data());
-        road.at(tj + h, end.data());
-        linear_rk4->step(x.data(), u.data(), {a->data(), mid.data(), end.data()});
-        std::swap(r, end);
-        a = &r;
+      // the road at each step's start (t + j h), middle and end; the end is the next step's start
+      std::copy(r.begin(), r.end(), stages.begin());
+      for (std::size_t j0 = 0; j0 < m; j0 += chunk) {
+        const std::size_t q = std::min(chunk, m - j0);
+        for (std::size_t k = 0; k < q; ++k) {
+          const double tj = t + static_cast<double>(j0 + k) * h;
+          stage_times[2 * k] = tj + h / 2;
+          stage_times[2 * k + 1] = tj + h;
+        }
+        road.at({stage_times.data(), 2 * q}, stages.data() + nc, shifted.data());
+        linear_rk4->steps(x.data(), u.data(), stages.data(), q);
+        std::copy_n(stages.begin() + static_cast<std::ptrdiff_t>(2 * q * nc), nc, stages.begin());
       }
     } else if (exact) {
       road.at(t + dt, end.data());
