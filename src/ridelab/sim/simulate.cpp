@@ -330,10 +330,10 @@ void simulate_into(Trace& tr, const model::Plant& plant, const RoadDrive& drive,
       std::copy(r.begin(), r.end(), stages.begin());
       for (std::size_t j0 = 0; j0 < m; j0 += chunk) {
         const std::size_t q = std::min(chunk, m - j0);
-        for (std::size_t k = 0; k < q; ++k) {
-          const double tj = t + static_cast<double>(j0 + k) * h;
-          stage_times[2 * k] = tj + h / 2;
-          stage_times[2 * k + 1] = tj + h;
+        for (std::size_t s = 0; s < q; ++s) {
+          const double tj = t + static_cast<double>(j0 + s) * h;
+          stage_times[2 * s] = tj + h / 2;
+          stage_times[2 * s + 1] = tj + h;
         }
         road.at({stage_times.data(), 2 * q}, stages.data() + nc, shifted.data());
         linear_rk4->steps(x.data(), u.data(), stages.data(), q);
