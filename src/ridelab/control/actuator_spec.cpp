@@ -1,17 +1,24 @@
 #include "ridelab/control/actuator_spec.hpp"
 
+#include "ridelab/kind_names.hpp"
+
 #include <iterator>
 
 namespace ridelab::control {
 
+namespace {
+const KindNames<ActuatorKind>& names() {
+  static const KindNames<ActuatorKind> n(detail::kActuatorKinds);
+  return n;
+}
+}  // namespace
+
 const std::vector<std::string>& actuator_kinds() {
-  static const std::vector<std::string> names(std::begin(detail::kActuatorKinds),
-                                              std::end(detail::kActuatorKinds));
-  return names;
+  return names().names();
 }
 
 std::string to_string(const ActuatorKind& k) {
-  return actuator_kinds()[k.index()];
+  return names().of(k);
 }
 
 ActuatorSpec ActuatorSpec::semi_active(double c_min, double c_max, double tau) {

@@ -23,10 +23,8 @@ namespace ridelab::control {
 using ActuatorKind = std::variant<IdealActuatorSpec, SemiActiveSpec, PiezoSpec, MrDamperSpec>;
 namespace detail {
 /// The kinds' names, in ActuatorKind's order: a kind added to the variant without its name
-/// does not compile.
+/// does not compile (KindNames, kind_names.hpp).
 inline constexpr const char* kActuatorKinds[] = {"ideal", "semi_active", "piezo", "mr_damper"};
-static_assert(std::size(kActuatorKinds) == std::variant_size_v<ActuatorKind>,
-              "control::ActuatorKind and its kind names differ: name the new kind here");
 }  // namespace detail
 /// "ideal", "semi_active", "piezo", "mr_damper".
 const std::vector<std::string>& actuator_kinds();
