@@ -66,6 +66,7 @@ add_executable(ridelab_tests
   scenario/actuator_kinds_test.cpp
   scenario/keys_test.cpp
   analysis/frontier_test.cpp
+  analysis/sampled_covariance_test.cpp
   cli/frontier_cli_test.cpp
   cli/cargo_cli_test.cpp
   linalg/riccati_test.cpp

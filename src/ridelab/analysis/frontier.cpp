@@ -191,9 +191,10 @@ void FrontierOptions::validate() const {
     throw FieldError("damping_scale", "must be 0 < damping_scale_min < damping_scale_max");
   if (damping_points < 3 || damping_points > 10000)
     throw FieldError("damping_points", "must be 3 ... 10000");
-  if (!(road_leak_hz > 0 && road_leak_hz < 0.1))
+  if (!(road_leak_hz >= 0 && road_leak_hz < 0.1))
     throw FieldError("road_leak_hz",
-                     "must be > 0 and below 0.1 Hz, got " + shown_number(road_leak_hz));
+                     "must be 0 (relative coordinates: exact) or below 0.1 Hz, got " +
+                         shown_number(road_leak_hz));
 }
 
 model::VehicleSpec with_damping_scaled(const model::VehicleSpec& vehicle, double scale) {

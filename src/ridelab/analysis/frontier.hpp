@@ -7,8 +7,9 @@
 // road.waviness key), so the road velocity is white at speed v, of two-sided intensity
 // W = 2 pi^2 n0^2 Gd(n0) v (control/h2.hpp). Other roads are refused (road.kind).
 //
-// The frontier: full-state LQR on the design model of control/h2.hpp (the plant, a leaky road
-// height per contact and the ISO 2631-1 Wk filter of the comfort signal), minimising
+// The frontier: full-state LQR on the design model of control/h2.hpp (the plant in coordinates
+// relative to the road, no road state, and the ISO 2631-1 Wk filter of the comfort signal),
+// minimising
 //   a_w^2 + q_travel sum travel^2 + q_tyre sum tyre_deflection^2 + r_force sum u^2
 // (control::h2::Weights with q_accel = 1, wk = true). q_travel runs over a log grid; for each,
 // q_tyre is raised from 0 (bisection on log q_tyre) until the largest RMS tyre spring load is at
@@ -69,7 +70,9 @@ struct FrontierOptions {
   /// The damping scales of the optimal-passive curve (log grid), then refined at the minimum.
   double damping_scale_min = 0.05, damping_scale_max = 20;
   std::size_t damping_points = 61;
-  double road_leak_hz = 0.005;  ///< control::h2::DesignOptions::road_leak_hz
+  /// control::h2::DesignOptions::road_leak_hz: 0, relative coordinates (exact); > 0 the older
+  /// leaky road heights, 1-2% optimistic at 0.005 Hz (for comparison)
+  double road_leak_hz = 0;
   /// Throws FieldError naming the option (signal is checked by frontier()).
   void validate() const;
 };

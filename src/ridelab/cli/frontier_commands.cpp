@@ -37,7 +37,7 @@ std::string comfort_signals(const model::MechanicalPlant& plant) {
   for (const auto& info : plant.signals()) {
     if (info.unit != "m/s^2") continue;
     try {
-      (void)control::h2::design_model(plant, {info.name, false, 0.005});
+      (void)control::h2::design_model(plant, {info.name, false, 0});
       list += (list.empty() ? "" : ", ") + info.name;
     } catch (const std::invalid_argument&) {
     }

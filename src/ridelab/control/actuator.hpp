@@ -67,6 +67,9 @@ class Actuator {
   /// simulator's message ("; ..."), or "" (the default): a stiff piezo stack held over the
   /// controller period says so.
   virtual std::string divergence_note(double controller_rate_hz) const;
+  /// The plant gets the demand exactly, whatever the motion (an ideal force source without lag
+  /// or limits): the loop's covariances can then be exact (analysis/sampled_covariance.hpp).
+  virtual bool transparent() const noexcept { return false; }
 };
 
 /// The two columns every recorded kind starts with: `prefix`demand_N and `prefix`at_limit.

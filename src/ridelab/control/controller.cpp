@@ -28,6 +28,37 @@ void Pid::reset() {
   first_ = true;
 }
 
+std::optional<LinearLaw> Passive::linear_law(const model::MechanicalPlant& plant, std::size_t,
+                                             double) const {
+  return static_law(Eigen::MatrixXd::Zero(0, static_cast<Eigen::Index>(law_input_width(plant))),
+                    Eigen::RowVectorXd::Zero(0));
+}
+
+std::optional<LinearLaw> Pid::linear_law(const model::MechanicalPlant& plant, std::size_t corner,
+                                         double dt) const {
+  if (std::isfinite(g_.output_limit_N)) return std::nullopt;
+  const model::Corner& c = plant.corners().at(corner);
+  // y = [X1 - X2, V1 - V2]; xi = [integral, previous error(, filtered derivative)]
+  LinearLaw l;
+  l.Y = Eigen::MatrixXd(2, static_cast<Eigen::Index>(law_input_width(plant)));
+  l.Y.row(0) = signal_row(plant, c.deflection);
+  l.Y.row(1) = signal_row(plant, c.velocity);
+  const double kp = g_.kp, ki = g_.ki, kd = g_.kd, h = 0.5 * dt;
+  if (g_.derivative_filter_hz > 0) {
+    const double a = 1 - std::exp(-2 * 3.141592653589793 * g_.derivative_filter_hz * dt);
+    l.A = Eigen::MatrixXd{{1, h, 0}, {0, 0, 0}, {0, 0, 1 - a}};
+    l.B = Eigen::MatrixXd{{-h, 0}, {-1, 0}, {0, -a}};
+    l.C = Eigen::MatrixXd{{ki, ki * h, kd * (1 - a)}};
+    l.D = Eigen::MatrixXd{{-kp - ki * h, -kd * a}};
+  } else {
+    l.A = Eigen::MatrixXd{{1, h}, {0, 0}};
+    l.B = Eigen::MatrixXd{{-h, 0}, {-1, 0}};
+    l.C = Eigen::MatrixXd{{ki, ki * h}};
+    l.D = Eigen::MatrixXd{{-kp - ki * h, -kd}};
+  }
+  return l;
+}
+
 double Pid::force_N(const Measurement& m, double dt) {
   return scheduled_force_N(m, dt, g_.kp, g_.ki, g_.kd);
 }

@@ -5,11 +5,13 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "ridelab/control/actuator_spec.hpp"  // the actuators the controllers drive
+#include "ridelab/control/linear_law.hpp"
 #include "ridelab/fuzzy/engine.hpp"
 
 namespace ridelab::control {
@@ -51,6 +53,14 @@ class Controller {
   virtual double force_N(const Measurement& m, double dt_s) = 0;
   /// What this run told besides the force (a kind with something to say overrides it).
   virtual Diagnostics diagnostics() const { return {}; }
+  /// The law at corner `corner` of `plant` sampled every `dt_s`, when it is linear and
+  /// time-invariant there (linear_law.hpp); nullopt (the default) when it is not: a FIS, a
+  /// limit, a switching law.
+  virtual std::optional<LinearLaw> linear_law(const model::MechanicalPlant& plant,
+                                              std::size_t corner, double dt_s) const {
+    (void)plant, (void)corner, (void)dt_s;
+    return std::nullopt;
+  }
 };
 
 /// u = 0.
@@ -58,6 +68,8 @@ class Passive final : public Controller {
  public:
   void reset() override {}
   double force_N(const Measurement&, double) override { return 0.0; }
+  std::optional<LinearLaw> linear_law(const model::MechanicalPlant& plant, std::size_t,
+                                      double) const override;
 };
 
 /// PID on e = 0 - (x1 - x2) (Section 2.3, the CTMS bus-suspension structure):
@@ -87,6 +99,9 @@ class Pid final : public Controller {
   /// the derivative filter, the output limit and the anti-windup of gains() still apply.
   double scheduled_force_N(const Measurement& m, double dt_s, double kp, double ki, double kd);
   const PidGains& gains() const noexcept { return g_; }
+  /// Without an output limit (trapezoidal integral, the derivative filter's exact step).
+  std::optional<LinearLaw> linear_law(const model::MechanicalPlant& plant, std::size_t corner,
+                                      double dt_s) const override;
 
  private:
   PidGains g_;

@@ -54,16 +54,17 @@ Output make_output(std::string name, std::size_t states, std::size_t actuators) 
   return {std::move(name), RowVectorXd::Zero(ix(states)), RowVectorXd::Zero(ix(actuators)), {}};
 }
 
-// z = [x; u; w; w'; delta] with w' = -eps w + nu
+// z = [x; u; w; w'; delta]; with a leak w' = -eps w + nu, in relative coordinates x = [r; q']
+// + [S; 0] w (the row's height terms must then cancel: a relative signal)
 Output detail_signal_row(const model::MechanicalPlant& plant, const DesignModel& d, std::size_t ns,
                          std::size_t signal, bool keep_rates) {
   const std::size_t nx = d.plant_states, n = nx / 2, c = d.contacts,
                     m = static_cast<std::size_t>(d.B.cols());
   const auto row = plant.output_row(signal);
+  const std::string& name = plant.signals().at(signal).name;
   if (row.size() < nx + m + 2 * c)
-    throw std::invalid_argument("signal " + plant.signals().at(signal).name +
-                                " is not a linear signal of the plant");
-  Output out = make_output(plant.signals().at(signal).name, ns, m);
+    throw std::invalid_argument("signal " + name + " is not a linear signal of the plant");
+  Output out = make_output(name, ns, m);
   for (std::size_t k = 0; k < nx; ++k)
     if (keep_rates || k < n) out.c[ix(k)] = row[k];
   for (std::size_t k = 0; k < m; ++k)
@@ -71,8 +72,21 @@ Output detail_signal_row(const model::MechanicalPlant& plant, const DesignModel&
   out.e = RowVectorXd::Zero(ix(c));
   for (std::size_t j = 0; j < c; ++j) {
     const double wd = keep_rates ? row[nx + m + c + j] : 0.0;
-    out.c[ix(nx + j)] = row[nx + m + j] - d.road_leak_rad_s * wd;
     out.e[ix(j)] = wd;
+    if (d.relative) {
+      // the height terms: those of the positions through S (to_design's -S block) and its own
+      double h = row[nx + m + j], scale = std::abs(h);
+      for (std::size_t k = 0; k < n; ++k) {
+        h -= row[k] * d.to_design(ix(k), ix(nx + j));
+        scale = std::max(scale, std::abs(row[k] * d.to_design(ix(k), ix(nx + j))));
+      }
+      if (std::abs(h) > 1e-9 * std::max(scale, 1e-300) && std::abs(h) > 0)
+        throw std::invalid_argument("signal " + name +
+                                    " is an absolute height, not a relative quantity: its "
+                                    "variance on a road (a random walk in height) is unbounded");
+    } else {
+      out.c[ix(nx + j)] = row[nx + m + j] - d.road_leak_rad_s * wd;
+    }
   }
   return out;
 }
@@ -104,37 +118,59 @@ DesignModel design_model(const model::MechanicalPlant& plant, const DesignOption
     throw std::invalid_argument(
         "the plant is not linear (unrestrained cargo): H2 design and covariances need a linear "
         "plant; tie the cargo down (vehicle.cargo.restrained = true)");
-  if (!(o.road_leak_hz > 0) || !std::isfinite(o.road_leak_hz))
-    throw std::invalid_argument("road_leak_hz must be a positive number");
+  if (!(o.road_leak_hz >= 0) || !std::isfinite(o.road_leak_hz))
+    throw std::invalid_argument("road_leak_hz must be 0 (relative coordinates) or positive");
   const model::MechanicalModel& mm = *plant.linear();
   const model::StateSpaceModel ss = model::state_space(mm);
   const std::size_t n = mm.size(), nx = 2 * n, m = mm.actuators.size(), c = mm.contacts.size();
   const StateSpace wk = wk_filter();
   const std::size_t nf = o.wk_states ? static_cast<std::size_t>(wk.A.rows()) : 0;
-  const std::size_t ns = nx + c + nf;
+  // several contacts as independent inputs: their height difference is a random walk too, and
+  // a static one loads the tyres differently, so relative coordinates cannot remove it (the
+  // wheelbase delay would); those plants keep leaky road heights at kMultiContactLeakHz
+  const bool relative = o.road_leak_hz == 0 && c == 1;
+  const double leak_hz = relative || o.road_leak_hz > 0 ? o.road_leak_hz : kMultiContactLeakHz;
+  const std::size_t nw = relative ? 0 : c;
+  const std::size_t ns = nx + nw + nf;
 
   DesignModel d;
   d.plant_states = nx;
   d.contacts = c;
+  d.road_states = nw;
   d.wk_states = nf;
+  d.relative = relative;
   d.states = plant.state_names();
-  for (const auto& contact : plant.contacts())
-    d.states.push_back(contact.name.empty() ? "road_m" : contact.name + "_road_m");
+  if (!relative)
+    for (const auto& contact : plant.contacts())
+      d.states.push_back(contact.name.empty() ? "road_m" : contact.name + "_road_m");
   for (std::size_t i = 0; i < nf; ++i)
     d.states.push_back("wk_" + std::to_string(i + 1));
 
-  // x' = A x + B u + Eh w + Er w',  w' = -eps w + nu
-  const double eps = 2 * std::numbers::pi * o.road_leak_hz;
+  // x' = A x + B u + Eh w + Er w'
   const MatrixXd Eh = ss.E.leftCols(ix(c)), Er = ss.E.rightCols(ix(c));
   d.A = MatrixXd::Zero(ix(ns), ix(ns));
   d.B = MatrixXd::Zero(ix(ns), ix(m));
   d.G = MatrixXd::Zero(ix(ns), ix(c));
   d.A.topLeftCorner(ix(nx), ix(nx)) = ss.A;
-  d.A.block(0, ix(nx), ix(nx), ix(c)) = Eh - eps * Er;
-  d.A.block(ix(nx), ix(nx), ix(c), ix(c)) = -eps * MatrixXd::Identity(ix(c), ix(c));
   d.B.topRows(ix(nx)) = ss.B;
-  d.G.topRows(ix(nx)) = Er;
-  d.G.block(ix(nx), 0, ix(c), ix(c)).setIdentity();
+  d.to_design = MatrixXd::Identity(ix(nx + nw), ix(nx + c));
+  double eps = 0;
+  if (relative) {
+    // S: the static positions per unit road height, from the rate rows of A q + Eh w = 0 (the
+    // position rows of A are [0 I] and Eh's are zero); x = [r; q'] + [S; 0] w turns
+    // A x + Eh w into A [r; q'] and w' = nu into -[S; 0] nu
+    const MatrixXd S = -ss.A.bottomLeftCorner(ix(n), ix(n)).fullPivLu().solve(Eh.bottomRows(ix(n)));
+    d.to_design.topRightCorner(ix(n), ix(c)) = -S;
+    d.G.topRows(ix(nx)) = Er;
+    d.G.topRows(ix(n)) -= S;
+  } else {
+    // w' = -eps w + nu
+    eps = 2 * std::numbers::pi * leak_hz;
+    d.A.block(0, ix(nx), ix(nx), ix(c)) = Eh - eps * Er;
+    d.A.block(ix(nx), ix(nx), ix(c), ix(c)) = -eps * MatrixXd::Identity(ix(c), ix(c));
+    d.G.topRows(ix(nx)) = Er;
+    d.G.block(ix(nx), 0, ix(c), ix(c)).setIdentity();
+  }
 
   d.road_leak_rad_s = eps;
   // A plant signal as a row over s and u; `keep_rates` false drops the q' and w' terms (the tyre
@@ -163,13 +199,19 @@ DesignModel design_model(const model::MechanicalPlant& plant, const DesignOption
     d.tyre_spring.push_back(
         signal_row(corner.tyre_force, corner.prefix + "tyre_spring", false, true));
     d.static_load_N.push_back(corner.static_load_N);
+    // k_t: the tyre force's coefficient on the road height under it
+    const auto row = plant.output_row(corner.tyre_force);
+    double kt = 0;
+    for (std::size_t j = 0; j < c; ++j)
+      kt = std::max(kt, std::abs(row[nx + m + j]));
+    d.tyre_stiffness_N_per_m.push_back(kt);
   }
   if (d.tyre_spring.size() != c)
     throw std::invalid_argument("the plant's corners and contacts do not pair up");
 
   d.comfort_wk = make_output("comfort_wk", ns, m);
   if (nf) {
-    const Index f0 = ix(nx + c);
+    const Index f0 = ix(nx + nw);
     // xf' = Af xf + Bf a,  a = c_a s + d_a u
     d.A.block(f0, 0, ix(nf), ix(ns)) += wk.B * d.comfort.c;
     d.A.block(f0, f0, ix(nf), ix(nf)) += wk.A;
@@ -216,8 +258,8 @@ MatrixXd lqr_gain(const DesignModel& d, const Weights& w) {
   for (const Output& t : d.travel)
     add(t, w.q_travel);
   for (std::size_t j = 0; j < d.tyre_spring.size(); ++j) {
-    // tyre deflection = spring force / k_t; k_t is the force's coefficient on the road height
-    const double kt = d.tyre_spring[j].c[ix(d.plant_states + j)];
+    // tyre deflection = spring force / k_t
+    const double kt = d.tyre_stiffness_N_per_m[j];
     if (kt != 0) add(d.tyre_spring[j], w.q_tyre / (kt * kt));
   }
   R += w.r_force * MatrixXd::Identity(m, m);

@@ -13,12 +13,20 @@
 // - The dynamic tyre load holds c_t w', white noise with infinite variance when the tyre has
 //   damping. The tyre outputs are therefore the tyre *spring* force k_t (w - z_wheel), from the
 //   plant's tyre force signal without its rate terms; the output says so.
-// - The road height is the integral of white noise (unbounded, not stabilisable). Each contact's
-//   height gets a leak, w' = -2 pi f_leak w + nu, with f_leak far below the vehicle's modes: the
-//   relative quantities (travel, tyre deflection, accelerations) are exact to O(f_leak / f_mode).
+// - The road height is the integral of white noise (unbounded, not stabilisable). By default
+//   the model is in relative coordinates: each position is taken from its static position on
+//   the road under it, r = q - S w (S: the static response of the dofs to the road heights), so
+//   the road heights leave the state and every state is stationary: s = [r; q'; xf]. A
+//   controller that measures absolute heights gets r from them (DesignModel::to_design), and no
+//   design can use an absolute position, whose variance on a real road is unbounded. Every
+//   output must then be relative (travel, tyre deflection, accelerations); an absolute one
+//   (a body height) is refused. The older alternative, a leak on each road height
+//   (w' = -2 pi f_leak w + nu, road_leak_hz > 0), is kept for comparison: it lets an LQR use
+//   absolute position and makes the frontier 1-2% optimistic at 0.005 Hz (docs/frontier.md).
+//   A plant with several contacts (the half car) keeps it: its contacts are independent
+//   inputs here, so their height difference is a random walk as well, and a static difference
+//   loads the tyres unequally (no relative coordinates remove it; the wheelbase delay would).
 //
-// Contacts are independent white inputs: for a half car this ignores that the rear wheel meets
-// the front wheel's road later (the design and the covariances say "independent contacts").
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -39,12 +47,18 @@ struct StateSpace {
 /// |C (j w - A)^-1 B + D| equals metrics::wk_gain(w / 2 pi).
 StateSpace wk_filter();
 
+/// The road leak of a plant with several contacts (see above) [Hz].
+inline constexpr double kMultiContactLeakHz = 0.005;
+
 struct DesignOptions {
   /// The signal whose acceleration is the comfort output (empty: the plant's floor
   /// acceleration, body_accel_m_s2 for the quarter cars, floor_accel_m_s2 for the half car).
   std::string comfort_signal;
   bool wk_states = true;  ///< append the Wk filter of the comfort signal (needed for a_w)
-  double road_leak_hz = 0.005;
+  /// 0: relative coordinates, no road state (the default, exact) for a plant with one contact;
+  /// kMultiContactLeakHz for one with several. > 0: the road heights are states with this leak
+  /// (absolute coordinates).
+  double road_leak_hz = 0;
 };
 
 /// One output: z = c s + d u + e nu (e: a direct road-velocity term, zero for every
@@ -56,11 +70,19 @@ struct Output {
 };
 
 struct DesignModel {
-  std::vector<std::string>
-      states;  ///< the plant's state names, "road_m"/"front_road_m", "wk_1".."wk_8"
-  std::size_t plant_states = 0;  ///< x = s.head(plant_states)
-  std::size_t contacts = 0;      ///< then one road height per contact
+  /// The plant's state names (its positions relative to the road in relative coordinates),
+  /// then "road_m"/"front_road_m" with a leak, then "wk_1".."wk_8".
+  std::vector<std::string> states;
+  std::size_t plant_states = 0;  ///< the plant's (relative) state, s.head(plant_states)
+  std::size_t contacts = 0;      ///< road inputs (the columns of G), one per contact
+  std::size_t road_states = 0;   ///< then one road height per contact (leak only; else 0)
   std::size_t wk_states = 0;     ///< then the Wk states (0 or 8)
+  bool relative = true;          ///< relative coordinates (road_leak_hz == 0)
+  /// The first plant_states + road_states design states from the plant's state and road
+  /// heights [x; w] (plant_states + contacts columns): r = q - S w in relative coordinates,
+  /// the identity with a leak.
+  Eigen::MatrixXd to_design;
+  std::vector<double> tyre_stiffness_N_per_m;  ///< per contact (tyre deflection = spring / k_t)
   Eigen::MatrixXd A, B, G;
   Output comfort;                     ///< the comfort signal, unweighted [m/s^2]
   Output comfort_wk;                  ///< its Wk-weighted value (empty c when wk_states == 0)
@@ -75,7 +97,8 @@ struct DesignModel {
 
 /// Any linear signal of the plant (its index in plant.signals()) as an output of the design
 /// model `d` was built from, with its direct road-velocity term in `e`. Throws
-/// std::invalid_argument for a signal the plant computes itself.
+/// std::invalid_argument for a signal the plant computes itself, and in relative coordinates
+/// for an absolute one (a height, whose variance on the road is unbounded).
 Output signal_output(const model::MechanicalPlant& plant, const DesignModel& d, std::size_t signal);
 
 /// Throws std::invalid_argument naming the reason: the plant is not linear (unrestrained

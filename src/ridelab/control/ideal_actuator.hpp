@@ -41,6 +41,7 @@ class IdealActuator final : public Actuator {
                                          const std::string& label) const override;
   void record(double* out) const override;
   bool limited() const noexcept override { return limited_; }
+  bool transparent() const noexcept override { return exact_; }
 
  private:
   IdealActuatorSpec s_;

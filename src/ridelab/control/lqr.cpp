@@ -74,9 +74,10 @@ std::shared_ptr<const LqrLaw> design_lqr(const model::MechanicalPlant& plant, co
   const double T = law->period_s;
   const Index ns = d.A.rows(), m = d.B.cols();
 
-  // the design model names each contact's road state after the plant's road height signal
-  for (std::size_t j = 0; j < d.contacts; ++j)
-    law->road_signals.push_back(find_signal(plant, d.states[d.plant_states + j]));
+  // each contact's road height signal (the plant names it after the contact)
+  for (const auto& contact : plant.contacts())
+    law->road_signals.push_back(
+        find_signal(plant, contact.name.empty() ? "road_m" : contact.name + "_road_m"));
   law->comfort_signal = find_signal(plant, d.comfort_signal);
   for (const model::Corner& c : plant.corners())
     law->force_signals.push_back(c.force);
@@ -181,21 +182,88 @@ double Lqr::force_N(const Measurement& m, double dt) {
     first_ = false;
     return u;
   }
-  // full state: s = [x; w; xf]
+  // full state: s = [to_design [x; w]; xf]
   if (d.wk_states && !first_) {
     // the comfort acceleration over the period that ended: its state part at its start
     // (a_seen - d u_before) plus the forces applied over it
     xf_ = law.phi_f * xf_ + law.gamma_f * (a_state_ + d.comfort.d.dot(u_prev));
   }
-  Eigen::VectorXd s(d.A.rows());
+  Eigen::VectorXd xw(ix(d.plant_states + d.contacts)), s(d.A.rows());
   for (std::size_t i = 0; i < d.plant_states; ++i)
-    s[ix(i)] = m.state[i];
+    xw[ix(i)] = m.state[i];
   for (std::size_t j = 0; j < d.contacts; ++j)
-    s[ix(d.plant_states + j)] = m.signals[law.road_signals[j]];
+    xw[ix(d.plant_states + j)] = m.signals[law.road_signals[j]];
+  s.head(ix(d.plant_states + d.road_states)) = d.to_design * xw;
   s.tail(ix(d.wk_states)) = xf_;
   if (d.wk_states) a_state_ = m.signals[law.comfort_signal] - d.comfort.d.dot(u_prev);
   first_ = false;
   return -law.K.row(ix(actuator_)).dot(s);
+}
+
+std::optional<LinearLaw> Lqr::linear_law(const model::MechanicalPlant& plant, std::size_t corner,
+                                         double dt) const {
+  const LqrLaw& law = *law_;
+  const h2::DesignModel& d = law.design;
+  if (corner != actuator_ || std::fabs(dt - law.period_s) > 1e-9 * law.period_s)
+    throw std::logic_error("Lqr::linear_law: another corner or controller period");
+  const Index nx = ix(d.plant_states), nc = ix(d.contacts), m = d.B.cols(), nw = ix(d.road_states),
+              nf = ix(d.wk_states), w = ix(law_input_width(plant));
+  const Eigen::RowVectorXd k = law.K.row(ix(actuator_));
+  LinearLaw l;
+  if (law.estimated) {
+    // xi = [s^ before its update; z of the previous sample]; y = [measured; forces held]
+    const Index p = ix(law.measured_signals.size()), ns = d.A.rows();
+    l.Y = MatrixXd(p + m, w);
+    for (Index i = 0; i < p; ++i)
+      l.Y.row(i) = signal_row(plant, law.measured_signals[static_cast<std::size_t>(i)]);
+    for (Index i = 0; i < m; ++i)
+      l.Y.row(p + i) = signal_row(plant, law.force_signals[static_cast<std::size_t>(i)]);
+    l.A = MatrixXd::Zero(ns + p, ns + p);
+    l.A.topLeftCorner(ns, ns) = law.phi_e;
+    l.A.topRightCorner(ns, p) = law.gamma_y;
+    l.B = MatrixXd::Zero(ns + p, p + m);
+    l.B.topRightCorner(ns, m) = law.gamma_u;
+    l.B.bottomLeftCorner(p, p).setIdentity();
+    l.B.bottomRightCorner(p, m) = -law.measurement_D;
+    l.C = MatrixXd(1, ns + p);
+    l.C << -k * law.phi_e, -k * law.gamma_y;
+    l.D = MatrixXd::Zero(1, p + m);
+    l.D.rightCols(m) = -k * law.gamma_u;
+    return l;
+  }
+  // full state: u = -k [to_design [x; w]; xf]; y = [x; w; the comfort signal; forces held]
+  const Eigen::RowVectorXd k_xw = k.head(nx + nw) * d.to_design;  // over [x; w]
+  l.Y = MatrixXd(nx + nc + 1 + m, w);
+  for (Index i = 0; i < nx; ++i)
+    l.Y.row(i) = state_row(plant, static_cast<std::size_t>(i));
+  for (Index j = 0; j < nc; ++j)
+    l.Y.row(nx + j) = signal_row(plant, law.road_signals[static_cast<std::size_t>(j)]);
+  l.Y.row(nx + nc) = signal_row(plant, law.comfort_signal);
+  for (Index i = 0; i < m; ++i)
+    l.Y.row(nx + nc + 1 + i) = signal_row(plant, law.force_signals[static_cast<std::size_t>(i)]);
+  const Index p = l.Y.rows();
+  l.D = MatrixXd::Zero(1, p);
+  l.D.leftCols(nx + nc) = -k_xw;
+  if (nf == 0) {
+    l.A = MatrixXd::Zero(0, 0);
+    l.B = MatrixXd::Zero(0, p);
+    l.C = MatrixXd::Zero(1, 0);
+    return l;
+  }
+  // xi = [xf before its update; the comfort acceleration's state part at the last sample]:
+  // xf+ = Phi_f xf + Gamma_f (a_state + d u_held), a_state+ = a_seen - d u_held
+  const Eigen::RowVectorXd kf = k.tail(nf), dc = d.comfort.d;
+  l.A = MatrixXd::Zero(nf + 1, nf + 1);
+  l.A.topLeftCorner(nf, nf) = law.phi_f;
+  l.A.topRightCorner(nf, 1) = law.gamma_f;
+  l.B = MatrixXd::Zero(nf + 1, p);
+  l.B.topRightCorner(nf, m) = law.gamma_f * dc;
+  l.B(nf, nx + nc) = 1;
+  l.B.bottomRightCorner(1, m) = -dc;
+  l.C = MatrixXd(1, nf + 1);
+  l.C << -kf * law.phi_f, -kf * law.gamma_f;
+  l.D.rightCols(m) = -kf * law.gamma_f * dc;
+  return l;
 }
 
 }  // namespace ridelab::control

@@ -70,6 +70,11 @@ class Lqr final : public Controller {
   void reset() override;
   double force_N(const Measurement& m, double dt_s) override;
   const LqrLaw& law() const noexcept { return *law_; }
+  /// The full-state law with its digital Wk filter, or the LQG's Kalman filter; nullopt when a
+  /// measured signal holds the road velocity directly (a wheel acceleration with tyre damping:
+  /// white noise, sampled), which no covariance of a sampled signal can hold.
+  std::optional<LinearLaw> linear_law(const model::MechanicalPlant& plant, std::size_t corner,
+                                      double dt_s) const override;
 
  private:
   std::shared_ptr<const LqrLaw> law_;

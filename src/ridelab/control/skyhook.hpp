@@ -37,6 +37,8 @@ class Skyhook final : public Controller {
   void reset() override {}
   double force_N(const Measurement& m, double dt_s) override;
   const SkyhookGains& gains() const noexcept { return g_; }
+  std::optional<LinearLaw> linear_law(const model::MechanicalPlant& plant, std::size_t corner,
+                                      double dt_s) const override;
 
  private:
   SkyhookGains g_;

@@ -79,7 +79,7 @@ struct Sb03md {
   double scale = 0;
   std::vector<double> wr, wi;
 };
-Sb03md sb03md(const MatrixXd& A, MatrixXd& C, const char* trana) {
+Sb03md sb03md(const MatrixXd& A, MatrixXd& C, const char* trana, const char* dico = "C") {
   const int n = fortran_int(A.rows()), ld = std::max(1, n);
   MatrixXd a = A, u(A.rows(), A.rows());
   Sb03md r;
@@ -90,7 +90,7 @@ Sb03md sb03md(const MatrixXd& A, MatrixXd& C, const char* trana) {
   const int ldwork = std::max({1, n * n, 3 * n}) + 64 * n;
   std::vector<double> dwork(static_cast<std::size_t>(ldwork));
   double sep = 0, ferr = 0;
-  sb03md_("C", "X", "N", trana, &n, a.data(), &ld, u.data(), &ld, C.data(), &ld, &r.scale, &sep,
+  sb03md_(dico, "X", "N", trana, &n, a.data(), &ld, u.data(), &ld, C.data(), &ld, &r.scale, &sep,
           &ferr, r.wr.data(), r.wi.data(), iwork.data(), dwork.data(), &ldwork, &r.info, 1, 1, 1,
           1);
   if (r.info < 0)  // an argument SLICOT rejected: our call is wrong, not the user's matrices
@@ -346,6 +346,38 @@ MatrixXd lyapunov(const MatrixXd& A, const MatrixXd& Q) {
         std::to_string(r.info) + ")");
   if (!(r.scale > 0) || !P.allFinite())
     throw SolveError("lyapunov: the covariance overflows (SLICOT SB03MD scale " +
+                     shown_number(r.scale) + ")");
+  return symmetric(P);
+}
+
+MatrixXd discrete_lyapunov(const MatrixXd& F, const MatrixXd& Q) {
+  const Index n = F.rows();
+  require_size("discrete_lyapunov", "F", F, n, n, "square");
+  require_size("discrete_lyapunov", "Q", Q, n, n, "as F");
+  require_finite("discrete_lyapunov", "F", F);
+  require_finite("discrete_lyapunov", "Q", Q);
+  if (n == 0) return MatrixXd(0, 0);
+  // SB03MD with DICO = 'D' solves op(A)' X op(A) - X = scale C; op(A) = F' (TRANA = 'T') makes
+  // it F X F' - X = scale C, so C = -Q and P = X / scale.
+  MatrixXd P = -symmetric(Q);
+  const Sb03md r = sb03md(F, P, "T", "D");
+  if (r.info > 0 && r.info <= n)
+    throw SolveError(
+        "discrete_lyapunov: the QR algorithm failed to find the eigenvalues of F (SLICOT "
+        "SB03MD, INFO = " +
+        std::to_string(r.info) + ")");
+  for (std::size_t k = 0; k < r.wr.size(); ++k)
+    if (!(std::hypot(r.wr[k], r.wi[k]) < 1))
+      throw SolveError(
+          "discrete_lyapunov: F is not stable (an eigenvalue at z = " + shown({r.wr[k], r.wi[k]}) +
+          ", on or outside the unit circle): the covariance does not exist");
+  if (r.info == n + 1)
+    throw SolveError(
+        "discrete_lyapunov: F has (nearly) reciprocal eigenvalues: F is too close to "
+        "instability for the covariance to be computed (SLICOT SB03MD, INFO = " +
+        std::to_string(r.info) + ")");
+  if (!(r.scale > 0) || !P.allFinite())
+    throw SolveError("discrete_lyapunov: the covariance overflows (SLICOT SB03MD scale " +
                      shown_number(r.scale) + ")");
   return symmetric(P);
 }

@@ -3,6 +3,7 @@
 // library behind Octave's control package and python-control), not by hand:
 //   care:      the continuous algebraic Riccati equation of LQR (SLICOT SB02OD),
 //   lyapunov:  the continuous Lyapunov equation of a covariance (SLICOT SB03MD),
+//   discrete_lyapunov: the discrete one (Stein equation) of a sampled loop (SB03MD, DICO = 'D'),
 //   kalman:    the steady-state Kalman-Bucy filter (the dual Riccati equation, SB02OD).
 // Every function checks its sizes (std::invalid_argument naming the matrix and the size it
 // should have: a programming error) and finiteness (SolveError naming the entry, 0-based), and
@@ -42,6 +43,11 @@ CareSolution care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eige
 /// As Octave's lyap(A, Q). Throws SolveError when A is not stable (an eigenvalue with real part
 /// >= 0), or so close to it that SLICOT reports A and -A' as sharing an eigenvalue.
 Eigen::MatrixXd lyapunov(const Eigen::MatrixXd& A, const Eigen::MatrixXd& Q);
+
+/// P with  F P F' - P + Q = 0  for a stable F (all eigenvalues inside the unit circle) and Q
+/// symmetric: the steady-state covariance of x[n+1] = F x[n] + w[n], E[w w'] = Q. As Octave's
+/// dlyap(F, Q). Throws SolveError when F is not stable, or too close to it.
+Eigen::MatrixXd discrete_lyapunov(const Eigen::MatrixXd& F, const Eigen::MatrixXd& Q);
 
 /// The steady-state Kalman-Bucy filter of  x' = A x + G w,  y = C x + v,
 /// E[w w'] = Qn, E[v v'] = Rn, E[w v'] = Nn (all as intensities; Nn empty: zero):
