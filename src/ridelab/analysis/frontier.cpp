@@ -6,17 +6,24 @@
 #include <cmath>
 #include <complex>
 #include <limits>
+#include <numbers>
 #include <optional>
 #include <span>
 #include <stdexcept>
 
 #include <Eigen/Eigenvalues>
+#include <boost/math/distributions/students_t.hpp>
 
+#include "ridelab/analysis/sampled_covariance.hpp"
+#include "ridelab/control/actuator_spec.hpp"
 #include "ridelab/control/h2.hpp"
 #include "ridelab/field_error.hpp"
 #include "ridelab/linalg/riccati.hpp"
 #include "ridelab/metrics/iso2631.hpp"
+#include "ridelab/model/mechanical.hpp"
+#include "ridelab/road/iso8608.hpp"
 #include "ridelab/road/profile.hpp"
+#include "ridelab/scenario/run.hpp"
 
 namespace ridelab::analysis {
 namespace {
@@ -237,6 +244,7 @@ Frontier frontier(const model::VehicleSpec& vehicle, double intensity, const Fro
   Frontier f;
   f.signal = d.comfort_signal;
   f.intensity_m2_s3 = intensity;
+  f.road_leak_hz = o.road_leak_hz;
   const double mass = total_mass_kg(d);
   f.r_force = o.r_force > 0 ? o.r_force : (0.1 / mass) * (0.1 / mass);
   f.passive = passive_point(vehicle, 1.0, o.signal, intensity, o.road_leak_hz);
@@ -467,47 +475,270 @@ SimulatedRms simulated_rms(const sim::Trace& trace, const model::MechanicalPlant
   return r;
 }
 
-double settle_time_s(const scenario::Scenario& s) {
-  return std::min(10.0, s.sim.duration_s / 4);
+namespace {
+
+// Seven e-folds of the vehicle's slowest mode (10 s when it has none to read).
+double seven_e_folds_s(const model::VehicleSpec& vehicle) {
+  const auto plant = model::make_plant(vehicle);
+  const auto* mp = dynamic_cast<const model::MechanicalPlant*>(plant.get());
+  double slowest = std::numeric_limits<double>::infinity();  // the least decay rate [1/s]
+  if (mp)  // the poles of its modes (model::modes): the least -Re(lambda)
+    for (const std::complex<double>& l :
+         Eigen::EigenSolver<Eigen::MatrixXd>(model::state_space(mp->in_contact_model()).A, false)
+             .eigenvalues())
+      if (l.real() < 0) slowest = std::min(slowest, -l.real());
+  return std::isfinite(slowest) && slowest > 0 ? 7 / slowest : 10.0;
 }
 
-std::vector<ControllerPoint> place_controllers(const scenario::Scenario& s, const Frontier& f,
-                                               const ControllerProgress& progress) {
-  std::vector<ControllerPoint> out;
-  const double settle = settle_time_s(s);
-  evaluation::Evaluation ev;  // the run, as every command runs it; its trace reused
-  for (std::size_t i = 0; i < s.controllers.size(); ++i) {
-    const scenario::ControllerSpec& spec = s.controllers[i];
-    if (progress) progress(i, spec.name);
+}  // namespace
+
+double settle_time_s(const scenario::Scenario& s) {
+  return std::min(seven_e_folds_s(s.vehicle), s.sim.duration_s / 2);
+}
+
+void PlacementOptions::validate() const {
+  if (!(precision_pp > 0) || !std::isfinite(precision_pp))
+    throw FieldError("precision", "must be a positive number of percentage points, got " +
+                                      shown_number(precision_pp));
+  if (min_seeds < 3 || max_seeds < min_seeds || max_seeds > 10000)
+    throw FieldError("seeds", "must be 3 <= min_seeds <= max_seeds <= 10000");
+}
+
+namespace {
+
+// Student's t at 97.5% with `dof` degrees of freedom (a two-sided 95% interval).
+double t975(std::size_t dof) {
+  return boost::math::quantile(boost::math::students_t(static_cast<double>(dof)), 0.975);
+}
+
+// The means of the columns of Y (a_w, travel per sample) and their covariance, plain and with
+// the control variates X (the passive car's a_w and travel on the same samples, of known means
+// mu): the regression estimator, the intercept of Y on [1, X - mu] (Glasserman, Monte Carlo
+// Methods in Financial Engineering, 4.1), its covariance sigma^2 [(Z'Z)^-1]_00.
+struct Means {
+  Eigen::Vector2d mean;
+  Eigen::Matrix2d cov;  ///< of the mean
+  std::size_t dof = 0;
+};
+Means plain_means(const Eigen::MatrixXd& Y) {
+  const Index n = Y.rows();
+  Means m;
+  m.mean = Y.colwise().mean().transpose();
+  const Eigen::MatrixXd c = Y.rowwise() - m.mean.transpose();
+  m.cov = (c.transpose() * c) / static_cast<double>((n - 1) * n);
+  m.dof = static_cast<std::size_t>(n - 1);
+  return m;
+}
+Means cv_means(const Eigen::MatrixXd& Y, const Eigen::MatrixXd& X, const Eigen::Vector2d& mu) {
+  const Index n = Y.rows();
+  Eigen::MatrixXd Z(n, 3);
+  Z.col(0).setOnes();
+  Z.rightCols(2) = X.rowwise() - mu.transpose();
+  const Eigen::MatrixXd ZtZi = (Z.transpose() * Z).inverse();
+  const Eigen::MatrixXd B = ZtZi * Z.transpose() * Y;
+  const Eigen::MatrixXd R = Y - Z * B;
+  Means m;
+  m.mean = B.row(0).transpose();
+  m.cov = (R.transpose() * R) / static_cast<double>(n - 3) * ZtZi(0, 0);
+  m.dof = static_cast<std::size_t>(n - 3);
+  return m;
+}
+
+Index ix(std::size_t i) {
+  return static_cast<Index>(i);
+}
+
+double excess_of(const Frontier& f, double aw, double travel) {
+  const double at = aw_at_travel(f.points, travel);
+  return std::isnan(at) ? kNaN : 100 * (aw / at - 1);
+}
+
+void fill_frontier_terms(ControllerPoint& p, const Frontier& f) {
+  const FrontierPoint at = point_at_travel(f.points, p.travel.mean);
+  p.aw_frontier_at_travel_m_s2 = at.aw_m_s2;
+  p.force_frontier_at_travel_N = at.force_rms_N;
+  p.aw_excess_percent = p.excess_percent.mean;
+  if (std::isnan(at.aw_m_s2)) {
+    p.note = "travel " + mm(p.travel.mean) + " is outside the frontier's range" +
+             (f.points.empty() ? std::string(" (no frontier)")
+                               : " [" + mm(f.points.front().travel_rms_m) + ", " +
+                                     mm(f.points.back().travel_rms_m) + "]");
+  } else if (p.rms.tyre_load_rms_fraction > 1.05 * f.passive.tyre_load_rms_fraction) {
+    p.note =
+        "its tyre load is more than 5% above the passive car's (exact), which the frontier "
+        "is held to";
+  }
+  if (!p.rms.tyre_spring)
+    p.note += std::string(p.note.empty() ? "" : "; ") +
+              "tyre load is the dynamic tyre force (the spring force could not be formed)";
+}
+
+}  // namespace
+
+Placement::Placement(const scenario::Scenario& s, const Frontier& f, PlacementOptions o)
+    : s_(s), f_(&f), o_(o) {
+  o_.validate();
+  (void)road_velocity_intensity(s_);  // an ISO road
+  settle_s_ = seven_e_folds_s(s_.vehicle);
+  duration_s_ = std::max(s_.sim.duration_s, settle_s_ + 20);
+  s_.sim.duration_s = duration_s_;
+  const auto& iso = std::get<road::Iso8608Road>(s_.road);
+  const road::Iso8608Spec& spec = iso.profile->spec();
+  const double v = iso.speed_m_per_s;
+  notes_.push_back(
+      "simulated controllers: " + std::to_string(o_.min_seeds) + " to " +
+      std::to_string(o_.max_seeds) + " road samples each (until the excess's 95% interval is " +
+      shown_number(o_.precision_pp) + " points or less), " + shown_number(duration_s_) +
+      " s each with the first " + shown_number(settle_s_) +
+      " s left out (7 e-folds of the slowest mode), the road band widened to " +
+      shown_number(std::min(spec.n_min, 0.02 / v) * v) + " - " +
+      shown_number(std::min(std::max(spec.n_max, 100 / v), 0.45 / spec.step_m) * v) +
+      " Hz; each sample paired with the passive car on the same road (a control variate of "
+      "known exact value)");
+}
+
+scenario::Scenario Placement::sample_scenario(std::size_t k) const {
+  scenario::Scenario s = s_;
+  const auto& iso = std::get<road::Iso8608Road>(s_.road);
+  road::Iso8608Spec spec = iso.profile->spec();
+  const double v = iso.speed_m_per_s;
+  spec.seed = spec.seed + 7919 * (k + 1);
+  spec.n_min = std::min(spec.n_min, 0.02 / v);
+  spec.n_max = std::min(std::max(spec.n_max, 100 / v), 0.45 / spec.step_m);
+  spec.length_m = std::max({spec.length_m, 2 / spec.n_min, 1.05 * duration_s_ * v});
+  s.road = road::Iso8608Road{v, std::make_shared<const road::Iso8608Profile>(spec)};
+  return s;
+}
+
+const Placement::Sample& Placement::passive_sample(std::size_t k) {
+  while (passive_.size() <= k) {
+    scenario::Scenario s = sample_scenario(passive_.size());
+    s.actuator = control::ActuatorSpec{};  // ideal: the passive car whose exact value is known
+    const scenario::ControllerSpec passive{"passive", scenario::PassiveSpec{}};
+    const evaluation::Evaluation ev = evaluation::evaluate(s, passive);
+    Sample smp;
+    smp.rms = simulated_rms(ev.trace, mechanical(*ev.plant), f_->signal, settle_s_);
+
+    passive_.push_back(smp);
+  }
+  return passive_[k];
+}
+
+std::optional<ControllerPoint> Placement::place_exactly(const scenario::ControllerSpec& spec,
+                                                        std::string& why) const {
+  if (!control::make_actuator(s_.actuator)->transparent()) {
+    why = "the actuator is not an exact ideal one";
+    return std::nullopt;
+  }
+  scenario::SystemRun run = scenario::prepare_run(s_, spec);
+  const auto* mp = dynamic_cast<const model::MechanicalPlant*>(run.plant.get());
+  if (!mp || !mp->linear()) {
+    why = "the plant is not linear";
+    return std::nullopt;
+  }
+  const h2::DesignModel d = h2::design_model(*mp, {f_->signal, true, f_->road_leak_hz});
+  std::vector<const control::Controller*> cs;
+  for (const auto& c : run.controllers)
+    cs.push_back(c.get());
+  const auto loop =
+      sampled_rms(*mp, d, cs, 1 / s_.sim.controller_rate_hz, f_->intensity_m2_s3, why);
+  if (!loop) return std::nullopt;
+  ControllerPoint p;
+  p.name = spec.name;
+  p.method = "exact";
+  p.rms.aw_m_s2 = loop->rms.aw_m_s2;
+  p.rms.accel_rms_m_s2 = loop->rms.accel_m_s2;
+  p.rms.travel_rms_m = loop->rms.max_travel_m();
+  p.rms.tyre_load_rms_fraction = loop->rms.max_tyre_load_fraction();
+  p.rms.tyre_load_dynamic_rms_fraction = kNaN;  // infinite under a white road velocity
+  p.rms.force_rms_N = loop->rms.max_force_N();
+  p.aw = {p.rms.aw_m_s2, 0};
+  p.travel = {p.rms.travel_rms_m, 0};
+  p.excess_percent = {excess_of(*f_, p.rms.aw_m_s2, p.rms.travel_rms_m), 0};
+  fill_frontier_terms(p, *f_);
+  return p;
+}
+
+ControllerPoint Placement::place(const scenario::ControllerSpec& spec) {
+  std::string why;
+  if (auto exact = place_exactly(spec, why)) return *exact;
+  ControllerPoint p;
+  p.name = spec.name;
+  p.method = "simulated";
+  p.sample_duration_s = duration_s_;
+  std::vector<SimulatedRms> runs;
+  evaluation::Evaluation ev;
+  // the excess of mean a_w and travel, and its 95% half-width (delta method: the frontier's
+  // a_w F(t) and its slope at the mean travel)
+  const auto excess = [&](const Means& m, double& ci) {
+    const double aw = m.mean[0], t = m.mean[1], F = aw_at_travel(f_->points, t);
+    const double dt = 1e-4 * t, Fp = aw_at_travel(f_->points, t + dt),
+                 Fm = aw_at_travel(f_->points, t - dt);
+    if (std::isnan(F) || std::isnan(Fp) || std::isnan(Fm)) {
+      ci = kNaN;
+      return kNaN;
+    }
+    const Eigen::Vector2d g{100 / F, -100 * aw * (Fp - Fm) / (2 * dt) / (F * F)};
+    ci = t975(m.dof) * std::sqrt(std::max(0.0, g.dot(m.cov * g)));
+    return 100 * (aw / F - 1);
+  };
+  Means cv, plain;
+  double excess_ci = kNaN, plain_ci = kNaN, excess_mean = kNaN;
+  const Eigen::Vector2d mu{f_->passive.aw_m_s2, f_->passive.travel_rms_m};
+  for (std::size_t k = 0; k < o_.max_seeds; ++k) {
+    (void)passive_sample(k);  // the passive car on this road (kept: its vector may grow)
     try {
-      evaluation::evaluate_into(ev, s, spec);
+      evaluation::evaluate_into(ev, sample_scenario(k), spec);
     } catch (const sim::SimulationError& e) {
       throw sim::SimulationError("controller \"" + spec.name + "\": " + e.what());
     }
-    ControllerPoint p;
-    p.name = spec.name;
-    // the settled part's RMS, as the frontier's exact covariances are (the ride metrics cover
-    // the whole record)
-    p.rms = simulated_rms(ev.trace, mechanical(*ev.plant), f.signal, settle);
-    const FrontierPoint at = point_at_travel(f.points, p.rms.travel_rms_m);
-    p.aw_frontier_at_travel_m_s2 = at.aw_m_s2;
-    p.force_frontier_at_travel_N = at.force_rms_N;
-    p.aw_excess_percent = std::isnan(at.aw_m_s2) ? kNaN : 100 * (p.rms.aw_m_s2 / at.aw_m_s2 - 1);
-    if (std::isnan(at.aw_m_s2)) {
-      p.note = "travel " + mm(p.rms.travel_rms_m) + " is outside the frontier's range" +
-               (f.points.empty() ? std::string(" (no frontier)")
-                                 : " [" + mm(f.points.front().travel_rms_m) + ", " +
-                                       mm(f.points.back().travel_rms_m) + "]");
-    } else if (p.rms.tyre_load_rms_fraction > 1.05 * f.passive.tyre_load_rms_fraction) {
-      // (a simulated passive car differs from the exact one by a few percent: one road)
-      p.note =
-          "its tyre load is more than 5% above the passive car's (exact), which the "
-          "frontier is held to";
+    runs.push_back(simulated_rms(ev.trace, mechanical(*ev.plant), f_->signal, settle_s_));
+    const std::size_t n = k + 1;
+    if (n < o_.min_seeds || (n - o_.min_seeds) % 4 != 0) continue;
+    Eigen::MatrixXd Y(ix(n), 2), X(ix(n), 2);
+    for (std::size_t i = 0; i < n; ++i) {
+      Y.row(ix(i)) << runs[i].aw_m_s2, runs[i].travel_rms_m;
+      X.row(ix(i)) << passive_[i].rms.aw_m_s2, passive_[i].rms.travel_rms_m;
     }
-    if (!p.rms.tyre_spring)
-      p.note += std::string(p.note.empty() ? "" : "; ") +
-                "tyre load is the dynamic tyre force (the spring force could not be formed)";
-    out.push_back(std::move(p));
+    cv = cv_means(Y, X, mu);
+    plain = plain_means(Y);
+    excess_mean = excess(cv, excess_ci);
+    (void)excess(plain, plain_ci);
+    if (std::isnan(excess_mean) || excess_ci <= o_.precision_pp) break;
+  }
+  p.seeds = runs.size();
+  // the plain means of the other columns
+  const double dn = static_cast<double>(runs.size());
+  for (const SimulatedRms& r : runs) {
+    p.rms.accel_rms_m_s2 += r.accel_rms_m_s2 / dn;
+    p.rms.tyre_load_rms_fraction += r.tyre_load_rms_fraction / dn;
+    p.rms.tyre_load_dynamic_rms_fraction += r.tyre_load_dynamic_rms_fraction / dn;
+    p.rms.force_rms_N += r.force_rms_N / dn;
+    p.rms.tyre_spring = p.rms.tyre_spring && r.tyre_spring;
+  }
+  p.aw = {cv.mean[0], t975(cv.dof) * std::sqrt(cv.cov(0, 0))};
+  p.travel = {cv.mean[1], t975(cv.dof) * std::sqrt(cv.cov(1, 1))};
+  p.rms.aw_m_s2 = p.aw.mean;
+  p.rms.travel_rms_m = p.travel.mean;
+  p.excess_percent = {excess_mean, excess_ci};
+  p.excess_ci95_plain = plain_ci;
+  const bool off_range = std::isnan(excess_mean);
+  fill_frontier_terms(p, *f_);
+  if (!off_range && p.excess_percent.ci95 > o_.precision_pp)
+    p.note += std::string(p.note.empty() ? "" : "; ") + "the excess's interval is wider than " +
+              shown_number(o_.precision_pp) + " points after " + std::to_string(p.seeds) +
+              " road samples";
+  return p;
+}
+
+std::vector<ControllerPoint> place_controllers(const scenario::Scenario& s, const Frontier& f,
+                                               const ControllerProgress& progress,
+                                               const PlacementOptions& o) {
+  Placement placement(s, f, o);
+  std::vector<ControllerPoint> out;
+  for (std::size_t i = 0; i < s.controllers.size(); ++i) {
+    if (progress) progress(i, s.controllers[i].name);
+    out.push_back(placement.place(s.controllers[i]));
   }
   return out;
 }

@@ -103,6 +103,7 @@ struct Frontier {
   std::vector<PassivePoint> passive_curve;  ///< by damping scale
   PassivePoint optimal_passive;             ///< the damping of least a_w
   std::size_t designs = 0;                  ///< LQR designs solved (all bisection steps)
+  double road_leak_hz = 0;                  ///< the design model's (FrontierOptions)
   std::vector<std::string> notes;
 };
 
@@ -143,26 +144,91 @@ struct SimulatedRms {
 SimulatedRms simulated_rms(const sim::Trace& trace, const model::MechanicalPlant& plant,
                            const std::string& signal, double from_s);
 
+/// A mean and its 95% confidence half-width (0 for an exact value).
+struct Estimate {
+  double mean = 0, ci95 = 0;
+};
+
 /// One controller of the scenario on the frontier's axes.
 struct ControllerPoint {
   std::string name;
-  SimulatedRms rms;
+  /// "exact": a linear law on an ideal actuator, the sampled loop's covariances
+  /// (sampled_covariance.hpp), the same whatever the road's seed or length. "simulated": the
+  /// mean over `seeds` road samples of the frontier's own model (below), with 95% intervals.
+  std::string method;
+  SimulatedRms rms;              ///< exact values, or the means (the plain means of the samples)
+  std::size_t seeds = 0;         ///< simulated: road samples
+  double sample_duration_s = 0;  ///< simulated: each sample's run, settle included
+  Estimate aw, travel;           ///< [m/s^2], [m]: with the control variate (below)
+  /// The excess of the mean a_w over the frontier at the mean travel, its interval by the delta
+  /// method (the frontier's slope there); NaN off the frontier's travel range
+  Estimate excess_percent;
+  double excess_ci95_plain = 0;           ///< the excess's half-width without the control variate
   double aw_frontier_at_travel_m_s2 = 0;  ///< NaN outside the frontier's travel range
-  double aw_excess_percent = 0;           ///< 100 (aw / aw_frontier_at_travel - 1), or NaN
+  double aw_excess_percent = 0;           ///< = excess_percent.mean
   double force_frontier_at_travel_N = 0;  ///< the frontier design's RMS force there, or NaN
   std::string note;
 };
 
-/// The part of a run the RMS values skip: the start from rest on a road that is not at rest
-/// (the paper car's body mode decays by e in about 3 s). 10 s, or a quarter of a shorter run.
+/// The part of a run the RMS values skip: the start from rest on a road that is not at rest.
+/// Seven e-folds of the passive vehicle's slowest mode (modes(): the paper car's body mode,
+/// 1.57 Hz at damping ratio 0.111 with its tyre damping, decays by e in 0.91 s: 6.4 s), or half
+/// of a shorter run.
 double settle_time_s(const scenario::Scenario& s);
 
-/// Called with (controller index, its name) before each simulation.
+/// How the simulated controllers are placed.
+struct PlacementOptions {
+  /// The 95% half-width asked of each simulated excess [percentage points]: road samples are
+  /// added (in fours, from `min_seeds` up to `max_seeds`) until it is met.
+  double precision_pp = 3;
+  std::size_t min_seeds = 8, max_seeds = 64;
+  /// Throws FieldError naming precision or seeds.
+  void validate() const;
+};
+
+/// Called with (controller index, its name) before each is placed.
 using ControllerProgress = std::function<void(std::size_t, const std::string&)>;
 
-/// Simulates every controller of the scenario (scenario::prepare_run, its actuator and solver)
-/// and places it against `f` at its simulated travel. Throws what simulate_into throws.
+/// Places the controllers of a scenario against its frontier `f`.
+/// - Exact when it can be: every controller with a linear law (control/linear_law.hpp: passive,
+///   PID without a limit, skyhook, LQR/LQG without a wheel accelerometer) on an exact ideal
+///   actuator.
+/// - Otherwise simulated on road samples of the frontier's own model: the scenario's ISO road
+///   with its band widened to (0.02 Hz ... 100 Hz) / speed (within what its step resolves) and
+///   its seed varied, each run settle_time_s() longer than its measured part (at least 20 s),
+///   started from rest. Each sample is paired with the passive car on the same road and an
+///   ideal actuator, whose exact values are known: a regression control variate, which cancels
+///   most of the sample's own intensity and band. Mean and 95% interval (Student t) with and
+///   without it.
+/// The passive samples are kept between calls (a tune places many candidates on the same roads).
+class Placement {
+ public:
+  /// Throws FieldError (options), what frontier checks throw.
+  Placement(const scenario::Scenario& s, const Frontier& f, PlacementOptions o = {});
+  /// Throws what evaluation::evaluate throws (a simulation error names the controller).
+  ControllerPoint place(const scenario::ControllerSpec& spec);
+  /// The exact point, or nullopt with `why` (used by place).
+  std::optional<ControllerPoint> place_exactly(const scenario::ControllerSpec& spec,
+                                               std::string& why) const;
+  const std::vector<std::string>& notes() const noexcept { return notes_; }
+
+ private:
+  struct Sample {
+    SimulatedRms rms;
+  };
+  const Sample& passive_sample(std::size_t k);
+  scenario::Scenario sample_scenario(std::size_t k) const;
+  scenario::Scenario s_;
+  const Frontier* f_;
+  PlacementOptions o_;
+  double settle_s_ = 0, duration_s_ = 0;
+  std::vector<Sample> passive_;
+  std::vector<std::string> notes_;
+};
+
+/// Places every controller of the scenario (a Placement's place()).
 std::vector<ControllerPoint> place_controllers(const scenario::Scenario& s, const Frontier& f,
-                                               const ControllerProgress& progress = {});
+                                               const ControllerProgress& progress = {},
+                                               const PlacementOptions& o = {});
 
 }  // namespace ridelab::analysis

@@ -84,12 +84,14 @@ std::vector<std::string> general_notes(const scenario::Scenario& s, const Fronti
       "frequencies Wk ignores, with ever larger forces): see force_rms_N and accel_rms_m_s2");
   n.push_back(
       "the frontier is full-state LQR with an ideal actuator and an unlimited white road "
-      "velocity; the controllers are simulated on the scenario's generated road (band " +
-      shown_number(st.n_min) + " - " + shown_number(st.n_max) + " cycle/m, " +
-      shown_number(st.n_min * st.speed_m_per_s) + " - " +
-      shown_number(st.n_max * st.speed_m_per_s) + " Hz at " + shown_number(st.speed_m_per_s) +
-      " m/s) with the scenario's actuator, the first " + shown_number(st.settle_s) +
-      " s of each run left out of its RMS values (the start from rest)");
+      "velocity, in coordinates relative to the road (no absolute position; one contact) and "
+      "continuous time. method \"exact\": a linear controller on an exact ideal actuator, "
+      "the sampled loop's exact covariance at the controller rate (zero-order hold, the "
+      "controller's own digital filters, each output averaged over the period): the same "
+      "whatever the road's seed or length. method \"simulated\": the mean over road samples "
+      "with its 95% interval (the scenario's own road sample, band " +
+      shown_number(st.n_min) + " - " + shown_number(st.n_max) +
+      " cycle/m, is not used: one sample of it is not a measurement)");
   if (!s.actuator.ideal())
     n.push_back("the scenario's actuator is not ideal: the frontier assumes an ideal one");
   if (st.frontier.passive.damping_N_s_per_m.size() > 1)
@@ -106,7 +108,8 @@ std::vector<std::string> general_notes(const scenario::Scenario& s, const Fronti
 }  // namespace
 
 FrontierStudy frontier_study(const scenario::Scenario& s, const analysis::FrontierOptions& o,
-                             const analysis::ControllerProgress& progress) {
+                             const analysis::ControllerProgress& progress,
+                             const analysis::PlacementOptions& placement) {
   analysis::check_frontier_scenario(s);
   FrontierStudy st;
   st.scenario_path = s.path;
@@ -124,8 +127,18 @@ FrontierStudy frontier_study(const scenario::Scenario& s, const analysis::Fronti
       analysis::point_at_travel(st.frontier.points, st.frontier.passive.travel_rms_m);
   st.at_optimal_passive_travel =
       analysis::point_at_travel(st.frontier.points, st.frontier.optimal_passive.travel_rms_m);
-  st.controllers = analysis::place_controllers(s, st.frontier, progress);
+  analysis::Placement places(s, st.frontier, placement);
+  for (std::size_t i = 0; i < s.controllers.size(); ++i) {
+    if (progress) progress(i, s.controllers[i].name);
+    st.controllers.push_back(places.place(s.controllers[i]));
+  }
   st.notes = st.frontier.notes;
+  bool simulated = false;
+  for (const auto& c : st.controllers)
+    simulated = simulated || c.method == "simulated";
+  if (simulated)
+    for (const auto& n : places.notes())
+      st.notes.push_back(n);
   for (auto& n : general_notes(s, st))
     st.notes.push_back(std::move(n));
   return st;
@@ -168,8 +181,13 @@ nlohmann::ordered_json frontier_json(const FrontierStudy& st) {
   for (const auto& c : st.controllers) {
     nlohmann::ordered_json o;
     o["controller"] = c.name;
+    o["method"] = c.method;
+    o["seeds"] = c.seeds;
+    o["sample_duration_s"] = c.sample_duration_s;
     o["travel_rms_m"] = c.rms.travel_rms_m;
+    o["travel_ci95_m"] = c.travel.ci95;
     o["aw_m_s2"] = c.rms.aw_m_s2;
+    o["aw_ci95_m_s2"] = c.aw.ci95;
     o["tyre_load_rms_fraction"] = c.rms.tyre_load_rms_fraction;
     o["tyre_load_is_spring_force"] = c.rms.tyre_spring;
     o["tyre_load_dynamic_rms_fraction"] = c.rms.tyre_load_dynamic_rms_fraction;
@@ -177,6 +195,8 @@ nlohmann::ordered_json frontier_json(const FrontierStudy& st) {
     o["force_rms_N"] = c.rms.force_rms_N;
     o["aw_frontier_at_travel_m_s2"] = c.aw_frontier_at_travel_m_s2;
     o["aw_excess_percent"] = c.aw_excess_percent;
+    o["aw_excess_ci95_percent"] = c.excess_percent.ci95;
+    o["aw_excess_ci95_without_control_variate_percent"] = c.excess_ci95_plain;
     o["force_frontier_at_travel_N"] = c.force_frontier_at_travel_N;
     if (!c.note.empty()) o["note"] = c.note;
     cs.push_back(o);
@@ -205,14 +225,18 @@ std::vector<std::string> write_frontier(const FrontierStudy& st, const std::stri
     std::string t =
         "controller,travel_rms_m,aw_m_s2,tyre_load_rms_fraction,aw_frontier_at_travel_m_s2,"
         "aw_excess_percent,accel_rms_m_s2,force_rms_N,tyre_load_dynamic_rms_fraction,"
-        "force_frontier_at_travel_N,note\n";
+        "force_frontier_at_travel_N,note,method,seeds,travel_ci95_m,aw_ci95_m_s2,"
+        "aw_excess_ci95_percent,aw_excess_ci95_without_control_variate_percent\n";
     for (const auto& c : st.controllers)
       t += csv_field(c.name) + "," + csv_number(c.rms.travel_rms_m) + "," +
            csv_number(c.rms.aw_m_s2) + "," + csv_number(c.rms.tyre_load_rms_fraction) + "," +
            csv_number(c.aw_frontier_at_travel_m_s2) + "," + csv_number(c.aw_excess_percent) + "," +
            csv_number(c.rms.accel_rms_m_s2) + "," + csv_number(c.rms.force_rms_N) + "," +
            csv_number(c.rms.tyre_load_dynamic_rms_fraction) + "," +
-           csv_number(c.force_frontier_at_travel_N) + "," + csv_field(c.note) + "\n";
+           csv_number(c.force_frontier_at_travel_N) + "," + csv_field(c.note) + "," + c.method +
+           "," + std::to_string(c.seeds) + "," + csv_number(c.travel.ci95) + "," +
+           csv_number(c.aw.ci95) + "," + csv_number(c.excess_percent.ci95) + "," +
+           csv_number(c.excess_ci95_plain) + "\n";
     write_file(dir / "controllers.csv", t);
   }
   {
@@ -338,15 +362,21 @@ std::string frontier_text(const FrontierStudy& st) {
   for (const auto& c : st.controllers)
     w = std::max(w, c.name.size());
   char buf[256];
-  std::snprintf(buf, sizeof buf, "%-*s %10s %8s %9s %12s %9s %9s\n", static_cast<int>(w),
-                "controller", "travel_mm", "a_w", "tyre_load", "frontier_a_w", "excess_%",
-                "force_N");
-  o << "simulated (after " << shown_number(st.settle_s) << " s):\n" << buf;
+  std::snprintf(buf, sizeof buf, "%-*s %-9s %10s %8s %9s %12s %16s %9s\n", static_cast<int>(w),
+                "controller", "method", "travel_mm", "a_w", "tyre_load", "frontier_a_w",
+                "excess_% (95%)", "force_N");
+  o << "controllers (exact: the sampled loop's covariances; simulated: road samples, mean and "
+       "95% interval):\n"
+    << buf;
   for (const auto& c : st.controllers) {
-    std::snprintf(buf, sizeof buf, "%-*s %10.2f %8.3f %9.4f %12s %9s %9.0f\n", static_cast<int>(w),
-                  c.name.c_str(), c.rms.travel_rms_m * 1e3, c.rms.aw_m_s2,
-                  c.rms.tyre_load_rms_fraction, fixed(c.aw_frontier_at_travel_m_s2, 3).c_str(),
-                  fixed(c.aw_excess_percent, 1).c_str(), c.rms.force_rms_N);
+    const std::string excess =
+        fixed(c.aw_excess_percent, 1) +
+        (c.method == "exact" ? std::string("") : " +/- " + fixed(c.excess_percent.ci95, 1));
+    std::snprintf(buf, sizeof buf, "%-*s %-9s %10.2f %8.3f %9.4f %12s %16s %9.0f\n",
+                  static_cast<int>(w), c.name.c_str(), c.method.c_str(), c.rms.travel_rms_m * 1e3,
+                  c.rms.aw_m_s2, c.rms.tyre_load_rms_fraction,
+                  fixed(c.aw_frontier_at_travel_m_s2, 3).c_str(), excess.c_str(),
+                  c.rms.force_rms_N);
     o << buf;
   }
   for (const auto& c : st.controllers)

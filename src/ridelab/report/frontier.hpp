@@ -39,7 +39,8 @@ struct FrontierStudy {
 /// The whole study for a scenario: check_frontier_scenario (ScenarioError naming the key),
 /// the frontier, the controllers simulated. Throws std::invalid_argument for an unfit signal.
 FrontierStudy frontier_study(const scenario::Scenario& s, const analysis::FrontierOptions& o,
-                             const analysis::ControllerProgress& progress = {});
+                             const analysis::ControllerProgress& progress = {},
+                             const analysis::PlacementOptions& placement = {});
 
 /// frontier.json: the road, the design, passive and optimal passive, the frontier at their
 /// travels, each controller placed against it, the notes.
