@@ -67,6 +67,7 @@ add_executable(ridelab_tests
   scenario/keys_test.cpp
   analysis/frontier_test.cpp
   analysis/sampled_covariance_test.cpp
+  analysis/placement_test.cpp
   cli/frontier_cli_test.cpp
   cli/cargo_cli_test.cpp
   linalg/riccati_test.cpp

@@ -20,17 +20,22 @@ TEST(TuneFrontier, RunMetricsPlaceTheControllerAgainstTheFrontier) {
   ASSERT_EQ(passive.name, "passive");
   const auto without = run_metrics(s, passive);
   EXPECT_EQ(without.count("aw_excess_percent"), 0u);
-  const auto m = run_metrics(s, passive, &f);
-  // the passive car is far above the frontier at its own travel (ridelab frontier: +544% on
-  // this car and road over 60 s; this run is 20 s, and the frontier falls with the cube of the
-  // travel, so a few percent less travel in a shorter run moves the excess a lot: 283% here)
+  const analysis::Placement placement(s, f, tune_placement_options());
+  const auto m = run_metrics(s, passive, &placement);
+  // the passive car is placed exactly: the frontier's own exact passive point, whatever the
+  // scenario's road sample (its 20 s run gave +283% when one road sample was the measure)
   ASSERT_TRUE(std::isfinite(m.at("aw_excess_percent")));
-  EXPECT_GT(m.at("aw_excess_percent"), 200);
-  EXPECT_LT(m.at("aw_excess_percent"), 900);
-  const double at = m.at("aw_frontier_at_travel_m_s2");
-  // the excess uses a_w after the start from rest; iso2631_aw_m_s2 is the whole run's
-  EXPECT_NEAR(m.at("aw_excess_percent"), 100 * (m.at("iso2631_aw_m_s2") / at - 1),
-              0.15 * m.at("aw_excess_percent"));
+  EXPECT_NEAR(
+      m.at("aw_excess_percent"),
+      100 * (f.passive.aw_m_s2 / analysis::aw_at_travel(f.points, f.passive.travel_rms_m) - 1),
+      1e-6);
+  EXPECT_NEAR(m.at("aw_frontier_at_travel_m_s2"),
+              analysis::aw_at_travel(f.points, f.passive.travel_rms_m), 1e-12);
+  // a fuzzy controller is simulated on the placement's road samples: the same number twice
+  const auto* fuzzy = &s.controllers.back();
+  const auto a = run_metrics(s, *fuzzy, &placement), b = run_metrics(s, *fuzzy, &placement);
+  EXPECT_TRUE(std::isfinite(a.at("aw_excess_percent"))) << fuzzy->name;
+  EXPECT_EQ(a.at("aw_excess_percent"), b.at("aw_excess_percent"));
 }
 
 TEST(TuneFrontier, TheExcessIsAnObjectiveThatImproves) {

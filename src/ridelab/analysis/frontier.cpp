@@ -576,7 +576,7 @@ void fill_frontier_terms(ControllerPoint& p, const Frontier& f) {
 }  // namespace
 
 Placement::Placement(const scenario::Scenario& s, const Frontier& f, PlacementOptions o)
-    : s_(s), f_(&f), o_(o) {
+    : s_(s), f_(f), o_(o) {
   o_.validate();
   (void)road_velocity_intensity(s_);  // an ISO road
   settle_s_ = seven_e_folds_s(s_.vehicle);
@@ -610,18 +610,19 @@ scenario::Scenario Placement::sample_scenario(std::size_t k) const {
   return s;
 }
 
-const Placement::Sample& Placement::passive_sample(std::size_t k) {
-  while (passive_.size() <= k) {
-    scenario::Scenario s = sample_scenario(passive_.size());
-    s.actuator = control::ActuatorSpec{};  // ideal: the passive car whose exact value is known
-    const scenario::ControllerSpec passive{"passive", scenario::PassiveSpec{}};
-    const evaluation::Evaluation ev = evaluation::evaluate(s, passive);
-    Sample smp;
-    smp.rms = simulated_rms(ev.trace, mechanical(*ev.plant), f_->signal, settle_s_);
-
-    passive_.push_back(smp);
+SimulatedRms Placement::passive_sample(std::size_t k) const {
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (const auto it = passive_.find(k); it != passive_.end()) return it->second;
   }
-  return passive_[k];
+  scenario::Scenario s = sample_scenario(k);
+  s.actuator = control::ActuatorSpec{};  // ideal: the passive car whose exact value is known
+  const scenario::ControllerSpec passive{"passive", scenario::PassiveSpec{}};
+  const evaluation::Evaluation ev = evaluation::evaluate(s, passive);
+  const SimulatedRms r = simulated_rms(ev.trace, mechanical(*ev.plant), f_.signal, settle_s_);
+  const std::lock_guard<std::mutex> lock(mutex_);
+  passive_[k] = r;  // the same bits whichever thread ran it
+  return r;
 }
 
 std::optional<ControllerPoint> Placement::place_exactly(const scenario::ControllerSpec& spec,
@@ -636,12 +637,11 @@ std::optional<ControllerPoint> Placement::place_exactly(const scenario::Controll
     why = "the plant is not linear";
     return std::nullopt;
   }
-  const h2::DesignModel d = h2::design_model(*mp, {f_->signal, true, f_->road_leak_hz});
+  const h2::DesignModel d = h2::design_model(*mp, {f_.signal, true, f_.road_leak_hz});
   std::vector<const control::Controller*> cs;
   for (const auto& c : run.controllers)
     cs.push_back(c.get());
-  const auto loop =
-      sampled_rms(*mp, d, cs, 1 / s_.sim.controller_rate_hz, f_->intensity_m2_s3, why);
+  const auto loop = sampled_rms(*mp, d, cs, 1 / s_.sim.controller_rate_hz, f_.intensity_m2_s3, why);
   if (!loop) return std::nullopt;
   ControllerPoint p;
   p.name = spec.name;
@@ -654,26 +654,26 @@ std::optional<ControllerPoint> Placement::place_exactly(const scenario::Controll
   p.rms.force_rms_N = loop->rms.max_force_N();
   p.aw = {p.rms.aw_m_s2, 0};
   p.travel = {p.rms.travel_rms_m, 0};
-  p.excess_percent = {excess_of(*f_, p.rms.aw_m_s2, p.rms.travel_rms_m), 0};
-  fill_frontier_terms(p, *f_);
+  p.excess_percent = {excess_of(f_, p.rms.aw_m_s2, p.rms.travel_rms_m), 0};
+  fill_frontier_terms(p, f_);
   return p;
 }
 
-ControllerPoint Placement::place(const scenario::ControllerSpec& spec) {
+ControllerPoint Placement::place(const scenario::ControllerSpec& spec) const {
   std::string why;
   if (auto exact = place_exactly(spec, why)) return *exact;
   ControllerPoint p;
   p.name = spec.name;
   p.method = "simulated";
   p.sample_duration_s = duration_s_;
-  std::vector<SimulatedRms> runs;
+  std::vector<SimulatedRms> runs, refs;
   evaluation::Evaluation ev;
   // the excess of mean a_w and travel, and its 95% half-width (delta method: the frontier's
   // a_w F(t) and its slope at the mean travel)
   const auto excess = [&](const Means& m, double& ci) {
-    const double aw = m.mean[0], t = m.mean[1], F = aw_at_travel(f_->points, t);
-    const double dt = 1e-4 * t, Fp = aw_at_travel(f_->points, t + dt),
-                 Fm = aw_at_travel(f_->points, t - dt);
+    const double aw = m.mean[0], t = m.mean[1], F = aw_at_travel(f_.points, t);
+    const double dt = 1e-4 * t, Fp = aw_at_travel(f_.points, t + dt),
+                 Fm = aw_at_travel(f_.points, t - dt);
     if (std::isnan(F) || std::isnan(Fp) || std::isnan(Fm)) {
       ci = kNaN;
       return kNaN;
@@ -684,21 +684,21 @@ ControllerPoint Placement::place(const scenario::ControllerSpec& spec) {
   };
   Means cv, plain;
   double excess_ci = kNaN, plain_ci = kNaN, excess_mean = kNaN;
-  const Eigen::Vector2d mu{f_->passive.aw_m_s2, f_->passive.travel_rms_m};
+  const Eigen::Vector2d mu{f_.passive.aw_m_s2, f_.passive.travel_rms_m};
   for (std::size_t k = 0; k < o_.max_seeds; ++k) {
-    (void)passive_sample(k);  // the passive car on this road (kept: its vector may grow)
+    refs.push_back(passive_sample(k));  // the passive car on this road
     try {
       evaluation::evaluate_into(ev, sample_scenario(k), spec);
     } catch (const sim::SimulationError& e) {
       throw sim::SimulationError("controller \"" + spec.name + "\": " + e.what());
     }
-    runs.push_back(simulated_rms(ev.trace, mechanical(*ev.plant), f_->signal, settle_s_));
+    runs.push_back(simulated_rms(ev.trace, mechanical(*ev.plant), f_.signal, settle_s_));
     const std::size_t n = k + 1;
     if (n < o_.min_seeds || (n - o_.min_seeds) % 4 != 0) continue;
     Eigen::MatrixXd Y(ix(n), 2), X(ix(n), 2);
     for (std::size_t i = 0; i < n; ++i) {
       Y.row(ix(i)) << runs[i].aw_m_s2, runs[i].travel_rms_m;
-      X.row(ix(i)) << passive_[i].rms.aw_m_s2, passive_[i].rms.travel_rms_m;
+      X.row(ix(i)) << refs[i].aw_m_s2, refs[i].travel_rms_m;
     }
     cv = cv_means(Y, X, mu);
     plain = plain_means(Y);
@@ -723,7 +723,7 @@ ControllerPoint Placement::place(const scenario::ControllerSpec& spec) {
   p.excess_percent = {excess_mean, excess_ci};
   p.excess_ci95_plain = plain_ci;
   const bool off_range = std::isnan(excess_mean);
-  fill_frontier_terms(p, *f_);
+  fill_frontier_terms(p, f_);
   if (!off_range && p.excess_percent.ci95 > o_.precision_pp)
     p.note += std::string(p.note.empty() ? "" : "; ") + "the excess's interval is wider than " +
               shown_number(o_.precision_pp) + " points after " + std::to_string(p.seeds) +

@@ -30,6 +30,9 @@
 // simulated controllers meet the same road at the rear a wheelbase later.
 #include <cstddef>
 #include <functional>
+#include <map>
+#include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -200,29 +203,29 @@ using ControllerProgress = std::function<void(std::size_t, const std::string&)>;
 ///   ideal actuator, whose exact values are known: a regression control variate, which cancels
 ///   most of the sample's own intensity and band. Mean and 95% interval (Student t) with and
 ///   without it.
-/// The passive samples are kept between calls (a tune places many candidates on the same roads).
+/// The passive samples are kept between calls (a tune places many candidates on the same roads);
+/// place() may be called from several threads at once.
 class Placement {
  public:
   /// Throws FieldError (options), what frontier checks throw.
   Placement(const scenario::Scenario& s, const Frontier& f, PlacementOptions o = {});
   /// Throws what evaluation::evaluate throws (a simulation error names the controller).
-  ControllerPoint place(const scenario::ControllerSpec& spec);
+  ControllerPoint place(const scenario::ControllerSpec& spec) const;
   /// The exact point, or nullopt with `why` (used by place).
   std::optional<ControllerPoint> place_exactly(const scenario::ControllerSpec& spec,
                                                std::string& why) const;
+  const Frontier& frontier() const noexcept { return f_; }
   const std::vector<std::string>& notes() const noexcept { return notes_; }
 
  private:
-  struct Sample {
-    SimulatedRms rms;
-  };
-  const Sample& passive_sample(std::size_t k);
+  SimulatedRms passive_sample(std::size_t k) const;
   scenario::Scenario sample_scenario(std::size_t k) const;
   scenario::Scenario s_;
-  const Frontier* f_;
+  Frontier f_;
   PlacementOptions o_;
   double settle_s_ = 0, duration_s_ = 0;
-  std::vector<Sample> passive_;
+  mutable std::mutex mutex_;
+  mutable std::map<std::size_t, SimulatedRms> passive_;  ///< by road sample
   std::vector<std::string> notes_;
 };
 

@@ -21,7 +21,7 @@ namespace {
 
 struct FrontierArgs {
   std::string scenario, out, signal;
-  double r_force = 0;
+  double r_force = 0, precision = 3;
   bool no_figures = false, force = false;
 };
 
@@ -56,6 +56,13 @@ int run_frontier(const FrontierArgs& a) {
   } catch (const FieldError& e) {
     return bad("--r-force: " + e.message());
   }
+  analysis::PlacementOptions placement;
+  placement.precision_pp = a.precision;
+  try {
+    placement.validate();
+  } catch (const FieldError& e) {
+    return bad("--precision: " + e.message());
+  }
   {
     const auto plant = model::make_plant(s.vehicle);
     const auto& mp = dynamic_cast<const model::MechanicalPlant&>(*plant);
@@ -77,18 +84,18 @@ int run_frontier(const FrontierArgs& a) {
     if (line.elapsed_s() < 1) return;
     shown = true;
     char buf[200];
-    std::snprintf(buf, sizeof buf, "frontier: simulating controller %zu/%zu (%s), %.1f s", i + 1,
+    std::snprintf(buf, sizeof buf, "frontier: placing controller %zu/%zu (%s), %.1f s", i + 1,
                   s.controllers.size(), name.c_str(), line.elapsed_s());
     line.show(buf, false);
   };
   report::FrontierStudy st;
   try {
-    st = report::frontier_study(s, o, progress);
+    st = report::frontier_study(s, o, progress, placement);
   } catch (const std::invalid_argument& e) {
     return bad(a.scenario + ": " + e.what());
   }
   if (shown)
-    line.show("frontier: " + std::to_string(s.controllers.size()) + " controllers simulated", true);
+    line.show("frontier: " + std::to_string(s.controllers.size()) + " controllers placed", true);
   const auto missing = report::write_frontier(st, folder.path(), !a.no_figures);
   throw_if_interrupted();  // all or nothing
   const std::string warning = folder.commit();
@@ -112,7 +119,9 @@ void add_frontier_commands(CLI::App& app, std::function<int()>& run) {
       "The H2-optimal trade-off between comfort (a_w) and RMS suspension travel, with the RMS "
       "tyre spring load at most the passive car's, for a linear vehicle on an ISO 8608 road "
       "(exact covariances of full-state LQR designs); the passive car, its best damping and "
-      "every controller of the scenario (simulated) on the same axes (docs/frontier.md)");
+      "every controller of the scenario on the same axes: exact for linear controllers on an "
+      "ideal actuator, else the mean over road samples with its 95% interval "
+      "(docs/frontier.md)");
   c->add_option("scenario", a->scenario, "Scenario file (.toml) with an iso8608 road")->required();
   c->add_option("--out", a->out, "Output folder (default: out/<name>-frontier)");
   c->add_option("--signal", a->signal,
@@ -120,6 +129,10 @@ void add_frontier_commands(CLI::App& app, std::function<int()>& run) {
                 "acceleration; cargo_accel_m_s2 for the goods)");
   c->add_option("--r-force", a->r_force,
                 "The force penalty [(m/s^2)^2/N^2] (default 0: (0.1 / total mass)^2)");
+  c->add_option("--precision", a->precision,
+                "The 95% half-width asked of each simulated controller's excess, in percentage "
+                "points (default 3): road samples are added until it is met (linear controllers "
+                "on an ideal actuator are exact)");
   c->add_flag("--no-figures", a->no_figures, "Write the tables only (no gnuplot)");
   add_force_flag(c, a->force);
   c->callback([&run, a] { run = [a] { return run_frontier(*a); }; });

@@ -206,6 +206,65 @@ nlohmann::ordered_json frontier_json(const FrontierStudy& st) {
   return j;
 }
 
+namespace {
+
+// The controllers' numbers beside their markers, each put where it overlaps no number placed
+// before it and no marker: candidates around the marker tried in turn, in pixels of the plot
+// area (the 1200 x 620 canvas, the plot between its margins; log axes lx0..lx1, ly0..ly1),
+// then written as labels at data coordinates.
+std::string number_labels(const FrontierStudy& st, double lx0, double lx1, double ly0, double ly1) {
+  constexpr double W = 1200 * 0.68 - 80, H = 620 - 95, ch_w = 7.5, ch_h = 12;
+  struct Box {
+    double x0, y0, x1, y1;
+    bool hits(const Box& o) const { return x0 < o.x1 && o.x0 < x1 && y0 < o.y1 && o.y0 < y1; }
+  };
+  std::vector<Box> taken;
+  std::vector<std::pair<double, double>> at;  // the markers, in pixels (y up)
+  for (const auto& c : st.controllers) {
+    const double u = (std::log(c.rms.travel_rms_m * 1e3) - lx0) / (lx1 - lx0) * W;
+    const double v = (std::log(c.rms.aw_m_s2) - ly0) / (ly1 - ly0) * H;
+    at.emplace_back(u, v);
+    if (std::isfinite(u) && std::isfinite(v)) taken.push_back({u - 4, v - 4, u + 4, v + 4});
+  }
+  std::ostringstream o;
+  for (std::size_t i = 0; i < st.controllers.size(); ++i) {
+    const auto [u, v] = at[i];
+    if (!std::isfinite(u) || !std::isfinite(v)) continue;
+    const std::string text = std::to_string(i + 1);
+    const double w = ch_w * static_cast<double>(text.size()), h = ch_h;
+    // right, left, above, below, then the diagonals, then further out
+    const double d = 6;
+    const std::pair<double, double> offsets[] = {
+        {d, -h / 2},     {-d - w, -h / 2},     {-w / 2, d},         {-w / 2, -d - h},
+        {d, d},          {-d - w, d},          {d, -d - h},         {-d - w, -d - h},
+        {3 * d, -h / 2}, {-3 * d - w, -h / 2}, {-w / 2, 3 * d},     {-w / 2, -3 * d - h},
+        {3 * d, 3 * d},  {-3 * d - w, 3 * d},  {3 * d, -3 * d - h}, {-3 * d - w, -3 * d - h},
+        {6 * d, -h / 2}, {-6 * d - w, -h / 2}, {-w / 2, 6 * d},     {-w / 2, -6 * d - h}};
+    Box chosen{u + offsets[0].first, v + offsets[0].second, u + offsets[0].first + w,
+               v + offsets[0].second + h};
+    for (const auto& [dx, dy] : offsets) {
+      const Box b{u + dx, v + dy, u + dx + w, v + dy + h};
+      bool free = true;
+      for (const Box& t : taken)
+        free = free && !b.hits(t);
+      if (free) {
+        chosen = b;
+        break;
+      }
+    }
+    taken.push_back(chosen);
+    // the box's lower left corner in data coordinates (gnuplot puts a left-aligned label's
+    // baseline at `at`; the text's centre is about a third of its height above it)
+    const double x = std::exp(lx0 + chosen.x0 / W * (lx1 - lx0));
+    const double y = std::exp(ly0 + (chosen.y0 + h / 3) / H * (ly1 - ly0));
+    o << "set label " << 2000 + i << " '" << text << "' at " << csv_number(x) << ","
+      << csv_number(y) << " left font ',9' front\n";
+  }
+  return o.str();
+}
+
+}  // namespace
+
 std::vector<std::string> write_frontier(const FrontierStudy& st, const std::string& folder,
                                         bool figures) {
   const fs::path dir(folder);
@@ -261,7 +320,9 @@ std::vector<std::string> write_frontier(const FrontierStudy& st, const std::stri
   fig.title = "Comfort against suspension travel: " + st.scenario_name;
   fig.caption = "a_w of " + f.signal +
                 " against RMS travel: the H2 frontier (tyre spring load <= passive), the passive "
-                "car over damping scales, and the scenario's controllers (simulated)";
+                "car over damping scales, and the scenario's controllers by number (exact, or "
+                "simulated with 95% intervals in both axes; the legend beside the plot names "
+                "them)";
   {
     std::ostringstream dat;
     dat << "# block 0: frontier travel_mm,aw_m_s2\n";
@@ -270,14 +331,18 @@ std::vector<std::string> write_frontier(const FrontierStudy& st, const std::stri
     dat << "\n\n# block 1: passive over damping scales travel_mm,aw_m_s2\n";
     for (const auto& p : f.passive_curve)
       dat << csv_number(p.travel_rms_m * 1e3) << "," << csv_number(p.aw_m_s2) << "\n";
-    dat << "\n\n# block 2: controllers travel_mm,aw_m_s2,label\n";
+    // the controllers by number (the legend beside the plot names them): block 2 the exact
+    // ones, block 5 the simulated ones with their 95% intervals in both axes
+    dat << "\n\n# block 2: controllers placed exactly travel_mm,aw_m_s2,number\n";
     std::size_t shown = 0;
-    for (const auto& c : st.controllers)
-      if (std::isfinite(c.rms.aw_m_s2) && c.rms.travel_rms_m > 0) {
+    for (std::size_t i = 0; i < st.controllers.size(); ++i) {
+      const auto& c = st.controllers[i];
+      if (c.method == "exact" && std::isfinite(c.rms.aw_m_s2) && c.rms.travel_rms_m > 0) {
         dat << csv_number(c.rms.travel_rms_m * 1e3) << "," << csv_number(c.rms.aw_m_s2) << ","
-            << gnuplot::quote(c.name) << "\n";
+            << i + 1 << "\n";
         ++shown;
       }
+    }
     if (shown == 0) dat << "nan,nan,\"\"\n";
     dat << "\n\n# block 3: passive (exact) travel_mm,aw_m_s2,label\n"
         << csv_number(f.passive.travel_rms_m * 1e3) << "," << csv_number(f.passive.aw_m_s2)
@@ -287,6 +352,18 @@ std::vector<std::string> write_frontier(const FrontierStudy& st, const std::stri
         << csv_number(f.optimal_passive.aw_m_s2) << ","
         << gnuplot::quote("optimal passive " + damping_text(f.optimal_passive.damping_N_s_per_m))
         << "\n";
+    dat << "\n\n# block 5: controllers simulated travel_mm,aw_m_s2,travel_ci95_mm,aw_ci95,number\n";
+    std::size_t simulated = 0;
+    for (std::size_t i = 0; i < st.controllers.size(); ++i) {
+      const auto& c = st.controllers[i];
+      if (c.method != "exact" && std::isfinite(c.rms.aw_m_s2) && c.rms.travel_rms_m > 0) {
+        dat << csv_number(c.rms.travel_rms_m * 1e3) << "," << csv_number(c.rms.aw_m_s2) << ","
+            << csv_number(c.travel.ci95 * 1e3) << "," << csv_number(c.aw.ci95) << "," << i + 1
+            << "\n";
+        ++simulated;
+      }
+    }
+    if (simulated == 0) dat << "nan,nan,nan,nan,0\n";
     write_file(figdir / "frontier.dat", dat.str());
   }
   // the axes span every point drawn, with a margin (log scale)
@@ -301,9 +378,35 @@ std::vector<std::string> write_frontier(const FrontierStudy& st, const std::stri
     span(p.travel_rms_m, p.aw_m_s2);
   for (const auto& c : st.controllers)
     span(c.rms.travel_rms_m, c.rms.aw_m_s2);
+  // the legend table beside the plot: one line per controller, its number, name, method and
+  // excess (no label on the plot but the number, so that none collide)
+  std::ostringstream legend;
+  const double line_h = std::min(0.045, 0.8 / static_cast<double>(st.controllers.size() + 1));
+  legend << "set label 1000 'controllers (excess over the frontier)' at screen 0.70,0.93 left "
+            "font ',10' noenhanced\n";
+  for (std::size_t i = 0; i < st.controllers.size(); ++i) {
+    const auto& c = st.controllers[i];
+    std::string text = std::to_string(i + 1) + "  " + c.name + ": ";
+    if (std::isnan(c.aw_excess_percent))
+      text += "off the frontier";
+    else
+      text += fixed(c.aw_excess_percent, 1) + "%" +
+              (c.method == "exact" ? " (exact)" : " +/- " + fixed(c.excess_percent.ci95, 1));
+    legend << "set label " << 1001 + i << " " << gnuplot::quote(text) << " at screen 0.70,"
+           << csv_number(0.93 - line_h * static_cast<double>(i + 1)) << " left font ',9' "
+           << "noenhanced\n";
+  }
+  legend << "set label 999 "
+         << gnuplot::quote("optimal passive: " + damping_text(f.optimal_passive.damping_N_s_per_m))
+         << " at screen 0.70,"
+         << csv_number(0.93 - line_h * (static_cast<double>(st.controllers.size()) + 1.5))
+         << " left font ',9' noenhanced\n";
+  legend << number_labels(st, std::log(x0 * 1e3 / 1.25), std::log(x1 * 1e3 * 1.6),
+                          std::log(y0 / 1.5), std::log(y1 * 2.5));
   std::ostringstream gp;
   gp << "set title " << gnuplot::quote(fig.title) << " noenhanced\n"
-     << "set xlabel 'RMS suspension travel [mm]'\n"
+     << "set rmargin at screen 0.68\n"
+     << legend.str() << "set xlabel 'RMS suspension travel [mm]'\n"
      << "set ylabel " << gnuplot::quote("a_w [m/s^2] of " + f.signal) << " noenhanced\n"
      << "set logscale xy\nset grid xtics ytics mxtics mytics\nset key top right\n"
      << "set xrange [" << csv_number(x0 * 1e3 / 1.25) << ":" << csv_number(x1 * 1e3 * 1.6)
@@ -314,16 +417,15 @@ std::vector<std::string> write_frontier(const FrontierStudy& st, const std::stri
      << "     'frontier.dat' index 1 using 1:2 with lines lw 2 dt 2 lc rgb '#555555' title "
         "'passive, damping scaled', \\\n"
      << "     'frontier.dat' index 3:4 using 1:2 with points pt 6 ps 1.5 lc rgb '#555555' "
-        "notitle, \\\n"
-     << "     'frontier.dat' index 3 using 1:2:3 with labels offset 1,-1 left font ',10' "
-        "noenhanced notitle, \\\n"
-     << "     'frontier.dat' index 4 using 1:2:3 with labels offset -1,-1 right font ',10' "
-        "noenhanced notitle, \\\n"
-     << "     'frontier.dat' index 2 using 1:2 with points pt 7 ps 1.3 lc rgb '#d62728' title "
-        "'controllers (simulated)', \\\n"
-     << "     'frontier.dat' index 2 using 1:2:3 with labels offset 1,0.8 left noenhanced "
-        "notitle\n";
-  const Figure drawn = gnuplot::run(figdir, fig, gnuplot::terminal_block(fig.name, gp.str()));
+        "title 'passive and optimal passive (exact)', \\\n"
+
+     << "     'frontier.dat' index 2 using 1:2 with points pt 5 ps 1.1 lc rgb '#2ca02c' title "
+        "'controllers, exact', \\\n"
+
+     << "     'frontier.dat' index 5 using 1:2:3:4 with xyerrorbars pt 7 ps 0.9 lc rgb '#d62728' "
+        "title 'controllers, simulated (95%)'\n";
+  const Figure drawn =
+      gnuplot::run(figdir, fig, gnuplot::terminal_block(fig.name, gp.str(), 1200, 620));
   if (!drawn.drawn) missing.push_back(fig.name + ": " + drawn.missing_why);
   return missing;
 }

@@ -104,28 +104,33 @@ Variable parse_variable(const std::string& text, const Spelling& spelling) {
 
 std::map<std::string, double> run_metrics(const scenario::Scenario& s,
                                           const scenario::ControllerSpec& c,
-                                          const analysis::Frontier* frontier) {
+                                          const analysis::Placement* placement) {
   thread_local evaluation::Evaluation ev;  // its trace's storage reused
   evaluation::evaluate_into(ev, s, c);
   std::map<std::string, double> m;
   for (auto& [name, v] : ev.values())
     m[name] = v;
-  if (frontier) {
-    const auto& plant = dynamic_cast<const model::MechanicalPlant&>(*ev.plant);
-    const auto rms =
-        analysis::simulated_rms(ev.trace, plant, frontier->signal, analysis::settle_time_s(s));
-    const double at = analysis::aw_at_travel(frontier->points, rms.travel_rms_m);
-    m["aw_frontier_at_travel_m_s2"] = at;
-    m["aw_excess_percent"] = 100 * (rms.aw_m_s2 / at - 1);  // NaN off the frontier's range
+  if (placement) {
+    // ridelab frontier's estimator: exact for a linear law, else the road samples (the same
+    // ones for every candidate: common random numbers)
+    const analysis::ControllerPoint p = placement->place(c);
+    m["aw_frontier_at_travel_m_s2"] = p.aw_frontier_at_travel_m_s2;
+    m["aw_excess_percent"] = p.aw_excess_percent;  // NaN off the frontier's range
   }
   return m;
+}
+
+analysis::PlacementOptions tune_placement_options() {
+  analysis::PlacementOptions o;
+  o.min_seeds = o.max_seeds = kTuneRoadSamples;
+  return o;
 }
 
 namespace {
 // The frontier of the scenario's vehicle and road, when an objective or a constraint reads a
 // metric that needs it (computed once: the controller's keys do not change it).
-std::shared_ptr<const analysis::Frontier> frontier_if_needed(const TuneSpec& t,
-                                                             const scenario::Scenario& base) {
+std::shared_ptr<const analysis::Placement> frontier_if_needed(const TuneSpec& t,
+                                                              const scenario::Scenario& base) {
   bool needed = false;
   for (const char* name : kFrontierMetrics) {
     for (const auto& o : t.objectives)
@@ -140,8 +145,9 @@ std::shared_ptr<const analysis::Frontier> frontier_if_needed(const TuneSpec& t,
     throw std::invalid_argument(std::string("aw_excess_percent needs the frontier, which needs ") +
                                 "an ISO 8608 road and a linear vehicle: " + e.what());
   }
-  return std::make_shared<const analysis::Frontier>(
-      analysis::frontier(base.vehicle, analysis::road_velocity_intensity(base)));
+  return std::make_shared<const analysis::Placement>(
+      base, analysis::frontier(base.vehicle, analysis::road_velocity_intensity(base)),
+      tune_placement_options());
 }
 }  // namespace
 
@@ -194,7 +200,7 @@ TuneResult run_tune(const TuneSpec& t, const TuneHooks& hooks) {
     }
   }
   TuneResult r;
-  const std::shared_ptr<const analysis::Frontier> frontier = frontier_if_needed(t, base);
+  const std::shared_ptr<const analysis::Placement> frontier = frontier_if_needed(t, base);
   // the starting point must give every objective a value: a tune of inf or NaN tunes nothing
   r.start_metrics = run_metrics(base, start, frontier.get());
   for (const auto& o : t.objectives)
