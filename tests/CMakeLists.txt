@@ -176,6 +176,15 @@ endif()
 find_program(RIDELAB_CHROMEDRIVER NAMES chromedriver)
 execute_process(COMMAND ${RIDELAB_PYTHON3} -c "import selenium" RESULT_VARIABLE no_selenium
                 OUTPUT_QUIET ERROR_QUIET)
+# The frontier figure at 16 controllers (tests/browser/frontier_in_chromium.py): no two texts of
+# it overlap in Chromium, every controller numbered.
+if(RIDELAB_CHROMEDRIVER AND RIDELAB_PYTHON3 AND no_selenium EQUAL 0)
+  add_test(NAME Browser.FrontierFigureTextsDoNotOverlap
+           COMMAND ${RIDELAB_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/browser/frontier_in_chromium.py
+                   --ridelab $<TARGET_FILE:ridelab> --work ${PROJECT_BINARY_DIR}/frontier-figure-check
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Browser.FrontierFigureTextsDoNotOverlap PROPERTIES TIMEOUT 300 COST 200)
+endif()
 if(RIDELAB_EMXX AND RIDELAB_CHROMEDRIVER AND RIDELAB_PYTHON3 AND no_selenium EQUAL 0)
   add_test(NAME Browser.FisViewMatchesFisEvalDigitForDigit
            COMMAND ${RIDELAB_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/viewer/check_fis_view.py
