@@ -309,6 +309,33 @@ Frontier frontier(const model::VehicleSpec& vehicle, double intensity, const Fro
       f.notes.push_back("the frontier's smallest travel is " + mm(f.points.front().travel_rms_m));
   }
 
+  // the price of the force penalty: at the passive travel with r_force / kSmallPenaltyFactor
+  // (bisection on log q_travel: the travel falls as q_travel grows)
+  {
+    const double r_small = f.r_force / kSmallPenaltyFactor, target = f.passive.travel_rms_m;
+    FrontierPoint& s = f.small_penalty_at_passive_travel;
+    s.travel_rms_m = target;
+    s.aw_m_s2 = s.force_rms_N = s.accel_rms_m_s2 = s.tyre_load_rms_fraction = s.q_travel =
+        s.q_tyre = kNaN;
+    double qlo = std::log(q0) - 12 * std::log(10.0), qhi = std::log(q0) + 12 * std::log(10.0);
+    std::optional<FrontierPoint> best;
+    for (int k = 0; k < 60 && qhi - qlo > 1e-7; ++k) {
+      const double mid = (qlo + qhi) / 2;
+      const auto p =
+          constrained_design(d, intensity, std::exp(mid), q0, tyre_limit, r_small, f.designs);
+      if (!p) {
+        qhi = mid;  // a large q_travel the tyre limit cannot meet: travel goes down with it
+        continue;
+      }
+      if (p->travel_rms_m > target)
+        qlo = mid;
+      else
+        qhi = mid;
+      best = p;
+    }
+    if (best && std::abs(best->travel_rms_m / target - 1) < 1e-3) s = *best;
+  }
+
   // the optimal-passive curve, then the minimum refined by golden section on log scale
   const double l0 = std::log(o.damping_scale_min), l1 = std::log(o.damping_scale_max);
   for (std::size_t i = 0; i < o.damping_points; ++i) {

@@ -105,10 +105,21 @@ struct Frontier {
   std::vector<FrontierPoint> points;        ///< Pareto-optimal, by travel
   std::vector<PassivePoint> passive_curve;  ///< by damping scale
   PassivePoint optimal_passive;             ///< the damping of least a_w
-  std::size_t designs = 0;                  ///< LQR designs solved (all bisection steps)
-  double road_leak_hz = 0;                  ///< the design model's (FrontierOptions)
+  /// What the force penalty costs: the design at the passive car's travel (within its tyre
+  /// load) with r_force / kSmallPenaltyFactor, its a_w and RMS force (as r_force -> 0 the
+  /// Wk-weighted optimum degenerates: ever larger forces for ever less a_w). NaN when none
+  /// reaches that travel.
+  FrontierPoint small_penalty_at_passive_travel;
+  std::size_t designs = 0;  ///< LQR designs solved (all bisection steps)
+  double road_leak_hz = 0;  ///< the design model's (FrontierOptions)
   std::vector<std::string> notes;
 };
+
+/// The factor the force penalty is divided by for Frontier::small_penalty_at_passive_travel.
+/// 100: beyond it SLICOT's Riccati solve fails on the paper car (the Hamiltonian's eigenvalues
+/// come within rounding of the imaginary axis); an independent solve at r_force / 10^4 gives
+/// 0.1757 m/s^2 with a 5.3 kN RMS force at the passive travel (docs/frontier.md).
+inline constexpr double kSmallPenaltyFactor = 100;
 
 /// The sweep on `vehicle` (a linear mechanical plant) under a white road velocity of `intensity`.
 /// Throws std::invalid_argument for a plant without a linear form or an unknown or unfit signal

@@ -173,6 +173,8 @@ nlohmann::ordered_json frontier_json(const FrontierStudy& st) {
   j["optimal_passive"] = passive_json(f.optimal_passive);
   j["frontier_at_passive_travel"] = point_json(st.at_passive_travel);
   j["frontier_at_optimal_passive_travel"] = point_json(st.at_optimal_passive_travel);
+  j["small_force_penalty_factor"] = analysis::kSmallPenaltyFactor;
+  j["small_force_penalty_at_passive_travel"] = point_json(f.small_penalty_at_passive_travel);
   j["frontier_points"] = f.points.size();
   if (!f.points.empty())
     j["frontier_travel_range_m"] = {f.points.front().travel_rms_m, f.points.back().travel_rms_m};
@@ -454,6 +456,10 @@ std::string frontier_text(const FrontierStudy& st) {
   };
   at_line("frontier at the passive travel ", st.at_passive_travel);
   at_line("frontier at the optimal passive's travel ", st.at_optimal_passive_travel);
+  at_line(("the same at the passive travel with r_force / " +
+           shown_number(analysis::kSmallPenaltyFactor) + " (the penalty's price) ")
+              .c_str(),
+          f.small_penalty_at_passive_travel);
   o << "frontier: " << f.points.size() << " Pareto-optimal designs";
   if (!f.points.empty())
     o << ", travel " << fixed(f.points.front().travel_rms_m * 1e3, 2) << " - "
