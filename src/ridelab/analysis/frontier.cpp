@@ -613,10 +613,11 @@ Placement::Placement(const scenario::Scenario& s, const Frontier& f, PlacementOp
   const road::Iso8608Spec& spec = iso.profile->spec();
   const double v = iso.speed_m_per_s;
   notes_.push_back(
-      "simulated controllers: " + std::to_string(o_.min_seeds) + " to " +
-      std::to_string(o_.max_seeds) + " road samples each (until the excess's 95% interval is " +
-      shown_number(o_.precision_pp) + " points or less), " + shown_number(duration_s_) +
-      " s each with the first " + shown_number(settle_s_) +
+      "simulated controllers: a pilot of " + std::to_string(o_.min_seeds) +
+      " road samples each, then as many as their interval says a 95% interval of +/- " +
+      shown_number(o_.precision_pp) + " points on the excess needs (at most " +
+      std::to_string(o_.max_seeds) + "), " + shown_number(duration_s_) + " s each with the first " +
+      shown_number(settle_s_) +
       " s left out (7 e-folds of the slowest mode), the road band widened to " +
       shown_number(std::min(spec.n_min, 0.02 / v) * v) + " - " +
       shown_number(std::min(std::max(spec.n_max, 100 / v), 0.45 / spec.step_m) * v) +
@@ -712,16 +713,20 @@ ControllerPoint Placement::place(const scenario::ControllerSpec& spec) const {
   Means cv, plain;
   double excess_ci = kNaN, plain_ci = kNaN, excess_mean = kNaN;
   const Eigen::Vector2d mu{f_.passive.aw_m_s2, f_.passive.travel_rms_m};
-  for (std::size_t k = 0; k < o_.max_seeds; ++k) {
-    refs.push_back(passive_sample(k));  // the passive car on this road
-    try {
-      evaluation::evaluate_into(ev, sample_scenario(k), spec);
-    } catch (const sim::SimulationError& e) {
-      throw sim::SimulationError("controller \"" + spec.name + "\": " + e.what());
+  // two stages (Stein): a pilot of min_seeds samples says how many the precision needs, those
+  // are run, and the interval is that of all of them; no look between (a look after every few
+  // samples, stopping at the first narrow interval, would stop on the samples that understate
+  // the variance and cover the long-run value less often than 95%)
+  const auto run_to = [&](std::size_t n) {
+    for (std::size_t k = runs.size(); k < n; ++k) {
+      refs.push_back(passive_sample(k));  // the passive car on this road
+      try {
+        evaluation::evaluate_into(ev, sample_scenario(k), spec);
+      } catch (const sim::SimulationError& e) {
+        throw sim::SimulationError("controller \"" + spec.name + "\": " + e.what());
+      }
+      runs.push_back(simulated_rms(ev.trace, mechanical(*ev.plant), f_.signal, settle_s_));
     }
-    runs.push_back(simulated_rms(ev.trace, mechanical(*ev.plant), f_.signal, settle_s_));
-    const std::size_t n = k + 1;
-    if (n < o_.min_seeds || (n - o_.min_seeds) % 4 != 0) continue;
     Eigen::MatrixXd Y(ix(n), 2), X(ix(n), 2);
     for (std::size_t i = 0; i < n; ++i) {
       Y.row(ix(i)) << runs[i].aw_m_s2, runs[i].travel_rms_m;
@@ -731,7 +736,13 @@ ControllerPoint Placement::place(const scenario::ControllerSpec& spec) const {
     plain = plain_means(Y);
     excess_mean = excess(cv, excess_ci);
     (void)excess(plain, plain_ci);
-    if (std::isnan(excess_mean) || excess_ci <= o_.precision_pp) break;
+  };
+  run_to(o_.min_seeds);
+  if (!std::isnan(excess_mean) && excess_ci > o_.precision_pp) {
+    const double ratio = excess_ci / o_.precision_pp;
+    const auto needed = static_cast<std::size_t>(
+        std::ceil(static_cast<double>(o_.min_seeds) * ratio * ratio * 1.1));
+    run_to(std::min(o_.max_seeds, std::max(needed, o_.min_seeds + 1)));
   }
   p.seeds = runs.size();
   // the plain means of the other columns

@@ -192,10 +192,12 @@ double settle_time_s(const scenario::Scenario& s);
 
 /// How the simulated controllers are placed.
 struct PlacementOptions {
-  /// The 95% half-width asked of each simulated excess [percentage points]: road samples are
-  /// added (in fours, from `min_seeds` up to `max_seeds`) until it is met.
+  /// The 95% half-width asked of each simulated excess [percentage points]. Two stages: a
+  /// pilot of `min_seeds` road samples, then as many as its interval says the precision needs
+  /// (at most `max_seeds`), the interval of all of them reported (it may end a little wider
+  /// than asked, and says so).
   double precision_pp = 3;
-  std::size_t min_seeds = 8, max_seeds = 64;
+  std::size_t min_seeds = 16, max_seeds = 128;
   /// Throws FieldError naming precision or seeds.
   void validate() const;
 };
