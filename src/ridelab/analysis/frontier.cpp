@@ -541,7 +541,10 @@ double t975(std::size_t dof) {
 // The means of the columns of Y (a_w, travel per sample) and their covariance, plain and with
 // the control variates X (the passive car's a_w and travel on the same samples, of known means
 // mu): the regression estimator, the intercept of Y on [1, X - mu] (Glasserman, Monte Carlo
-// Methods in Financial Engineering, 4.1), its covariance sigma^2 [(Z'Z)^-1]_00.
+// Methods in Financial Engineering, 4.1). Its covariance is the HC3 sandwich (MacKinnon & White,
+// J. Econometrics 29, 1985), which holds when the residuals' spread varies with X, as it does
+// for a saturating or switching controller (the plain sigma^2 [(Z'Z)^-1]_00 then gave intervals
+// a third too narrow in the seed study of tests/analysis/placement_test.cpp).
 struct Means {
   Eigen::Vector2d mean;
   Eigen::Matrix2d cov;  ///< of the mean
@@ -564,9 +567,16 @@ Means cv_means(const Eigen::MatrixXd& Y, const Eigen::MatrixXd& X, const Eigen::
   const Eigen::MatrixXd ZtZi = (Z.transpose() * Z).inverse();
   const Eigen::MatrixXd B = ZtZi * Z.transpose() * Y;
   const Eigen::MatrixXd R = Y - Z * B;
+  // the intercept's weights per sample, a = [(Z'Z)^-1 Z']_0, and the leverages h_i
+  const Eigen::RowVectorXd a = ZtZi.row(0) * Z.transpose();
   Means m;
   m.mean = B.row(0).transpose();
-  m.cov = (R.transpose() * R) / static_cast<double>(n - 3) * ZtZi(0, 0);
+  m.cov.setZero();
+  for (Index i = 0; i < n; ++i) {
+    const double h = Z.row(i) * ZtZi * Z.row(i).transpose();
+    const double w = a[i] / (1 - h);
+    m.cov += w * w * R.row(i).transpose() * R.row(i);
+  }
   m.dof = static_cast<std::size_t>(n - 3);
   return m;
 }
