@@ -23,7 +23,8 @@ namespace {
 using namespace ridelab;
 
 std::string write_scenario(const std::string& name, int seed, double duration_s,
-                           const std::string& controllers) {
+                           const std::string& controllers,
+                           const std::string& actuator = "kind = \"ideal\"\n") {
   const auto dir =
       std::filesystem::temp_directory_path() / ("ridelab-placement-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
@@ -35,8 +36,8 @@ std::string write_scenario(const std::string& name, int seed, double duration_s,
                       << "\n[vehicle]\nbody_mass_kg = 500\nwheel_mass_kg = 200\n"
                          "spring_rate_N_per_m = 70500\ntyre_rate_N_per_m = 150000\n"
                          "damping_N_s_per_m = 370\ntyre_damping_N_s_per_m = 8620\n"
-                         "[actuator]\nkind = \"ideal\"\n"
-                      << controllers;
+                         "[actuator]\n"
+                      << actuator << controllers;
   return path.string();
 }
 
@@ -74,6 +75,33 @@ TEST(Placement, LinearControllersAreExactWhateverTheRoadSeedOrLength) {
   const auto p = pa.place(a.controllers[0]);
   EXPECT_NEAR(p.rms.aw_m_s2, paper_frontier().passive.aw_m_s2, 1e-9);
   EXPECT_NEAR(p.rms.travel_rms_m, paper_frontier().passive.travel_rms_m, 1e-12);
+}
+
+TEST(Placement, TheSimulatedEstimateOfALinearLoopAgreesWithItsExactValue) {
+  // skyhook 3000 behind a 0.1 ms first-order lag: a linear loop, but not an exact ideal
+  // actuator, so it is simulated; the lag is 1/10 of the period and moves the exact value little
+  const std::string sky =
+      "[[controllers]]\nname = \"sky\"\nkind = \"skyhook\"\n"
+      "sky_damping_N_s_per_m = 3000\n";
+  const scenario::Scenario lagged = scenario::read_scenario(
+      write_scenario("lag", 11, 20, sky, "kind = \"ideal\"\ntime_constant_s = 1e-4\n"));
+  const scenario::Scenario ideal = scenario::read_scenario(write_scenario("nolag", 11, 20, sky));
+  const auto sim = analysis::Placement(lagged, paper_frontier()).place(lagged.controllers[0]);
+  const auto exact = analysis::Placement(ideal, paper_frontier()).place(ideal.controllers[0]);
+  ASSERT_EQ(sim.method, "simulated");
+  ASSERT_EQ(exact.method, "exact");
+  // the travel: the exact value inside the interval (with the lag's own small effect)
+  EXPECT_NEAR(sim.travel.mean, exact.travel.mean, sim.travel.ci95 + 0.002 * exact.travel.mean);
+  // a_w: the simulated record reads the body acceleration once per period, just after the force
+  // update, which reads an active controller's a_w low (docs/frontier.md): within 0-5% below
+  const double ratio = sim.aw.mean / exact.aw.mean;
+  EXPECT_LT(ratio, 1.0 + sim.aw.ci95 / exact.aw.mean);
+  EXPECT_GT(ratio, 0.95);
+  std::printf(
+      "skyhook 3000: simulated a_w %.4f +/- %.4f, travel %.3f +/- %.3f mm; exact %.4f, "
+      "%.3f mm\n",
+      sim.aw.mean, sim.aw.ci95, sim.travel.mean * 1e3, sim.travel.ci95 * 1e3, exact.aw.mean,
+      exact.travel.mean * 1e3);
 }
 
 TEST(Placement, SimulatedIntervalsCoverTheLongRunValueInASeedStudy) {
