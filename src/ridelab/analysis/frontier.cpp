@@ -612,6 +612,20 @@ void fill_frontier_terms(ControllerPoint& p, const Frontier& f) {
 
 }  // namespace
 
+namespace {
+
+// The road samples' upper band limit [cycle/m]: 100 Hz at the speed, within what the profile's
+// grid resolves and, for the exact solver (which sees the road as a cubic over each controller
+// period), at most a sixth of the controller rate (sim/resolution.hpp's rule for errors below
+// a percent).
+double sample_n_max(const scenario::Scenario& s, const road::Iso8608Spec& spec, double v) {
+  double n = std::min(std::max(spec.n_max, 100 / v), 0.45 / spec.step_m);
+  if (s.sim.solver == sim::Solver::exact) n = std::min(n, s.sim.controller_rate_hz / 6 / v);
+  return std::max(n, spec.n_max);
+}
+
+}  // namespace
+
 Placement::Placement(const scenario::Scenario& s, const Frontier& f, PlacementOptions o)
     : s_(s), f_(f), o_(o) {
   o_.validate();
@@ -630,7 +644,7 @@ Placement::Placement(const scenario::Scenario& s, const Frontier& f, PlacementOp
       shown_number(settle_s_) +
       " s left out (7 e-folds of the slowest mode), the road band widened to " +
       shown_number(std::min(spec.n_min, 0.02 / v) * v) + " - " +
-      shown_number(std::min(std::max(spec.n_max, 100 / v), 0.45 / spec.step_m) * v) +
+      shown_number(sample_n_max(s_, spec, v) * v) +
       " Hz; each sample paired with the passive car on the same road (a control variate of "
       "known exact value)");
 }
@@ -642,7 +656,7 @@ scenario::Scenario Placement::sample_scenario(std::size_t k) const {
   const double v = iso.speed_m_per_s;
   spec.seed = spec.seed + 7919 * (k + 1);
   spec.n_min = std::min(spec.n_min, 0.02 / v);
-  spec.n_max = std::min(std::max(spec.n_max, 100 / v), 0.45 / spec.step_m);
+  spec.n_max = sample_n_max(s_, spec, v);
   spec.length_m = std::max({spec.length_m, 2 / spec.n_min, 1.05 * duration_s_ * v});
   s.road = road::Iso8608Road{v, std::make_shared<const road::Iso8608Profile>(spec)};
   return s;
