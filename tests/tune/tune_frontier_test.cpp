@@ -31,11 +31,15 @@ TEST(TuneFrontier, RunMetricsPlaceTheControllerAgainstTheFrontier) {
       1e-6);
   EXPECT_NEAR(m.at("aw_frontier_at_travel_m_s2"),
               analysis::aw_at_travel(f.points, f.passive.travel_rms_m), 1e-12);
-  // a fuzzy controller is simulated on the placement's road samples: the same number twice
+  // a fuzzy controller is simulated on the placement's road samples: the number ridelab
+  // frontier's placement gives it, to the bit (one truth; the passive samples already cached
+  // in one placement and not in the other)
   const auto* fuzzy = &s.controllers.back();
-  const auto a = run_metrics(s, *fuzzy, &placement), b = run_metrics(s, *fuzzy, &placement);
+  const auto a = run_metrics(s, *fuzzy, &placement);
   EXPECT_TRUE(std::isfinite(a.at("aw_excess_percent"))) << fuzzy->name;
-  EXPECT_EQ(a.at("aw_excess_percent"), b.at("aw_excess_percent"));
+  const auto placed = analysis::Placement(s, f).place(*fuzzy);
+  EXPECT_EQ(placed.method, "simulated");
+  EXPECT_EQ(a.at("aw_excess_percent"), placed.aw_excess_percent);
 }
 
 TEST(TuneFrontier, TheExcessIsAnObjectiveThatImproves) {

@@ -111,8 +111,8 @@ std::map<std::string, double> run_metrics(const scenario::Scenario& s,
   for (auto& [name, v] : ev.values())
     m[name] = v;
   if (placement) {
-    // ridelab frontier's estimator: exact for a linear law, else the road samples (the same
-    // ones for every candidate: common random numbers)
+    // ridelab frontier's estimator, the same bits: exact for a linear law, else the road
+    // samples (the same ones for every candidate: common random numbers)
     const analysis::ControllerPoint p = placement->place(c);
     m["aw_frontier_at_travel_m_s2"] = p.aw_frontier_at_travel_m_s2;
     m["aw_excess_percent"] = p.aw_excess_percent;  // NaN off the frontier's range
@@ -121,9 +121,7 @@ std::map<std::string, double> run_metrics(const scenario::Scenario& s,
 }
 
 analysis::PlacementOptions tune_placement_options() {
-  analysis::PlacementOptions o;
-  o.min_seeds = o.max_seeds = kTuneRoadSamples;
-  return o;
+  return {};
 }
 
 namespace {

@@ -63,16 +63,14 @@ TuneResult run_tune(const TuneSpec& spec, const TuneHooks& hooks = {});
 
 /// The metrics of one run of a scenario's controller, by name (metric_names()). With a
 /// placement (analysis/frontier.hpp, of the same vehicle and road) also its place against the
-/// frontier, by ridelab frontier's estimator: aw_frontier_at_travel_m_s2 and aw_excess_percent
-/// (controllers.csv), exact for a linear law, else the mean over kTuneRoadSamples road samples
-/// with the passive control variate (the same samples for every candidate).
+/// frontier by ridelab frontier's own estimator, the same bits as its controllers.csv:
+/// aw_frontier_at_travel_m_s2 and aw_excess_percent, exact for a linear law, else the mean over
+/// road samples with the passive control variate (the same samples for every candidate).
 std::map<std::string, double> run_metrics(const scenario::Scenario& s,
                                           const scenario::ControllerSpec& c,
                                           const analysis::Placement* placement = nullptr);
-/// The road samples of a tune's placement (fixed: the objective is then a smooth function of
-/// the candidate, common random numbers).
-inline constexpr std::size_t kTuneRoadSamples = 8;
-/// PlacementOptions with kTuneRoadSamples samples.
+/// The placement a tune uses: ridelab frontier's defaults, so that a tuned controller's
+/// aw_excess_percent is the number `ridelab frontier` prints for it.
 analysis::PlacementOptions tune_placement_options();
 /// The metrics that need the scenario's frontier.
 inline constexpr const char* kFrontierMetrics[] = {"aw_excess_percent",
