@@ -67,7 +67,10 @@ TEST_P(PaperCar, MatchesTheIndependentCovariances) {
   p.damping_N_s_per_m = c.damping_N_s_per_m;
   const auto plant = model::quarter_car_plant(p);
   const DesignModel d = design_model(as_mechanical(*plant));
-  ASSERT_EQ(d.states.size(), 4u + 1u + 8u);
+  // relative coordinates: the plant's 4 states and Wk's 8, no road height
+  ASSERT_EQ(d.states.size(), 4u + 8u);
+  ASSERT_TRUE(d.relative);
+  ASSERT_EQ(d.road_states, 0u);
   MatrixXd K;
   if (c.sky_N_s_per_m > 0) {
     // u = -c_sky * body velocity (state 2: body_velocity_m_s)
