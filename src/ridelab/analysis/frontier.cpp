@@ -527,8 +527,10 @@ void PlacementOptions::validate() const {
   if (!(precision_pp > 0) || !std::isfinite(precision_pp))
     throw FieldError("precision", "must be a positive number of percentage points, got " +
                                       shown_number(precision_pp));
-  if (min_seeds < 3 || max_seeds < min_seeds || max_seeds > 10000)
-    throw FieldError("seeds", "must be 3 <= min_seeds <= max_seeds <= 10000");
+  // the regression on [1, passive a_w, passive travel] needs n > 3 for its t quantile, and a
+  // few more for leverages below 1
+  if (min_seeds < 6 || max_seeds < min_seeds || max_seeds > 10000)
+    throw FieldError("seeds", "must be 6 <= min_seeds <= max_seeds <= 10000");
 }
 
 namespace {
@@ -617,7 +619,7 @@ namespace {
 // The road samples' upper band limit [cycle/m]: 100 Hz at the speed, within what the profile's
 // grid resolves and, for the exact solver (which sees the road as a cubic over each controller
 // period), at most a sixth of the controller rate (sim/resolution.hpp's rule for errors below
-// a percent).
+// a percent); never below the scenario's own n_max, which its reader accepted.
 double sample_n_max(const scenario::Scenario& s, const road::Iso8608Spec& spec, double v) {
   double n = std::min(std::max(spec.n_max, 100 / v), 0.45 / spec.step_m);
   if (s.sim.solver == sim::Solver::exact) n = std::min(n, s.sim.controller_rate_hz / 6 / v);
@@ -724,13 +726,18 @@ ControllerPoint Placement::place(const scenario::ControllerSpec& spec) const {
   // a_w F(t) and its slope at the mean travel)
   const auto excess = [&](const Means& m, double& ci) {
     const double aw = m.mean[0], t = m.mean[1], F = aw_at_travel(f_.points, t);
-    const double dt = 1e-4 * t, Fp = aw_at_travel(f_.points, t + dt),
-                 Fm = aw_at_travel(f_.points, t - dt);
-    if (std::isnan(F) || std::isnan(Fp) || std::isnan(Fm)) {
+    if (std::isnan(F)) {
       ci = kNaN;
       return kNaN;
     }
-    const Eigen::Vector2d g{100 / F, -100 * aw * (Fp - Fm) / (2 * dt) / (F * F)};
+    // the slope by a central difference, one-sided at the frontier's ends
+    const double dt = 1e-4 * t;
+    double tp = t + dt, tm = t - dt, Fp = aw_at_travel(f_.points, tp),
+           Fm = aw_at_travel(f_.points, tm);
+    if (std::isnan(Fp)) tp = t, Fp = F;
+    if (std::isnan(Fm)) tm = t, Fm = F;
+    const double slope = tp > tm ? (Fp - Fm) / (tp - tm) : 0;
+    const Eigen::Vector2d g{100 / F, -100 * aw * slope / (F * F)};
     ci = t975(m.dof) * std::sqrt(std::max(0.0, g.dot(m.cov * g)));
     return 100 * (aw / F - 1);
   };
