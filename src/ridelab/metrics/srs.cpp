@@ -7,6 +7,7 @@
 #include <string>
 
 #include "ridelab/field_error.hpp"
+#include "ridelab/interrupt.hpp"
 #include "ridelab/metrics/peaks.hpp"
 
 namespace ridelab::metrics {
@@ -173,6 +174,7 @@ ShockResponseSpectrum shock_response_spectrum(std::span<const double> accel, dou
   s.q = q;
   s.frequency_hz.assign(frequency_hz.begin(), frequency_hz.end());
   for (double f : frequency_hz) {
+    throw_if_interrupted();  // each frequency is a pass over the record: long on an hour's run
     const Extremes e = respond(accel, fs_hz, f, q, oversample_for(f, fs_hz), [](double) {});
     s.primary.push_back(e.primary);
     s.residual.push_back(e.residual);
