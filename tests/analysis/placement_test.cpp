@@ -92,11 +92,10 @@ TEST(Placement, TheSimulatedEstimateOfALinearLoopAgreesWithItsExactValue) {
   ASSERT_EQ(exact.method, "exact");
   // the travel: the exact value inside the interval (with the lag's own small effect)
   EXPECT_NEAR(sim.travel.mean, exact.travel.mean, sim.travel.ci95 + 0.002 * exact.travel.mean);
-  // a_w: the simulated record reads the body acceleration once per period, just after the force
-  // update, which reads an active controller's a_w low (docs/frontier.md): within 0-5% below
-  const double ratio = sim.aw.mean / exact.aw.mean;
-  EXPECT_LT(ratio, 1.0 + sim.aw.ci95 / exact.aw.mean);
-  EXPECT_GT(ratio, 0.95);
+  // a_w: from each period's mean acceleration, as the exact placement averages the continuous
+  // signal over the period (docs/frontier.md), so the exact value is inside the interval too,
+  // with the lag's own small effect (one reading per period, as before, read 0.35-0.6% low)
+  EXPECT_NEAR(sim.aw.mean, exact.aw.mean, sim.aw.ci95 + 0.004 * exact.aw.mean);
   std::printf(
       "skyhook 3000: simulated a_w %.4f +/- %.4f, travel %.3f +/- %.3f mm; exact %.4f, "
       "%.3f mm\n",

@@ -85,6 +85,22 @@ TEST(RoadCli, AnalyzeTheSimulatorsOwnTrace) {
   // the trace CSV keeps 9 digits: the same a_w as the run's own metrics to 1e-6
   EXPECT_NEAR(j["iso2631_aw_m_s2"].get<double>(),
               metrics["systems"]["passive"]["ride"]["iso2631_aw_m_s2"].get<double>(), 1e-6);
+  // ... from each period's mean acceleration, the recorded velocity's change, found by itself
+  EXPECT_EQ(j["velocity_column"], "body_velocity_m_s");
+  const std::string trace = (dir / "traces" / "fuzzy.csv").string();
+  const Result means = run("analyze " + trace + " --velocity-column body_velocity_m_s");
+  const Result samples = run("analyze " + trace + " --velocity-column none");
+  ASSERT_EQ(means.code, 0) << means.err;
+  ASSERT_EQ(samples.code, 0) << samples.err;
+  const auto jm = nlohmann::json::parse(means.out), js = nlohmann::json::parse(samples.out);
+  EXPECT_TRUE(js["velocity_column"].is_null());
+  EXPECT_NEAR(jm["iso2631_aw_m_s2"].get<double>(),
+              metrics["systems"]["fuzzy"]["ride"]["iso2631_aw_m_s2"].get<double>(), 1e-6);
+  EXPECT_NE(jm["iso2631_aw_m_s2"].get<double>(), js["iso2631_aw_m_s2"].get<double>());
+  EXPECT_EQ(jm["peak_m_s2"], js["peak_m_s2"]);  // the peak is the samples' either way
+  const Result missing = run("analyze " + trace + " --velocity-column nope_m_s");
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.err.find("no column 'nope_m_s'"), std::string::npos) << missing.err;
   std::filesystem::remove_all(dir);
 }
 

@@ -429,8 +429,9 @@ SimulatedRms simulated_rms(const sim::Trace& trace, const model::MechanicalPlant
   const std::string sig =
       signal.empty() ? plant.signals().at(plant.floor_acceleration()).name : signal;
   SimulatedRms r;
-  const double fs = static_cast<double>(n - 1) / (t.back() - t[first]);
-  const metrics::AccelerationMetrics a = metrics::acceleration_metrics(tail(column_of(sig)), fs);
+  (void)column_of(sig);
+  const metrics::AccelerationMetrics a =
+      metrics::signal_acceleration_metrics(trace, plant, plant.signal_index(sig), first);
   r.aw_m_s2 = a.aw;
   r.accel_rms_m_s2 = a.rms;
 
@@ -508,20 +509,11 @@ namespace {
 double seven_e_folds_s(const model::VehicleSpec& vehicle) {
   const auto plant = model::make_plant(vehicle);
   const auto* mp = dynamic_cast<const model::MechanicalPlant*>(plant.get());
-  double slowest = std::numeric_limits<double>::infinity();  // the least decay rate [1/s]
-  if (mp)  // the poles of its modes (model::modes): the least -Re(lambda)
-    for (const std::complex<double>& l :
-         Eigen::EigenSolver<Eigen::MatrixXd>(model::state_space(mp->in_contact_model()).A, false)
-             .eigenvalues())
-      if (l.real() < 0) slowest = std::min(slowest, -l.real());
-  return std::isfinite(slowest) && slowest > 0 ? 7 / slowest : 10.0;
+  const double slowest = mp ? model::slowest_decay_per_s(mp->in_contact_model()) : 0.0;
+  return slowest > 0 ? 7 / slowest : 10.0;
 }
 
 }  // namespace
-
-double settle_time_s(const scenario::Scenario& s) {
-  return std::min(seven_e_folds_s(s.vehicle), s.sim.duration_s / 2);
-}
 
 void PlacementOptions::validate() const {
   if (!(precision_pp > 0) || !std::isfinite(precision_pp))
@@ -798,18 +790,6 @@ ControllerPoint Placement::place(const scenario::ControllerSpec& spec) const {
               shown_number(o_.precision_pp) + " points after " + std::to_string(p.seeds) +
               " road samples";
   return p;
-}
-
-std::vector<ControllerPoint> place_controllers(const scenario::Scenario& s, const Frontier& f,
-                                               const ControllerProgress& progress,
-                                               const PlacementOptions& o) {
-  Placement placement(s, f, o);
-  std::vector<ControllerPoint> out;
-  for (std::size_t i = 0; i < s.controllers.size(); ++i) {
-    if (progress) progress(i, s.controllers[i].name);
-    out.push_back(placement.place(s.controllers[i]));
-  }
-  return out;
 }
 
 }  // namespace ridelab::analysis

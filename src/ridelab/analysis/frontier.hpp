@@ -184,12 +184,6 @@ struct ControllerPoint {
   std::string note;
 };
 
-/// The part of a run the RMS values skip: the start from rest on a road that is not at rest.
-/// Seven e-folds of the passive vehicle's slowest mode (modes(): the paper car's body mode,
-/// 1.57 Hz at damping ratio 0.111 with its tyre damping, decays by e in 0.91 s: 6.4 s), or half
-/// of a shorter run.
-double settle_time_s(const scenario::Scenario& s);
-
 /// How the simulated controllers are placed.
 struct PlacementOptions {
   /// The 95% half-width asked of each simulated excess [percentage points]. Two stages: a
@@ -211,7 +205,7 @@ using ControllerProgress = std::function<void(std::size_t, const std::string&)>;
 ///   actuator.
 /// - Otherwise simulated on road samples of the frontier's own model: the scenario's ISO road
 ///   with its band widened to (0.02 Hz ... 100 Hz) / speed (within what its step resolves) and
-///   its seed varied, each run settle_time_s() longer than its measured part (at least 20 s),
+///   its seed varied, each run settle_s() longer than its measured part (at least 20 s),
 ///   started from rest. Each sample is paired with the passive car on the same road and an
 ///   ideal actuator, whose exact values are known: a regression control variate, which cancels
 ///   most of the sample's own intensity and band. Mean and 95% interval (Student t) with and
@@ -229,6 +223,11 @@ class Placement {
                                                std::string& why) const;
   const Frontier& frontier() const noexcept { return f_; }
   const std::vector<std::string>& notes() const noexcept { return notes_; }
+  /// The part of each simulated run its RMS values skip, the start from rest on a road that is
+  /// not at rest: seven e-folds of the passive vehicle's slowest mode (modes(): the paper car's
+  /// body mode, 1.57 Hz at damping ratio 0.111 with its tyre damping, decays by e in 0.91 s:
+  /// 6.4 s).
+  double settle_s() const noexcept { return settle_s_; }
 
  private:
   SimulatedRms passive_sample(std::size_t k) const;
@@ -241,10 +240,5 @@ class Placement {
   mutable std::map<std::size_t, SimulatedRms> passive_;  ///< by road sample
   std::vector<std::string> notes_;
 };
-
-/// Places every controller of the scenario (a Placement's place()).
-std::vector<ControllerPoint> place_controllers(const scenario::Scenario& s, const Frontier& f,
-                                               const ControllerProgress& progress = {},
-                                               const PlacementOptions& o = {});
 
 }  // namespace ridelab::analysis

@@ -6,9 +6,9 @@
 #include <vector>
 
 #include <Eigen/Eigenvalues>
-#include <unsupported/Eigen/MatrixFunctions>
 
 #include "ridelab/linalg/riccati.hpp"
+#include "ridelab/linalg/sampled.hpp"
 
 namespace ridelab::analysis {
 namespace {
@@ -20,38 +20,6 @@ using Eigen::RowVectorXd;
 
 Index ix(std::size_t i) {
   return static_cast<Index>(i);
-}
-
-// One step h of s' = A s + B u + G nu (u held, E[nu nu'] = W delta): Phi, Gamma, Qd (Van Loan).
-struct Step {
-  MatrixXd phi, gamma, qd;
-};
-Step discretise(const MatrixXd& A, const MatrixXd& B, const MatrixXd& GWG, double h) {
-  const Index n = A.rows(), m = B.cols();
-  MatrixXd zoh = MatrixXd::Zero(n + m, n + m);
-  zoh.topLeftCorner(n, n) = A * h;
-  zoh.topRightCorner(n, m) = B * h;
-  const MatrixXd e = zoh.exp();
-  MatrixXd vl = MatrixXd::Zero(2 * n, 2 * n);
-  vl.topLeftCorner(n, n) = -A * h;
-  vl.topRightCorner(n, n) = GWG * h;
-  vl.bottomRightCorner(n, n) = A.transpose() * h;
-  const MatrixXd v = vl.exp();
-  Step s;
-  s.phi = e.topLeftCorner(n, n);
-  s.gamma = e.topRightCorner(n, m);
-  s.qd = v.bottomRightCorner(n, n).transpose() * v.topRightCorner(n, n);
-  s.qd = (s.qd + s.qd.transpose()).eval() / 2;
-  return s;
-}
-
-double spectral_radius(const MatrixXd& M) {
-  if (M.size() == 0) return 0;
-  Eigen::EigenSolver<MatrixXd> es(M, false);
-  double r = 0;
-  for (const auto& l : es.eigenvalues())
-    r = std::max(r, std::abs(l));
-  return r;
 }
 
 }  // namespace
@@ -129,11 +97,12 @@ std::optional<SampledLoop> sampled_rms(const model::MechanicalPlant& plant,
   Ku << Dc * Ys, Cc, Dc * Yu;
   const MatrixXd GWG = intensity * d.G * d.G.transpose();
   // sub-steps short against the fastest mode of the design model
-  const double fastest = spectral_radius(d.A);
+  const double fastest = linalg::spectral_radius(d.A);
   std::size_t N = static_cast<std::size_t>(std::ceil(T * fastest / 0.05));
   N = std::max<std::size_t>(8, N + (N % 2));
   const double h = T / static_cast<double>(N);
-  const Step one = discretise(d.A, d.B, GWG, h);
+  const linalg::Held one = linalg::zero_order_hold(d.A, d.B, h);
+  const MatrixXd one_qd = linalg::held_noise_covariance(d.A, GWG, h);
   std::vector<MatrixXd> phi(N + 1), gamma(N + 1), qd(N + 1);
   phi[0] = MatrixXd::Identity(ns, ns);
   gamma[0] = MatrixXd::Zero(ns, ix(m));
@@ -141,7 +110,7 @@ std::optional<SampledLoop> sampled_rms(const model::MechanicalPlant& plant,
   for (std::size_t k = 0; k < N; ++k) {
     phi[k + 1] = one.phi * phi[k];
     gamma[k + 1] = gamma[k] + phi[k] * one.gamma;
-    qd[k + 1] = one.phi * qd[k] * one.phi.transpose() + one.qd;
+    qd[k + 1] = one.phi * qd[k] * one.phi.transpose() + one_qd;
   }
   MatrixXd F = MatrixXd::Zero(nz, nz);
   F.topRows(ns).leftCols(ns) = phi[N];
@@ -151,7 +120,7 @@ std::optional<SampledLoop> sampled_rms(const model::MechanicalPlant& plant,
   F.block(ns, ns + nxi, nxi, ix(m)) = Bc * Yu;
   F.bottomRows(ix(m)) = Ku;
   SampledLoop out;
-  out.spectral_radius = spectral_radius(F);
+  out.spectral_radius = linalg::spectral_radius(F);
   out.substeps = N;
   if (!(out.spectral_radius < 1)) {
     why = "its sampled loop is unstable (spectral radius " + std::to_string(out.spectral_radius) +

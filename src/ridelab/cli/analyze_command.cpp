@@ -28,6 +28,7 @@ namespace {
 
 struct AnalyzeArgs {
   std::string trace, column = "body_accel_m_s2", out;
+  std::optional<std::string> velocity_column;
   bool psd = false, srs = false, fds = false, force = false, from_rest = false;
   std::vector<std::string> profiles;
   metrics::CargoProtectionConfig config;
@@ -112,9 +113,25 @@ int analyze(AnalyzeArgs& a) {
     folder = std::make_unique<report::OutputFolder>(a.out, inputs, a.force, "analyze", as_option);
   }
 
-  const auto csv = scenario::read_columns(a.trace, {"t_s", a.column});
+  // the velocity the acceleration is the rate of: given, or a ridelab trace's own
+  // (X_accel_m_s2 beside X_velocity_m_s); "none" reads the samples alone
+  std::vector<std::string> required = {"t_s", a.column}, if_present;
+  const std::string accel_suffix = "accel_m_s2";
+  if (a.velocity_column) {
+    if (*a.velocity_column != "none") required.push_back(*a.velocity_column);
+  } else if (a.column.size() >= accel_suffix.size() &&
+             a.column.compare(a.column.size() - accel_suffix.size(), accel_suffix.size(),
+                              accel_suffix) == 0) {
+    if_present.push_back(a.column.substr(0, a.column.size() - accel_suffix.size()) +
+                         "velocity_m_s");
+  }
+  const auto csv = scenario::read_columns(a.trace, required, if_present);
   const auto& t = csv.values[0];
   const auto& acc = csv.values[1];
+  const std::vector<double>& velocity = csv.values.size() > 2 ? csv.values[2] : acc;
+  std::string velocity_name;
+  if (csv.values.size() > 2 && !velocity.empty())
+    velocity_name = required.size() > 2 ? required[2] : if_present.front();
   const auto fail = [&](std::size_t line, const std::string& msg) {
     return bad(a.trace + ":" + (line ? std::to_string(line) + ":" : "") + " " + msg);
   };
@@ -158,10 +175,18 @@ int analyze(AnalyzeArgs& a) {
                  " Hz, at or beyond the Nyquist frequency of " + a.trace + " (" +
                  shown_number(fs / 2) + " Hz at " + shown_number(fs) +
                  " Hz sampling): nothing to compare; choose a profile within the record's band");
-  const auto m = metrics::acceleration_metrics(acc, fs);
+  // as simulate reads its own accelerations (metrics/ride.hpp): the peak from the samples,
+  // the rest from each period's mean, the velocity's change over it
+  const auto m = velocity_name.empty()
+                     ? metrics::acceleration_metrics(acc, fs)
+                     : metrics::acceleration_metrics(acc, metrics::period_means(velocity, fs), fs);
   nlohmann::ordered_json j;
   j["file"] = a.trace;
   j["column"] = a.column;
+  if (velocity_name.empty())
+    j["velocity_column"] = nullptr;
+  else
+    j["velocity_column"] = velocity_name;
   j["samples"] = acc.size();
   j["sample_rate_hz"] = fs;
   j["duration_s"] = t.back() - t.front();
@@ -224,6 +249,11 @@ void add_analyze_command(CLI::App& app, std::function<int()>& run) {
       "time, kurtosis and moving RMS; docs/cargo.md)");
   an->add_option("trace", a->trace, "CSV file with a header row")->required();
   an->add_option("--column", a->column, "The acceleration column [m/s^2]")->capture_default_str();
+  an->add_option("--velocity-column", a->velocity_column,
+                 "The velocity column [m/s] the acceleration is the rate of: RMS, a_w and VDV "
+                 "from each sample period's mean acceleration, as simulate computes them "
+                 "(default: X_velocity_m_s beside an X_accel_m_s2 column, when the trace has it; "
+                 "none: from the samples)");
   an->add_flag("--psd", a->psd, "Write the PSD as CSV frequency_hz,psd_g2_per_hz on stdout");
   an->add_flag("--srs", a->srs, "Write the shock response spectrum as CSV frequency_hz,srs_g");
   an->add_flag("--fds", a->fds,

@@ -124,7 +124,8 @@ int run_main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    app.exit(e);  // prints the message
+    // CLI11's own message, in ridelab's form: one "ridelab: error:" line, then where to look
+    std::cerr << "ridelab: error: " << e.what() << "\nRun with --help for more information.\n";
     return kExitBadInput;
   }
   // Every command stops cleanly on Ctrl-C and SIGTERM: the long ones poll the flag, the others

@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
-#include <unsupported/Eigen/MatrixFunctions>
 
 #include "ridelab/field_error.hpp"
 #include "ridelab/linalg/riccati.hpp"
+#include "ridelab/linalg/sampled.hpp"
 
 namespace ridelab::control {
 namespace {
@@ -16,24 +16,6 @@ using Eigen::MatrixXd;
 
 Index ix(std::size_t i) {
   return static_cast<Index>(i);
-}
-
-// The exact discretisation of x' = A x + B v with v held over T: [Phi, Gamma].
-std::pair<MatrixXd, MatrixXd> zoh(const MatrixXd& A, const MatrixXd& B, double T) {
-  const Index n = A.rows(), m = B.cols();
-  MatrixXd aug = MatrixXd::Zero(n + m, n + m);
-  aug.topLeftCorner(n, n) = A * T;
-  aug.topRightCorner(n, m) = B * T;
-  const MatrixXd e = aug.exp();
-  return {e.topLeftCorner(n, n), e.topRightCorner(n, m)};
-}
-
-double spectral_radius(const MatrixXd& M) {
-  Eigen::EigenSolver<MatrixXd> es(M, false);
-  double r = 0;
-  for (const auto& l : es.eigenvalues())
-    r = std::max(r, std::abs(l));
-  return r;
 }
 
 std::size_t find_signal(const model::Plant& plant, const std::string& name) {
@@ -82,13 +64,15 @@ std::shared_ptr<const LqrLaw> design_lqr(const model::MechanicalPlant& plant, co
   for (const model::Corner& c : plant.corners())
     law->force_signals.push_back(c.force);
 
-  const auto [phi, gamma] = zoh(d.A, d.B, T);
+  const auto [phi, gamma] = linalg::zero_order_hold(d.A, d.B, T);
   if (!spec.estimated) {
     if (d.wk_states) {
       const h2::StateSpace wk = h2::wk_filter();
-      std::tie(law->phi_f, law->gamma_f) = zoh(wk.A, wk.B, T);
+      linalg::Held f = linalg::zero_order_hold(wk.A, wk.B, T);
+      law->phi_f = std::move(f.phi);
+      law->gamma_f = std::move(f.gamma);
     }
-    law->sampled_spectral_radius = spectral_radius(phi - gamma * law->K);
+    law->sampled_spectral_radius = linalg::spectral_radius(phi - gamma * law->K);
   } else {
     // y = C s + D u + H nu + v: each corner's deflection, the comfort acceleration, optionally
     // each wheel's acceleration (with the tyre damping's direct road-velocity term H)
@@ -126,7 +110,7 @@ std::shared_ptr<const LqrLaw> design_lqr(const model::MechanicalPlant& plant, co
     // s^' = (A - L C) s^ + B u + L z, z = y - D u (the state part of the measurement), z held
     MatrixXd inputs(ns, m + p);
     inputs << d.B, law->L;
-    const auto [phi_e, gamma_e] = zoh(d.A - law->L * C, inputs, T);
+    const auto [phi_e, gamma_e] = linalg::zero_order_hold(d.A - law->L * C, inputs, T);
     law->phi_e = phi_e;
     law->gamma_u = gamma_e.leftCols(m);
     law->gamma_y = gamma_e.rightCols(p);
@@ -134,7 +118,7 @@ std::shared_ptr<const LqrLaw> design_lqr(const model::MechanicalPlant& plant, co
     // the sampled loop: s+ = Phi s - Gamma K s^,  s^+ = Gz C s + (Phi_e - Gu K) s^
     MatrixXd loop(2 * ns, 2 * ns);
     loop << phi, -gamma * law->K, law->gamma_y * C, law->phi_e - law->gamma_u * law->K;
-    law->sampled_spectral_radius = spectral_radius(loop);
+    law->sampled_spectral_radius = linalg::spectral_radius(loop);
   }
   if (!(law->sampled_spectral_radius < 1))
     throw FieldError("r_force", "the design is too fast for the controller rate (" +

@@ -128,4 +128,25 @@ AccelerationMetrics acceleration_metrics(std::span<const double> a, double fs) {
   return m;
 }
 
+AccelerationMetrics acceleration_metrics(std::span<const double> samples,
+                                         std::span<const double> means, double fs) {
+  if (samples.size() < 2 || means.size() < 2)
+    throw std::invalid_argument("at least 2 samples and 2 periods are needed");
+  AccelerationMetrics m = acceleration_metrics(means, fs);
+  m.peak = 0;
+  for (double v : samples)
+    m.peak = std::max(m.peak, std::fabs(v));
+  m.crest_factor = m.rms > 0 ? m.peak / m.rms : 0;
+  return m;
+}
+
+std::vector<double> period_means(std::span<const double> v, double fs) {
+  std::vector<double> d;
+  if (v.size() < 2) return d;
+  d.reserve(v.size() - 1);
+  for (std::size_t k = 0; k + 1 < v.size(); ++k)
+    d.push_back((v[k + 1] - v[k]) * fs);
+  return d;
+}
+
 }  // namespace ridelab::metrics

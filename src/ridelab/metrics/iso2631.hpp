@@ -69,6 +69,19 @@ struct AccelerationMetrics {
 /// takes, aw, vdv and the weighted peak and crest factor are NaN and the comfort "unknown".
 AccelerationMetrics acceleration_metrics(std::span<const double> a, double fs_hz);
 
+/// The same for a signal that jumps at each sample (a body acceleration under a force held
+/// between controller samples): the peak from the `samples`, everything else (RMS, a_w, VDV,
+/// the weighted peak and crest factor) from `period_means`, the signal's mean over each period
+/// between two samples (period_means() of its velocity). One sample, read just after the force
+/// changed, is not the period: it reads an active controller's a_w 3-4% low at 1 kHz and more
+/// at slower rates; the means are the continuous signal, low-passed by a period's average
+/// (|sinc(pi f T)| >= 0.98 to 100 Hz at 1 kHz, Wk's band), whatever the controller rate.
+AccelerationMetrics acceleration_metrics(std::span<const double> samples,
+                                         std::span<const double> period_means, double fs_hz);
+/// (v[k+1] - v[k]) fs for each of the periods between samples of a velocity: its derivative's
+/// exact mean over each (size - 1 values).
+std::vector<double> period_means(std::span<const double> velocity, double fs_hz);
+
 /// ISO 2631-1 Annex C, the reactions to a_w in public transport. The standard's ranges overlap;
 /// each label holds up to the upper end of its range: < 0.315 not uncomfortable, < 0.63 a little
 /// uncomfortable, < 1 fairly uncomfortable, < 1.6 uncomfortable, < 2.5 very uncomfortable, else

@@ -180,7 +180,7 @@ CargoMetrics cargo_metrics(const sim::Trace& tr, const model::Plant& plant, cons
   const auto& force = tr[info[cs.contact_force].name];
   const auto& rel = tr[info[cs.relative_velocity].name];
   CargoMetrics m;
-  m.accel = acceleration_metrics(a, fs);
+  m.accel = signal_acceleration_metrics(tr, plant, cs.acceleration);
   m.peak_g = m.accel.peak / kStandardGravity;
   m.fragility_margin_g = cfg.fragility_g - m.peak_g;
   m.fragility_exceeded = m.peak_g > cfg.fragility_g;
@@ -204,6 +204,21 @@ CargoMetrics cargo_metrics(const sim::Trace& tr, const model::Plant& plant, cons
 
 }  // namespace
 
+AccelerationMetrics signal_acceleration_metrics(const sim::Trace& tr, const model::Plant& plant,
+                                                std::size_t signal, std::size_t first) {
+  const auto& t = tr.t_s();
+  if (t.size() < first + 3)
+    throw std::invalid_argument("fewer than 3 samples for the acceleration's metrics");
+  const auto tail = [&](std::size_t column) {
+    return std::span<const double>(tr[plant.signals().at(column).name]).subspan(first);
+  };
+  // the rate from the rows' own times: the same fs a tail of an uneven clock would give
+  const double fs = static_cast<double>(t.size() - first - 1) / (t.back() - t[first]);
+  const std::size_t v = plant.velocity_signal(signal);
+  if (v >= plant.signals().size()) return acceleration_metrics(tail(signal), fs);
+  return acceleration_metrics(tail(signal), period_means(tail(v), fs), fs);
+}
+
 RideMetrics ride_metrics(const sim::Trace& tr, const model::QuarterCarParams& vehicle,
                          const RideConfig& cfg) {
   return ride_metrics(tr, *model::quarter_car_plant(vehicle), cfg);
@@ -220,7 +235,7 @@ RideMetrics ride_metrics(const sim::Trace& tr, const model::Plant& plant, const 
   const auto& info = plant.signals();
   const auto& floor = tr[info[plant.floor_acceleration()].name];
   RideMetrics m;
-  m.body = acceleration_metrics(floor, fs);
+  m.body = signal_acceleration_metrics(tr, plant, plant.floor_acceleration());
 
   m.bump_stop_m = cfg.bump_stop_m;
   std::vector<CornerMetrics> corners;

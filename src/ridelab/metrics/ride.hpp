@@ -105,6 +105,14 @@ struct RideMetrics {
   std::optional<CargoMetrics> cargo;
 };
 
+/// The comfort figures of one acceleration signal of a trace recorded from `plant`, from row
+/// `first` on: acceleration_metrics() of its samples and of its period means, from its velocity
+/// signal (Plant::velocity_signal) when the plant records one, else of its samples alone. The
+/// one place ride_metrics, the cargo's metrics and the frontier's simulated placement read
+/// comfort from.
+AccelerationMetrics signal_acceleration_metrics(const sim::Trace& trace, const model::Plant& plant,
+                                                std::size_t signal, std::size_t first = 0);
+
 /// The fewest samples a trace needs for ride_metrics. A scenario asks for more: at least this
 /// many controller samples after t = 0 (duration_s * controller_rate_hz >= 8), checked when it
 /// is read.

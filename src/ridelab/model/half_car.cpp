@@ -119,6 +119,9 @@ std::unique_ptr<const Plant> half_car_plant(const HalfCarParams& p) {
     tyre.qd(ax.wheel) = -ax.params->tyre_damping_N_s_per_m;
     s.add(x + "force_N", "N", label + "actuator force").u(ax.index) = 1;
   }
+  auto& floor_velocity = s.add("floor_velocity_m_s", "m/s", "floor velocity");
+  floor_velocity.qd(z) = 1;
+  floor_velocity.qd(th) = cargo_at;
   auto& floor = s.add("floor_accel_m_s2", "m/s^2", "floor acceleration");
   floor.qdd(z) = 1;
   floor.qdd(th) = cargo_at;

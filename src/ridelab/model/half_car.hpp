@@ -43,9 +43,9 @@ MechanicalModel half_car_model(const HalfCarParams& p);
 /// pitch_rate_rad_s, pitch_accel_rad_s2; per axle, prefixed front_ / rear_: road_m,
 /// road_rate_m_s, body_m (the body above the axle), body_velocity_m_s, body_accel_m_s2,
 /// wheel_m, wheel_velocity_m_s, wheel_accel_m_s2, deflection_m, velocity_m_s,
-/// acceleration_m_s2, tyre_force_N, force_N; floor_accel_m_s2 (at the cargo's position, else
-/// at the centre of gravity); with cargo cargo_m, cargo_velocity_m_s, cargo_accel_m_s2,
-/// cargo_floor_gap_m, cargo_contact_force_N.
+/// acceleration_m_s2, tyre_force_N, force_N; floor_velocity_m_s and floor_accel_m_s2 (at the
+/// cargo's position, else at the centre of gravity); with cargo cargo_m, cargo_velocity_m_s,
+/// cargo_accel_m_s2, cargo_floor_gap_m, cargo_contact_force_N.
 std::unique_ptr<const Plant> half_car_plant(const HalfCarParams& p);
 
 }  // namespace ridelab::model

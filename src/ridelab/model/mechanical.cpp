@@ -133,4 +133,13 @@ double fastest_rate_rad_s(const MechanicalModel& m) {
   return fastest;
 }
 
+double slowest_decay_per_s(const MechanicalModel& m) {
+  const StateSpaceModel ss = state_space(m);
+  const Eigen::VectorXcd ev = ss.A.eigenvalues();
+  double slowest = std::numeric_limits<double>::infinity();
+  for (Eigen::Index i = 0; i < ev.size(); ++i)
+    if (ev(i).real() < 0) slowest = std::min(slowest, -ev(i).real());
+  return std::isfinite(slowest) ? slowest : 0.0;
+}
+
 }  // namespace ridelab::model

@@ -66,6 +66,10 @@ std::vector<Mode> modes(const MechanicalModel& m);
 
 /// The largest |lambda| of the free system [rad/s]: what limits an explicit integrator's step.
 double fastest_rate_rad_s(const MechanicalModel& m);
+/// The least decay rate -Re(lambda) of the free system's decaying motions [1/s] (0 when none
+/// decays): its slowest transient falls by e in 1 / this. For an overdamped mode it is the
+/// slower of its two real eigenvalues, not its mean zeta wn.
+double slowest_decay_per_s(const MechanicalModel& m);
 /// RK4 is stable for |h lambda| up to about 2.8; ridelab asks for h |lambda| <= this, which
 /// also keeps the stiffest mode resolved (a few steps per radian).
 inline constexpr double kMaxRk4StepTimesRate = 2.0;

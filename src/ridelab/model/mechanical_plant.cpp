@@ -87,6 +87,19 @@ MechanicalPlant::MechanicalPlant(MechanicalPlantSpec spec)
       output_[j * rows_ + r] = output_rows_[r * width_ + j] = row(static_cast<Eigen::Index>(j));
     infos_.push_back(s.info);
   }
+  // an acceleration made of the dofs' accelerations alone, and a velocity of the same rates
+  const auto only = [](const LinearSignal& s, const Eigen::VectorXd LinearSignal::*part) {
+    for (const auto* v : {&s.q, &s.qd, &s.qdd, &s.u, &s.w, &s.wd})
+      if (v != &(s.*part) && v->size() > 0 && !v->isZero(0)) return false;
+    return (s.*part).size() > 0 && !(s.*part).isZero(0);
+  };
+  velocity_of_.assign(rows_, rows_ + (pack_ ? 2 : 0));
+  for (std::size_t a = 0; a < rows_; ++a) {
+    if (!only(spec.signals[a], &LinearSignal::qdd)) continue;
+    for (std::size_t v = 0; v < rows_; ++v)
+      if (only(spec.signals[v], &LinearSignal::qd) && spec.signals[v].qd == spec.signals[a].qdd)
+        velocity_of_[a] = v;
+  }
   if (pack_) {
     const std::string& p = pack_->prefix;
     cargo_signals_.present = true;

@@ -62,6 +62,10 @@ class MechanicalPlant final : public Plant {
   const std::vector<Corner>& corners() const noexcept override { return corners_; }
   const CargoSignals& cargo() const noexcept override { return cargo_signals_; }
   std::size_t floor_acceleration() const noexcept override { return floor_; }
+  /// The signal that is only the dofs' rates, qd, with the acceleration's qdd.
+  std::size_t velocity_signal(std::size_t acceleration) const noexcept override {
+    return acceleration < velocity_of_.size() ? velocity_of_[acceleration] : infos_.size();
+  }
 
   void derivatives(const double* x, const double* forces_N, const RoadInput* road,
                    double* dxdt) const noexcept override;
@@ -97,6 +101,7 @@ class MechanicalPlant final : public Plant {
   std::vector<Corner> corners_;
   CargoSignals cargo_signals_;
   std::size_t floor_ = 0;
+  std::vector<std::size_t> velocity_of_;  // per linear signal: velocity_signal(), or none
   std::optional<PackagingContact> pack_;
   bool nonlinear_ = false;
   std::size_t n_ = 0, m_ = 0, c_ = 0, width_ = 0;

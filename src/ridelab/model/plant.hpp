@@ -72,6 +72,13 @@ class Plant {
   /// The signal the comfort and goods metrics read as the load floor's acceleration
   /// (body_accel_m_s2 for the quarter cars, floor_accel_m_s2 for the half car).
   virtual std::size_t floor_acceleration() const noexcept = 0;
+  /// The signal whose time derivative `acceleration` is (the floor's or the cargo's velocity),
+  /// or signals().size() when none is recorded. A period's mean acceleration is then exactly
+  /// the velocity's change over it, whatever the solver: metrics/ride.hpp reads comfort from it.
+  virtual std::size_t velocity_signal(std::size_t acceleration) const noexcept {
+    (void)acceleration;
+    return signals().size();
+  }
 
   /// dx/dt for state x, one force per actuator and one road input per contact. Nonlinear plants
   /// (unrestrained cargo) switch here; the simulator integrates them with a small fixed step.

@@ -121,13 +121,13 @@ FrontierStudy frontier_study(const scenario::Scenario& s, const analysis::Fronti
   st.speed_m_per_s = iso.speed_m_per_s;
   st.n_min = iso.profile->spec().n_min;
   st.n_max = iso.profile->spec().n_max;
-  st.settle_s = analysis::settle_time_s(s);
   st.frontier = analysis::frontier(s.vehicle, analysis::road_velocity_intensity(s), o);
   st.at_passive_travel =
       analysis::point_at_travel(st.frontier.points, st.frontier.passive.travel_rms_m);
   st.at_optimal_passive_travel =
       analysis::point_at_travel(st.frontier.points, st.frontier.optimal_passive.travel_rms_m);
   analysis::Placement places(s, st.frontier, placement);
+  st.settle_s = places.settle_s();
   for (std::size_t i = 0; i < s.controllers.size(); ++i) {
     if (progress) progress(i, s.controllers[i].name);
     st.controllers.push_back(places.place(s.controllers[i]));

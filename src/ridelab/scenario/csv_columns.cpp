@@ -1,5 +1,6 @@
 #include "ridelab/scenario/csv_columns.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
@@ -42,17 +43,19 @@ std::string header_list(const std::vector<std::string>& header) {
 
 }  // namespace
 
-CsvColumns read_columns(const std::string& path, const std::vector<std::string>& names) {
+CsvColumns read_columns(const std::string& path, const std::vector<std::string>& names,
+                        const std::vector<std::string>& if_present) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
     throw ScenarioError(path + ": is a directory, not a CSV file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ScenarioError(path + ": cannot open the file");
-  return read_columns(in, path, names);
+  return read_columns(in, path, names, if_present);
 }
 
 CsvColumns read_columns(std::istream& in, const std::string& path,
-                        const std::vector<std::string>& names) {
+                        const std::vector<std::string>& required,
+                        const std::vector<std::string>& if_present) {
   std::string line;
   std::size_t n = 0;
   const auto at = [&](std::size_t line_no) { return path + ":" + std::to_string(line_no) + ": "; };
@@ -78,6 +81,9 @@ CsvColumns read_columns(std::istream& in, const std::string& path,
   const std::size_t header_line = n;
   if (!split(line, header)) throw ScenarioError(at(n) + "the header has an unclosed quote");
   std::vector<std::size_t> index;
+  std::vector<std::string> names = required;  // then those of if_present the header has
+  for (const auto& name : if_present)
+    if (std::find(header.begin(), header.end(), name) != header.end()) names.push_back(name);
   for (const auto& name : names) {
     std::size_t k = 0;
     while (k < header.size() && header[k] != name)
@@ -92,7 +98,14 @@ CsvColumns read_columns(std::istream& in, const std::string& path,
     index.push_back(k);
   }
   CsvColumns out;
-  out.values.resize(names.size());
+  out.values.resize(required.size() + if_present.size());
+  std::vector<std::size_t> slot;  // where each read column goes in out.values
+  for (std::size_t c = 0; c < required.size(); ++c)
+    slot.push_back(c);
+  for (std::size_t c = 0; c < if_present.size(); ++c)
+    if (std::find(names.begin() + static_cast<std::ptrdiff_t>(required.size()), names.end(),
+                  if_present[c]) != names.end())
+      slot.push_back(required.size() + c);
   while (next()) {
     if (!split(line, fields)) throw ScenarioError(at(n) + "unclosed quote: " + excerpt(line));
     if (fields.size() != header.size())
@@ -104,7 +117,7 @@ CsvColumns read_columns(std::istream& in, const std::string& path,
       double v = 0;
       if (!parse_finite(f, v))
         throw ScenarioError(at(n) + names[c] + ": " + excerpt(f) + " is not a finite number");
-      out.values[c].push_back(v);
+      out.values[slot[c]].push_back(v);
     }
     out.lines.push_back(n);
   }

@@ -19,9 +19,7 @@ double settle_time_s(const model::Plant& plant, double frequency_hz, const SineD
       lin = &mp->in_contact_model();
   double slowest = d.max_settle_s;
   if (lin) {
-    double sigma = std::numeric_limits<double>::infinity();  // the slowest decay rate [1/s]
-    for (const model::Mode& m : model::modes(*lin))
-      sigma = std::min(sigma, m.damping_ratio * 2 * std::numbers::pi * m.frequency_hz);
+    const double sigma = model::slowest_decay_per_s(*lin);  // [1/s]
     if (sigma > 0) slowest = std::min(d.max_settle_s, std::log(1 / d.settle_decay) / sigma);
   }
   return std::max({d.min_settle_s, d.settle_periods / frequency_hz, slowest});
