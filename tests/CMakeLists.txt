@@ -26,6 +26,7 @@ add_executable(ridelab_tests
   sim/hybrid_test.cpp
   sim/exact_zoh_test.cpp
   metrics/metrics_test.cpp
+  control/fuzzy_inputs_test.cpp
   metrics/comfort_between_samples_test.cpp
   evaluation/catalog_test.cpp
   metrics/chatter_test.cpp

@@ -1,6 +1,7 @@
 #include "ridelab/control/controller.hpp"
 
 #include <algorithm>
+#include <numbers>
 #include <stdexcept>
 
 #include "ridelab/field_error.hpp"
@@ -88,29 +89,49 @@ double Pid::scheduled_force_N(const Measurement& m, double dt, double kp, double
   return u;
 }
 
+namespace {
+constexpr SignalDescription kSignals[] = {
+    {Signal::deflection, "deflection", "m", "x1 - x2 [m]",
+     "the suspension's deflection, body minus wheel (a travel sensor)"},
+    {Signal::velocity, "velocity", "m/s", "v1 - v2 [m/s]",
+     "the deflection's rate (the travel sensor differentiated, or the damper's velocity)"},
+    {Signal::acceleration, "acceleration", "m/s^2", "a1 - a2 [m/s^2]",
+     "body minus wheel acceleration (two accelerometers)"},
+    {Signal::body_velocity, "body_velocity", "m/s", "v1 [m/s]",
+     "the body's absolute velocity as the plant has it (an ideal sensor; a car estimates it: "
+     "body_velocity_estimate)"},
+    {Signal::body_acceleration, "body_acceleration", "m/s^2", "a1 [m/s^2]",
+     "the body's acceleration above the corner (an accelerometer)"},
+    {Signal::wheel_velocity, "wheel_velocity", "m/s", "v2 [m/s]",
+     "the wheel's absolute velocity as the plant has it (an ideal sensor)"},
+    {Signal::wheel_acceleration, "wheel_acceleration", "m/s^2", "a2 [m/s^2]",
+     "the wheel's acceleration (an accelerometer on the hub)"},
+    {Signal::body_velocity_estimate, "body_velocity_estimate", "m/s", "v1^ [m/s]",
+     "the body accelerometer integrated and high-passed at velocity_highpass_hz"},
+    {Signal::wheel_velocity_estimate, "wheel_velocity_estimate", "m/s", "v2^ [m/s]",
+     "the wheel accelerometer integrated and high-passed at velocity_highpass_hz"},
+};
+}  // namespace
+
+std::span<const SignalDescription> fuzzy_signals() noexcept {
+  return kSignals;
+}
+
+const SignalDescription& describe(Signal s) noexcept {
+  return kSignals[static_cast<std::size_t>(s)];
+}
+
 std::string to_string(Signal s) {
-  switch (s) {
-    case Signal::deflection:
-      return "deflection";
-    case Signal::velocity:
-      return "velocity";
-    case Signal::acceleration:
-      return "acceleration";
-    case Signal::body_velocity:
-      return "body_velocity";
-    case Signal::body_acceleration:
-      return "body_acceleration";
-  }
-  return "?";
+  return describe(s).name;
 }
 
 Signal signal_from_string(const std::string& s) {
-  for (Signal v : {Signal::deflection, Signal::velocity, Signal::acceleration,
-                   Signal::body_velocity, Signal::body_acceleration})
-    if (to_string(v) == s) return v;
-  throw std::invalid_argument("unknown signal '" + s +
-                              "'; expected one of deflection, velocity, acceleration, "
-                              "body_velocity, body_acceleration");
+  std::string names;
+  for (const SignalDescription& d : kSignals) {
+    if (d.name == s) return d.signal;
+    names += std::string(names.empty() ? "" : ", ") + d.name;
+  }
+  throw std::invalid_argument("unknown signal '" + s + "'; expected one of " + names);
 }
 
 double signal_value(const Measurement& m, Signal s) noexcept {
@@ -125,8 +146,54 @@ double signal_value(const Measurement& m, Signal s) noexcept {
       return m.body_velocity_m_per_s;
     case Signal::body_acceleration:
       return m.body_acceleration_m_per_s2;
+    case Signal::wheel_velocity:
+      return m.wheel_velocity_m_per_s;
+    case Signal::wheel_acceleration:
+      return m.wheel_acceleration_m_per_s2;
+    case Signal::body_velocity_estimate:
+    case Signal::wheel_velocity_estimate:
+      break;  // InputReader's
   }
-  return 0;
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+InputReader::InputReader(const FuzzyMapping& map) : map_(map) {
+  for (Signal s : map.inputs) {
+    needs_body_ = needs_body_ || s == Signal::body_velocity_estimate;
+    needs_wheel_ = needs_wheel_ || s == Signal::wheel_velocity_estimate;
+  }
+}
+
+void InputReader::reset() noexcept {
+  body_ = wheel_ = {};
+  first_ = true;
+}
+
+void InputReader::read(const Measurement& m, double dt, std::span<double> out) noexcept {
+  if (needs_body_ || needs_wheel_) {
+    if (dt != dt_) {  // the Tustin coefficients of a / (s + w) at this period
+      const double wt = 2 * std::numbers::pi * map_.velocity_highpass_hz * dt;
+      alpha_ = (2 - wt) / (2 + wt);
+      beta_ = dt / (2 + wt);
+      dt_ = dt;
+    }
+    const auto step = [&](Estimate& e, double a) {
+      if (first_) e.a_prev = a;  // from rest: v^ = 0 at the first sample
+      e.v = alpha_ * e.v + beta_ * (a + e.a_prev);
+      e.a_prev = a;
+    };
+    if (needs_body_) step(body_, m.body_acceleration_m_per_s2);
+    if (needs_wheel_) step(wheel_, m.wheel_acceleration_m_per_s2);
+    if (first_) body_.v = wheel_.v = 0;
+    first_ = false;
+  }
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const Signal s = map_.inputs[i];
+    const double v = s == Signal::body_velocity_estimate    ? body_.v
+                     : s == Signal::wheel_velocity_estimate ? wheel_.v
+                                                            : signal_value(m, s);
+    out[i] = map_.input_scale[i] * v;
+  }
 }
 
 void validate_fuzzy_mapping(const fuzzy::Fis& fis, const FuzzyMapping& map) {
@@ -151,6 +218,9 @@ void validate_fuzzy_mapping(const fuzzy::Fis& fis, const FuzzyMapping& map) {
   if (!std::isfinite(map.output_scale))
     throw FieldError("output_scale",
                      "must be a finite number, got " + shown_number(map.output_scale));
+  if (!(map.velocity_highpass_hz > 0) || !std::isfinite(map.velocity_highpass_hz))
+    throw FieldError("velocity_highpass_hz", "must be a positive number of Hz, got " +
+                                                 shown_number(map.velocity_highpass_hz));
 }
 
 Fuzzy::Fuzzy(std::shared_ptr<const fuzzy::Engine> engine, FuzzyMapping mapping)
@@ -160,9 +230,8 @@ Fuzzy::Fuzzy(std::shared_ptr<const fuzzy::Engine> engine, FuzzyMapping mapping)
   out_.resize(engine_->fis().outputs().size());
 }
 
-double Fuzzy::force_N(const Measurement& m, double) {
-  for (std::size_t i = 0; i < in_.size(); ++i)
-    in_[i] = map_.input_scale[i] * signal_value(m, map_.inputs[i]);
+double Fuzzy::force_N(const Measurement& m, double dt_s) {
+  reader_.read(m, dt_s, in_);
   if (engine_->evaluate(in_, out_, ws_) == fuzzy::Status::no_rule_fired) ++unfired_;
   return map_.output_scale * out_[0];
 }

@@ -109,8 +109,31 @@ class Pid final : public Controller {
   bool first_ = true;
 };
 
-/// Signals a fuzzy controller can take as inputs.
-enum class Signal { deflection, velocity, acceleration, body_velocity, body_acceleration };
+/// Signals a fuzzy controller can take as inputs: what a car measures at its corner (the
+/// suspension's deflection and its rate, the body's and the wheel's accelerations, their
+/// difference), the absolute velocities as the plant has them (what an ideal sensor would
+/// give), and estimates the controller builds from its accelerometers (each integrated and
+/// high-passed, as a car gets an absolute velocity).
+enum class Signal {
+  deflection,
+  velocity,
+  acceleration,
+  body_velocity,
+  body_acceleration,
+  wheel_velocity,
+  wheel_acceleration,
+  body_velocity_estimate,
+  wheel_velocity_estimate,
+};
+/// One row of the table every use of a Signal reads: its name (the scenario's `inputs`), unit,
+/// a figure's label and what it is.
+struct SignalDescription {
+  Signal signal;
+  const char *name, *unit, *label, *what;
+};
+/// Every Signal, in declaration order.
+std::span<const SignalDescription> fuzzy_signals() noexcept;
+const SignalDescription& describe(Signal s) noexcept;
 std::string to_string(Signal s);
 /// Throws std::invalid_argument listing the valid names.
 Signal signal_from_string(const std::string& s);
@@ -121,10 +144,34 @@ struct FuzzyMapping {
   std::vector<Signal> inputs = {Signal::deflection, Signal::velocity, Signal::acceleration};
   std::vector<double> input_scale = {1.0, 1.0, 1.0};
   double output_scale = 1.0;
+  /// The corner of the estimates' high pass [Hz]: v^ = a / (s + 2 pi f), an accelerometer
+  /// integrated with its drift (and the road's slowest content) taken out.
+  double velocity_highpass_hz = 0.2;
 };
 
-/// The value of one signal of a measurement.
+/// The value of one measured signal (not an estimate: those are InputReader's) of a measurement.
 double signal_value(const Measurement& m, Signal s) noexcept;
+
+/// What a fuzzy controller reads at each sample: the mapped signals, scaled, with the estimates
+/// it keeps. The estimates are the trapezoidal (Tustin) discretisation of a / (s + w) at the
+/// controller's period, from rest at the first sample after reset().
+class InputReader {
+ public:
+  explicit InputReader(const FuzzyMapping& map);
+  void reset() noexcept;
+  /// Fills out[i] = input_scale[i] * signal i for this sample (size inputs()).
+  void read(const Measurement& m, double dt_s, std::span<double> out) noexcept;
+
+ private:
+  struct Estimate {
+    double a_prev = 0, v = 0;
+  };
+  FuzzyMapping map_;
+  Estimate body_, wheel_;
+  bool first_ = true;
+  bool needs_body_ = false, needs_wheel_ = false;
+  double dt_ = -1, alpha_ = 0, beta_ = 0;
+};
 /// Throws FieldError when a FIS and a mapping don't make a force controller: field "fis" for a
 /// FIS without exactly one output or without rules, "inputs", "input_scale" or "output_scale"
 /// otherwise. (Fuzzy's and FuzzyC's contract.)
@@ -135,7 +182,7 @@ class Fuzzy final : public Controller {
   /// Throws FieldError when the FIS or the mapping doesn't fit: field "fis" for a FIS without
   /// exactly one output or without rules, "inputs", "input_scale" or "output_scale" otherwise.
   Fuzzy(std::shared_ptr<const fuzzy::Engine> engine, FuzzyMapping mapping);
-  void reset() override {}
+  void reset() override { reader_.reset(); }
   double force_N(const Measurement& m, double dt_s) override;
   /// Samples where no rule fired (the FIS answered the midpoint of its output range).
   std::size_t unfired_samples() const noexcept { return unfired_; }
@@ -145,6 +192,7 @@ class Fuzzy final : public Controller {
  private:
   std::shared_ptr<const fuzzy::Engine> engine_;
   FuzzyMapping map_;
+  InputReader reader_{map_};
   fuzzy::Workspace ws_;
   std::vector<double> in_, out_;
   std::size_t unfired_ = 0;

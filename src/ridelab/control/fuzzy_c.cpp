@@ -53,12 +53,11 @@ FuzzyC::FuzzyC(const fuzzy::Fis& fis, const codegen::CodegenOptions& code, Fuzzy
       map_(std::move(mapping)),
       in_(model_.num_inputs()) {}
 
-double FuzzyC::force_N(const Measurement& m, double) {
-  for (std::size_t i = 0; i < in_.size(); ++i) {
-    in_[i] = map_.input_scale[i] * signal_value(m, map_.inputs[i]);
-    // the engine's answer to a NaN or infinite input; fixed point would quantise it to a code
-    if (!std::isfinite(in_[i])) return std::numeric_limits<double>::quiet_NaN();
-  }
+double FuzzyC::force_N(const Measurement& m, double dt_s) {
+  reader_.read(m, dt_s, in_);
+  // the engine's answer to a NaN or infinite input; fixed point would quantise it to a code
+  for (double v : in_)
+    if (!std::isfinite(v)) return std::numeric_limits<double>::quiet_NaN();
   double out = 0;
   if (model_.evaluate(in_.data(), &out) == 1) ++unfired_;
   return map_.output_scale * out;

@@ -32,7 +32,7 @@ class FuzzyC final : public Controller {
   /// centroid exact, else "scalar".
   FuzzyC(const fuzzy::Fis& fis, const codegen::CodegenOptions& code, FuzzyMapping mapping,
          std::string_view source);
-  void reset() override {}
+  void reset() override { reader_.reset(); }
   /// NaN when a scaled input is NaN or infinite (as Fuzzy), at every scalar: never a code.
   double force_N(const Measurement& m, double dt_s) override;
   /// Samples where no rule fired (the code answered the midpoint of its output range).
@@ -45,6 +45,7 @@ class FuzzyC final : public Controller {
  private:
   codegen::CompiledModel model_;
   FuzzyMapping map_;
+  InputReader reader_{map_};
   std::vector<double> in_;
   std::size_t unfired_ = 0;
 };

@@ -70,19 +70,7 @@ std::string scaled(const std::string& physical, const std::string& fis_name, dou
 }
 
 std::string signal_label(control::Signal s) {
-  switch (s) {
-    case control::Signal::deflection:
-      return "x1 - x2 [m]";
-    case control::Signal::velocity:
-      return "v1 - v2 [m/s]";
-    case control::Signal::acceleration:
-      return "a1 - a2 [m/s^2]";
-    case control::Signal::body_velocity:
-      return "v1 [m/s]";
-    case control::Signal::body_acceleration:
-      return "a1 [m/s^2]";
-  }
-  return "?";
+  return control::describe(s).label;
 }
 
 }  // namespace

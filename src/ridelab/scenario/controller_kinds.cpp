@@ -75,11 +75,13 @@ void read_eval(TableReader& r, const std::filesystem::path& base, std::string& f
 FuzzySpec read_fuzzy_part(TableReader& r, const std::filesystem::path& base) {
   FuzzySpec c;
   read_eval(r, base, c.fis_path, c.eval);
+  std::vector<std::string> choices;
+  for (const control::SignalDescription& d : control::fuzzy_signals())
+    choices.emplace_back(d.name);
   const std::vector<std::string> signals =
       r.strings("inputs", {"deflection", "velocity", "acceleration"},
-                {.what = "The signal of each FIS input, in order.",
-                 .choices = {"deflection", "velocity", "acceleration", "body_velocity",
-                             "body_acceleration"}});
+                {.what = "The signal of each FIS input, in order (docs/fuzzy.md: what each is).",
+                 .choices = choices});
   c.mapping.inputs.clear();
   for (const auto& sig : signals)
     c.mapping.inputs.push_back(r.check([&] { return control::signal_from_string(sig); }, "inputs"));
@@ -89,6 +91,13 @@ FuzzySpec read_fuzzy_part(TableReader& r, const std::filesystem::path& base) {
                  .shown_default = "[1, ...] (one per input)"});
   c.mapping.output_scale = r.number(
       "output_scale", 1.0, {.what = "Factor on the FIS's output: the force in N.", .unit = ""});
+  c.mapping.velocity_highpass_hz = r.number(
+      "velocity_highpass_hz", 0.2,
+      {.what = "The high pass of the velocity estimates (body_velocity_estimate, "
+               "wheel_velocity_estimate): each accelerometer integrated as a / (s + 2 pi f).",
+       .unit = "Hz",
+       .range = Range{0, 1e3, true, true},
+       .enforce = "must be > 0 Hz and below 1000 Hz"});
   if (const toml::node* w = r.node(
           "mf_warp", "table",
           {.what = "{variable = exponent}: each input's terms warped x -> sign(x) |x|^p on its "

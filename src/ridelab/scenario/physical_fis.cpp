@@ -8,17 +8,7 @@
 namespace ridelab::scenario {
 
 std::string signal_unit(control::Signal s) {
-  switch (s) {
-    case control::Signal::deflection:
-      return "m";
-    case control::Signal::velocity:
-    case control::Signal::body_velocity:
-      return "m/s";
-    case control::Signal::acceleration:
-    case control::Signal::body_acceleration:
-      return "m/s^2";
-  }
-  return "";
+  return control::describe(s).unit;
 }
 
 const ControllerSpec* find_controller(const Scenario& s, std::string_view name) {
