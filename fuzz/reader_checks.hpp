@@ -69,13 +69,13 @@ inline std::string check_trace_csv(std::string_view text) {
   std::istringstream in{std::string(text)};
   scenario::CsvColumns c;
   try {
-    c = scenario::read_columns(in, "fuzz.csv", {"t_s", "body_accel_m_s2"});
+    c = scenario::read_columns(in, "fuzz.csv", {"t_s", "body_accel_m_s2"}, {"body_velocity_m_s"});
   } catch (const scenario::ScenarioError&) {
     return "";
   }
-  if (c.values.size() != 2) return "columns";
+  if (c.values.size() != 3) return "columns";
   for (const auto& col : c.values) {
-    if (col.size() != c.lines.size()) return "sizes";
+    if (col.size() != c.lines.size() && !(&col == &c.values[2] && col.empty())) return "sizes";
     for (double v : col)
       if (!std::isfinite(v)) return "not finite";
   }
@@ -89,6 +89,19 @@ inline std::string check_trace_csv(std::string_view text) {
   for (double v :
        {m.peak, m.rms, m.crest_factor, m.aw, m.vdv, m.weighted_peak, m.weighted_crest_factor})
     if (!std::isfinite(v)) return "metrics";
+  // with a velocity column: its period means, within the bound analyze checks them against
+  if (!c.values[2].empty()) {
+    const std::vector<double> means = metrics::period_means(c.values[2], 1000.0);
+    bool bounded = true;
+    for (double v : means)
+      bounded = bounded && std::fabs(v) <= metrics::kMaxAcceleration_m_s2;
+    if (bounded) {
+      const auto mm = metrics::acceleration_metrics(a, means, 1000.0);
+      for (double v : {mm.peak, mm.rms, mm.crest_factor, mm.aw, mm.vdv, mm.weighted_peak,
+                       mm.weighted_crest_factor})
+        if (!std::isfinite(v)) return "metrics of the period means";
+    }
+  }
   // the packaging analyses `ridelab analyze` runs on what it read: a FieldError (a record too
   // short for a PSD segment or a moving-RMS window), or numbers that are not NaN where they
   // must be defined (a short grid keeps each input fast)

@@ -513,13 +513,16 @@ def kinds() -> Dict[str, List[str]]:
 
 
 def analyze(accel: Any, dt: float, profiles: Optional[Sequence[str]] = None,
-            **options: float) -> Dict[str, Any]:
+            velocity: Any = None, **options: float) -> Dict[str, Any]:
     """What `ridelab analyze` reports for one acceleration record [m/s^2] sampled every `dt`
     seconds: ISO 2631-1 a_w and VDV, RMS, peak and crest factors, and the packaging analyses
     (PSD in g^2/Hz against the truck profiles, SRS, fatigue damage, equivalent test time;
     "cargo_protection"), with the spectra as arrays under "spectra".
 
     profiles: names of shipped profiles (builtin_profiles()) or .toml files; None: all shipped.
+    velocity: the velocity [m/s] the acceleration is the rate of, as long as accel (a trace's
+    body_velocity_m_s): the RMS, a_w and VDV then come from each period's mean acceleration, as
+    a simulation's own metrics do (`ridelab analyze --velocity-column`); None: the samples.
     options: psd_segment, srs_q, fds_q, fatigue_b, rms_window_s, critical_delta_v_m_s,
     critical_acceleration_g (the [metrics] keys). A record too short for the packaging
     analyses gets "cargo_protection_note" instead, unless profiles or options were given (then
@@ -534,4 +537,4 @@ def analyze(accel: Any, dt: float, profiles: Optional[Sequence[str]] = None,
         checked[key] = float(value)
     if isinstance(dt, (bool, np.bool_)) or not isinstance(dt, numbers.Real):
         raise TypeError(f"dt: expected a number, got {type(dt).__name__}")
-    return _ridelab.analyze(accel, float(dt), names, profiles is None, checked)
+    return _ridelab.analyze(accel, velocity, float(dt), names, profiles is None, checked)

@@ -396,14 +396,29 @@ py::tuple iso8608(const std::string& cls, double length_m, double step_m, std::u
   return py::make_tuple(x, h);
 }
 
-py::object analyze(const InArray& accel, double dt, const std::vector<std::string>& profile_names,
-                   bool all_profiles, const metrics::CargoProtectionConfig& config, bool asked) {
+py::object analyze(const InArray& accel, const std::optional<InArray>& velocity, double dt,
+                   const std::vector<std::string>& profile_names, bool all_profiles,
+                   const metrics::CargoProtectionConfig& config, bool asked) {
   if (accel.ndim() != 1) throw py::value_error("accel: expected a 1-D array");
   const std::vector<double> a(accel.data(), accel.data() + accel.shape(0));
+  std::vector<double> means;
   try {
     metrics::check_record_length(a.size(), "accel", "samples");
     metrics::check_record_values(a, "accel");
     metrics::check_record_step(dt, "dt");
+    if (velocity) {
+      // as `ridelab analyze --velocity-column`: each period's mean acceleration
+      if (velocity->ndim() != 1 || velocity->shape(0) != accel.shape(0))
+        throw py::value_error("velocity: expected a 1-D array as long as accel (" +
+                              std::to_string(a.size()) + ")");
+      const std::vector<double> v(velocity->data(), velocity->data() + velocity->shape(0));
+      for (std::size_t i = 0; i < v.size(); ++i)
+        if (!std::isfinite(v[i]))
+          throw py::value_error("velocity[" + std::to_string(i) + "]: " + shown_number(v[i]) +
+                                " m/s is not a finite velocity");
+      means = metrics::period_means(v, 1.0 / dt);
+      metrics::check_record_values(means, "velocity's change over a period");
+    }
   } catch (const metrics::SampleError& e) {
     throw py::value_error(e.field() + "[" + std::to_string(e.index()) + "]: " + e.message());
   } catch (const FieldError& e) {
@@ -420,7 +435,8 @@ py::object analyze(const InArray& accel, double dt, const std::vector<std::strin
   std::optional<metrics::CargoProtection> cp;
   {
     py::gil_scoped_release release;
-    const auto m = metrics::acceleration_metrics(a, fs);
+    const auto m = velocity ? metrics::acceleration_metrics(a, means, fs)
+                            : metrics::acceleration_metrics(a, fs);
     j["samples"] = a.size();
     j["sample_rate_hz"] = fs;
     j["duration_s"] = dt * static_cast<double>(a.size() - 1);
@@ -534,8 +550,8 @@ PYBIND11_MODULE(_ridelab, m) {
         py::arg("seed"));
   m.def(
       "analyze",
-      [](const InArray& accel, double dt, const std::vector<std::string>& profiles,
-         bool all_profiles, const py::dict& options) {
+      [](const InArray& accel, const std::optional<InArray>& velocity, double dt,
+         const std::vector<std::string>& profiles, bool all_profiles, const py::dict& options) {
         metrics::CargoProtectionConfig c;
         for (const auto& [k, v] : options) {
           const std::string key = py::str(k);
@@ -562,10 +578,11 @@ PYBIND11_MODULE(_ridelab, m) {
           else
             throw py::value_error("analyze: unknown option " + key);
         }
-        return analyze(accel, dt, profiles, all_profiles, c, !options.empty() || !all_profiles);
+        return analyze(accel, velocity, dt, profiles, all_profiles, c,
+                       !options.empty() || !all_profiles);
       },
-      py::arg("accel"), py::arg("dt"), py::arg("profiles"), py::arg("all_profiles"),
-      py::arg("options"));
+      py::arg("accel"), py::arg("velocity"), py::arg("dt"), py::arg("profiles"),
+      py::arg("all_profiles"), py::arg("options"));
   m.def("builtin_profiles", [] {
     std::vector<std::string> names;
     for (const auto& p : scenario::builtin_profiles())

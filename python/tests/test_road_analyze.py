@@ -76,3 +76,23 @@ def test_analyze_bad_input():
     # too short for the packaging analyses, none asked for: a note, the comfort metrics stand
     short = ridelab.analyze(np.sin(np.arange(40) / 3.0), 0.001)
     assert "cargo_protection_note" in short and short["rms_m_s2"] > 0
+
+
+def test_analyze_of_a_study_trace_is_its_own_comfort(source):
+    # with the velocity the acceleration is the rate of, each period's mean acceleration: the
+    # study's own a_w and VDV, every bit (docs/metrics.md); from the samples alone, not quite
+    study = ridelab.simulate(source / "data/paper.toml")
+    for name, run in study.items():
+        t = run.trace["t_s"]
+        dt = 1.0 / 1000.0
+        assert t[1] - t[0] == pytest.approx(dt)
+        a, v = run.trace["body_accel_m_s2"], run.trace["body_velocity_m_s"]
+        got = ridelab.analyze(a, dt, velocity=v)
+        ride = run.metrics["ride"]
+        assert got["iso2631_aw_m_s2"] == ride["iso2631_aw_m_s2"], name
+        assert got["vdv_m_s1_75"] == ride["vdv_m_s1_75"], name
+        assert got["peak_m_s2"] == ride["body_accel_peak_m_s2"], name
+    with pytest.raises(ValueError, match="velocity"):
+        ridelab.analyze(np.zeros(100), 0.001, velocity=np.zeros(99))
+    with pytest.raises(ValueError, match="velocity"):
+        ridelab.analyze(np.zeros(100), 0.001, velocity=np.array([0.0] * 50 + [1e5] * 50))

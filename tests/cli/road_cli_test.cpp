@@ -113,12 +113,19 @@ TEST(RoadCli, AnalyzeBadInput) {
       write_temp("ridelab_an_uneven.csv",
                  "t_s,a\n0,0\n0.001,0\n0.002,0\n0.004,0\n0.005,0\n0.006,0\n0.007,0\n0.008,0\n");
   const std::string text = write_temp("ridelab_an_text.csv", "t_s,a\n0,0\n0.001,x\n");
+  std::string jump_csv = "t_s,x_accel_m_s2,x_velocity_m_s\n";
+  for (int k = 0; k < 10; ++k)  // the velocity jumps by 5000 m/s between lines 6 and 7
+    jump_csv += std::to_string(k * 0.001) + ",0," + (k >= 5 ? "5000" : "0") + "\n";
+  const std::string jump = write_temp("ridelab_an_jump.csv", jump_csv);
   for (const Case& c : std::vector<Case>{
            {"analyze /nonexistent.csv", "/nonexistent.csv: cannot open the file"},
            {"analyze " + ok + " --column b", ":1: no column 'b'; the header has 't_s', 'a'"},
            {"analyze " + ok + " --column a", "2 rows; at least 8 are needed"},
            {"analyze " + uneven + " --column a", "t_s must increase in equal steps"},
-           {"analyze " + text + " --column a", ":3: a: 'x' is not a finite number"}}) {
+           {"analyze " + text + " --column a", ":3: a: 'x' is not a finite number"},
+           {"analyze " + jump + " --column x_accel_m_s2",
+            ":7: x_velocity_m_s: its change from line 6, a mean acceleration: 5e+06 m/s^2 is "
+            "beyond the physical bound"}}) {
     const Result r = run(c.args);
     EXPECT_EQ(r.code, 2) << c.args;
     EXPECT_TRUE(r.out.empty()) << c.args;

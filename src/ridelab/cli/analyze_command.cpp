@@ -177,9 +177,20 @@ int analyze(AnalyzeArgs& a) {
                  " Hz sampling): nothing to compare; choose a profile within the record's band");
   // as simulate reads its own accelerations (metrics/ride.hpp): the peak from the samples,
   // the rest from each period's mean, the velocity's change over it
-  const auto m = velocity_name.empty()
-                     ? metrics::acceleration_metrics(acc, fs)
-                     : metrics::acceleration_metrics(acc, metrics::period_means(velocity, fs), fs);
+  std::vector<double> means;
+  if (!velocity_name.empty()) {
+    means = metrics::period_means(velocity, fs);
+    // the velocity's change over a period is an acceleration too: within the same bound
+    try {
+      metrics::check_record_values(means, velocity_name);
+    } catch (const metrics::SampleError& e) {
+      return fail(csv.lines[e.index() + 1], velocity_name + ": its change from line " +
+                                                std::to_string(csv.lines[e.index()]) +
+                                                ", a mean acceleration: " + e.message());
+    }
+  }
+  const auto m = velocity_name.empty() ? metrics::acceleration_metrics(acc, fs)
+                                       : metrics::acceleration_metrics(acc, means, fs);
   nlohmann::ordered_json j;
   j["file"] = a.trace;
   j["column"] = a.column;
