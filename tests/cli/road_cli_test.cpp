@@ -76,17 +76,27 @@ TEST(RoadCli, AnalyzeTheSimulatorsOwnTrace) {
   const auto dir =
       std::filesystem::temp_directory_path() / ("ridelab_an_" + std::to_string(::getpid()));
   ASSERT_EQ(run("reproduce --no-figures --out " + dir.string()).code, 0);
-  const Result r = run("analyze " + (dir / "traces" / "passive.csv").string());
+  const Result r = run("analyze " + (dir / "traces" / "passive.csv").string() +
+                       " --velocity-column body_velocity_m_s");
   ASSERT_EQ(r.code, 0) << r.err;
   std::ifstream mj(dir / "metrics.json");
   const auto metrics = nlohmann::json::parse(mj);
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["column"], "body_accel_m_s2");
-  // the trace CSV keeps 9 digits: the same a_w as the run's own metrics to 1e-6
+  // the trace CSV keeps 9 digits: the same a_w as the run's own metrics to 1e-6, from each
+  // period's mean acceleration, the recorded velocity's change
   EXPECT_NEAR(j["iso2631_aw_m_s2"].get<double>(),
               metrics["systems"]["passive"]["ride"]["iso2631_aw_m_s2"].get<double>(), 1e-6);
-  // ... from each period's mean acceleration, the recorded velocity's change, found by itself
   EXPECT_EQ(j["velocity_column"], "body_velocity_m_s");
+  EXPECT_FALSE(j.contains("velocity_note"));
+  // never guessed: without the option, the samples, and a note that the trace has a velocity
+  const Result plain = run("analyze " + (dir / "traces" / "passive.csv").string());
+  ASSERT_EQ(plain.code, 0) << plain.err;
+  const auto jp = nlohmann::json::parse(plain.out);
+  EXPECT_TRUE(jp["velocity_column"].is_null());
+  EXPECT_NE(jp.value("velocity_note", "").find("--velocity-column body_velocity_m_s"),
+            std::string::npos)
+      << plain.out;
   const std::string trace = (dir / "traces" / "fuzzy.csv").string();
   const Result means = run("analyze " + trace + " --velocity-column body_velocity_m_s");
   const Result samples = run("analyze " + trace + " --velocity-column none");
@@ -123,7 +133,11 @@ TEST(RoadCli, AnalyzeBadInput) {
            {"analyze " + ok + " --column a", "2 rows; at least 8 are needed"},
            {"analyze " + uneven + " --column a", "t_s must increase in equal steps"},
            {"analyze " + text + " --column a", ":3: a: 'x' is not a finite number"},
-           {"analyze " + jump + " --column x_accel_m_s2",
+           {"analyze " + ok + " --column a --velocity-column a",
+            "--velocity-column: a is the acceleration (--column) itself"},
+           {"analyze " + ok + " --column a --velocity-column t_s",
+            "--velocity-column: t_s is the time"},
+           {"analyze " + jump + " --column x_accel_m_s2 --velocity-column x_velocity_m_s",
             ":7: x_velocity_m_s: its change from line 6, a mean acceleration: 5e+06 m/s^2 is "
             "beyond the physical bound"}}) {
     const Result r = run(c.args);

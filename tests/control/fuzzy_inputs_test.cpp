@@ -165,7 +165,7 @@ TEST(FuzzyInputs, TheScenarioNamesEverySignalAndChecksTheHighPass) {
   const auto* f = std::get_if<scenario::FuzzySpec>(&s.controllers[0].params);
   ASSERT_NE(f, nullptr);
   EXPECT_EQ(f->mapping.velocity_highpass_hz, 0.2);
-  for (const char* bad : {"0", "-1", "1e9"}) {
+  for (const char* bad : {"0", "-1", "1e9", "150"}) {  // 150: above a tenth of 1 kHz
     try {
       (void)scenario::read_scenario(scenario(fuzzy + "velocity_highpass_hz = " + bad + "\n"));
       ADD_FAILURE() << bad << " was accepted";

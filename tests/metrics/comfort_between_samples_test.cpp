@@ -11,12 +11,17 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
+#include <set>
 
 #include "ridelab/control/skyhook.hpp"
 #include "ridelab/metrics/ride.hpp"
+#include "ridelab/model/vehicle.hpp"
 #include "ridelab/road/profile.hpp"
+#include "ridelab/scenario/scenario.hpp"
 #include "ridelab/sim/simulate.hpp"
+#include "support/paths.hpp"
 
 namespace ridelab {
 namespace {
@@ -92,6 +97,33 @@ TEST(ComfortBetweenSamples, TheExactSolverGivesTheSameMeans) {
   // (the exact solver takes the road between samples as the cubic through their heights and
   // rates, RK4 the road itself at its stages: 3e-6 apart at 200 Hz on this road)
   EXPECT_NEAR(exact.ride.body.aw / rk4.ride.body.aw, 1, 2e-5);
+}
+
+// The comfort metrics need the floor's (and the cargo's) velocity beside its acceleration:
+// without it they would read the samples, quietly. Every shipped scenario's vehicle has them.
+TEST(ComfortBetweenSamples, EveryShippedVehicleRecordsTheVelocityOfItsComfortSignals) {
+  std::set<std::string> kinds;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(test::source_path("data"))) {
+    if (e.path().extension() != ".toml") continue;
+    scenario::Scenario s;
+    try {
+      s = scenario::read_scenario(e.path().string());
+    } catch (const std::exception&) {
+      continue;  // not a scenario (a profile, a tune file)
+    }
+    const auto plant = model::make_plant(s.vehicle);
+    const std::size_t none = plant->signals().size();
+    kinds.insert(plant->kind() + (plant->cargo().present ? "+cargo" : ""));
+    const std::size_t floor = plant->floor_acceleration();
+    EXPECT_LT(plant->velocity_signal(floor), none) << e.path();
+    if (plant->cargo().present) {
+      EXPECT_EQ(plant->velocity_signal(plant->cargo().acceleration), plant->cargo().velocity)
+          << e.path();
+    }
+    // and only for accelerations: a velocity or a displacement has none
+    EXPECT_EQ(plant->velocity_signal(plant->velocity_signal(floor)), none) << e.path();
+  }
+  EXPECT_GE(kinds.size(), 4u);  // quarter car, with cargo, half car, with cargo
 }
 
 }  // namespace

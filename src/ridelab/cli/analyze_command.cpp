@@ -3,6 +3,7 @@
 // shock response spectrum, the fatigue damage spectrum and the equivalent shaker time, and the
 // non-Gaussian statistics. JSON on stdout; one CSV on stdout with --psd, --srs or --fds; every
 // file (and the figures) into a new folder with --out.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -113,25 +114,33 @@ int analyze(AnalyzeArgs& a) {
     folder = std::make_unique<report::OutputFolder>(a.out, inputs, a.force, "analyze", as_option);
   }
 
-  // the velocity the acceleration is the rate of: given, or a ridelab trace's own
-  // (X_accel_m_s2 beside X_velocity_m_s); "none" reads the samples alone
-  std::vector<std::string> required = {"t_s", a.column}, if_present;
-  const std::string accel_suffix = "accel_m_s2";
-  if (a.velocity_column) {
-    if (*a.velocity_column != "none") required.push_back(*a.velocity_column);
-  } else if (a.column.size() >= accel_suffix.size() &&
-             a.column.compare(a.column.size() - accel_suffix.size(), accel_suffix.size(),
-                              accel_suffix) == 0) {
-    if_present.push_back(a.column.substr(0, a.column.size() - accel_suffix.size()) +
-                         "velocity_m_s");
+  // the velocity the acceleration is the rate of, when asked for (never guessed: a logger's
+  // velocity channel may be held, filtered or unused); the note below says when a ridelab trace
+  // has one (X_velocity_m_s beside X_accel_m_s2)
+  std::vector<std::string> required = {"t_s", a.column};
+  std::string velocity_name = a.velocity_column.value_or("");
+  if (velocity_name == "none") velocity_name.clear();  // the default, said explicitly
+  if (!velocity_name.empty()) {
+    if (velocity_name == a.column || velocity_name == "t_s")
+      return bad("--velocity-column: " + velocity_name + " is " +
+                 (velocity_name == "t_s" ? "the time" : "the acceleration (--column) itself") +
+                 "; name the velocity [m/s] whose rate the acceleration is");
+    required.push_back(velocity_name);
   }
-  const auto csv = scenario::read_columns(a.trace, required, if_present);
+  const std::string accel_suffix = "accel_m_s2";
+  std::string twin;  // a ridelab trace's velocity beside its acceleration
+  if (velocity_name.empty() && a.column.size() > accel_suffix.size() &&
+      a.column.compare(a.column.size() - accel_suffix.size(), accel_suffix.size(), accel_suffix) ==
+          0) {
+    twin = a.column.substr(0, a.column.size() - accel_suffix.size()) + "velocity_m_s";
+  }
+  const auto csv = scenario::read_columns(a.trace, required);
   const auto& t = csv.values[0];
   const auto& acc = csv.values[1];
   const std::vector<double>& velocity = csv.values.size() > 2 ? csv.values[2] : acc;
-  std::string velocity_name;
-  if (csv.values.size() > 2 && !velocity.empty())
-    velocity_name = required.size() > 2 ? required[2] : if_present.front();
+  // only its name in the header: its values are not read
+  const bool twin_present =
+      !twin.empty() && std::find(csv.header.begin(), csv.header.end(), twin) != csv.header.end();
   const auto fail = [&](std::size_t line, const std::string& msg) {
     return bad(a.trace + ":" + (line ? std::to_string(line) + ":" : "") + " " + msg);
   };
@@ -198,6 +207,11 @@ int analyze(AnalyzeArgs& a) {
     j["velocity_column"] = nullptr;
   else
     j["velocity_column"] = velocity_name;
+  if (twin_present)
+    j["velocity_note"] = "the trace has " + twin + ": with --velocity-column " + twin +
+                         " the RMS, a_w and VDV come from each period's mean acceleration, as "
+                         "ridelab simulate computes them for its own traces; here they come "
+                         "from the samples";
   j["samples"] = acc.size();
   j["sample_rate_hz"] = fs;
   j["duration_s"] = t.back() - t.front();
@@ -263,8 +277,8 @@ void add_analyze_command(CLI::App& app, std::function<int()>& run) {
   an->add_option("--velocity-column", a->velocity_column,
                  "The velocity column [m/s] the acceleration is the rate of: RMS, a_w and VDV "
                  "from each sample period's mean acceleration, as simulate computes them "
-                 "(default: X_velocity_m_s beside an X_accel_m_s2 column, when the trace has it; "
-                 "none: from the samples)");
+                 "(default: none, from the samples; on a ridelab trace, X_velocity_m_s beside "
+                 "X_accel_m_s2)");
   an->add_flag("--psd", a->psd, "Write the PSD as CSV frequency_hz,psd_g2_per_hz on stdout");
   an->add_flag("--srs", a->srs, "Write the shock response spectrum as CSV frequency_hz,srs_g");
   an->add_flag("--fds", a->fds,

@@ -106,9 +106,9 @@ constexpr SignalDescription kSignals[] = {
      "the wheel's absolute velocity as the plant has it (an ideal sensor)"},
     {Signal::wheel_acceleration, "wheel_acceleration", "m/s^2", "a2 [m/s^2]",
      "the wheel's acceleration (an accelerometer on the hub)"},
-    {Signal::body_velocity_estimate, "body_velocity_estimate", "m/s", "v1^ [m/s]",
+    {Signal::body_velocity_estimate, "body_velocity_estimate", "m/s", "estimated v1 [m/s]",
      "the body accelerometer integrated and high-passed at velocity_highpass_hz"},
-    {Signal::wheel_velocity_estimate, "wheel_velocity_estimate", "m/s", "v2^ [m/s]",
+    {Signal::wheel_velocity_estimate, "wheel_velocity_estimate", "m/s", "estimated v2 [m/s]",
      "the wheel accelerometer integrated and high-passed at velocity_highpass_hz"},
 };
 }  // namespace

@@ -212,8 +212,9 @@ AccelerationMetrics signal_acceleration_metrics(const sim::Trace& tr, const mode
   const auto tail = [&](std::size_t column) {
     return std::span<const double>(tr[plant.signals().at(column).name]).subspan(first);
   };
-  // the rate from the rows' own times: the same fs a tail of an uneven clock would give
-  const double fs = static_cast<double>(t.size() - first - 1) / (t.back() - t[first]);
+  // the rate as ride_metrics takes it, 1 / (t1 - t0): a trace's clock is t0 + k dt, so this is
+  // 1 / dt, as Python's analyze(dt = 1 / rate) takes it too
+  const double fs = 1.0 / (t[1] - t[0]);
   const std::size_t v = plant.velocity_signal(signal);
   if (v >= plant.signals().size()) return acceleration_metrics(tail(signal), fs);
   return acceleration_metrics(tail(signal), period_means(tail(v), fs), fs);

@@ -78,10 +78,10 @@ FuzzySpec read_fuzzy_part(TableReader& r, const std::filesystem::path& base) {
   std::vector<std::string> choices;
   for (const control::SignalDescription& d : control::fuzzy_signals())
     choices.emplace_back(d.name);
-  const std::vector<std::string> signals =
-      r.strings("inputs", {"deflection", "velocity", "acceleration"},
-                {.what = "The signal of each FIS input, in order (docs/fuzzy.md: what each is).",
-                 .choices = choices});
+  const std::vector<std::string> signals = r.strings(
+      "inputs", {"deflection", "velocity", "acceleration"},
+      {.what = "The signal of each FIS input, in order (docs/fuzzy-control.md: what each is).",
+       .choices = choices});
   c.mapping.inputs.clear();
   for (const auto& sig : signals)
     c.mapping.inputs.push_back(r.check([&] { return control::signal_from_string(sig); }, "inputs"));
@@ -96,7 +96,7 @@ FuzzySpec read_fuzzy_part(TableReader& r, const std::filesystem::path& base) {
       {.what = "The high pass of the velocity estimates (body_velocity_estimate, "
                "wheel_velocity_estimate): each accelerometer integrated as a / (s + 2 pi f).",
        .unit = "Hz",
-       .range = Range{0, 1e3, true, true},
+       .range = noted(Range{0, 1e3, true, true}, "below controller_rate_hz / 10"),
        .enforce = "must be > 0 Hz and below 1000 Hz"});
   if (const toml::node* w = r.node(
           "mf_warp", "table",

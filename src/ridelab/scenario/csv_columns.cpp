@@ -98,6 +98,7 @@ CsvColumns read_columns(std::istream& in, const std::string& path,
     index.push_back(k);
   }
   CsvColumns out;
+  out.header = header;
   out.values.resize(required.size() + if_present.size());
   std::vector<std::size_t> slot;  // where each read column goes in out.values
   for (std::size_t c = 0; c < required.size(); ++c)

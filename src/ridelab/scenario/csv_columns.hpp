@@ -26,6 +26,7 @@ inline LineStatus read_text_line(std::istream& in, std::string& line,
 struct CsvColumns {
   std::vector<std::vector<double>> values;  ///< one vector per requested name, in that order
   std::vector<std::size_t> lines;           ///< the file's line number of each row (from 1)
+  std::vector<std::string> header;          ///< every column's name, in the file's order
 };
 
 /// The columns `names` of a CSV file: a header row (a UTF-8 byte-order mark before it is

@@ -522,6 +522,16 @@ Scenario read_scenario(const std::string& path, const std::vector<Override>& ove
           r.fail("fis", who + e.what());
         }
       }
+      // a velocity estimate's high pass well below the controller rate (at f T = 1 / pi its
+      // Tustin pole reaches 0; beyond, the estimate alternates in sign)
+      const FuzzySpec* fz = std::get_if<FuzzySpec>(&c.params);
+      if (const auto* b = std::get_if<BlendSpec>(&c.params)) fz = &b->fuzzy;
+      if (const auto* fc = std::get_if<FuzzyCSpec>(&c.params)) fz = &fc->fuzzy;
+      if (fz && fz->mapping.velocity_highpass_hz >= s.sim.controller_rate_hz / 10)
+        r.fail("velocity_highpass_hz", "controller '" + c.name +
+                                           "': " + shown_number(fz->mapping.velocity_highpass_hz) +
+                                           " Hz must be below a tenth of controller_rate_hz (" +
+                                           shown_number(s.sim.controller_rate_hz / 10) + " Hz)");
       // an LQR must be solvable for this vehicle at this controller rate
       if (c.kind() == ControllerKind::lqr) {
         const std::string who = "controller '" + c.name + "': ";
