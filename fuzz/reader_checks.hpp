@@ -69,13 +69,25 @@ inline std::string check_trace_csv(std::string_view text) {
   std::istringstream in{std::string(text)};
   scenario::CsvColumns c;
   try {
-    c = scenario::read_columns(in, "fuzz.csv", {"t_s", "body_accel_m_s2"}, {"body_velocity_m_s"});
+    c = scenario::read_columns(in, "fuzz.csv", {"t_s", "body_accel_m_s2"});
   } catch (const scenario::ScenarioError&) {
     return "";
   }
-  if (c.values.size() != 3) return "columns";
+  if (c.values.size() != 2) return "columns";
+  // a velocity column, read as `ridelab analyze --velocity-column body_velocity_m_s` reads it
+  std::vector<double> velocity;
+  if (std::find(c.header.begin(), c.header.end(), "body_velocity_m_s") != c.header.end()) {
+    std::istringstream again{std::string(text)};
+    try {
+      scenario::CsvColumns v = scenario::read_columns(
+          again, "fuzz.csv", {"t_s", "body_accel_m_s2", "body_velocity_m_s"});
+      if (v.values.size() != 3 || v.values[2].size() != c.lines.size()) return "velocity sizes";
+      velocity = std::move(v.values[2]);
+    } catch (const scenario::ScenarioError&) {
+    }
+  }
   for (const auto& col : c.values) {
-    if (col.size() != c.lines.size() && !(&col == &c.values[2] && col.empty())) return "sizes";
+    if (col.size() != c.lines.size()) return "sizes";
     for (double v : col)
       if (!std::isfinite(v)) return "not finite";
   }
@@ -90,8 +102,10 @@ inline std::string check_trace_csv(std::string_view text) {
        {m.peak, m.rms, m.crest_factor, m.aw, m.vdv, m.weighted_peak, m.weighted_crest_factor})
     if (!std::isfinite(v)) return "metrics";
   // with a velocity column: its period means, within the bound analyze checks them against
-  if (!c.values[2].empty()) {
-    const std::vector<double> means = metrics::period_means(c.values[2], 1000.0);
+  for (double v : velocity)
+    if (!std::isfinite(v)) return "velocity not finite";
+  if (!velocity.empty()) {
+    const std::vector<double> means = metrics::period_means(velocity, 1000.0);
     bool bounded = true;
     for (double v : means)
       bounded = bounded && std::fabs(v) <= metrics::kMaxAcceleration_m_s2;

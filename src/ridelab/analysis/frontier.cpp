@@ -426,12 +426,14 @@ SimulatedRms simulated_rms(const sim::Trace& trace, const model::MechanicalPlant
     if (i == sim::Trace::npos) throw std::invalid_argument("the trace has no column " + name);
     return i;
   };
-  const std::string sig =
-      signal.empty() ? plant.signals().at(plant.floor_acceleration()).name : signal;
+  // the comfort signal: the floor's, or the one asked for (a plant signal, so its column is
+  // in the trace)
+  const std::size_t sig = signal.empty() ? plant.floor_acceleration() : plant.signal_index(signal);
+  if (sig >= plant.signals().size())
+    throw std::invalid_argument("the plant has no signal " + signal);
   SimulatedRms r;
-  (void)column_of(sig);
   const metrics::AccelerationMetrics a =
-      metrics::signal_acceleration_metrics(trace, plant, plant.signal_index(sig), first);
+      metrics::signal_acceleration_metrics(trace, plant, sig, first);
   r.aw_m_s2 = a.aw;
   r.accel_rms_m_s2 = a.rms;
 

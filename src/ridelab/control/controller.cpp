@@ -178,13 +178,11 @@ void InputReader::read(const Measurement& m, double dt, std::span<double> out) n
       dt_ = dt;
     }
     const auto step = [&](Estimate& e, double a) {
-      if (first_) e.a_prev = a;  // from rest: v^ = 0 at the first sample
-      e.v = alpha_ * e.v + beta_ * (a + e.a_prev);
+      e.v = first_ ? 0.0 : alpha_ * e.v + beta_ * (a + e.a_prev);  // from rest at the first
       e.a_prev = a;
     };
     if (needs_body_) step(body_, m.body_acceleration_m_per_s2);
     if (needs_wheel_) step(wheel_, m.wheel_acceleration_m_per_s2);
-    if (first_) body_.v = wheel_.v = 0;
     first_ = false;
   }
   for (std::size_t i = 0; i < out.size(); ++i) {

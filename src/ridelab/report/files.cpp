@@ -76,9 +76,7 @@ std::string signal_label(control::Signal s) {
 }  // namespace
 
 VariableAxes controller_axes(const scenario::ControllerSpec& spec, const fuzzy::Fis& fis) {
-  const auto* fuzzy = std::get_if<scenario::FuzzySpec>(&spec.params);
-  if (const auto* b = std::get_if<scenario::BlendSpec>(&spec.params)) fuzzy = &b->fuzzy;
-  if (const auto* c = std::get_if<scenario::FuzzyCSpec>(&spec.params)) fuzzy = &c->fuzzy;
+  const scenario::FuzzySpec* fuzzy = scenario::fuzzy_part(spec);
   VariableAxes axes;
   if (fuzzy) {
     const auto& m = fuzzy->mapping;

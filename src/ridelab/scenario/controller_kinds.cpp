@@ -410,6 +410,13 @@ std::string fis_path(const ControllerSpec& spec) {
   return "";
 }
 
+const FuzzySpec* fuzzy_part(const ControllerSpec& c) {
+  if (const auto* f = std::get_if<FuzzySpec>(&c.params)) return f;
+  if (const auto* b = std::get_if<BlendSpec>(&c.params)) return &b->fuzzy;
+  if (const auto* f = std::get_if<FuzzyCSpec>(&c.params)) return &f->fuzzy;
+  return nullptr;
+}
+
 const std::vector<double>* input_scale(const ControllerSpec& spec) {
   if (const auto* f = std::get_if<FuzzySpec>(&spec.params)) return &f->mapping.input_scale;
   if (const auto* b = std::get_if<BlendSpec>(&spec.params)) return &b->fuzzy.mapping.input_scale;

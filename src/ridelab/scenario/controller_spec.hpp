@@ -101,6 +101,9 @@ std::string kind_name(ControllerKind k);
 
 /// The .fis file a spec reads ("" for the kinds without one).
 std::string fis_path(const ControllerSpec& spec);
+/// A fuzzy, blend or fuzzy_c controller's fuzzy part: its FIS, mapping and evaluation (nullptr
+/// for the other kinds).
+const FuzzySpec* fuzzy_part(const ControllerSpec& spec);
 /// The input_scale array of a fuzzy, blend, fuzzy_pid or fuzzy_c spec (nullptr for the others).
 const std::vector<double>* input_scale(const ControllerSpec& spec);
 

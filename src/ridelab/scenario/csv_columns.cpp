@@ -1,6 +1,5 @@
 #include "ridelab/scenario/csv_columns.hpp"
 
-#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
@@ -43,19 +42,17 @@ std::string header_list(const std::vector<std::string>& header) {
 
 }  // namespace
 
-CsvColumns read_columns(const std::string& path, const std::vector<std::string>& names,
-                        const std::vector<std::string>& if_present) {
+CsvColumns read_columns(const std::string& path, const std::vector<std::string>& names) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
     throw ScenarioError(path + ": is a directory, not a CSV file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ScenarioError(path + ": cannot open the file");
-  return read_columns(in, path, names, if_present);
+  return read_columns(in, path, names);
 }
 
 CsvColumns read_columns(std::istream& in, const std::string& path,
-                        const std::vector<std::string>& required,
-                        const std::vector<std::string>& if_present) {
+                        const std::vector<std::string>& names) {
   std::string line;
   std::size_t n = 0;
   const auto at = [&](std::size_t line_no) { return path + ":" + std::to_string(line_no) + ": "; };
@@ -81,9 +78,6 @@ CsvColumns read_columns(std::istream& in, const std::string& path,
   const std::size_t header_line = n;
   if (!split(line, header)) throw ScenarioError(at(n) + "the header has an unclosed quote");
   std::vector<std::size_t> index;
-  std::vector<std::string> names = required;  // then those of if_present the header has
-  for (const auto& name : if_present)
-    if (std::find(header.begin(), header.end(), name) != header.end()) names.push_back(name);
   for (const auto& name : names) {
     std::size_t k = 0;
     while (k < header.size() && header[k] != name)
@@ -99,14 +93,7 @@ CsvColumns read_columns(std::istream& in, const std::string& path,
   }
   CsvColumns out;
   out.header = header;
-  out.values.resize(required.size() + if_present.size());
-  std::vector<std::size_t> slot;  // where each read column goes in out.values
-  for (std::size_t c = 0; c < required.size(); ++c)
-    slot.push_back(c);
-  for (std::size_t c = 0; c < if_present.size(); ++c)
-    if (std::find(names.begin() + static_cast<std::ptrdiff_t>(required.size()), names.end(),
-                  if_present[c]) != names.end())
-      slot.push_back(required.size() + c);
+  out.values.resize(names.size());
   while (next()) {
     if (!split(line, fields)) throw ScenarioError(at(n) + "unclosed quote: " + excerpt(line));
     if (fields.size() != header.size())
@@ -118,7 +105,7 @@ CsvColumns read_columns(std::istream& in, const std::string& path,
       double v = 0;
       if (!parse_finite(f, v))
         throw ScenarioError(at(n) + names[c] + ": " + excerpt(f) + " is not a finite number");
-      out.values[slot[c]].push_back(v);
+      out.values[c].push_back(v);
     }
     out.lines.push_back(n);
   }

@@ -35,15 +35,12 @@ struct CsvColumns {
 /// line: unreadable file or a directory, no header, a missing or twice-named column (the message
 /// lists the header), a row with more or fewer fields than the header, a field of a requested
 /// column that is not a finite number, a line longer than kMaxCsvLineBytes, an unclosed quote.
-/// Other columns are not read as numbers. Quoted content is shown through excerpt() (text.hpp).
-/// The columns `if_present` are read the same way when the header has them, after `names` in
-/// `values`; one the header lacks is an empty vector.
-CsvColumns read_columns(const std::string& path, const std::vector<std::string>& names,
-                        const std::vector<std::string>& if_present = {});
+/// Other columns are not read as numbers (`header` names them all). Quoted content is shown
+/// through excerpt() (text.hpp).
+CsvColumns read_columns(const std::string& path, const std::vector<std::string>& names);
 /// The same from a stream; `source` names it in messages.
 CsvColumns read_columns(std::istream& in, const std::string& source,
-                        const std::vector<std::string>& names,
-                        const std::vector<std::string>& if_present = {});
+                        const std::vector<std::string>& names);
 
 /// read_columns(path, names).values.
 std::vector<std::vector<double>> read_csv_columns(const std::string& path,

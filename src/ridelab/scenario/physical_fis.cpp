@@ -37,14 +37,6 @@ namespace {
                               "a FIS");
 }
 
-// A fuzzy, blend or fuzzy_c controller's fuzzy part (nullptr for the other kinds).
-const FuzzySpec* fuzzy_part(const ControllerSpec& c) {
-  if (const auto* f = std::get_if<FuzzySpec>(&c.params)) return f;
-  if (const auto* b = std::get_if<BlendSpec>(&c.params)) return &b->fuzzy;
-  if (const auto* f = std::get_if<FuzzyCSpec>(&c.params)) return &f->fuzzy;
-  return nullptr;
-}
-
 PhysicalFis of_fuzzy(const FuzzySpec& f, const std::string& name, const std::string& kind) {
   const fuzzy::Fis warped = warped_fis(f);
   const std::vector<double> out = {f.mapping.output_scale};

@@ -524,9 +524,7 @@ Scenario read_scenario(const std::string& path, const std::vector<Override>& ove
       }
       // a velocity estimate's high pass well below the controller rate (at f T = 1 / pi its
       // Tustin pole reaches 0; beyond, the estimate alternates in sign)
-      const FuzzySpec* fz = std::get_if<FuzzySpec>(&c.params);
-      if (const auto* b = std::get_if<BlendSpec>(&c.params)) fz = &b->fuzzy;
-      if (const auto* fc = std::get_if<FuzzyCSpec>(&c.params)) fz = &fc->fuzzy;
+      const FuzzySpec* fz = fuzzy_part(c);
       if (fz && fz->mapping.velocity_highpass_hz >= s.sim.controller_rate_hz / 10)
         r.fail("velocity_highpass_hz", "controller '" + c.name +
                                            "': " + shown_number(fz->mapping.velocity_highpass_hz) +
