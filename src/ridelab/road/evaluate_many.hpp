@@ -1,7 +1,7 @@
 #pragma once
 // A profile's road at many times in one call: the simulator's RK4 stage times of a controller
-// period. Each value is evaluate(p, t)'s, bit for bit (one definition in profile.cpp); the
-// profile's kind is dispatched once per call instead of once per time.
+// period. Each value is evaluate(p, t)'s, bit for bit (one definition: the kind's inline at(),
+// in its header); the profile's kind is dispatched once per call instead of once per time.
 #include <cstddef>
 #include <span>
 

@@ -2,153 +2,31 @@
 
 #include "ridelab/road/evaluate_many.hpp"
 
-#include <algorithm>
-#include <charconv>
 #include <cmath>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
 #include <iterator>
-#include <numbers>
 #include <sstream>
 #include <stdexcept>
-#include <string_view>
+#include <string>
+#include <variant>
 
-#include "ridelab/text.hpp"
-
-#include "ridelab/field_error.hpp"
 #include "ridelab/kind_names.hpp"
 
 namespace ridelab::road {
-namespace {
-
-constexpr double kPi = std::numbers::pi;
-
-bool finite(double v) {
-  return std::isfinite(v);
-}
-
-// half-cosine rise from 0 to 1 over [0, 1] and its derivative
-double rise(double u) {
-  return 0.5 * (1 - std::cos(kPi * u));
-}
-double rise_rate(double u) {
-  return 0.5 * kPi * std::sin(kPi * u);
-}
-
-// A plateau of `height` and `length` with half-cosine edges of `edge`, at distance s into it,
-// driven at v: height and dW/dt.
-model::RoadInput plateau(double height, double length, double edge, double s, double v) {
-  if (s <= 0 || s >= length) return {0.0, 0.0};
-  if (s < edge) return {height * rise(s / edge), height * rise_rate(s / edge) * v / edge};
-  if (s > length - edge) {
-    const double u = (length - s) / edge;
-    return {height * rise(u), -height * rise_rate(u) * v / edge};
-  }
-  return {height, 0.0};
-}
-
-}  // namespace
 
 void validate(const Profile& p) {
-  // the fields as a scenario's [road] spells them; each message shows the value it got
-  const auto any = [](const char* field, double v) {
-    if (!finite(v)) throw FieldError(field, "must be a finite number, got " + shown_number(v));
-  };
-  const auto positive = [](const char* field, double v) {
-    if (!finite(v) || !(v > 0)) throw FieldError(field, "must be > 0, got " + shown_number(v));
-  };
-  const auto edge = [](const char* field, double v, double length) {
-    if (!finite(v) || !(v > 0) || 2 * v > length)
-      throw FieldError(field, "must be > 0 and at most half of length_m (" + shown_number(length) +
-                                  "), got " + shown_number(v));
-  };
-  std::visit(
-      [&](const auto& r) {
-        using T = std::decay_t<decltype(r)>;
-        if constexpr (std::is_same_v<T, Step> || std::is_same_v<T, Ramp>) {
-          any("height_m", r.height_m);
-          if (!finite(r.start_s) || r.start_s < 0)
-            throw FieldError("start_s", "must be >= 0, got " + shown_number(r.start_s));
-          if constexpr (std::is_same_v<T, Ramp>) positive("duration_s", r.duration_s);
-        } else if constexpr (std::is_same_v<T, Bump>) {
-          any("height_m", r.height_m);
-          positive("length_m", r.length_m);
-          any("start_m", r.start_m);
-          positive("speed_m_per_s", r.speed_m_per_s);
-        } else if constexpr (std::is_same_v<T, Pothole>) {
-          positive("depth_m", r.depth_m);
-          positive("length_m", r.length_m);
-          edge("edge_m", r.edge_m, r.length_m);
-          any("start_m", r.start_m);
-          positive("speed_m_per_s", r.speed_m_per_s);
-        } else if constexpr (std::is_same_v<T, Sine>) {
-          any("amplitude_m", r.amplitude_m);
-          positive("frequency_hz", r.frequency_hz);
-          any("phase_rad", r.phase_rad);
-        } else if constexpr (std::is_same_v<T, SpeedBump>) {
-          any("height_m", r.height_m);
-          positive("length_m", r.length_m);
-          edge("ramp_m", r.ramp_m, r.length_m);
-          any("start_m", r.start_m);
-          positive("speed_m_per_s", r.speed_m_per_s);
-        } else if constexpr (std::is_same_v<T, Iso8608Road>) {
-          positive("speed_m_per_s", r.speed_m_per_s);
-          if (!r.profile) throw FieldError("class", "the ISO 8608 profile was not generated");
-        } else {
-          if (r.abscissa.size() < 2 || r.abscissa.size() != r.height_m.size())
-            throw FieldError("file", "a road table needs at least two rows, got " +
-                                         std::to_string(r.abscissa.size()));
-          if (r.spatial) positive("speed_m_per_s", r.speed_m_per_s);
-        }
-      },
-      p);
+  // each alternative's own validate() (an exact match, not this one by conversion to Profile)
+  std::visit([](const auto& r) { validate(r); }, p);
 }
 
 namespace {
 
-// The road of one kind of profile at time t: evaluate()'s and evaluate_many()'s one definition.
+// The road of one kind of profile at time t, the kind's at() (inline in its header):
+// evaluate()'s and evaluate_many()'s one definition.
 struct RoadAt {
   double t;
   template <class T>
   model::RoadInput operator()(const T& r) const noexcept {
-    if constexpr (std::is_same_v<T, Step>) {
-      return {t >= r.start_s ? r.height_m : 0.0, 0.0};
-    } else if constexpr (std::is_same_v<T, Ramp>) {
-      if (t <= r.start_s) return {0.0, 0.0};
-      if (t >= r.start_s + r.duration_s) return {r.height_m, 0.0};
-      return {r.height_m * (t - r.start_s) / r.duration_s, r.height_m / r.duration_s};
-    } else if constexpr (std::is_same_v<T, Bump>) {
-      const double u = (r.speed_m_per_s * t - r.start_m) / r.length_m;
-      if (u <= 0 || u >= 1) return {0.0, 0.0};
-      // W = h/2 (1 - cos(2 pi u))
-      return {0.5 * r.height_m * (1 - std::cos(2 * kPi * u)),
-              r.height_m * kPi * std::sin(2 * kPi * u) * r.speed_m_per_s / r.length_m};
-    } else if constexpr (std::is_same_v<T, Pothole>) {
-      return plateau(-r.depth_m, r.length_m, r.edge_m, r.speed_m_per_s * t - r.start_m,
-                     r.speed_m_per_s);
-    } else if constexpr (std::is_same_v<T, SpeedBump>) {
-      return plateau(r.height_m, r.length_m, r.ramp_m, r.speed_m_per_s * t - r.start_m,
-                     r.speed_m_per_s);
-    } else if constexpr (std::is_same_v<T, Iso8608Road>) {
-      double h = 0, slope = 0;
-      r.profile->at(r.speed_m_per_s * t, h, slope);
-      return {h, slope * r.speed_m_per_s};
-    } else if constexpr (std::is_same_v<T, Sine>) {
-      const double w = 2 * kPi * r.frequency_hz;
-      return {r.amplitude_m * std::sin(w * t + r.phase_rad),
-              r.amplitude_m * w * std::cos(w * t + r.phase_rad)};
-    } else {
-      const double s = r.spatial ? r.speed_m_per_s * t : t;
-      const double scale = r.spatial ? r.speed_m_per_s : 1.0;
-      const auto& a = r.abscissa;
-      if (s <= a.front()) return {r.height_m.front(), 0.0};
-      if (s >= a.back()) return {r.height_m.back(), 0.0};
-      const auto it = std::upper_bound(a.begin(), a.end(), s);
-      const std::size_t i = static_cast<std::size_t>(it - a.begin()) - 1;
-      const double slope = (r.height_m[i + 1] - r.height_m[i]) / (a[i + 1] - a[i]);
-      return {r.height_m[i] + slope * (s - a[i]), slope * scale};
-    }
+    return at(r, t);
   }
 };
 
@@ -170,18 +48,6 @@ void evaluate_many(const Profile& p, std::span<const double> times_s, model::Roa
 
 namespace {
 
-std::vector<std::string> split_fields(const std::string& line) {
-  std::vector<std::string> out;
-  std::size_t b = 0;
-  for (;;) {
-    const std::size_t e = line.find(',', b);
-    out.push_back(
-        trim_blanks(std::string_view(line).substr(b, e == std::string::npos ? e : e - b)));
-    if (e == std::string::npos) return out;
-    b = e + 1;
-  }
-}
-
 std::string num(double v) {
   std::ostringstream s;
   s.precision(9);
@@ -190,80 +56,6 @@ std::string num(double v) {
 }
 
 }  // namespace
-
-Table read_table_csv(const std::string& path, double speed_m_per_s) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw TableError(path + ": is a directory, not a road profile (CSV file)");
-  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
-    throw TableError(path + ": is not a regular file; expected a road profile (CSV file)");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw TableError(path + ": cannot open the road profile");
-  return read_table_csv(in, path, speed_m_per_s);
-}
-
-Table read_table_csv(std::istream& in, const std::string& path, double speed_m_per_s) {
-  Table t;
-  t.speed_m_per_s = speed_m_per_s;
-  std::string line;
-  std::size_t n = 0;
-  bool header = false;
-  std::string names[2];
-  const auto at = [&](std::size_t line_no) { return path + ":" + std::to_string(line_no) + ": "; };
-  for (LineStatus st; (st = read_text_line(in, line, kMaxTableLineBytes)) != LineStatus::end;) {
-    ++n;
-    if (st == LineStatus::too_long)
-      throw TableError(at(n) + "the line is longer than " + std::to_string(kMaxTableLineBytes) +
-                       " bytes: not a road profile (CSV text)");
-    if (n == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // UTF-8 BOM
-    const std::string trimmed = trim_blanks(line);
-    if (trimmed.empty() || trimmed[0] == '#') continue;
-    std::vector<std::string> f = split_fields(line);
-    if (!header) {
-      header = true;
-      for (auto& name : f)
-        if (name.size() >= 2 && name.front() == '"' && name.back() == '"')
-          name = trim_blanks(std::string_view(name).substr(1, name.size() - 2));
-      if (f.size() != 2 || (f[0] != "t_s" && f[0] != "x_m") || f[1] != "height_m")
-        throw TableError(at(n) + "expected the header 't_s,height_m' or 'x_m,height_m', got " +
-                         excerpt(line));
-      t.spatial = f[0] == "x_m";
-      names[0] = f[0];
-      names[1] = f[1];
-      continue;
-    }
-    if (f.size() != 2)
-      throw TableError(at(n) + "expected 2 fields (" + names[0] + "," + names[1] + "), got " +
-                       std::to_string(f.size()) + ": " + excerpt(line));
-    double v[2];
-    for (int c = 0; c < 2; ++c)
-      if (!parse_finite(f[c], v[c]))
-        throw TableError(at(n) + names[c] + ": " + excerpt(f[c]) + " is not a finite number");
-    if (!(std::fabs(v[1]) <= kMaxTableHeight_m))
-      throw TableError(at(n) + "height_m: " + num(v[1]) + " is beyond +-" + num(kMaxTableHeight_m) +
-                       " m: not a road height (not in metres?)");
-    if (!t.abscissa.empty() && !(v[0] > t.abscissa.back()))
-      throw TableError(at(n) + names[0] + ": " + num(v[0]) + " after " + num(t.abscissa.back()) +
-                       " on the row before; the first column must be strictly increasing");
-    if (!t.abscissa.empty() &&
-        !std::isfinite((v[1] - t.height_m.back()) / (v[0] - t.abscissa.back())))
-      throw TableError(at(n) + names[0] + ": " + num(v[0]) + " is too close to " +
-                       num(t.abscissa.back()) + " on the row before: the slope is beyond the " +
-                       "range of a double");
-    t.abscissa.push_back(v[0]);
-    t.height_m.push_back(v[1]);
-    if (t.first_line == 0) t.first_line = n;
-    t.last_line = n;
-  }
-  if (in.bad()) throw TableError(path + ": read error");
-  if (!header)
-    throw TableError(path + ": the file is empty; expected the header 't_s,height_m' or " +
-                     "'x_m,height_m' and at least two rows");
-  if (t.abscissa.size() < 2)
-    throw TableError(path + ": " + (t.abscissa.empty() ? "no rows" : "one row") +
-                     " after the header; a road profile needs at least two");
-  return t;
-}
 
 void check_covers(const Profile& p, double duration_s) {
   if (!std::isfinite(duration_s) || duration_s < 0)
