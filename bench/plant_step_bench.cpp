@@ -1,8 +1,8 @@
 // One 1 ms controller period of the paper's quarter car: the exact ZOH map (ExactZoh, one
-// 4 x 9 multiply) against ten 0.1 ms steps of the matrix RK4 (LinearRk4) that the simulator
-// uses, measured in the same run; compare the ratio, not the absolute times. Both read the road
-// and the force from the same precomputed tables (a 2 Hz sine, 0.01 m), so that only the plant
-// step is timed.
+// 4 x 9 multiply) against ten 0.1 ms steps of the matrix RK4 (LinearRk4, and HeldRk4 that the
+// simulator uses: the ten composed), measured in the same run; compare the ratio, not the absolute
+// times. Both read the road and the force from the same precomputed tables (a 2 Hz sine, 0.01 m),
+// so that only the plant step is timed.
 #include <benchmark/benchmark.h>
 
 #include <array>
@@ -107,5 +107,28 @@ void BM_LinearRk4Period(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_LinearRk4Period)->ArgName("rates")->Arg(1)->Arg(0);
+
+// The same ten steps composed into one map (HeldRk4, what the simulator applies per period
+// since 2026-12-25): one product over the force, the 21 road points and the state.
+void BM_HeldRk4Period(benchmark::State& state) {
+  const auto plant = model::quarter_car_plant(model::QuarterCarParams{});
+  const sim::LinearRk4 rk4(*plant, kPeriod_s / kSubsteps);
+  const sim::HeldRk4 held(rk4, kSubsteps);
+  auto road = road_table();
+  if (state.range(0) == 0)
+    for (auto& r : road)
+      r.rate_m_per_s = 0;
+  const auto& force = force_table();
+  double x[4] = {0.01, 0.0, 0.0, 0.0};
+  std::size_t p = 0;
+  for (auto _ : state) {
+    const double u[1] = {force[p]};
+    held.apply(x, u, &road[p * 2 * kSubsteps]);
+    benchmark::DoNotOptimize(x);
+    if (++p == kPeriods) p = 0;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_HeldRk4Period)->ArgName("rates")->Arg(1)->Arg(0);
 
 }  // namespace

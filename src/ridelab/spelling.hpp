@@ -20,4 +20,13 @@ inline std::string spell(const Spelling& spelling, const std::string& name,
   return spelling ? spelling(name) : own_words;
 }
 
+/// A library setting or field as the command line's option, its Spelling: step_m -> --step-m,
+/// migrate_every -> --migrate-every, var -> --var.
+inline std::string as_option(const std::string& name) {
+  std::string opt = "--" + name;
+  for (char& c : opt)
+    if (c == '_') c = '-';
+  return opt;
+}
+
 }  // namespace ridelab

@@ -181,4 +181,25 @@ TEST(Cli, ShowReadsBackTable1) {
   EXPECT_NE(r.out.find("deflection  range [-1, 1], 5 terms"), std::string::npos);
 }
 
+// `metrics list` gives a metric's short and old names in every format, as tune takes them.
+TEST(Cli, MetricsListGivesShortAndOldNamesInEveryFormat) {
+  const Result csv = run("metrics list --format csv");
+  ASSERT_EQ(csv.code, 0) << csv.err;
+  EXPECT_EQ(csv.out.rfind("name,unit,type,group,needs,description,short_names,old_names\n", 0), 0u);
+  EXPECT_NE(
+      csv.out.find("\niso2631_aw_m_s2,m/s^2,real,comfort,,ISO 2631-1 Wk-weighted RMS a_w,aw,\n"),
+      std::string::npos)
+      << csv.out;
+  EXPECT_NE(csv.out.find(",,deflection_m_width\n"), std::string::npos);
+  const Result json = run("metrics list --format json");
+  ASSERT_EQ(json.code, 0) << json.err;
+  EXPECT_NE(json.out.find("\"short_names\": [\n      \"vdv\"\n    ]"), std::string::npos)
+      << json.out.substr(0, 2000);
+  const Result table = run("metrics list");
+  ASSERT_EQ(table.code, 0) << table.err;
+  EXPECT_NE(table.out.find("ISO 2631-1 Wk-weighted RMS a_w; short name aw\n"), std::string::npos)
+      << table.out;
+  EXPECT_NE(table.out.find("; was deflection_m_width\n"), std::string::npos) << table.out;
+}
+
 }  // namespace

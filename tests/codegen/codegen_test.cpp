@@ -159,7 +159,7 @@ TEST(Codegen, TheFilesKeepTheirContract) {
     EXPECT_NE(g.header.find("#define paper_NUM_OUTPUTS PAPER_NUM_OUTPUTS\n"), std::string::npos);
     EXPECT_NE(g.header.find("Worst path: "), std::string::npos);
     EXPECT_NE(g.header.find("ridelab "), std::string::npos);
-    EXPECT_NE(g.header.find("Options: --name paper --scalar " + std::string(to_string(s))),
+    EXPECT_NE(g.header.find("Options: name paper scalar " + std::string(to_string(s))),
               std::string::npos);
     EXPECT_GT(g.accuracy.worst_ops, 100u);
     EXPECT_GT(g.table_bytes, 1000u);
@@ -192,35 +192,40 @@ TEST(Codegen, RefusalsNameWhatIsNotSupported) {
   CodegenOptions exact_q15;
   exact_q15.scalar = Scalar::q15;
   exact_q15.centroid = fuzzy::DefuzzMode::exact;
-  EXPECT_NE(message_of([&] {
-              CompiledModel(fis, exact_q15, "p.fis");
-            }).find("p.fis: codegen: --centroid exact needs floating point"),
+  EXPECT_NE(message_of([&] { CompiledModel(fis, exact_q15, "p.fis"); })
+                .find("p.fis: codegen: centroid exact needs floating point (scalar q15 is "
+                      "integer-only); use scalar double or float, or centroid sampled"),
             std::string::npos);
   CodegenOptions name;
   name.name = "int";
   EXPECT_NE(message_of([&] {
               codegen::generate(fis, name, "p.fis");
-            }).find("--name 'int' is not a valid C identifier"),
+            }).find("codegen: name 'int' is not a valid C identifier"),
             std::string::npos);
   CodegenOptions count;
   count.table = {9, 9};
   EXPECT_NE(message_of([&] {
               codegen::generate(fis, count, "p.fis");
-            }).find("--table needs one grid size per input (3), got 2"),
+            }).find("codegen: table needs one grid size per input (3), got 2"),
             std::string::npos);
   CodegenOptions big;
   big.table = {1000, 1000, 1000};
   const std::string m = message_of([&] { codegen::generate(fis, big, "p.fis"); });
-  EXPECT_NE(m.find("--table grid too large: 8000000000 bytes estimated"), std::string::npos) << m;
+  EXPECT_NE(m.find("codegen: table grid too large: 8000000000 bytes estimated"), std::string::npos)
+      << m;
+  // the command line's spelling names its flags instead
+  big.spelling = ridelab::as_option;
+  const std::string flagged = message_of([&] { codegen::generate(fis, big, "p.fis"); });
+  EXPECT_NE(flagged.find("codegen: --table grid too large"), std::string::npos) << flagged;
   EXPECT_NE(m.find("over the cap of 16777216 bytes"), std::string::npos) << m;
   // an OR that leaves [0, 1] has no fixed-point form
   auto spec = fis.spec();
   spec.or_method = fuzzy::Op::sum;
   CodegenOptions q31;
   q31.scalar = Scalar::q31;
-  EXPECT_NE(message_of([&] {
-              CompiledModel(fuzzy::Fis(spec), q31, "p.fis");
-            }).find("--scalar q31 does not support OrMethod 'sum'"),
+  EXPECT_NE(message_of([&] { CompiledModel(fuzzy::Fis(spec), q31, "p.fis"); })
+                .find("scalar q31 does not support OrMethod 'sum' (unbounded: fixed point keeps "
+                      "degrees in [0, 1]); use scalar float or double"),
             std::string::npos);
   // a hedge with no closed form in fixed point (mu^1.5, mu^2.5) is evaluated as a curve
   spec = fis.spec();

@@ -279,9 +279,9 @@ TEST(FuzzyC, BadKeysAreScenarioErrorsAtTheKey) {
        "expected whole numbers from 2 to 10000000 (grid points per FIS input), got 1", 8},
       {"table = [5, 5.5, 5]\n", "controllers[0].table", "got 5.5", 8},
       {"table = []\n", "controllers[0].table", "got none", 8},
-      {"table = [1000, 1000, 1000]\n", "controllers[0].table", "--table grid too large", 8},
+      {"table = [1000, 1000, 1000]\n", "controllers[0].table", "codegen: table grid too large", 8},
       {"centroid = \"exact\"\nscalar = \"q15\"\n", "controllers[0].centroid",
-       "--centroid exact needs floating point", 8},
+       "codegen: centroid exact needs floating point (scalar q15 is integer-only)", 8},
       {"centroid = \"exact\"\n", "controllers[0].centroid", "needs floating point", 8},  // q15
       {"points = 100000\n", "controllers[0].points", "scalar q15 takes at most 65536 points", 8},
       {"out_of_range = \"as-is\"\n", "controllers[0].out_of_range", "clamps every input", 8},
@@ -319,7 +319,8 @@ TEST(FuzzyC, BadKeysExitWith2FromTheCli) {
       {"table = [1, 5, 5]\n", "controllers[0].table: expected whole numbers"},
       {"centroid = \"exact\"\nscalar = \"q15\"\n",
        "controllers[0].centroid: controller 'c': " + test::source_path("data/paper.fis") +
-           ": codegen: --centroid exact needs floating point"},
+           ": codegen: centroid exact needs floating point (scalar q15 is integer-only); use "
+           "scalar double or float, or centroid sampled"},
   };
   const fs::path out =
       fs::temp_directory_path() / ("ridelab_fuzzy_c_out_" + std::to_string(::getpid()));

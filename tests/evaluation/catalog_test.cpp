@@ -109,6 +109,31 @@ TEST(Catalog, OldNamesAreUnderstood) {
   EXPECT_EQ(evaluation::current_name("iso2631_aw_m_s2"), "iso2631_aw_m_s2");
 }
 
+// The terminal's and the report's rows and the commands' summaries name only the catalog's
+// metrics, and every row of the whole vehicle that is marked per axle has that metric at each
+// axle of the half car.
+TEST(Catalog, RowsAndSummariesNameCatalogMetrics) {
+  std::set<std::string> all;
+  for (const auto& m : evaluation::full_catalog())
+    all.insert(m.name);
+  std::size_t rows = 0;
+  for (const auto& row : evaluation::report_rows()) {
+    ++rows;
+    EXPECT_FALSE(row.names.empty()) << row.label;
+    for (const char* n : row.names) {
+      EXPECT_TRUE(all.count(n)) << row.label << ": " << n;
+      if (row.per_axle) {
+        EXPECT_TRUE(all.count(std::string("front_") + n)) << row.label << ": " << n;
+        EXPECT_TRUE(all.count(std::string("rear_") + n)) << row.label << ": " << n;
+      }
+    }
+  }
+  EXPECT_GE(rows, 50u);
+  for (const auto which : {evaluation::Summary::sweep, evaluation::Summary::tune})
+    for (const char* n : evaluation::summary_metrics(which))
+      EXPECT_TRUE(all.count(n)) << n;
+}
+
 // Every kind each registry holds is documented where a user looks for it (docs/scenario.md,
 // generated from the readers) and is read by the scenario reader.
 TEST(Registries, EveryKindIsInTheScenarioDocs) {

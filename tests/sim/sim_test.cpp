@@ -263,6 +263,48 @@ TEST(LinearRk4, StepsGiveTheSameBitsAsSteppingOneByOne) {
   }
 }
 
+// HeldRk4, what the simulator applies per controller period: q steps composed into one map are
+// the stepped recurrence to rounding (within 1e-13 of the state's size), for every vehicle
+// shape, with road rates and with all of them +0 or -0 (their columns skipped).
+TEST(HeldRk4, IsTheSteppedRecurrenceToRounding) {
+  std::vector<std::unique_ptr<const model::Plant>> plants;
+  plants.push_back(model::quarter_car_plant(QuarterCarParams{}));
+  plants.push_back(model::half_car_plant(model::HalfCarParams{}));
+  plants.push_back(model::make_plant(model::QuarterCarCargoParams{}));
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> d(-1, 1);
+  for (const auto& plant : plants) {
+    const std::size_t n = plant->state_size(), m = plant->actuators().size(),
+                      c = plant->contacts().size();
+    const sim::LinearRk4 rk4(*plant, 1e-4);
+    for (const std::size_t q : {1, 7, 10, 64}) {
+      const sim::HeldRk4 held(rk4, q);
+      for (int variant = 0; variant < 3; ++variant) {
+        std::vector<double> x(n), u(m);
+        for (auto& v : x)
+          v = 0.01 * d(rng);
+        for (auto& v : u)
+          v = 300 * d(rng);
+        std::vector<model::RoadInput> road((2 * q + 1) * c);
+        for (auto& r : road) {
+          r = {0.05 * d(rng), 0.5 * d(rng)};
+          if (variant == 1) r.rate_m_per_s = 0.0;
+          if (variant == 2) r.rate_m_per_s = -0.0;
+        }
+        std::vector<double> a = x, b = x;
+        held.apply(a.data(), u.data(), road.data());
+        rk4.steps(b.data(), u.data(), road.data(), q);
+        double scale = 0;
+        for (const double v : b)
+          scale = std::max(scale, std::fabs(v));
+        for (std::size_t i = 0; i < n; ++i)
+          EXPECT_NEAR(a[i], b[i], 1e-13 * scale)
+              << plant->kind() << ", " << q << " steps, variant " << variant << ", state " << i;
+      }
+    }
+  }
+}
+
 TEST(Road, EvaluateManyGivesEvaluatesBits) {
   const road::Profile profiles[] = {road::Step{-0.1, 0.01},
                                     road::Ramp{0.05, 0.01, 0.02},

@@ -284,13 +284,8 @@ TuneSpec paper_pid() {
   t.options.population = 8;
   t.options.seed = 5;
   t.options.threads = 2;
-  // the messages as the command line spells its settings (cli::as_option)
-  t.options.spelling = [](const std::string& name) {
-    std::string flag = "--" + name;
-    for (char& c : flag)
-      if (c == '_') c = '-';
-    return flag;
-  };
+  // the messages as the command line spells its settings
+  t.options.spelling = ridelab::as_option;
   return t;
 }
 

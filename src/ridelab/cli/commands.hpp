@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "ridelab/spelling.hpp"
+
 namespace ridelab::cli {
 
 /// `s` as a plain file name, for a default output folder or a scenario name: every character
@@ -20,15 +22,6 @@ inline std::string plain_file_name(const std::string& s, const std::string& fall
   }
   if (out == "." || out == ".." || out.find_first_not_of('_') == std::string::npos) return fallback;
   return out;
-}
-
-/// A library setting or field as its option (the command line's Spelling, ridelab/spelling.hpp):
-/// step_m -> --step-m, migrate_every -> --migrate-every, var -> --var.
-inline std::string as_option(const std::string& name) {
-  std::string opt = "--" + name;
-  for (char& c : opt)
-    if (c == '_') c = '-';
-  return opt;
 }
 
 /// Exit codes: 0 success, 2 bad input (file, option, data or output path), 3 tune ran but found

@@ -315,7 +315,8 @@ int run_codegen(const CodegenArgs& a) {
   opt.name = a.name;
   opt.centroid = a.centroid == "exact" ? DefuzzMode::exact : DefuzzMode::sampled;
   opt.points = a.points;
-  opt.scalar = codegen::scalar_from_string(a.scalar);
+  opt.scalar = codegen::scalar_from_string(a.scalar, as_option);
+  opt.spelling = as_option;
   if (!a.table.empty()) opt.table = parse_grid(a.table);
   const Fis fis = read_fis_file(a.fis_path);
   // the folder is checked before the work, as every command's

@@ -35,6 +35,25 @@ void markdown(std::ostream& o, const std::vector<evaluation::Metric>& list) {
     o << "| `" << a.alias << "` | `" << a.name << "` |\n";
 }
 
+// The metric's short names (aliases()) and old names (renames()), which tune also takes.
+struct OtherNames {
+  std::vector<std::string> short_names, old_names;
+};
+OtherNames other_names(const std::string& name) {
+  OtherNames o;
+  for (const auto& al : evaluation::aliases())
+    if (name == al.name) o.short_names.emplace_back(al.alias);
+  for (const auto& r : evaluation::renames())
+    if (name == r.name) o.old_names.emplace_back(r.old_name);
+  return o;
+}
+std::string joined(const std::vector<std::string>& v, const char* sep) {
+  std::string s;
+  for (const auto& x : v)
+    s += (s.empty() ? "" : sep) + x;
+  return s;
+}
+
 int list_metrics(const ListArgs& a) {
   const std::vector<evaluation::Metric> list =
       a.scenario.empty()
@@ -43,19 +62,26 @@ int list_metrics(const ListArgs& a) {
   if (a.format == "markdown") {
     markdown(std::cout, list);
   } else if (a.format == "csv") {
-    std::cout << "name,unit,type,group,needs,description\n";
-    for (const auto& m : list)
+    std::cout << "name,unit,type,group,needs,description,short_names,old_names\n";
+    for (const auto& m : list) {
+      const OtherNames o = other_names(m.name);
       std::cout << m.name << "," << csv_field(m.unit) << "," << m.type << "," << m.group << ","
-                << csv_field(m.needs) << "," << csv_field(m.description) << "\n";
+                << csv_field(m.needs) << "," << csv_field(m.description) << ","
+                << joined(o.short_names, ";") << "," << joined(o.old_names, ";") << "\n";
+    }
   } else if (a.format == "json") {
     nlohmann::json j = nlohmann::json::array();
-    for (const auto& m : list)
+    for (const auto& m : list) {
+      const OtherNames o = other_names(m.name);
       j.push_back({{"name", m.name},
                    {"unit", m.unit},
                    {"type", m.type},
                    {"group", m.group},
                    {"needs", m.needs},
-                   {"description", m.description}});
+                   {"description", m.description},
+                   {"short_names", o.short_names},
+                   {"old_names", o.old_names}});
+    }
     std::cout << j.dump(2) << "\n";
   } else {
     std::size_t width = 0;
@@ -65,6 +91,9 @@ int list_metrics(const ListArgs& a) {
       std::string line = m.name + std::string(width + 2 - m.name.size(), ' ') + "[" + m.unit +
                          "] " + m.description;
       if (!m.needs.empty()) line += " (" + m.needs + ")";
+      const OtherNames o = other_names(m.name);
+      if (!o.short_names.empty()) line += "; short name " + joined(o.short_names, ", ");
+      if (!o.old_names.empty()) line += "; was " + joined(o.old_names, ", ");
       std::cout << line << "\n";
     }
   }

@@ -14,6 +14,7 @@
 #include "ridelab/cli/progress.hpp"
 #include "ridelab/cluster/sweep_ranks.hpp"
 #include "ridelab/cluster/world.hpp"
+#include "ridelab/evaluation/catalog.hpp"
 #include "ridelab/interrupt.hpp"
 #include "ridelab/report/output_folder.hpp"
 #include "ridelab/scenario/scenario.hpp"
@@ -108,8 +109,6 @@ void say_interrupted(const Interrupted& why, const std::string& kept) {
 
 // The summary's terminal table: the metrics the cargo's protection is judged by.
 void print_summary(const std::vector<sweep::SummaryRow>& rows, const sweep::Plan& plan) {
-  const char* keys[] = {"iso2631_aw_m_s2", "body_accel_rms_m_s2", "floor_peak_g", "travel_peak_m",
-                        "tyre_load_peak_fraction"};
   const std::size_t points = plan.size() / plan.samples_per_point();
   std::printf("\nSummary over %zu case%s", plan.size(), plan.size() == 1 ? "" : "s");
   if (!plan.sampling().empty())
@@ -118,7 +117,7 @@ void print_summary(const std::vector<sweep::SummaryRow>& rows, const sweep::Plan
   std::printf(", runs that did not fail (summary.csv has every metric):\n");
   std::printf("  %-24s %-16s %6s %11s %11s %11s %11s %11s %11s\n", "metric", "controller", "n",
               "mean", "std", "p5", "p50", "p95", "p99");
-  for (const char* key : keys)
+  for (const char* key : evaluation::summary_metrics(evaluation::Summary::sweep))
     for (const auto& r : rows) {
       if (r.metric != key) continue;
       const auto& s = r.stats;

@@ -14,6 +14,7 @@
 #include "ridelab/cli/progress.hpp"
 #include "ridelab/cluster/tune_ranks.hpp"
 #include "ridelab/cluster/world.hpp"
+#include "ridelab/evaluation/catalog.hpp"
 #include "ridelab/interrupt.hpp"
 #include "ridelab/report/output_folder.hpp"
 #include "ridelab/tune/session.hpp"
@@ -221,9 +222,7 @@ int run_tune(const TuneArgs& a) {
     std::printf(" %.6g", f);
   std::printf("%s\n\n  %-26s %14s %14s\n", r.feasible() ? "" : " (with the penalties)", "metric",
               "as given", r.feasible() ? "tuned" : "best found");
-  for (const char* m : {"iso2631_aw_m_s2", "vdv_m_s1_75", "body_accel_rms_m_s2",
-                        "body_accel_peak_m_s2", "travel_peak_m", "travel_margin_m",
-                        "tyre_load_rms_fraction", "force_peak_N", "force_rms_N"})
+  for (const char* m : evaluation::summary_metrics(evaluation::Summary::tune))
     std::printf("  %-26s %14.5g %14.5g\n", m, r.start_metrics.at(m), r.best_metrics.at(m));
   if (r.feasible()) {
     std::printf("\nwrote %s/ (best.toml, history.csv, comparison.csv%s, evaluations.csv)\n",

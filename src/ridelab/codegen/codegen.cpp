@@ -121,14 +121,19 @@ struct Emitter {
   }
 };
 
+// The settings as the caller spells them: "--name P --scalar double ..." from the command line.
 std::string options_text(const CodegenOptions& opt, const std::string& prefix) {
-  std::string s = "--name " + prefix + " --scalar " + std::string(to_string(opt.scalar)) +
-                  " --centroid " + std::string(fuzzy::to_string(opt.centroid));
-  if (opt.centroid == DefuzzMode::sampled) s += " --points " + std::to_string(opt.points);
+  const Spelling& sp = opt.spelling;
+  std::string s = detail::setting(sp, "name", prefix) + " " + detail::scalar_flag(opt.scalar, sp) +
+                  " " +
+                  detail::setting(sp, "centroid", std::string(fuzzy::to_string(opt.centroid)));
+  if (opt.centroid == DefuzzMode::sampled)
+    s += " " + detail::setting(sp, "points", std::to_string(opt.points));
   if (!opt.table.empty()) {
-    s += " --table ";
+    std::string grid;
     for (std::size_t i = 0; i < opt.table.size(); ++i)
-      s += (i ? "," : "") + std::to_string(opt.table[i]);
+      grid += (i ? "," : "") + std::to_string(opt.table[i]);
+    s += " " + detail::setting(sp, "table", grid);
   }
   return s;
 }
@@ -153,7 +158,7 @@ Generated generate(const Fis& fis, const CodegenOptions& options, std::string_vi
   Generated g;
   g.prefix = options.name.empty() ? c_identifier(fis.name()) : options.name;
   if (!is_c_identifier(g.prefix))
-    throw FisError("codegen: --name '" + g.prefix +
+    throw FisError("codegen: " + spell(options.spelling, "name") + " '" + g.prefix +
                        "' is not a valid C identifier for the prefix (letters, digits and '_', "
                        "not starting with a digit, not a C keyword, not reserved (__x, _X), not "
                        "starting with rl_, at most " +
@@ -162,7 +167,8 @@ Generated generate(const Fis& fis, const CodegenOptions& options, std::string_vi
                        "characters of an external name)",
                    std::string(source));
   if (options.centroid == DefuzzMode::sampled && options.points < 2)
-    throw FisError("codegen: --points must be at least 2", std::string(source));
+    throw FisError("codegen: " + spell(options.spelling, "points") + " must be at least 2",
+                   std::string(source));
   const CompiledModel cm(fis, options, source);
   g.accuracy = measure(fis, options, cm);
   for (const auto& o : g.accuracy.outputs)
@@ -171,7 +177,8 @@ Generated generate(const Fis& fis, const CodegenOptions& options, std::string_vi
                          "': the error against the engine is not "
                          "finite (" +
                          number(o.max_abs) + "): " + std::string(to_string(options.scalar)) +
-                         " cannot represent this FIS; try --scalar double",
+                         " cannot represent this FIS; try " +
+                         detail::setting(options.spelling, "scalar", "double"),
                      std::string(source));
   const Data& d = cm.impl_->data;
   const Scalar s = options.scalar;

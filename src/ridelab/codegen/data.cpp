@@ -33,8 +33,12 @@ std::string number(double v) {
   return buf;
 }
 
-std::string scalar_flag(Scalar s) {
-  return "--scalar " + std::string(to_string(s));
+std::string setting(const Spelling& spelling, const std::string& name, const std::string& value) {
+  return spell(spelling, name) + " " + value;
+}
+
+std::string scalar_flag(Scalar s, const Spelling& spelling) {
+  return setting(spelling, "scalar", std::string(to_string(s)));
 }
 
 namespace {
@@ -45,7 +49,7 @@ struct Slot {
   int hedge;
 };
 
-void check_ops(const Fis& fis, Scalar s, std::string_view source) {
+void check_ops(const Fis& fis, Scalar s, const Spelling& sp, std::string_view source) {
   if (!is_fixed(s)) return;
   // sum as an AND/OR/implication would leave [0, 1]; fixed point keeps degrees in it
   const std::pair<const char*, Op> roles[] = {{"AndMethod", fis.and_method()},
@@ -53,13 +57,13 @@ void check_ops(const Fis& fis, Scalar s, std::string_view source) {
                                               {"ImpMethod", fis.implication()}};
   for (const auto& [role, op] : roles)
     if (op == Op::sum)
-      unsupported(scalar_flag(s) + " does not support " + role +
-                      " 'sum' (unbounded: fixed point keeps degrees in [0, 1]); use --scalar "
-                      "float or double",
+      unsupported(scalar_flag(s, sp) + " does not support " + role +
+                      " 'sum' (unbounded: fixed point keeps degrees in [0, 1]); use " +
+                      setting(sp, "scalar", "float or double"),
                   source);
   const Op agg = fis.aggregation();
   if (agg == Op::sum && s == Scalar::q15 && fis.rules().size() > 65535)
-    unsupported("--scalar q15 with AggMethod 'sum' takes at most 65535 rules", source);
+    unsupported(scalar_flag(s, sp) + " with AggMethod 'sum' takes at most 65535 rules", source);
 }
 
 // Fixed point evaluates these hedges in closed form: antecedents mu^0.5 (isqrt), mu^2, mu^3,
@@ -82,7 +86,7 @@ void add_power_curve(Data& d, int key, double exponent) {
   d.use_power_curve = true;
 }
 
-void build_rules(const Fis& fis, Data& d, std::string_view source) {
+void build_rules(const Fis& fis, Data& d, const Spelling& sp, std::string_view source) {
   const auto& rules = fis.rules();
   const std::size_t n_in = fis.inputs().size(), n_out = fis.outputs().size();
   d.num_rules = static_cast<int>(rules.size());
@@ -181,10 +185,11 @@ void build_rules(const Fis& fis, Data& d, std::string_view source) {
         for (std::size_t i = 0; i < n_in; ++i)
           reach += std::fabs(k[i]) * std::ldexp(1.0, io_bits(sc) - 1);
         if (!(reach < std::ldexp(1.0, 39)))
-          unsupported(scalar_flag(sc) + ": output '" + var.name + "' term '" + t.name +
+          unsupported(scalar_flag(sc, sp) + ": output '" + var.name + "' term '" + t.name +
                           "' reaches " + number(reach) +
                           " codes, beyond 2^39: its coefficients are too large for fixed "
-                          "point; use --scalar float or double",
+                          "point; use " +
+                          setting(sp, "scalar", "float or double"),
                       source);
         if (t.shape == Shape::constant) {  // the code itself
           d.sparams_q.push_back(std::llround(k[n_in]));
@@ -275,6 +280,7 @@ void build_inputs(const Fis& fis, Data& d) {
 }
 
 void build_outputs(const Fis& fis, const CodegenOptions& opt, Data& d, std::string_view source) {
+  const Spelling& sp = opt.spelling;
   const Scalar s = d.scalar;
   for (const auto& v : fis.outputs()) {
     d.out_min.push_back(v.min);
@@ -289,21 +295,25 @@ void build_outputs(const Fis& fis, const CodegenOptions& opt, Data& d, std::stri
   }
   if (opt.centroid == DefuzzMode::exact) {
     if (is_fixed(s))
-      unsupported("--centroid exact needs floating point (" + scalar_flag(s) +
-                      " is integer-only); use --scalar double or float, or --centroid sampled",
+      unsupported(setting(sp, "centroid", "exact") + " needs floating point (" +
+                      scalar_flag(s, sp) + " is integer-only); use " +
+                      setting(sp, "scalar", "double or float") + ", or " +
+                      setting(sp, "centroid", "sampled"),
                   source);
     if (fis.defuzz() != fuzzy::Defuzz::centroid)
-      unsupported("--centroid exact supports DefuzzMethod 'centroid' only (this FIS has '" +
-                      std::string(fuzzy::to_string(fis.defuzz())) + "'); use --centroid sampled",
+      unsupported(setting(sp, "centroid", "exact") +
+                      " supports DefuzzMethod 'centroid' only (this FIS has '" +
+                      std::string(fuzzy::to_string(fis.defuzz())) + "'); use " +
+                      setting(sp, "centroid", "sampled"),
                   source);
     const Op imp = fis.implication(), agg = fis.aggregation();
     if (!(imp == Op::min || imp == Op::prod || imp == Op::algebraic_product) ||
         !(agg == Op::max || agg == Op::sum || agg == Op::bounded_sum))
-      unsupported(
-          "--centroid exact needs min or prod implication and max, sum or bounded_sum "
-          "aggregation (the cases the engine integrates in closed form); use "
-          "--centroid sampled",
-          source);
+      unsupported(setting(sp, "centroid", "exact") +
+                      " needs min or prod implication and max, sum or bounded_sum aggregation (the "
+                      "cases the engine integrates in closed form); use " +
+                      setting(sp, "centroid", "sampled"),
+                  source);
     d.exact = 1;
     d.use_exact = true;
     d.knot_begin.push_back(0);
@@ -314,9 +324,11 @@ void build_outputs(const Fis& fis, const CodegenOptions& opt, Data& d, std::stri
         const int hedge = d.slot_hedge[static_cast<std::size_t>(g)];
         if (!fuzzy::is_piecewise_linear(t.shape) || (hedge != 0 && hedge != 10))
           unsupported(
-              "--centroid exact needs piecewise-linear output sets (trimf, trapmf, "
-              "linsmf, linzmf without hedges): output '" +
-                  v.name + "' term '" + t.name + "' is not; use --centroid sampled",
+              setting(sp, "centroid", "exact") +
+                  " needs piecewise-linear output sets (trimf, trapmf, linsmf, linzmf without "
+                  "hedges): output '" +
+                  v.name + "' term '" + t.name + "' is not; use " +
+                  setting(sp, "centroid", "sampled"),
               source);
         fuzzy::Knot k[4];
         const std::size_t n = fuzzy::piecewise_linear_knots(t.shape, t.params, k);
@@ -350,8 +362,8 @@ void build_outputs(const Fis& fis, const CodegenOptions& opt, Data& d, std::stri
   }
   // sampled
   if (opt.points > kMaxCodegenPoints)
-    unsupported("codegen takes at most " + std::to_string(kMaxCodegenPoints) + " --points (got " +
-                    std::to_string(opt.points) +
+    unsupported("codegen takes at most " + std::to_string(kMaxCodegenPoints) + " " +
+                    spell(sp, "points") + " (got " + std::to_string(opt.points) +
                     "): the generated tables hold every point of every consequent set",
                 source);
   {
@@ -359,7 +371,7 @@ void build_outputs(const Fis& fis, const CodegenOptions& opt, Data& d, std::stri
                          static_cast<double>(std::max(d.slot_begin.back(), 1)) *
                          (s == Scalar::double_ || s == Scalar::q31 ? 8.0 : 4.0);
     if (bytes > static_cast<double>(kMaxTableBytes))
-      unsupported("--points " + std::to_string(opt.points) + " needs " +
+      unsupported(setting(sp, "points", std::to_string(opt.points)) + " needs " +
                       std::to_string(static_cast<long long>(bytes)) +
                       " bytes of sampled sets (estimated), over the cap of " +
                       std::to_string(kMaxTableBytes) + " bytes",
@@ -416,17 +428,21 @@ void build_outputs(const Fis& fis, const CodegenOptions& opt, Data& d, std::stri
 }
 
 void build_table(const Fis& fis, const CodegenOptions& opt, Data& d, std::string_view source) {
+  const Spelling& sp = opt.spelling;
   const std::size_t n_in = fis.inputs().size(), n_out = fis.outputs().size();
   if (opt.table.size() != n_in)
-    unsupported("--table needs one grid size per input (" + std::to_string(n_in) + "), got " +
-                    std::to_string(opt.table.size()),
+    unsupported(spell(sp, "table") + " needs one grid size per input (" + std::to_string(n_in) +
+                    "), got " + std::to_string(opt.table.size()),
                 source);
   if (n_in > kMaxTableInputs)
-    unsupported("--table takes at most " + std::to_string(kMaxTableInputs) + " inputs", source);
+    unsupported(
+        spell(sp, "table") + " takes at most " + std::to_string(kMaxTableInputs) + " inputs",
+        source);
   double entries = static_cast<double>(n_out);
   for (std::size_t i = 0; i < n_in; ++i) {
     if (opt.table[i] < 2)
-      unsupported("--table: input '" + fis.inputs()[i].name + "' needs at least 2 grid points",
+      unsupported(spell(sp, "table") + ": input '" + fis.inputs()[i].name +
+                      "' needs at least 2 grid points",
                   source);
     entries *= static_cast<double>(opt.table[i]);
   }
@@ -434,7 +450,8 @@ void build_table(const Fis& fis, const CodegenOptions& opt, Data& d, std::string
                                   : opt.scalar == Scalar::q15   ? 2
                                                                 : 4);
   if (bytes > static_cast<double>(kMaxTableBytes))
-    unsupported("--table grid too large: " + std::to_string(static_cast<long long>(bytes)) +
+    unsupported(spell(sp, "table") +
+                    " grid too large: " + std::to_string(static_cast<long long>(bytes)) +
                     " bytes estimated (" + std::to_string(static_cast<long long>(entries)) +
                     " values), over the cap of " + std::to_string(kMaxTableBytes) + " bytes",
                 source);
@@ -484,7 +501,7 @@ void build_table(const Fis& fis, const CodegenOptions& opt, Data& d, std::string
 
 // Every number the files hold must be a literal of the scalar type: finite, within float's
 // range for float; and each variable's range must be resolvable in it.
-void check_numbers(const Fis& fis, const Data& d, std::string_view source) {
+void check_numbers(const Fis& fis, const Data& d, const Spelling& sp, std::string_view source) {
   const Scalar s = d.scalar;
   const double flt_max = static_cast<double>(std::numeric_limits<float>::max());
   auto range = [&](const Variable& v, const char* what) {
@@ -497,13 +514,15 @@ void check_numbers(const Fis& fis, const Data& d, std::string_view source) {
     if (s == Scalar::float_) {
       const double mag = std::max(std::fabs(v.min), std::fabs(v.max));
       if (mag > flt_max)
-        unsupported("--scalar float: the range of " + name + " (" + number(v.min) + " to " +
-                        number(v.max) + ") is beyond float's; use --scalar double",
+        unsupported(scalar_flag(s, sp) + ": the range of " + name + " (" + number(v.min) + " to " +
+                        number(v.max) + ") is beyond float's; use " +
+                        setting(sp, "scalar", "double"),
                     source);
       if (w < std::ldexp(mag, -12))
-        unsupported("--scalar float cannot resolve the range of " + name + " (" + number(v.min) +
-                        " to " + number(v.max) +
-                        "): its width is below 1/4096 of its magnitude; use --scalar double",
+        unsupported(scalar_flag(s, sp) + " cannot resolve the range of " + name + " (" +
+                        number(v.min) + " to " + number(v.max) +
+                        "): its width is below 1/4096 of its magnitude; use " +
+                        setting(sp, "scalar", "double"),
                     source);
     }
   };
@@ -523,9 +542,9 @@ void check_numbers(const Fis& fis, const Data& d, std::string_view source) {
   for (const auto& [what, values] : arrays)
     for (double v : *values)
       if (!std::isfinite(v) || (s == Scalar::float_ && std::fabs(v) > flt_max))
-        unsupported(scalar_flag(s) + ": " + what + " (" + number(v) + ") is not a finite " +
+        unsupported(scalar_flag(s, sp) + ": " + what + " (" + number(v) + ") is not a finite " +
                         std::string(to_string(s)) +
-                        (s == Scalar::float_ ? "; use --scalar double" : ""),
+                        (s == Scalar::float_ ? "; use " + setting(sp, "scalar", "double") : ""),
                     source);
 }
 
@@ -541,21 +560,21 @@ Data build(const Fis& fis, const CodegenOptions& opt, std::string_view source) {
     build_table(fis, opt, d, source);
     return d;
   }
-  check_ops(fis, opt.scalar, source);
+  check_ops(fis, opt.scalar, opt.spelling, source);
   d.and_op = op_code(fis.and_method());
   d.or_op = op_code(fis.or_method());
   d.imp_op = op_code(fis.implication());
   d.agg_op = op_code(fis.aggregation());
   d.defuzz = static_cast<int>(fis.defuzz());
   build_inputs(fis, d);
-  build_rules(fis, d, source);
+  build_rules(fis, d, opt.spelling, source);
   if (is_fixed(d.scalar)) {
     const double one = std::ldexp(1.0, frac_bits(d.scalar));
     for (double w : d.weight_r)
       d.weight_q.push_back(std::llround(w * one));
   }
   build_outputs(fis, opt, d, source);
-  check_numbers(fis, d, source);
+  check_numbers(fis, d, opt.spelling, source);
   return d;
 }
 

@@ -87,8 +87,11 @@ Data build(const fuzzy::Fis& fis, const CodegenOptions& opt, std::string_view so
 [[noreturn]] void unsupported(const std::string& what, std::string_view source);
 /// A number in a message: "%.3g".
 std::string number(double v);
-/// "--scalar NAME".
-std::string scalar_flag(Scalar s);
+/// A setting with its value as the caller spells it (CodegenOptions::spelling): "--scalar q15"
+/// on the command line, "scalar q15" with the library's own names.
+std::string setting(const Spelling& spelling, const std::string& name, const std::string& value);
+/// setting(spelling, "scalar", NAME).
+std::string scalar_flag(Scalar s, const Spelling& spelling);
 
 }  // namespace ridelab::codegen::detail
 

@@ -20,10 +20,10 @@ std::string_view to_string(Scalar s) noexcept {
   return "?";
 }
 
-Scalar scalar_from_string(std::string_view s) {
+Scalar scalar_from_string(std::string_view s, const Spelling& spelling) {
   for (Scalar k : {Scalar::double_, Scalar::float_, Scalar::q15, Scalar::q31})
     if (s == to_string(k)) return k;
-  throw fuzzy::FisError("codegen: unknown --scalar '" + std::string(s) +
+  throw fuzzy::FisError("codegen: unknown " + spell(spelling, "scalar") + " '" + std::string(s) +
                         "'; expected double, float, q15 or q31");
 }
 

@@ -194,6 +194,103 @@ std::vector<Metric> full_catalog() {
   return out;
 }
 
+std::span<const ReportRow> report_rows() {
+  using enum Shown;
+  static const ReportRow r[] = {
+      {"ISO 2631 a_w (Wk) [m/s^2]", number, {"iso2631_aw_m_s2"}},
+      {"comfort (ISO 2631-1 Annex C)", comfort, {"iso2631_aw_m_s2"}},
+      {"VDV [m/s^1.75]", number, {"vdv_m_s1_75"}},
+      {"body accel RMS [m/s^2]", number, {"body_accel_rms_m_s2"}},
+      {"body accel peak [m/s^2]", number, {"body_accel_peak_m_s2"}},
+      {"crest factor", number3, {"body_accel_crest_factor"}},
+      {"floor peak [g] / fragility limit",
+       limit,
+       {"floor_peak_g", "fragility_exceeded", "fragility_margin_g"}},
+      {"Grms in band [g]", number3, {"grms_g"}},
+      {"time floor < -1 g (lift-off) [s]", number, {"time_liftoff_s"}},
+      {"travel peak [m]", number, {"travel_peak_m"}, Shows::always, true},
+      {"travel RMS [m]", number, {"travel_rms_m"}, Shows::always, true},
+      {"margin to bump stop [m]", number, {"travel_margin_m"}},
+      {"time beyond bump stop [s]", number, {"time_beyond_bump_stop_s"}, Shows::always, true},
+      {"tyre load peak / static", number, {"tyre_load_peak_fraction"}, Shows::always, true},
+      {"tyre load RMS / static", number, {"tyre_load_rms_fraction"}, Shows::always, true},
+      {"time tyre unloaded [s]", number, {"time_tyre_unloaded_s"}, Shows::always, true},
+      {"settling, deflection 5% [s]", settling, {"settle_deflection_5pct_s"}},
+      {"settling, body 5% [s]", settling, {"settle_body_5pct_s"}},
+      {"settling, body 2% [s]", settling, {"settle_body_2pct_s"}},
+      {"actuator force peak [N]", number, {"force_peak_N"}, Shows::always, true},
+      {"actuator force RMS [N]", number, {"force_rms_N"}, Shows::always, true},
+      {"actuator power peak [W]", number, {"power_peak_W"}, Shows::always, true},
+      {"actuator energy |P| dt [J]", number, {"energy_J"}, Shows::always, true},
+      {"force flips [% of samples]", percent, {"chatter_flip_share"}, Shows::always, true},
+      {"force flips, first-last [s]",
+       span,
+       {"chatter_flip_count", "chatter_first_s", "chatter_last_s"},
+       Shows::always,
+       true},
+      {"force zig-zag [% acting]", percent, {"chatter_zigzag_share"}, Shows::always, true},
+      {"force RMS > 50 Hz [N] (%)",
+       with_share,
+       {"force_rms_above_50hz_N", "force_hf_share"},
+       Shows::always,
+       true},
+      {"force chatters", flag, {"chatter"}, Shows::always, true},
+      {"demand delivered (projection) [%]",
+       optional_percent,
+       {"actuator_delivered_share"},
+       Shows::demand},
+      {"demand RMS [N]", number, {"actuator_demand_rms_N"}, Shows::demand},
+      {"tracking error RMS [N]", number, {"actuator_tracking_rms_N"}, Shows::demand},
+      {"tracking error peak [N]", number, {"actuator_tracking_peak_N"}, Shows::demand},
+      {"time at a limit [%]", percent, {"actuator_at_limit_share"}, Shows::demand},
+      {"stack voltage peak [V]", optional, {"actuator_voltage_peak_V"}, Shows::electrical},
+      {"stack current peak [A]", optional, {"actuator_current_peak_A"}, Shows::electrical},
+      {"electrical power peak [W]", optional, {"electrical_power_peak_W"}, Shows::electrical},
+      {"electrical power mean [W]", optional, {"electrical_power_mean_W"}, Shows::electrical},
+      {"electrical energy supplied [J]", optional, {"electrical_energy_J"}, Shows::electrical},
+      {"stack beyond free stroke [% of time]",
+       marked_percent,
+       {"actuator_overstroke_share"},
+       Shows::electrical},
+      {"stack overloaded [% of time]",
+       marked_percent,
+       {"actuator_overload_share"},
+       Shows::electrical},
+      {"stack stroke peak [m]", optional, {"actuator_stack_stroke_peak_m"}, Shows::electrical},
+      {"stack load min..max [N]",
+       range,
+       {"actuator_stack_load_min_N", "actuator_stack_load_max_N"},
+       Shows::electrical},
+      {"pitch peak [rad]", number, {"pitch_peak_rad"}, Shows::pitch},
+      {"pitch RMS [rad]", number, {"pitch_rms_rad"}, Shows::pitch},
+      {"pitch accel RMS [rad/s^2]", number, {"pitch_accel_rms_rad_s2"}, Shows::pitch},
+      {"cargo a_w (Wk) [m/s^2]", number, {"cargo_iso2631_aw_m_s2"}, Shows::cargo},
+      {"cargo accel RMS [m/s^2]", number, {"cargo_accel_rms_m_s2"}, Shows::cargo},
+      {"cargo peak [g] / fragility limit",
+       limit,
+       {"cargo_peak_g", "cargo_fragility_exceeded", "cargo_fragility_margin_g"},
+       Shows::cargo},
+      {"cargo Grms in band [g]", number3, {"cargo_grms_g"}, Shows::cargo},
+      {"cargo packaging force peak [N]", number, {"cargo_contact_force_peak_N"}, Shows::cargo},
+      {"cargo off its packaging [s]", number, {"cargo_time_lifted_s"}, Shows::cargo},
+      {"cargo lift-offs", whole, {"cargo_lift_offs"}, Shows::cargo},
+      {"cargo highest gap [m]", number, {"cargo_gap_peak_m"}, Shows::cargo},
+      {"cargo impact velocity [m/s]", number, {"cargo_impact_velocity_m_s"}, Shows::cargo},
+  };
+  return r;
+}
+
+std::span<const char* const> summary_metrics(Summary which) {
+  static const char* const sweep[] = {"iso2631_aw_m_s2", "body_accel_rms_m_s2", "floor_peak_g",
+                                      "travel_peak_m", "tyre_load_peak_fraction"};
+  static const char* const tune[] = {
+      "iso2631_aw_m_s2",        "vdv_m_s1_75",   "body_accel_rms_m_s2",
+      "body_accel_peak_m_s2",   "travel_peak_m", "travel_margin_m",
+      "tyre_load_rms_fraction", "force_peak_N",  "force_rms_N"};
+  if (which == Summary::sweep) return sweep;
+  return tune;
+}
+
 std::span<const Rename> renames() {
   // sweep's Table 2 columns before the catalog (the units came first, then the statistic)
   static const Rename r[] = {{"deflection_m_max", "deflection_max_m"},

@@ -47,6 +47,53 @@ struct Alias {
 };
 std::span<const Alias> aliases();
 
+/// How a row of the terminal's and the report's table shows its metrics (report/cargo.cpp
+/// formats them): `number` "%.4g" (NaN: "not settled"), `number3` "%.3g", `whole` "%.0f",
+/// `percent` a share in % ("%.3g"), `optional_percent` the same or "-" for NaN, `optional`
+/// "%.4g" or "-" for NaN, `flag` "YES"/"no", `marked_percent` a share in % with " !" when above
+/// 0 (a broken limit), `comfort` ISO 2631-1 Annex C's words for an a_w, `settling` a settling
+/// time or why the road has none; with several names: `limit` (peak, exceeded flag, margin)
+/// "peak > limit" or "peak <= limit", `span` (count, first, last) "first-last" or "-",
+/// `with_share` (value, share) "value (share%)", `range` (min, max) "min..max".
+enum class Shown {
+  number,
+  number3,
+  whole,
+  percent,
+  optional_percent,
+  optional,
+  flag,
+  marked_percent,
+  comfort,
+  settling,
+  limit,
+  span,
+  with_share,
+  range
+};
+/// When a row is in the table: always; when a system's actuator records its demand; when one has
+/// a piezo stack's electrical side; when the vehicle pitches; when it carries cargo.
+enum class Shows { always, demand, electrical, pitch, cargo };
+
+/// One row of the table of a run's metrics that the terminal and the report show, one column
+/// per system: its label (with its unit), the catalog's metrics it shows and how. `per_axle`:
+/// on a vehicle with several axles the row is repeated for each ("front travel peak [m]", from
+/// the axle's prefixed metrics), after the rows of the whole vehicle.
+struct ReportRow {
+  const char* label;
+  Shown shown;
+  std::vector<const char*> names;
+  Shows when = Shows::always;
+  bool per_axle = false;
+};
+/// The rows in the order they are shown.
+std::span<const ReportRow> report_rows();
+
+/// The metrics a command's terminal summary lists, in order: sweep's summary table (what the
+/// cargo's protection is judged by) and tune's table of the start against the tuned point.
+enum class Summary { sweep, tune };
+std::span<const char* const> summary_metrics(Summary which);
+
 /// `name` with an alias (aliases()) or an old name (renames(), warning as current_name) made the
 /// catalog's name; any other name as it is.
 std::string resolve_name(const std::string& name);

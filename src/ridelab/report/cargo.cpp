@@ -2,7 +2,10 @@
 
 #include <cmath>
 #include <cstdio>
-#include <functional>
+#include <map>
+
+#include "ridelab/evaluation/catalog.hpp"
+#include "ridelab/metrics/iso2631.hpp"
 
 namespace ridelab::report {
 namespace {
@@ -14,7 +17,7 @@ std::string fmt(double v, const char* f = "%.4g") {
   return buf;
 }
 
-std::string percent(double share) {
+std::string percent_of(double share) {
   return fmt(100 * share, "%.3g");
 }
 
@@ -23,17 +26,13 @@ std::string flip_span(const metrics::ChatterMetrics& c) {
   return fmt(c.first_s, "%.3f") + "-" + fmt(c.last_s, "%.3f");
 }
 
-std::string above_50hz(const metrics::ChatterMetrics& c) {
-  return fmt(c.rms_above_50hz_N) + " (" + percent(c.hf_share) + "%)";
-}
-
 std::string warning(const std::string& system, const std::string& axle,
                     const metrics::ChatterMetrics& c) {
   std::string s = system + ": the " + (axle.empty() ? "" : axle + " ") +
-                  "force chatters (flips on " + percent(c.flip_share) + "% of samples";
+                  "force chatters (flips on " + percent_of(c.flip_share) + "% of samples";
   if (c.flip_count > 0) s += ", " + flip_span(c) + " s";
-  return s + "; zig-zags on " + percent(c.zigzag_share) + "% of the samples where it acts; " +
-         percent(c.hf_share) + "% of its RMS above 50 Hz)";
+  return s + "; zig-zags on " + percent_of(c.zigzag_share) + "% of the samples where it acts; " +
+         percent_of(c.hf_share) + "% of its RMS above 50 Hz)";
 }
 
 }  // namespace
@@ -58,9 +57,9 @@ std::vector<std::string> stack_limit_warnings(const std::string& system,
                                               const metrics::RideMetrics& m) {
   if (!m.stack_limits_broken()) return {};
   return {system + ": the piezo stack is driven beyond its limits: its stroke beyond its free " +
-          "stroke on " + percent(m.overstroke_share) + "% of the samples (up to " +
+          "stroke on " + percent_of(m.overstroke_share) + "% of the samples (up to " +
           fmt(m.stack_stroke_peak_m, "%.3g") + " m from rest), its load beyond [-tensile " +
-          "limit, blocked force] on " + percent(m.overload_share) + "% (" +
+          "limit, blocked force] on " + percent_of(m.overload_share) + "% (" +
           fmt(m.stack_load_min_N, "%.3g") + " to " + fmt(m.stack_load_max_N, "%.3g") +
           " N); a real stack would not survive this run, and its forces are not a real stack's"};
 }
@@ -71,157 +70,107 @@ std::string settling_not_applicable(const scenario::Scenario& s) {
   return "";
 }
 
+namespace {
+
+// One system's metrics by name (metrics::named_values): the numbers every output gives.
+using Values = std::map<std::string, double>;
+
+// A row's cell for one system; "-" when its vehicle lacks one of the row's metrics.
+std::string cell(const evaluation::ReportRow& row, const std::string& prefix, const Values& v,
+                 const std::string& no_settling) {
+  double x[3] = {0, 0, 0};
+  for (std::size_t i = 0; i < row.names.size() && i < 3; ++i) {
+    const auto it = v.find(prefix + row.names[i]);
+    if (it == v.end()) return "-";
+    x[i] = it->second;
+  }
+  using enum evaluation::Shown;
+  switch (row.shown) {
+    case number:
+      return fmt(x[0]);
+    case number3:
+      return fmt(x[0], "%.3g");
+    case whole:
+      return fmt(x[0], "%.0f");
+    case percent:
+      return percent_of(x[0]);
+    case optional_percent:
+      return std::isnan(x[0]) ? std::string("-") : percent_of(x[0]);
+    case optional:
+      return std::isnan(x[0]) ? std::string("-") : fmt(x[0]);
+    case flag:
+      return x[0] != 0 ? "YES" : "no";
+    case marked_percent:
+      return std::isnan(x[0]) ? std::string("-") : percent_of(x[0]) + (x[0] > 0 ? " !" : "");
+    case comfort:
+      return metrics::comfort_label(x[0]);
+    case settling:
+      return no_settling.empty() ? fmt(x[0]) : no_settling;
+    case limit:  // the limit is the peak plus its margin
+      return fmt(x[0], "%.3g") + (x[1] != 0 ? " > " : " <= ") + fmt(x[0] + x[2], "%.3g");
+    case span:
+      return x[0] == 0 ? std::string("-") : fmt(x[1], "%.3f") + "-" + fmt(x[2], "%.3f");
+    case with_share:
+      return fmt(x[0]) + " (" + percent_of(x[1]) + "%)";
+    case range:
+      return std::isnan(x[0]) ? std::string("-") : fmt(x[0], "%.3g") + ".." + fmt(x[1], "%.3g");
+  }
+  return "-";
+}
+
+}  // namespace
+
 std::vector<CargoRow> cargo_rows(const std::vector<const metrics::RideMetrics*>& systems,
                                  const std::string& settling) {
-  using M = metrics::RideMetrics;
-  // a settling time, or why there is none on this road
-  const auto settle = [settling](double v) { return settling.empty() ? fmt(v) : settling; };
-  const std::vector<std::pair<std::string, std::function<std::string(const M&)>>> defs = {
-      {"ISO 2631 a_w (Wk) [m/s^2]", [](const M& m) { return fmt(m.body.aw); }},
-      {"comfort (ISO 2631-1 Annex C)", [](const M& m) { return m.body.comfort; }},
-      {"VDV [m/s^1.75]", [](const M& m) { return fmt(m.body.vdv); }},
-      {"body accel RMS [m/s^2]", [](const M& m) { return fmt(m.body.rms); }},
-      {"body accel peak [m/s^2]", [](const M& m) { return fmt(m.body.peak); }},
-      {"crest factor", [](const M& m) { return fmt(m.body.crest_factor, "%.3g"); }},
-      {"floor peak [g] / fragility limit",
-       [](const M& m) {
-         return fmt(m.floor_peak_g, "%.3g") + (m.fragility_exceeded ? " > " : " <= ") +
-                fmt(m.fragility_g, "%.3g");
-       }},
-      {"Grms in band [g]", [](const M& m) { return fmt(m.grms_g, "%.3g"); }},
-      {"time floor < -1 g (lift-off) [s]", [](const M& m) { return fmt(m.time_liftoff_s); }},
-      {"travel peak [m]", [](const M& m) { return fmt(m.travel_peak_m); }},
-      {"travel RMS [m]", [](const M& m) { return fmt(m.travel_rms_m); }},
-      {"margin to bump stop [m]", [](const M& m) { return fmt(m.travel_margin_m); }},
-      {"time beyond bump stop [s]", [](const M& m) { return fmt(m.time_beyond_bump_stop_s); }},
-      {"tyre load peak / static", [](const M& m) { return fmt(m.tyre_load_peak_fraction); }},
-      {"tyre load RMS / static", [](const M& m) { return fmt(m.tyre_load_rms_fraction); }},
-      {"time tyre unloaded [s]", [](const M& m) { return fmt(m.time_tyre_unloaded_s); }},
-      {"settling, deflection 5% [s]",
-       [settle](const M& m) { return settle(m.settle_deflection_5pct_s); }},
-      {"settling, body 5% [s]", [settle](const M& m) { return settle(m.settle_body_5pct_s); }},
-      {"settling, body 2% [s]", [settle](const M& m) { return settle(m.settle_body_2pct_s); }},
-      {"actuator force peak [N]", [](const M& m) { return fmt(m.force_peak_N); }},
-      {"actuator force RMS [N]", [](const M& m) { return fmt(m.force_rms_N); }},
-      {"actuator power peak [W]", [](const M& m) { return fmt(m.power_peak_W); }},
-      {"actuator energy |P| dt [J]", [](const M& m) { return fmt(m.energy_J); }},
-      {"force flips [% of samples]", [](const M& m) { return percent(m.chatter.flip_share); }},
-      {"force flips, first-last [s]", [](const M& m) { return flip_span(m.chatter); }},
-      {"force zig-zag [% acting]", [](const M& m) { return percent(m.chatter.zigzag_share); }},
-      {"force RMS > 50 Hz [N] (%)", [](const M& m) { return above_50hz(m.chatter); }},
-      {"force chatters", [](const M& m) { return std::string(m.chatter.chatter ? "YES" : "no"); }},
-  };
-  std::vector<CargoRow> rows;
-  const auto add = [&](const std::string& label, const std::function<std::string(const M&)>& get) {
-    CargoRow row{label, {}};
-    for (const auto* m : systems)
-      row.values.push_back(get(*m));
-    rows.push_back(std::move(row));
-  };
-  for (const auto& [label, get] : defs)
-    add(label, get);
-  if (systems.empty()) return rows;
-  const M& first = *systems.front();
-  // per corner (the half car): each axle's travel, road holding and actuator
-  for (std::size_t c = 0; c < first.corners.size(); ++c) {
-    std::string axle = first.corners[c].prefix;
-    if (!axle.empty() && axle.back() == '_') axle.pop_back();
-    const auto corner = [c](const M& m) -> const metrics::CornerMetrics* {
-      return c < m.corners.size() ? &m.corners[c] : nullptr;
-    };
-    const auto row = [&](const std::string& what,
-                         const std::function<double(const metrics::CornerMetrics&)>& get) {
-      add(axle + " " + what, [corner, get](const M& m) {
-        const auto* k = corner(m);
-        return k ? fmt(get(*k)) : std::string("-");
-      });
-    };
-    row("travel peak [m]", [](const auto& k) { return k.travel_peak_m; });
-    row("travel RMS [m]", [](const auto& k) { return k.travel_rms_m; });
-    row("time beyond bump stop [s]", [](const auto& k) { return k.time_beyond_bump_stop_s; });
-    row("tyre load peak / static", [](const auto& k) { return k.tyre_load_peak_fraction; });
-    row("tyre load RMS / static", [](const auto& k) { return k.tyre_load_rms_fraction; });
-    row("time tyre unloaded [s]", [](const auto& k) { return k.time_tyre_unloaded_s; });
-    row("actuator force peak [N]", [](const auto& k) { return k.force_peak_N; });
-    row("actuator force RMS [N]", [](const auto& k) { return k.force_rms_N; });
-    row("actuator power peak [W]", [](const auto& k) { return k.power_peak_W; });
-    row("actuator energy |P| dt [J]", [](const auto& k) { return k.energy_J; });
-    const auto text = [&](const std::string& what,
-                          const std::function<std::string(const metrics::ChatterMetrics&)>& get) {
-      add(axle + " " + what, [corner, get](const M& m) {
-        const auto* k = corner(m);
-        return k ? get(k->chatter) : std::string("-");
-      });
-    };
-    text("force flips [% of samples]", [](const auto& h) { return percent(h.flip_share); });
-    text("force flips, first-last [s]", [](const auto& h) { return flip_span(h); });
-    text("force zig-zag [% acting]", [](const auto& h) { return percent(h.zigzag_share); });
-    text("force RMS > 50 Hz [N] (%)", [](const auto& h) { return above_50hz(h); });
-    text("force chatters", [](const auto& h) { return std::string(h.chatter ? "YES" : "no"); });
-  }
+  std::vector<Values> values;
   bool demand = false, electrical = false;
   for (const auto* m : systems) {
+    values.emplace_back();
+    for (const auto& [name, v] : metrics::named_values(*m))
+      values.back().emplace(name, v);
     demand = demand || m->has_demand;
     electrical = electrical || !std::isnan(m->voltage_peak_V);
   }
-  if (demand) {  // a real actuator: what it gave of the demand (control/actuator.hpp)
-    add("demand delivered (projection) [%]", [](const M& m) {
-      return std::isnan(m.delivered_share) ? std::string("-") : percent(m.delivered_share);
-    });
-    add("demand RMS [N]", [](const M& m) { return fmt(m.demand_rms_N); });
-    add("tracking error RMS [N]", [](const M& m) { return fmt(m.tracking_rms_N); });
-    add("tracking error peak [N]", [](const M& m) { return fmt(m.tracking_peak_N); });
-    add("time at a limit [%]", [](const M& m) { return percent(m.at_limit_share); });
+  const metrics::RideMetrics* first = systems.empty() ? nullptr : systems.front();
+  const auto shown = [&](evaluation::Shows when) {
+    switch (when) {
+      case evaluation::Shows::always:
+        return true;
+      case evaluation::Shows::demand:
+        return demand;
+      case evaluation::Shows::electrical:
+        return electrical;
+      case evaluation::Shows::pitch:
+        return first && first->has_pitch;
+      case evaluation::Shows::cargo:
+        return first && first->cargo.has_value();
+    }
+    return false;
+  };
+  std::vector<CargoRow> rows;
+  const auto add = [&](const evaluation::ReportRow& row, const std::string& axle,
+                       const std::string& prefix) {
+    CargoRow r{axle.empty() ? std::string(row.label) : axle + " " + row.label, {}};
+    for (const auto& v : values)
+      r.values.push_back(cell(row, prefix, v, settling));
+    rows.push_back(std::move(r));
+  };
+  const auto rows_of = [&](evaluation::Shows when) {
+    for (const auto& row : evaluation::report_rows())
+      if (row.when == when && shown(when)) add(row, "", "");
+  };
+  rows_of(evaluation::Shows::always);
+  if (!first) return rows;
+  // per axle (the half car): each axle's travel, road holding and actuator
+  for (const auto& c : first->corners) {
+    std::string axle = c.prefix;
+    if (!axle.empty() && axle.back() == '_') axle.pop_back();
+    for (const auto& row : evaluation::report_rows())
+      if (row.per_axle) add(row, axle, c.prefix);
   }
-  if (electrical) {
-    const auto or_dash = [](double v) { return std::isnan(v) ? std::string("-") : fmt(v); };
-    add("stack voltage peak [V]", [or_dash](const M& m) { return or_dash(m.voltage_peak_V); });
-    add("stack current peak [A]", [or_dash](const M& m) { return or_dash(m.current_peak_A); });
-    add("electrical power peak [W]",
-        [or_dash](const M& m) { return or_dash(m.electrical_power_peak_W); });
-    add("electrical power mean [W]",
-        [or_dash](const M& m) { return or_dash(m.electrical_power_mean_W); });
-    add("electrical energy supplied [J]",
-        [or_dash](const M& m) { return or_dash(m.electrical_energy_J); });
-    // the stack's mechanical limits (control/piezo.hpp): "!" marks a broken one
-    const auto share = [](double v) {
-      return std::isnan(v) ? std::string("-") : percent(v) + (v > 0 ? " !" : "");
-    };
-    add("stack beyond free stroke [% of time]",
-        [share](const M& m) { return share(m.overstroke_share); });
-    add("stack overloaded [% of time]", [share](const M& m) { return share(m.overload_share); });
-    add("stack stroke peak [m]", [or_dash](const M& m) { return or_dash(m.stack_stroke_peak_m); });
-    add("stack load min..max [N]", [](const M& m) {
-      return std::isnan(m.stack_load_min_N)
-                 ? std::string("-")
-                 : fmt(m.stack_load_min_N, "%.3g") + ".." + fmt(m.stack_load_max_N, "%.3g");
-    });
-  }
-  if (first.has_pitch) {
-    add("pitch peak [rad]", [](const M& m) { return fmt(m.pitch_peak_rad); });
-    add("pitch RMS [rad]", [](const M& m) { return fmt(m.pitch_rms_rad); });
-    add("pitch accel RMS [rad/s^2]", [](const M& m) { return fmt(m.pitch_accel_rms_rad_s2); });
-  }
-  if (first.cargo) {
-    const auto cargo = [](const std::function<std::string(const metrics::CargoMetrics&)>& get) {
-      return [get](const M& m) { return m.cargo ? get(*m.cargo) : std::string("-"); };
-    };
-    add("cargo a_w (Wk) [m/s^2]", cargo([](const auto& c) { return fmt(c.accel.aw); }));
-    add("cargo accel RMS [m/s^2]", cargo([](const auto& c) { return fmt(c.accel.rms); }));
-    add("cargo peak [g] / fragility limit", [](const M& m) {
-      if (!m.cargo) return std::string("-");
-      return fmt(m.cargo->peak_g, "%.3g") + (m.cargo->fragility_exceeded ? " > " : " <= ") +
-             fmt(m.fragility_g, "%.3g");
-    });
-    add("cargo Grms in band [g]", cargo([](const auto& c) { return fmt(c.grms_g, "%.3g"); }));
-    add("cargo packaging force peak [N]",
-        cargo([](const auto& c) { return fmt(c.contact_force_peak_N); }));
-    add("cargo off its packaging [s]", cargo([](const auto& c) { return fmt(c.time_lifted_s); }));
-    add("cargo lift-offs", cargo([](const auto& c) { return fmt(c.lift_offs, "%.0f"); }));
-    add("cargo highest gap [m]", cargo([](const auto& c) { return fmt(c.gap_peak_m); }));
-    add("cargo impact velocity [m/s]",
-        cargo([](const auto& c) { return fmt(c.impact_velocity_m_s); }));
-  }
+  for (const auto when : {evaluation::Shows::demand, evaluation::Shows::electrical,
+                          evaluation::Shows::pitch, evaluation::Shows::cargo})
+    rows_of(when);
   return rows;
 }
 

@@ -65,4 +65,40 @@ LinearRk4::LinearRk4(const model::Plant& plant, double h) {
     shape_ = Shape::other;
 }
 
+HeldRk4::HeldRk4(const LinearRk4& rk4, std::size_t q)
+    : n_(rk4.states()), m_(rk4.actuators()), c_(rk4.contacts()), q_(q), points_(2 * q + 1) {
+  if (q == 0) throw std::invalid_argument("HeldRk4 needs at least one step");
+  const std::size_t width = m_ + 2 * points_ * c_ + n_;
+  g_.assign(n_ * width, 0.0);
+  std::vector<double> x(n_), u(m_);
+  std::vector<model::RoadInput> road(points_ * c_);
+  std::size_t col = 0;
+  // the response of the q stepped steps to one unit input, all others +0
+  const auto respond = [&] {
+    std::fill(x.begin(), x.end(), 0.0);
+    rk4.steps(x.data(), u.data(), road.data(), q);
+    std::copy(x.begin(), x.end(), g_.begin() + static_cast<std::ptrdiff_t>(col * n_));
+    ++col;
+  };
+  for (std::size_t j = 0; j < m_; ++j) {
+    u[j] = 1;
+    respond();
+    u[j] = 0;
+  }
+  for (std::size_t p = 0; p < points_ * c_; ++p) {
+    road[p] = {1.0, 0.0};
+    respond();
+    road[p] = {0.0, 1.0};
+    respond();
+    road[p] = {};
+  }
+  for (std::size_t j = 0; j < n_; ++j) {
+    std::fill(x.begin(), x.end(), 0.0);
+    x[j] = 1;
+    rk4.steps(x.data(), u.data(), road.data(), q);
+    std::copy(x.begin(), x.end(), g_.begin() + static_cast<std::ptrdiff_t>(col * n_));
+    ++col;
+  }
+}
+
 }  // namespace ridelab::sim

@@ -51,6 +51,10 @@ class LinearRk4 {
 
   static constexpr std::size_t kMaxWidth = 96;
 
+  std::size_t states() const noexcept { return n_; }
+  std::size_t actuators() const noexcept { return m_; }
+  std::size_t contacts() const noexcept { return c_; }
+
  private:
   enum class Shape { quarter_car, quarter_car_cargo, half_car, half_car_cargo, other };
   // The sizes as template arguments for the vehicles ridelab has: the loops unroll. `Stride`:
@@ -118,6 +122,84 @@ void LinearRk4::steps_sized(double* x, const double* u, const model::RoadInput* 
   }
   for (std::size_t i = 0; i < n; ++i)
     x[i] = state[i];
+}
+
+/// `q` steps of a LinearRk4 with the forces held, composed into one linear map:
+///   x+ = sum over the forces, the road points and then the states of their coefficient times
+///   their value,
+/// one product per call instead of q products in series. The coefficients are the stepped
+/// recurrence's own response to each unit input (LinearRk4::steps from a unit state, force,
+/// height or rate), so the map is the same q RK4 steps; only the rounding differs, because the
+/// sum is taken in another order (the test holds it to the stepping within 1e-13 of each
+/// state's scale). A call's chain of dependent additions is the states' n, not q times n plus
+/// the inputs', and the force and road terms do not wait for the state.
+class HeldRk4 {
+ public:
+  HeldRk4(const LinearRk4& rk4, std::size_t q);
+
+  /// The q steps from x, with `road` as LinearRk4::steps takes it ((2 q + 1) contacts points).
+  /// Points whose rates are all +-0 skip those columns: each such term is a coefficient times
+  /// +-0, and the sum starts at +0, so no bit changes.
+  void apply(double* x, const double* forces_N, const model::RoadInput* road) const noexcept {
+    bool rates = false;
+    for (std::size_t p = 0; p < points_ * c_; ++p)
+      rates |= road[p].rate_m_per_s != 0;
+    switch (n_) {
+      case 4:
+        return rates ? apply_sized<4, true>(x, forces_N, road)
+                     : apply_sized<4, false>(x, forces_N, road);
+      case 6:
+        return rates ? apply_sized<6, true>(x, forces_N, road)
+                     : apply_sized<6, false>(x, forces_N, road);
+      case 8:
+        return rates ? apply_sized<8, true>(x, forces_N, road)
+                     : apply_sized<8, false>(x, forces_N, road);
+      case 10:
+        return rates ? apply_sized<10, true>(x, forces_N, road)
+                     : apply_sized<10, false>(x, forces_N, road);
+      default:
+        return rates ? apply_sized<0, true>(x, forces_N, road)
+                     : apply_sized<0, false>(x, forces_N, road);
+    }
+  }
+
+  std::size_t steps() const noexcept { return q_; }
+
+ private:
+  // N == 0: the size at run time
+  template <std::size_t N, bool Rates>
+  void apply_sized(double* x, const double* u, const model::RoadInput* road) const noexcept;
+  std::size_t n_ = 0, m_ = 0, c_ = 0, q_ = 0, points_ = 0;
+  // n x (m + 2 points c + n), column-major: the forces, each road point's (height, rate) per
+  // contact, then the states
+  std::vector<double> g_;
+};
+
+template <std::size_t N, bool Rates>
+void HeldRk4::apply_sized(double* x, const double* u, const model::RoadInput* road) const noexcept {
+  const std::size_t n = N ? N : n_;
+  double next[LinearRk4::kMaxWidth];
+  for (std::size_t i = 0; i < n; ++i)
+    next[i] = 0;
+  const double* g = g_.data();
+  const auto add = [&](double input) {
+    for (std::size_t i = 0; i < n; ++i)
+      next[i] += g[i] * input;
+    g += n;
+  };
+  for (std::size_t j = 0; j < m_; ++j)
+    add(u[j]);
+  for (std::size_t p = 0; p < points_ * c_; ++p) {
+    add(road[p].height_m);
+    if constexpr (Rates)
+      add(road[p].rate_m_per_s);
+    else
+      g += n;
+  }
+  for (std::size_t j = 0; j < n; ++j)
+    add(x[j]);
+  for (std::size_t i = 0; i < n; ++i)
+    x[i] = next[i];
 }
 
 }  // namespace ridelab::sim

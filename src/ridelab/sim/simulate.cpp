@@ -227,15 +227,18 @@ void simulate_into(Trace& tr, const model::Plant& plant, const RoadDrive& drive,
   std::vector<double> u(nu, 0.0), u_prev(nu, 0.0), seen(ny), y(ny);
   std::vector<model::RoadInput> r(nc), end(nc);
   const bool matrices = plant.linear() && cfg.solver == Solver::rk4;
-  std::optional<LinearRk4> linear_rk4;
   // the matrix RK4 takes the road at the stage times of up to kChunk steps at once: point 0 is
-  // the chunk's start, then each step's middle and end (times: the points after the start)
+  // the chunk's start, then each step's middle and end (times: the points after the start).
+  // A chunk's steps are one composed map (HeldRk4), and the last chunk of a period its own.
   constexpr std::size_t kChunk = 64;
   const std::size_t chunk = std::min(m, kChunk);
+  std::optional<HeldRk4> held, held_rest;
   std::vector<model::RoadInput> stages;
   std::vector<double> stage_times, shifted;
   if (matrices) {
-    linear_rk4.emplace(plant, h);
+    const LinearRk4 linear_rk4(plant, h);
+    held.emplace(linear_rk4, chunk);
+    if (m % chunk != 0) held_rest.emplace(linear_rk4, m % chunk);
     stages.resize((2 * chunk + 1) * nc);
     stage_times.resize(2 * chunk);
     shifted.resize(2 * chunk);
@@ -327,7 +330,7 @@ void simulate_into(Trace& tr, const model::Plant& plant, const RoadDrive& drive,
           stage_times[2 * s + 1] = tj + h;
         }
         road.at({stage_times.data(), 2 * q}, stages.data() + nc, shifted.data());
-        linear_rk4->steps(x.data(), u.data(), stages.data(), q);
+        (q == chunk ? *held : *held_rest).apply(x.data(), u.data(), stages.data());
         std::copy_n(stages.begin() + static_cast<std::ptrdiff_t>(2 * q * nc), nc, stages.begin());
       }
     } else if (exact) {

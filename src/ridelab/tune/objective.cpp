@@ -3,41 +3,17 @@
 #include "ridelab/tune/objective.hpp"
 #include "ridelab/tune/tune.hpp"
 
-#include "ridelab/model/half_car.hpp"
-#include "ridelab/model/mechanical_plant.hpp"
 #include "ridelab/model/quarter_car_cargo.hpp"
-#include "ridelab/model/vehicle.hpp"
 
-#include <fcntl.h>
-#include <unistd.h>
-
-#include <toml++/toml.h>
 #include <algorithm>
-#include <cerrno>
+#include <cctype>
 #include <charconv>
-#include <cmath>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <limits>
-#include <set>
-#include <sstream>
 #include <stdexcept>
 
 #include "ridelab/evaluation/catalog.hpp"
-#include "ridelab/evaluation/evaluation.hpp"
-#include "ridelab/fuzzy/error.hpp"
-#include "ridelab/fuzzy/fis_io.hpp"
-#include "ridelab/hash.hpp"
-#include "ridelab/metrics/peaks.hpp"
-#include "ridelab/metrics/ride.hpp"
-#include "ridelab/report/files.hpp"
-#include "ridelab/report/output_folder.hpp"
-#include "ridelab/scenario/input_scale_edit.hpp"
-#include "ridelab/scenario/physical_fis.hpp"
-#include "ridelab/sim/simulate.hpp"
 #include "ridelab/text.hpp"
-#include "ridelab/version.hpp"
 
 #include "ridelab/tune/detail.hpp"
 
@@ -45,10 +21,6 @@ namespace ridelab::tune {
 namespace fs = std::filesystem;
 using namespace detail;
 namespace {
-
-std::string canonical(const std::string& name) {
-  return evaluation::resolve_name(name);
-}
 
 // Every metric some vehicle has (the catalog's: the quarter car's, and a half car's with cargo,
 // its axles, pitch and cargo); a name the scenario's vehicle lacks evaluates to NaN (an
@@ -64,7 +36,7 @@ std::vector<std::string> every_metric_name() {
 
 bool known_metric(const std::string& name) {
   static const auto names = every_metric_name();
-  return std::find(names.begin(), names.end(), canonical(name)) != names.end();
+  return std::find(names.begin(), names.end(), evaluation::resolve_name(name)) != names.end();
 }
 
 std::string names_list() {
@@ -162,7 +134,7 @@ int Expression::parse_factor() {
     if (!known_metric(name))
       throw std::invalid_argument("objective '" + text_ + "': unknown metric '" + name +
                                   "'; expected one of " + names_list());
-    nodes_.push_back({'v', 0, canonical(name), -1, -1});
+    nodes_.push_back({'v', 0, evaluation::resolve_name(name), -1, -1});
     return static_cast<int>(nodes_.size()) - 1;
   }
   fail(std::string("unexpected '") + c + "'");
@@ -209,7 +181,7 @@ Constraint parse_constraint(const std::string& text, const Spelling& spelling) {
   if (at == std::string::npos)
     throw std::invalid_argument(flag("constraint") + " '" + text +
                                 "': expected NAME>=VALUE or NAME<=VALUE");
-  c.metric = canonical(trim_blanks(text.substr(0, at)));
+  c.metric = evaluation::resolve_name(trim_blanks(text.substr(0, at)));
   if (!known_metric(c.metric))
     throw std::invalid_argument(flag("constraint") + " '" + text + "': unknown metric '" +
                                 c.metric + "'; expected one of " + names_list());

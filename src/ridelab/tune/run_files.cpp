@@ -1,44 +1,27 @@
 // The rows, identity and whole-file writes that the checkpoint and the results share (detail.hpp).
 #include "ridelab/tune/detail.hpp"
-#include "ridelab/tune/tune.hpp"
-
-#include "ridelab/model/half_car.hpp"
-#include "ridelab/model/mechanical_plant.hpp"
-#include "ridelab/model/quarter_car_cargo.hpp"
-#include "ridelab/model/vehicle.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>
 
 #include <toml++/toml.h>
-#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <limits>
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
 
-#include "ridelab/evaluation/catalog.hpp"
-#include "ridelab/evaluation/evaluation.hpp"
-#include "ridelab/fuzzy/error.hpp"
-#include "ridelab/fuzzy/fis_io.hpp"
 #include "ridelab/hash.hpp"
-#include "ridelab/metrics/peaks.hpp"
-#include "ridelab/metrics/ride.hpp"
 #include "ridelab/report/files.hpp"
 #include "ridelab/report/output_folder.hpp"
-#include "ridelab/scenario/input_scale_edit.hpp"
 #include "ridelab/scenario/physical_fis.hpp"
-#include "ridelab/sim/simulate.hpp"
 #include "ridelab/text.hpp"
 #include "ridelab/version.hpp"
-
-#include "ridelab/tune/detail.hpp"
 
 namespace ridelab::tune::detail {
 namespace fs = std::filesystem;
