@@ -13,6 +13,8 @@
 #include "ridelab/report/files.hpp"
 #include "ridelab/report/paper.hpp"
 #include "ridelab/report/study.hpp"
+#include "ridelab/scenario/physical_fis.hpp"
+#include "ridelab/scenario/run.hpp"
 #include "ridelab/scenario/scenario.hpp"
 #include "ridelab/sim/simulate.hpp"
 #include "ridelab/sweep/sweep.hpp"
@@ -86,6 +88,32 @@ void BM_PaperFuzzySim5s_Exact(benchmark::State& s) {
 BENCHMARK(BM_PaperFuzzySim5s)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperFuzzySim5s_Exact)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperPassiveSim5s)->Unit(benchmark::kMillisecond);
+
+// One second (1000 control steps) of data/control/mpc-saturated.toml (1500 N, 10 ms lag) with
+// the named controller: the MPC's QP at every step against the clipped LQR's product, in the
+// same run (bench/compare prints the MPC's cost per step against the 1 ms period).
+void run_control_1s(benchmark::State& state, const char* name) {
+  auto sc =
+      scenario::read_scenario(std::string(RIDELAB_SOURCE_DIR) + "/data/control/mpc-saturated.toml");
+  sc.sim.duration_s = 1.0;
+  scenario::SystemRun run = scenario::prepare_run(sc, *scenario::find_controller(sc, name));
+  sim::Trace tr;
+  for (auto _ : state) {
+    for (auto& c : run.controllers)
+      c->reset();
+    run.simulate_into(tr, sc);
+    benchmark::DoNotOptimize(tr["force_N"].back());
+  }
+  state.SetItemsProcessed(state.iterations() * 1000);  // control steps
+}
+void BM_ControlSaturated1s_Lqr(benchmark::State& s) {
+  run_control_1s(s, "lqr-wk");
+}
+void BM_ControlSaturated1s_Mpc(benchmark::State& s) {
+  run_control_1s(s, "mpc-wk");
+}
+BENCHMARK(BM_ControlSaturated1s_Lqr)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ControlSaturated1s_Mpc)->Unit(benchmark::kMillisecond);
 
 // `ridelab reproduce --no-figures` without the process: the three paper runs, the tables,
 // the comparison with the paper and the result files (traces included), written atomically.

@@ -27,6 +27,9 @@ add_executable(ridelab_tests
   sim/exact_zoh_test.cpp
   metrics/metrics_test.cpp
   control/fuzzy_inputs_test.cpp
+  control/lqr_fis_test.cpp
+  control/qp_test.cpp
+  control/mpc_test.cpp
   metrics/comfort_between_samples_test.cpp
   evaluation/catalog_test.cpp
   metrics/chatter_test.cpp
@@ -94,6 +97,22 @@ target_link_libraries(ridelab_tests PRIVATE ridelab::core GTest::gtest GTest::gt
                       ridelab_warnings)
 target_include_directories(ridelab_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 ridelab_precompile(ridelab_tests <gtest/gtest.h>)
+# The MPC's QP solver against Ipopt (Debian's coinor-libipopt-dev, scripts/install-deps): an
+# independent interior-point solver as the reference of the same QPs.
+find_package(PkgConfig QUIET)
+if(PkgConfig_FOUND)
+  pkg_check_modules(RIDELAB_IPOPT IMPORTED_TARGET ipopt)
+endif()
+if(RIDELAB_IPOPT_FOUND AND NOT RIDELAB_TSAN)
+  target_sources(ridelab_tests PRIVATE control/qp_ipopt_test.cpp)
+  target_link_libraries(ridelab_tests PRIVATE PkgConfig::RIDELAB_IPOPT)
+  # its headers are not ours to hold to -Werror
+  get_target_property(ipopt_includes PkgConfig::RIDELAB_IPOPT INTERFACE_INCLUDE_DIRECTORIES)
+  target_include_directories(ridelab_tests SYSTEM PRIVATE ${ipopt_includes})
+elseif(DEFINED ENV{CI} AND NOT RIDELAB_TSAN)
+  message(FATAL_ERROR "Ipopt (coinor-libipopt-dev) is needed for the QP reference test "
+                      "(scripts/install-deps)")
+endif()
 # The test files themselves are compiled with RIDELAB_TEST_CXX_FLAGS (the ci preset: -O1): what
 # they exercise is the library and the executable, built at the build type's optimisation, and
 # at -O3 the test files were 40% of the ci build. Not -O0: the template code a test file

@@ -66,9 +66,9 @@ std::string replaced(std::string text, const std::string& from, const std::strin
 
 // One command and what it reads. Each input ("slot") is a file in a folder of its own under the
 // sandbox: s/scenario.toml (step road from c/road.csv, the fuzzy controller's f/paper.fis),
-// i/iso.toml (an ISO 8608 road, also f/paper.fis), t/trace.csv, p/truck.toml (a shaker profile),
-// and data/ (paper.toml and paper.fis, which reproduce finds in the folder it runs from, and the
-// fits of data/paper-fitted/ that reproduce --fitted prints).
+// i/iso.toml (an ISO 8608 road, also f/paper.fis, and an lqr controller), t/trace.csv, p/truck.toml
+// (a shaker profile), and data/ (paper.toml and paper.fis, which reproduce finds in the folder it
+// runs from, and the fits of data/paper-fitted/ that reproduce --fitted prints).
 struct Case {
   std::string command;             // as --list-out-commands names it
   std::string args;                // {s} {i} {f} {t} {p}: the inputs' paths; then --out DIR
@@ -103,6 +103,7 @@ const std::vector<Case>& cases() {
        "--threads 1",
        {"s", "f", "c"}},
       {"response", "response {s} --output body_accel_m_s2 --points 3", {"s", "f", "c"}, true},
+      {"fis from-lqr", "fis from-lqr {i} --controller lqr", {"i", "f"}, true},
       {"frontier", "frontier {i} --no-figures", {"i", "f"}},
       {"fit",
        "fit {s} --system passive --fit velocity.max --seeds 1 --generations 1 --population 2 "
@@ -136,6 +137,7 @@ class OutCommands : public ::testing::Test {
     std::string iso = read_file(source_path("data/iso-c-72kmh.toml"));
     iso = replaced(iso, "duration_s = 60.0", "duration_s = 2.0");
     iso = replaced(iso, "fis = \"paper.fis\"", "fis = \"" + path("f/paper.fis") + "\"");
+    iso += "\n[[controllers]]\nname = \"lqr\"\nkind = \"lqr\"\n";  // fis from-lqr's
     write_file(root_ / "i/iso.toml", iso);
     std::string trace = "t_s,a\n";
     for (int k = 0; k < 4000; ++k)

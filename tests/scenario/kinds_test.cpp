@@ -415,7 +415,7 @@ TEST(ScenarioKinds, SweepAxesOverNestedKeys) {
 TEST(ScenarioKinds, KindNamesComeFromTheirTables) {
   EXPECT_EQ(controller_kinds(),
             (std::vector<std::string>{"passive", "pid", "fuzzy", "blend", "fuzzy_pid", "skyhook",
-                                      "add", "lqr", "fuzzy_c"}));
+                                      "add", "lqr", "fuzzy_c", "mpc"}));
   for (std::size_t i = 0; i < controller_kinds().size(); ++i)
     EXPECT_EQ(kind_name(static_cast<ControllerKind>(i)), controller_kinds()[i]);
   EXPECT_EQ(road::profile_kinds().size(), std::variant_size_v<road::Profile>);

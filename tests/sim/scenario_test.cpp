@@ -211,7 +211,7 @@ std::vector<BadCase> bad_cases() {
       {with_controller("fuzzy", "fis = \"/nonexistent/missing.fis\"\n"), "controllers[2].fis", 21,
        "controller 'c': /nonexistent/missing.fis: cannot open the file"},
       {with_controller("fuzzy", ""), "controllers[2].fis", 18, "is required"},
-      {with_controller("mpc", ""), "controllers[2].kind", 20, "'mpc' is not a controller kind"},
+      {with_controller("hinf", ""), "controllers[2].kind", 20, "'hinf' is not a controller kind"},
       {with_controller("lqr", "q_travel = -1\n"), "controllers[2].q_travel", 21,
        "must be a finite number >= 0, got -1"},
       {with_controller("lqr", "r_force = 0\n"), "controllers[2].r_force", 21,

@@ -8,6 +8,7 @@
 #include <iostream>
 #include <limits>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -15,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ridelab/cli/commands.hpp"
+#include "ridelab/cli/row_sink.hpp"
 #include "ridelab/codegen/codegen.hpp"
 #include "ridelab/field_error.hpp"
 #include "ridelab/fuzzy/describe.hpp"
@@ -26,6 +28,7 @@
 #include "ridelab/report/files.hpp"
 #include "ridelab/report/output_folder.hpp"
 #include "ridelab/scenario/csv_columns.hpp"
+#include "ridelab/scenario/lqr_fis.hpp"
 #include "ridelab/scenario/physical_fis.hpp"
 #include "ridelab/scenario/scenario.hpp"
 #include "ridelab/text.hpp"
@@ -300,14 +303,63 @@ std::vector<std::size_t> parse_grid(const std::string& text) {
     std::size_t v = 0;
     const auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), v);
     if (item.empty() || ec != std::errc{} || end != item.data() + item.size() || v < 2 ||
-        v > 100000000)
+        v > 10000000)
       throw FisError("--table: " + excerpt(item) +
-                     " is not a grid size (an integer from 2 to 100000000); expected N1,N2,... "
+                     " is not a grid size (an integer from 2 to 10000000); expected N1,N2,... "
                      "with one size per FIS input");
     g.push_back(v);
     at = comma + 1;
   }
   return g;
+}
+
+struct FromLqrArgs {
+  std::string scenario, controller, out;
+  double sigmas = 6;
+  bool force = false;
+};
+
+int run_from_lqr(const FromLqrArgs& a) {
+  if (!(a.sigmas >= 1e-3 && a.sigmas <= 1e3))
+    throw FisError("--range-sigmas: expected a number from 0.001 to 1000, got " +
+                   shown_number(a.sigmas));
+  std::optional<scenario::Scenario> read;
+  try {
+    read.emplace(scenario::read_scenario(a.scenario));
+  } catch (const scenario::ScenarioError& e) {
+    // the scenario is read whole: a twin whose .fis is missing or stale stops it too
+    if (e.field().rfind("controllers[", 0) != 0) throw;
+    throw scenario::ScenarioError(
+        e.file(), e.line(), e.field(),
+        e.message() +
+            " (fis from-lqr reads the whole scenario: to write the FIS a controller of it reads, "
+            "leave that controller out until the FIS is written)",
+        e.overridden());
+  }
+  const scenario::Scenario& sc = *read;
+  std::optional<Fis> fis;
+  try {
+    fis.emplace(scenario::lqr_as_fis(sc, a.controller, a.sigmas));
+  } catch (const std::invalid_argument& e) {
+    throw FisError("--controller " + excerpt(a.controller) + ": " + e.what());
+  }
+  std::unique_ptr<RowSink> made;
+  try {
+    made = std::make_unique<RowSink>(a.out, a.force, scenario::input_files(sc));
+  } catch (const std::runtime_error& e) {
+    std::cerr << "ridelab: error: --out: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  RowSink& sink = *made;
+  sink.write(write_fis(*fis));
+  throw_if_interrupted();
+  sink.commit();
+  if (!a.out.empty())
+    std::cerr << "wrote " << a.out << " (" << fis->inputs().size() << " design states of '"
+              << a.controller << "'); use it as\n  [[controllers]]\n  name = \"" << a.controller
+              << "-fis\"\n  kind = \"fuzzy\"\n  fis = \"" << a.out << "\"\n  states_from = \""
+              << a.controller << "\"\n  out_of_range = \"as-is\"\n";
+  return kExitOk;
 }
 
 int run_codegen(const CodegenArgs& a) {
@@ -551,6 +603,27 @@ void add_fis_commands(CLI::App& app, std::function<int()>& run) {
                   "interpolation; its measured error and size are printed)");
   add_force_flag(gen, cg->force);
   gen->callback([&run, cg] { run = [cg] { return run_codegen(*cg); }; });
+
+  auto fl = std::make_shared<FromLqrArgs>();
+  CLI::App* from_lqr = fis->add_subcommand(
+      "from-lqr",
+      "Write a FIS that reproduces a scenario's lqr controller: one rule of a first-order Sugeno "
+      "system over the LQR's design states, for a fuzzy controller with states_from = NAME and "
+      "out_of_range = \"as-is\" to start from (bit for bit the LQR's force; "
+      "docs/fuzzy-control.md)");
+  from_lqr->add_option("scenario", fl->scenario, "The scenario file")->required();
+  from_lqr->add_option("--controller", fl->controller, "The lqr controller's name")->required();
+  from_lqr->add_option("--out", fl->out,
+                       "The .fis file to write (default: stdout); an existing file is not "
+                       "replaced");
+  from_lqr
+      ->add_option("--range-sigmas", fl->sigmas,
+                   "Each variable's range: this many RMS values of it each side, from the exact "
+                   "closed loop on the road the design assumes")
+      ->check(CLI::Range(1e-3, 1e3))
+      ->capture_default_str();
+  from_lqr->add_flag("--force", fl->force, "With --out: replace an existing regular file");
+  from_lqr->callback([&run, fl] { run = [fl] { return run_from_lqr(*fl); }; });
 
   auto show_path = std::make_shared<std::string>();
   CLI::App* show =

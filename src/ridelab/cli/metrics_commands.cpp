@@ -20,11 +20,21 @@ struct ListArgs {
   std::string format = "table";
 };
 
+// A markdown table cell: a '|' of the text escaped, so that it does not end the cell.
+std::string cell(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    if (c == '|') out += '\\';
+    out += c;
+  }
+  return out;
+}
+
 void markdown(std::ostream& o, const std::vector<evaluation::Metric>& list) {
   o << "| metric | unit | group | needs | meaning |\n|---|---|---|---|---|\n";
   for (const auto& m : list)
-    o << "| `" << m.name << "` | " << m.unit << " | " << m.group << " | "
-      << (m.needs.empty() ? "every run" : m.needs) << " | " << m.description << " |\n";
+    o << "| `" << m.name << "` | " << cell(m.unit) << " | " << cell(m.group) << " | "
+      << (m.needs.empty() ? "every run" : cell(m.needs)) << " | " << cell(m.description) << " |\n";
   o << "\nRenamed (the old name still works in tune's `--objective` and `--constraint`, with "
        "a warning; sweep.csv's header has the new names):\n\n| old name | name |\n|---|---|\n";
   for (const auto& r : evaluation::renames())

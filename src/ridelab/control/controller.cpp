@@ -4,6 +4,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "ridelab/control/lqr.hpp"
 #include "ridelab/field_error.hpp"
 
 namespace ridelab::control {
@@ -157,19 +158,27 @@ double signal_value(const Measurement& m, Signal s) noexcept {
   return std::numeric_limits<double>::quiet_NaN();
 }
 
+std::size_t FuzzyMapping::input_count() const {
+  return inputs.size() + (design ? design->design.states.size() : 0);
+}
+
 InputReader::InputReader(const FuzzyMapping& map) : map_(map) {
   for (Signal s : map.inputs) {
     needs_body_ = needs_body_ || s == Signal::body_velocity_estimate;
     needs_wheel_ = needs_wheel_ || s == Signal::wheel_velocity_estimate;
   }
+  if (map.design) design_ = std::make_unique<DesignStates>(map.design);
 }
+
+InputReader::~InputReader() = default;
 
 void InputReader::reset() noexcept {
   body_ = wheel_ = {};
   first_ = true;
+  if (design_) design_->reset();
 }
 
-void InputReader::read(const Measurement& m, double dt, std::span<double> out) noexcept {
+void InputReader::read(const Measurement& m, double dt, std::span<double> out) {
   if (needs_body_ || needs_wheel_) {
     if (dt != dt_) {  // the Tustin coefficients of a / (s + w) at this period
       const double wt = 2 * std::numbers::pi * map_.velocity_highpass_hz * dt;
@@ -185,12 +194,18 @@ void InputReader::read(const Measurement& m, double dt, std::span<double> out) n
     if (needs_wheel_) step(wheel_, m.wheel_acceleration_m_per_s2);
     first_ = false;
   }
-  for (std::size_t i = 0; i < out.size(); ++i) {
+  const std::size_t k = map_.inputs.size();
+  for (std::size_t i = 0; i < k; ++i) {
     const Signal s = map_.inputs[i];
     const double v = s == Signal::body_velocity_estimate    ? body_.v
                      : s == Signal::wheel_velocity_estimate ? wheel_.v
                                                             : signal_value(m, s);
     out[i] = map_.input_scale[i] * v;
+  }
+  if (design_) {
+    const Eigen::VectorXd& states = design_->read(m, dt);
+    for (std::size_t j = 0; j < design_->size(); ++j)
+      out[k + j] = states[static_cast<Eigen::Index>(j)];
   }
 }
 
@@ -203,13 +218,30 @@ void validate_fuzzy_mapping(const fuzzy::Fis& fis, const FuzzyMapping& map) {
     throw FieldError("fis",
                      "the FIS has no rules: it would give the midpoint of its output range at "
                      "every sample");
-  if (map.inputs.size() != n)
-    throw FieldError("inputs", "the FIS has " + std::to_string(n) + " inputs but " +
-                                   std::to_string(map.inputs.size()) + " signals are mapped");
-  if (map.input_scale.size() != n)
-    throw FieldError("input_scale", "needs " + std::to_string(n) +
-                                        " values (one per FIS input), got " +
-                                        std::to_string(map.input_scale.size()));
+  const auto count = [](std::size_t k, const char* one, const char* many) {
+    return std::to_string(k) + " " + (k == 1 ? one : many);
+  };
+  if (map.design) {
+    const std::size_t states = map.design->design.states.size();
+    if (map.inputs.size() + states != n)
+      throw FieldError("fis", "the FIS has " + count(n, "input", "inputs") + " but " +
+                                  count(map.inputs.size(), "signal (inputs)", "signals (inputs)") +
+                                  " and " + count(states, "design state", "design states") +
+                                  " (states_from) are mapped");
+    if (map.input_scale.size() != map.inputs.size())
+      throw FieldError("input_scale",
+                       "needs " + count(map.inputs.size(), "value", "values") +
+                           " (one per signal in inputs; the design states are not scaled), got " +
+                           std::to_string(map.input_scale.size()));
+  } else {
+    if (map.inputs.size() != n)
+      throw FieldError("inputs", "the FIS has " + std::to_string(n) + " inputs but " +
+                                     std::to_string(map.inputs.size()) + " signals are mapped");
+    if (map.input_scale.size() != n)
+      throw FieldError("input_scale", "needs " + std::to_string(n) +
+                                          " values (one per FIS input), got " +
+                                          std::to_string(map.input_scale.size()));
+  }
   for (double s : map.input_scale)
     if (!std::isfinite(s))
       throw FieldError("input_scale", "values must be finite numbers, got " + shown_number(s));

@@ -138,6 +138,9 @@ std::string to_string(Signal s);
 /// Throws std::invalid_argument listing the valid names.
 Signal signal_from_string(const std::string& s);
 
+struct LqrLaw;
+class DesignStates;
+
 /// A FIS as a controller: input i is scale[i] * signal[i]; the force is output_scale * output 0.
 /// The paper's mapping: deflection, velocity, acceleration with unit scales.
 struct FuzzyMapping {
@@ -147,6 +150,12 @@ struct FuzzyMapping {
   /// The corner of the estimates' high pass [Hz]: v^ = a / (s + 2 pi f), an accelerometer
   /// integrated with its drift (and the road's slowest content) taken out.
   double velocity_highpass_hz = 0.2;
+  /// An LQR law whose design states (lqr.hpp's DesignStates: the plant's state and road in the
+  /// design's coordinates with the Wk filter's states, or the LQG's estimate) are the FIS's
+  /// further inputs, after the signals' and unscaled; null: none (scenario key states_from).
+  std::shared_ptr<const LqrLaw> design;
+  /// The number of FIS inputs the mapping fills: the signals, then the design states.
+  std::size_t input_count() const;
 };
 
 /// The value of one measured signal (not an estimate: those are InputReader's) of a measurement.
@@ -158,9 +167,13 @@ double signal_value(const Measurement& m, Signal s) noexcept;
 class InputReader {
  public:
   explicit InputReader(const FuzzyMapping& map);
+  ~InputReader();
+  InputReader(const InputReader&) = delete;
+  InputReader& operator=(const InputReader&) = delete;
   void reset() noexcept;
-  /// Fills out[i] = input_scale[i] * signal i for this sample (size inputs()).
-  void read(const Measurement& m, double dt_s, std::span<double> out) noexcept;
+  /// Fills out[i] = input_scale[i] * signal i for this sample, then the design states (size
+  /// map.input_count()).
+  void read(const Measurement& m, double dt_s, std::span<double> out);
 
  private:
   struct Estimate {
@@ -171,6 +184,7 @@ class InputReader {
   bool first_ = true;
   bool needs_body_ = false, needs_wheel_ = false;
   double dt_ = -1, alpha_ = 0, beta_ = 0;
+  std::unique_ptr<DesignStates> design_;
 };
 /// Throws FieldError when a FIS and a mapping don't make a force controller: field "fis" for a
 /// FIS without exactly one output or without rules, "inputs", "input_scale" or "output_scale"

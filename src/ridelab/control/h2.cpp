@@ -242,7 +242,7 @@ void Weights::validate() const {
     throw FieldError("q_accel", "q_accel, q_travel and q_tyre are all 0: nothing to minimise");
 }
 
-MatrixXd lqr_gain(const DesignModel& d, const Weights& w) {
+LqrCost lqr_cost(const DesignModel& d, const Weights& w) {
   w.validate();
   if (w.wk && d.wk_states == 0)
     throw std::invalid_argument("weighting = \"wk\" needs a design model with the Wk states");
@@ -263,7 +263,16 @@ MatrixXd lqr_gain(const DesignModel& d, const Weights& w) {
     if (kt != 0) add(d.tyre_spring[j], w.q_tyre / (kt * kt));
   }
   R += w.r_force * MatrixXd::Identity(m, m);
-  return linalg::care(d.A, d.B, Q, R, N).K;
+  return {Q, N, R};
+}
+
+linalg::CareSolution lqr_solution(const DesignModel& d, const Weights& w) {
+  const LqrCost c = lqr_cost(d, w);
+  return linalg::care(d.A, d.B, c.Q, c.R, c.N);
+}
+
+MatrixXd lqr_gain(const DesignModel& d, const Weights& w) {
+  return lqr_solution(d, w).K;
 }
 
 Rms closed_loop_rms(const DesignModel& d, const MatrixXd& K, double intensity) {
@@ -280,6 +289,8 @@ Rms closed_loop_rms(const DesignModel& d, const MatrixXd& K, double intensity) {
     r.tyre_load_fraction.push_back(rms_of(d.tyre_spring[j], K, P) / d.static_load_N[j]);
   for (const Output& f : d.force)
     r.force_N.push_back(rms_of(f, K, P));
+  for (Eigen::Index i = 0; i < P.rows(); ++i)
+    r.state.push_back(std::sqrt(std::max(P(i, i), 0.0)));
   return r;
 }
 

@@ -33,6 +33,8 @@
 
 #include <Eigen/Dense>
 
+#include "ridelab/linalg/riccati.hpp"
+
 #include "ridelab/model/mechanical_plant.hpp"
 
 namespace ridelab::control::h2 {
@@ -116,6 +118,14 @@ struct Weights {
   void validate() const;
 };
 
+/// The LQR's cost as the integral of s'Qs + 2 s'Nu + u'Ru over the design states (lqr_gain's).
+struct LqrCost {
+  Eigen::MatrixXd Q, N, R;
+};
+LqrCost lqr_cost(const DesignModel& d, const Weights& w);
+/// The continuous LQR of lqr_cost: its gain K and its cost-to-go X (the cost from s is s'Xs).
+linalg::CareSolution lqr_solution(const DesignModel& d, const Weights& w);
+
 /// The LQR gain, u = -K s (K is actuators x states; zero columns on the Wk states unless
 /// weights.wk). Throws FieldError (weights), std::invalid_argument (wk weighting on a model
 /// without Wk states), linalg::SolveError (an unstabilisable configuration, a failed solve).
@@ -129,6 +139,7 @@ struct Rms {
   std::vector<double> travel_m;  ///< per actuator
   std::vector<double> tyre_load_fraction;  ///< per contact: RMS tyre spring force / static load
   std::vector<double> force_N;             ///< per actuator
+  std::vector<double> state;               ///< per design state (DesignModel::states)
   double max_travel_m() const;
   double max_tyre_load_fraction() const;
   double max_force_N() const;

@@ -129,23 +129,21 @@ std::shared_ptr<const LqrLaw> design_lqr(const model::MechanicalPlant& plant, co
   return law;
 }
 
-Lqr::Lqr(std::shared_ptr<const LqrLaw> law, std::size_t actuator)
-    : law_(std::move(law)), actuator_(actuator) {
-  if (actuator_ >= static_cast<std::size_t>(law_->K.rows()))
-    throw std::invalid_argument("Lqr: no such actuator");
+DesignStates::DesignStates(std::shared_ptr<const LqrLaw> law) : law_(std::move(law)) {
   reset();
 }
 
-void Lqr::reset() {
+void DesignStates::reset() {
   const h2::DesignModel& d = law_->design;
+  s_ = Eigen::VectorXd::Zero(d.A.rows());
   xf_ = Eigen::VectorXd::Zero(ix(d.wk_states));
-  s_hat_ = Eigen::VectorXd::Zero(d.A.rows());
   y_ = Eigen::VectorXd::Zero(ix(law_->measured_signals.size()));
-  u_ = Eigen::VectorXd::Zero(d.B.cols());
+  xw_ = Eigen::VectorXd::Zero(ix(d.plant_states + d.contacts));
+  a_state_ = 0;
   first_ = true;
 }
 
-double Lqr::force_N(const Measurement& m, double dt) {
+const Eigen::VectorXd& DesignStates::read(const Measurement& m, double dt) {
   const LqrLaw& law = *law_;
   const h2::DesignModel& d = law.design;
   if (m.signals.empty() || m.state.size() != d.plant_states)
@@ -157,14 +155,14 @@ double Lqr::force_N(const Measurement& m, double dt) {
   for (std::size_t i = 0; i < law.force_signals.size(); ++i)
     u_prev[ix(i)] = m.signals[law.force_signals[i]];
   if (law.estimated) {
-    // one step of the Kalman filter over the period that ended, with the force applied then
-    if (!first_) s_hat_ = law.phi_e * s_hat_ + law.gamma_u * u_prev + law.gamma_y * y_;
-    const double u = -law.K.row(ix(actuator_)).dot(s_hat_);
+    // one step of the Kalman filter over the period that ended, with the force applied then;
+    // the law reads s^ before this sample's measurement enters it
+    if (!first_) s_ = law.phi_e * s_ + law.gamma_u * u_prev + law.gamma_y * y_;
     for (std::size_t i = 0; i < law.measured_signals.size(); ++i)
       y_[ix(i)] = m.signals[law.measured_signals[i]];
     y_ -= law.measurement_D * u_prev;  // z = y - D u: the force the sensors saw is known
     first_ = false;
-    return u;
+    return s_;
   }
   // full state: s = [to_design [x; w]; xf]
   if (d.wk_states && !first_) {
@@ -172,21 +170,86 @@ double Lqr::force_N(const Measurement& m, double dt) {
     // (a_seen - d u_before) plus the forces applied over it
     xf_ = law.phi_f * xf_ + law.gamma_f * (a_state_ + d.comfort.d.dot(u_prev));
   }
-  Eigen::VectorXd xw(ix(d.plant_states + d.contacts)), s(d.A.rows());
   for (std::size_t i = 0; i < d.plant_states; ++i)
-    xw[ix(i)] = m.state[i];
+    xw_[ix(i)] = m.state[i];
   for (std::size_t j = 0; j < d.contacts; ++j)
-    xw[ix(d.plant_states + j)] = m.signals[law.road_signals[j]];
-  s.head(ix(d.plant_states + d.road_states)) = d.to_design * xw;
-  s.tail(ix(d.wk_states)) = xf_;
+    xw_[ix(d.plant_states + j)] = m.signals[law.road_signals[j]];
+  s_.head(ix(d.plant_states + d.road_states)) = d.to_design * xw_;
+  s_.tail(ix(d.wk_states)) = xf_;
   if (d.wk_states) a_state_ = m.signals[law.comfort_signal] - d.comfort.d.dot(u_prev);
   first_ = false;
-  return -law.K.row(ix(actuator_)).dot(s);
+  return s_;
+}
+
+Lqr::Lqr(std::shared_ptr<const LqrLaw> law, std::size_t actuator)
+    : states_(std::move(law)), actuator_(actuator) {
+  const LqrLaw& l = states_.law();
+  if (actuator_ >= static_cast<std::size_t>(l.K.rows()))
+    throw std::invalid_argument("Lqr: no such actuator");
+  for (Index j = 0; j < l.K.cols(); ++j)
+    gain_.push_back(-l.K(ix(actuator_), j));
+}
+
+void Lqr::reset() {
+  states_.reset();
+}
+
+double Lqr::force_N(const Measurement& m, double dt) {
+  const Eigen::VectorXd& s = states_.read(m, dt);
+  // from +0 in the states' order, as a Sugeno consequent sums (never -0: a sum from +0 is not)
+  double u = 0.0;
+  for (std::size_t j = 0; j < gain_.size(); ++j)
+    u += gain_[j] * s[ix(j)];
+  return u;
+}
+
+fuzzy::FisSpec lqr_fis(const LqrLaw& law, std::size_t actuator, const std::string& name,
+                       const std::vector<double>& state_rms, double force_rms,
+                       double range_sigmas) {
+  const h2::DesignModel& d = law.design;
+  const std::size_t n = d.states.size();
+  if (actuator >= static_cast<std::size_t>(law.K.rows()))
+    throw std::invalid_argument("lqr_fis: no such actuator");
+  if (state_rms.size() != n)
+    throw std::invalid_argument("lqr_fis: one RMS per design state is needed");
+  if (!(range_sigmas > 0) || !std::isfinite(range_sigmas))
+    throw std::invalid_argument("lqr_fis: the range must be a positive number of RMS values");
+  fuzzy::FisSpec f;
+  f.name = name;
+  f.type = fuzzy::FisType::sugeno;
+  f.and_method = fuzzy::Op::prod;
+  f.or_method = fuzzy::Op::probor;
+  f.implication = fuzzy::Op::prod;
+  f.aggregation = fuzzy::Op::sum;
+  f.defuzz = fuzzy::Defuzz::wtaver;
+  const auto half_range = [&](double rms) {
+    return rms > 0 && std::isfinite(rms) ? range_sigmas * rms : 1.0;
+  };
+  fuzzy::Rule rule;
+  for (std::size_t j = 0; j < n; ++j) {
+    const double r = half_range(state_rms[j]);
+    // 1 over a thousand ranges each side: the state is never outside it on a car
+    f.inputs.push_back(
+        {d.states[j],
+         -r,
+         r,
+         {{"all", fuzzy::Shape::trapmf, {-2000 * r, -1000 * r, 1000 * r, 2000 * r}}}});
+    rule.antecedents.push_back({0, false, 0});
+  }
+  std::vector<double> k;
+  for (std::size_t j = 0; j < n; ++j)
+    k.push_back(-law.K(ix(actuator), ix(j)));
+  k.push_back(0.0);
+  const double ru = half_range(force_rms);
+  f.outputs.push_back({"u", -ru, ru, {{"law", fuzzy::Shape::linear, k}}});
+  rule.consequents.push_back({0, false, 0});
+  f.rules.push_back(rule);
+  return f;
 }
 
 std::optional<LinearLaw> Lqr::linear_law(const model::MechanicalPlant& plant, std::size_t corner,
                                          double dt) const {
-  const LqrLaw& law = *law_;
+  const LqrLaw& law = states_.law();
   const h2::DesignModel& d = law.design;
   if (corner != actuator_ || std::fabs(dt - law.period_s) > 1e-9 * law.period_s)
     throw std::logic_error("Lqr::linear_law: another corner or controller period");

@@ -23,6 +23,7 @@
 
 #include "ridelab/control/controller.hpp"
 #include "ridelab/control/h2.hpp"
+#include "ridelab/fuzzy/fis.hpp"
 
 namespace ridelab::control {
 
@@ -64,12 +65,36 @@ struct LqrLaw {
 std::shared_ptr<const LqrLaw> design_lqr(const model::MechanicalPlant& plant, const LqrSpec& spec,
                                          double controller_rate_hz, double road_intensity_m2_s3);
 
+/// The design states a law reads at each sample: with full state s = [to_design [x; w]; xf],
+/// the plant's state and road heights in design coordinates and the digital Wk filter's states;
+/// estimated (LQG), the Kalman filter's s^. The one reader of them: Lqr's and a fuzzy
+/// controller's on the same states (FuzzyMapping::design).
+class DesignStates {
+ public:
+  explicit DesignStates(std::shared_ptr<const LqrLaw> law);
+  void reset();
+  /// The states at this sample (size law().design.A.rows()), once per sample: the filters step
+  /// over the period that just ended with the forces held over it (m.signals).
+  const Eigen::VectorXd& read(const Measurement& m, double dt_s);
+  const LqrLaw& law() const noexcept { return *law_; }
+  std::size_t size() const noexcept { return static_cast<std::size_t>(s_.size()); }
+
+ private:
+  std::shared_ptr<const LqrLaw> law_;
+  Eigen::VectorXd s_, xf_, y_, xw_;
+  double a_state_ = 0;  // the comfort acceleration seen at the last sample, less its force term
+  bool first_ = true;
+};
+
+/// u = sum over the design states of (-K_ij) s_j for actuator i, summed from +0 in the states'
+/// order: the order a first-order Sugeno consequent sums in (fuzzy/term.cpp sugeno_value), so
+/// that a FIS holding -K's row (ridelab fis from-lqr) gives the same bits.
 class Lqr final : public Controller {
  public:
   Lqr(std::shared_ptr<const LqrLaw> law, std::size_t actuator);
   void reset() override;
   double force_N(const Measurement& m, double dt_s) override;
-  const LqrLaw& law() const noexcept { return *law_; }
+  const LqrLaw& law() const noexcept { return states_.law(); }
   /// The full-state law with its digital Wk filter, or the LQG's Kalman filter; nullopt when a
   /// measured signal holds the road velocity directly (a wheel acceleration with tyre damping:
   /// white noise, sampled), which no covariance of a sampled signal can hold.
@@ -77,11 +102,17 @@ class Lqr final : public Controller {
                                       double dt_s) const override;
 
  private:
-  std::shared_ptr<const LqrLaw> law_;
+  DesignStates states_;
   std::size_t actuator_;
-  Eigen::VectorXd xf_, s_hat_, y_, u_;
-  double a_state_ = 0;  // the comfort acceleration seen at the last sample, less its force term
-  bool first_ = true;
+  std::vector<double> gain_;  // -K's row of this actuator
 };
+
+/// Actuator `actuator`'s law as a first-order Sugeno FIS of one rule over the design states
+/// (`states`'s names, ranges +-range_sigmas times each state's RMS `state_rms`): every input's
+/// one set is 1 far beyond its range, and the consequent is -K's row with a zero constant, so
+/// that evaluated on the same states with out_of_range = "as-is" it gives Lqr's force bit for
+/// bit. The output's range is +-range_sigmas times `force_rms`.
+fuzzy::FisSpec lqr_fis(const LqrLaw& law, std::size_t actuator, const std::string& name,
+                       const std::vector<double>& state_rms, double force_rms, double range_sigmas);
 
 }  // namespace ridelab::control

@@ -75,13 +75,25 @@ void read_eval(TableReader& r, const std::filesystem::path& base, std::string& f
 FuzzySpec read_fuzzy_part(TableReader& r, const std::filesystem::path& base) {
   FuzzySpec c;
   read_eval(r, base, c.fis_path, c.eval);
+  c.states_from = r.string(
+      "states_from", "",
+      {.what = "An lqr controller above this one: its design states (the plant's state and road "
+               "in the design's coordinates with the Wk filter's states, or the LQG's estimate) "
+               "follow the signals of inputs as the FIS's further inputs, unscaled "
+               "(docs/fuzzy-control.md; ridelab fis from-lqr writes such a FIS).",
+       .shown_default = "none"});
+  if (r.has("states_from") && c.states_from.empty())
+    r.fail("states_from", "expected the name of an lqr controller above this one, got \"\"");
   std::vector<std::string> choices;
   for (const control::SignalDescription& d : control::fuzzy_signals())
     choices.emplace_back(d.name);
   const std::vector<std::string> signals = r.strings(
-      "inputs", {"deflection", "velocity", "acceleration"},
+      "inputs",
+      c.states_from.empty() ? std::vector<std::string>{"deflection", "velocity", "acceleration"}
+                            : std::vector<std::string>{},
       {.what = "The signal of each FIS input, in order (docs/fuzzy-control.md: what each is).",
-       .choices = choices});
+       .choices = choices,
+       .shown_default = "[\"deflection\", \"velocity\", \"acceleration\"]; [] with states_from"});
   c.mapping.inputs.clear();
   for (const auto& sig : signals)
     c.mapping.inputs.push_back(r.check([&] { return control::signal_from_string(sig); }, "inputs"));
@@ -243,9 +255,8 @@ ControllerParams read_add(TableReader& r, Base) {
   return c;
 }
 
-ControllerParams read_lqr(TableReader& r, Base) {
-  LqrSpec c;
-  auto& d = c.design;
+control::LqrSpec read_lqr_design(TableReader& r) {
+  control::LqrSpec d;
   auto& w = d.weights;
   // defaults for a car corner: on the paper's car (class C, 72 km/h) about the frontier's design
   // at the passive car's travel (docs/baselines.md)
@@ -307,12 +318,46 @@ ControllerParams read_lqr(TableReader& r, Base) {
                 "measure = \"estimated\" (this controller's measure is \"" + measure + "\")");
   }
   r.check([&] { d.validate(); });
+  return d;
+}
+
+ControllerParams read_lqr(TableReader& r, Base) {
+  return LqrSpec{read_lqr_design(r)};
+}
+
+ControllerParams read_mpc(TableReader& r, Base) {
+  MpcSpec c;
+  c.design.design = read_lqr_design(r);
+  c.design.horizon = static_cast<std::size_t>(
+      r.number("horizon", 20,
+               {.what = "The periods the controller plans its forces over (at the controller "
+                        "rate); the LQR's cost-to-go ends it.",
+                .unit = "",
+                .range = whole_within(1, 200),
+                .enforce = "expected a whole number from 1 to 200"}));
+  r.check([&] { c.design.validate(); });
   return c;
 }
 
-std::unique_ptr<control::Fuzzy> build_fuzzy(const FuzzySpec& c) {
+// The mapping with the law whose design states it reads (states_from), designed for the run's
+// plant as the lqr controller's own is.
+control::FuzzyMapping mapping_for(const FuzzySpec& c, const BuildContext& ctx) {
+  control::FuzzyMapping map = c.mapping;
+  if (c.states_design) {
+    const auto* plant = dynamic_cast<const model::MechanicalPlant*>(ctx.plant);
+    if (!plant)
+      throw std::invalid_argument(
+          "a fuzzy controller on an LQR's design states (states_from) is "
+          "built for a plant: build it with its BuildContext");
+    map.design = control::design_lqr(*plant, *c.states_design, ctx.controller_rate_hz,
+                                     ctx.road_intensity_m2_s3);
+  }
+  return map;
+}
+
+std::unique_ptr<control::Fuzzy> build_fuzzy(const FuzzySpec& c, const BuildContext& ctx) {
   auto engine = std::make_shared<const fuzzy::Engine>(warped_fis(c), c.eval);
-  return std::make_unique<control::Fuzzy>(std::move(engine), c.mapping);
+  return std::make_unique<control::Fuzzy>(std::move(engine), mapping_for(c, ctx));
 }
 
 using Built = std::unique_ptr<control::Controller>;
@@ -322,12 +367,12 @@ Built build_passive(const ControllerParams&, const BuildContext&) {
 Built build_pid(const ControllerParams& p, const BuildContext&) {
   return std::make_unique<control::Pid>(std::get<PidSpec>(p).gains);
 }
-Built build_fuzzy_kind(const ControllerParams& p, const BuildContext&) {
-  return build_fuzzy(std::get<FuzzySpec>(p));
+Built build_fuzzy_kind(const ControllerParams& p, const BuildContext& ctx) {
+  return build_fuzzy(std::get<FuzzySpec>(p), ctx);
 }
-Built build_blend(const ControllerParams& p, const BuildContext&) {
+Built build_blend(const ControllerParams& p, const BuildContext& ctx) {
   const auto& c = std::get<BlendSpec>(p);
-  return std::make_unique<control::Blend>(build_fuzzy(c.fuzzy),
+  return std::make_unique<control::Blend>(build_fuzzy(c.fuzzy, ctx),
                                           std::make_unique<control::Pid>(c.pid), c.weights);
 }
 Built build_fuzzy_pid(const ControllerParams& p, const BuildContext&) {
@@ -336,14 +381,14 @@ Built build_fuzzy_pid(const ControllerParams& p, const BuildContext&) {
   return std::make_unique<control::FuzzyPid>(std::move(engine), c.pid, c.schedule);
 }
 
-Built build_fuzzy_c(const ControllerParams& p, const BuildContext&) {
+Built build_fuzzy_c(const ControllerParams& p, const BuildContext& ctx) {
   const auto& c = std::get<FuzzyCSpec>(p);
   codegen::CodegenOptions code;
   code.scalar = c.scalar;
   code.centroid = c.fuzzy.eval.mode;
   code.points = c.fuzzy.eval.points;
   code.table = c.table;
-  return std::make_unique<control::FuzzyC>(warped_fis(c.fuzzy), code, c.fuzzy.mapping,
+  return std::make_unique<control::FuzzyC>(warped_fis(c.fuzzy), code, mapping_for(c.fuzzy, ctx),
                                            c.fuzzy.fis_path);
 }
 
@@ -368,6 +413,32 @@ Built build_lqr(const ControllerParams& p, const BuildContext& ctx) {
   return std::make_unique<control::Lqr>(law, ctx.actuator);
 }
 
+// The constraints an mpc controller plans with: the run's actuator's limits.
+control::MpcLimits mpc_limits(const control::ActuatorSpec* a) {
+  control::MpcLimits l;
+  if (!a) return l;
+  if (const auto* i = a->get_if<control::IdealActuatorSpec>()) {
+    l.time_constant_s = i->time_constant_s;
+    l.max_force_N = i->max_force_N;
+    l.rate_limit_N_per_s = i->rate_limit_N_per_s;
+  } else if (const auto* d = a->get_if<control::SemiActiveSpec>()) {
+    l.damping_min_N_s_per_m = d->damping_min_N_s_per_m;
+    l.damping_max_N_s_per_m = d->damping_max_N_s_per_m;
+  }
+  return l;
+}
+
+Built build_mpc(const ControllerParams& p, const BuildContext& ctx) {
+  const auto* plant = dynamic_cast<const model::MechanicalPlant*>(ctx.plant);
+  if (!plant)
+    throw std::invalid_argument(
+        "an mpc controller is designed for a plant: build it with its BuildContext");
+  const auto law =
+      control::design_mpc(*plant, std::get<MpcSpec>(p).design, mpc_limits(ctx.actuator_spec),
+                          ctx.controller_rate_hz, ctx.road_intensity_m2_s3);
+  return std::make_unique<control::Mpc>(law, ctx.actuator);
+}
+
 struct ControllerKindEntry {
   const char* name;
   ControllerParams (*read)(TableReader&, Base);
@@ -385,6 +456,7 @@ constexpr ControllerKindEntry kKinds[] = {
     {"add", read_add, build_add},
     {"lqr", read_lqr, build_lqr},
     {"fuzzy_c", read_fuzzy_c, build_fuzzy_c},
+    {"mpc", read_mpc, build_mpc},
 };
 
 const KindNames<ControllerParams>& names() {
@@ -415,6 +487,9 @@ const FuzzySpec* fuzzy_part(const ControllerSpec& c) {
   if (const auto* b = std::get_if<BlendSpec>(&c.params)) return &b->fuzzy;
   if (const auto* f = std::get_if<FuzzyCSpec>(&c.params)) return &f->fuzzy;
   return nullptr;
+}
+FuzzySpec* fuzzy_part(ControllerSpec& c) {
+  return const_cast<FuzzySpec*>(fuzzy_part(std::as_const(c)));
 }
 
 const std::vector<double>* input_scale(const ControllerSpec& spec) {

@@ -4,6 +4,7 @@
 // name, reader, builder); a new kind is a spec here, one alternative of ControllerParams and
 // one line in that table.
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <variant>
@@ -15,6 +16,7 @@
 #include "ridelab/control/fuzzy_c.hpp"
 #include "ridelab/control/hybrid.hpp"
 #include "ridelab/control/lqr.hpp"
+#include "ridelab/control/mpc.hpp"
 #include "ridelab/control/skyhook.hpp"
 #include "ridelab/fuzzy/engine.hpp"
 #include "ridelab/fuzzy/fis.hpp"
@@ -38,6 +40,11 @@ struct FuzzySpec {
   /// Per input variable, an exponent that moves its terms' breakpoints (x -> sign(x) |x|^p on
   /// the range scaled to [-1, 1]; order and ends kept). Tuning uses it.
   std::vector<std::pair<std::string, double>> mf_warp;
+  /// states_from: the lqr controller (read before this one) whose design states follow the
+  /// signals as the FIS's inputs (control::FuzzyMapping::design), and its spec, copied when the
+  /// scenario is read; the law is designed for the run's plant when the controller is built.
+  std::string states_from;
+  std::optional<control::LqrSpec> states_design;
 };
 /// kind = "blend": the fuzzy keys, the pid keys, weight (or weight_small and weight_large),
 /// schedule_m.
@@ -85,9 +92,26 @@ struct FuzzyCSpec {
 };
 
 /// In the order of ControllerParams' alternatives.
-enum class ControllerKind { passive, pid, fuzzy, blend, fuzzy_pid, skyhook, add, lqr, fuzzy_c };
+/// kind = "mpc": the lqr keys (its cost and measure) and horizon; its constraints are the
+/// scenario's [actuator]'s (control/mpc.hpp).
+struct MpcSpec {
+  control::MpcSpec design;
+};
+
+enum class ControllerKind {
+  passive,
+  pid,
+  fuzzy,
+  blend,
+  fuzzy_pid,
+  skyhook,
+  add,
+  lqr,
+  fuzzy_c,
+  mpc
+};
 using ControllerParams = std::variant<PassiveSpec, PidSpec, FuzzySpec, BlendSpec, FuzzyPidSpec,
-                                      SkyhookSpec, AddSpec, LqrSpec, FuzzyCSpec>;
+                                      SkyhookSpec, AddSpec, LqrSpec, FuzzyCSpec, MpcSpec>;
 
 struct ControllerSpec {
   std::string name;
@@ -104,6 +128,7 @@ std::string fis_path(const ControllerSpec& spec);
 /// A fuzzy, blend or fuzzy_c controller's fuzzy part: its FIS, mapping and evaluation (nullptr
 /// for the other kinds).
 const FuzzySpec* fuzzy_part(const ControllerSpec& spec);
+FuzzySpec* fuzzy_part(ControllerSpec& spec);
 /// The input_scale array of a fuzzy, blend, fuzzy_pid or fuzzy_c spec (nullptr for the others).
 const std::vector<double>* input_scale(const ControllerSpec& spec);
 
@@ -120,6 +145,8 @@ struct BuildContext {
   double road_intensity_m2_s3 = 0;
   /// Where the instances of one run share their LQR law (designed once); may be null.
   std::weak_ptr<const control::LqrLaw>* lqr_cache = nullptr;
+  /// The run's actuator: an mpc controller's constraints (may be null: none).
+  const control::ActuatorSpec* actuator_spec = nullptr;
 };
 std::unique_ptr<control::Controller> make_controller(const ControllerSpec& spec,
                                                      const BuildContext& context = {});

@@ -40,12 +40,22 @@ namespace {
 PhysicalFis of_fuzzy(const FuzzySpec& f, const std::string& name, const std::string& kind) {
   const fuzzy::Fis warped = warped_fis(f);
   const std::vector<double> out = {f.mapping.output_scale};
-  PhysicalFis p{fuzzy::scaled_fis(warped, f.mapping.input_scale, out), f.eval, {}, {"N"}, {}, ""};
+  // an LQR's design states (states_from) follow the signals, unscaled
+  std::vector<double> scale = f.mapping.input_scale;
+  if (!f.states_from.empty()) scale.resize(warped.inputs().size(), 1.0);
+  PhysicalFis p{fuzzy::scaled_fis(warped, scale, out), f.eval, {}, {"N"}, {}, ""};
   std::string ins;
   for (const auto s : f.mapping.inputs) {
     p.input_units.push_back(signal_unit(s));
     p.input_signals.push_back(control::to_string(s));
     ins += (ins.empty() ? "" : ", ") + control::to_string(s) + " [" + signal_unit(s) + "]";
+  }
+  if (!f.states_from.empty()) {
+    for (std::size_t i = f.mapping.inputs.size(); i < warped.inputs().size(); ++i) {
+      p.input_units.emplace_back("");
+      p.input_signals.push_back("design state " + warped.inputs()[i].name);
+    }
+    ins += (ins.empty() ? "" : ", ") + std::string("the design states of '") + f.states_from + "'";
   }
   p.what = kind + " controller '" + name + "' (" + f.fis_path +
            (f.mf_warp.empty() ? "" : ", mf_warp applied") + ", input_scale and output_scale " +

@@ -508,11 +508,39 @@ Scenario read_scenario(const std::string& path, const std::vector<Override>& ove
       const std::string kind = detail::read_controller_kind(r);
       c.params = detail::read_controller(r, kind, base);
       r.finish();
-      // the .fis must exist and parse, and it and the mapping must fit the controller
+      // states_from: an lqr controller read before this one, whose design this one reads
+      FuzzySpec* states = fuzzy_part(c);
+      if (states && !states->states_from.empty()) {
+        const auto lqr =
+            std::find_if(s.controllers.begin(), s.controllers.end(),
+                         [&](const ControllerSpec& o) { return o.name == states->states_from; });
+        if (lqr == s.controllers.end() || lqr->kind() != ControllerKind::lqr) {
+          std::string lqrs;
+          for (const auto& o : s.controllers)
+            if (o.kind() == ControllerKind::lqr) lqrs += (lqrs.empty() ? "" : ", ") + o.name;
+          r.fail("states_from",
+                 "controller '" + c.name + "': '" + states->states_from +
+                     (lqr == s.controllers.end() ? "' is not a controller above this one"
+                                                 : "' is not an lqr controller") +
+                     " (the lqr controllers above: " + (lqrs.empty() ? "none" : lqrs) + ")");
+        }
+        states->states_design = std::get<LqrSpec>(lqr->params).design;
+      }
+      // the .fis must exist and parse, and it and the mapping must fit the controller (on the
+      // scenario's plant, for a FIS on an LQR's design states)
       if (const std::string fis = fis_path(c); !fis.empty()) {
         const std::string who = "controller '" + c.name + "': ";
         try {
-          (void)make_controller(c);
+          if (states && states->states_design) {
+            const auto plant = model::make_plant(s.vehicle);
+            BuildContext ctx;
+            ctx.plant = plant.get();
+            ctx.controller_rate_hz = s.sim.controller_rate_hz;
+            ctx.road_intensity_m2_s3 = design_road_intensity(s.road, s.road_speed_m_per_s);
+            (void)make_controller(c, ctx);
+          } else {
+            (void)make_controller(c);
+          }
         } catch (const fuzzy::FisError& e) {
           r.fail("fis", who + e.what());
         } catch (const FieldError& e) {
@@ -531,7 +559,7 @@ Scenario read_scenario(const std::string& path, const std::vector<Override>& ove
                                            " Hz must be below a tenth of controller_rate_hz (" +
                                            shown_number(s.sim.controller_rate_hz / 10) + " Hz)");
       // an LQR must be solvable for this vehicle at this controller rate
-      if (c.kind() == ControllerKind::lqr) {
+      if (c.kind() == ControllerKind::lqr || c.kind() == ControllerKind::mpc) {
         const std::string who = "controller '" + c.name + "': ";
         try {
           const auto plant = model::make_plant(s.vehicle);
@@ -539,6 +567,7 @@ Scenario read_scenario(const std::string& path, const std::vector<Override>& ove
           ctx.plant = plant.get();
           ctx.controller_rate_hz = s.sim.controller_rate_hz;
           ctx.road_intensity_m2_s3 = design_road_intensity(s.road, s.road_speed_m_per_s);
+          ctx.actuator_spec = &s.actuator;
           (void)make_controller(c, ctx);
         } catch (const FieldError& e) {
           r.fail(r.key_of(e.field(), {}), who + e.message());
