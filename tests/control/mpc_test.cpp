@@ -60,7 +60,7 @@ TEST(Mpc, UnconstrainedIsTheLqr) {
 TEST(Mpc, AsksOnlyForWhatTheActuatorGives) {
   {
     const scenario::Scenario s = scenario::read_scenario(
-        write_scenario("sat.toml", "kind = \"ideal\"\nmax_force_N = 300\n"));
+        write_scenario("sat.toml", "kind = \"ideal\"\nmax_force_N = 300\n", "", 4));
     const auto mpc = evaluation::evaluate(s, *scenario::find_controller(s, "mpc-wk"));
     const auto& demand = mpc.trace["demand_N"];
     double peak = 0;
@@ -72,7 +72,8 @@ TEST(Mpc, AsksOnlyForWhatTheActuatorGives) {
   {
     const scenario::Scenario s = scenario::read_scenario(write_scenario(
         "semi.toml",
-        "kind = \"semi_active\"\ndamping_min_N_s_per_m = 300\ndamping_max_N_s_per_m = 4000\n"));
+        "kind = \"semi_active\"\ndamping_min_N_s_per_m = 300\ndamping_max_N_s_per_m = 4000\n", "",
+        4));
     const auto mpc = evaluation::evaluate(s, *scenario::find_controller(s, "mpc-wk"));
     const auto& demand = mpc.trace["demand_N"];
     const auto& v = mpc.trace["velocity_m_s"];
@@ -84,6 +85,21 @@ TEST(Mpc, AsksOnlyForWhatTheActuatorGives) {
                 demand[k] <= hi + 1e-9 * (1 + std::fabs(hi));
     }
     EXPECT_EQ(within, demand.size());
+  }
+}
+
+// An actuator whose limits it does not plan with (an MR damper, a piezo stack) is refused at
+// the controller's kind, not planned for as if it had none.
+TEST(Mpc, AnActuatorItDoesNotModelIsRefused) {
+  try {
+    (void)scenario::read_scenario(write_scenario("mr.toml", "kind = \"mr_damper\"\n"));
+    ADD_FAILURE() << "accepted";
+  } catch (const scenario::ScenarioError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("controllers[1].kind: controller 'mpc-wk': an mpc controller plans with"),
+              std::string::npos)
+        << m;
+    EXPECT_NE(m.find("[actuator] is a mr_damper"), std::string::npos) << m;
   }
 }
 

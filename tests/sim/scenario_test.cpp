@@ -193,7 +193,7 @@ std::vector<BadCase> bad_cases() {
            ": a gain-scheduling FIS needs 2 inputs (e, de/dt) and 3 outputs"},
       // fuzzy keys
       {with_controller("fuzzy", fuzzy_keys + "inputs = [\"deflection\"]\n"),
-       "controllers[2].inputs", 22, "the FIS has 3 inputs but 1 signals are mapped"},
+       "controllers[2].inputs", 22, "the FIS has 3 inputs but 1 signal is mapped"},
       {with_controller("fuzzy", fuzzy_keys + "inputs = [\"deflection\", \"speed\", \"x\"]\n"),
        "controllers[2].inputs", 22, "unknown signal 'speed'"},
       {with_controller("fuzzy", fuzzy_keys + "input_scale = [1, 2]\n"),

@@ -354,11 +354,18 @@ int run_from_lqr(const FromLqrArgs& a) {
   sink.write(write_fis(*fis));
   throw_if_interrupted();
   sink.commit();
-  if (!a.out.empty())
+  if (!a.out.empty()) {
+    // the scenario reads a .fis relative to its own folder
+    std::error_code ec;
+    const auto from_scenario =
+        std::filesystem::relative(std::filesystem::absolute(a.out, ec),
+                                  std::filesystem::absolute(a.scenario, ec).parent_path(), ec);
+    const std::string fis_key = ec || from_scenario.empty() ? a.out : from_scenario.string();
     std::cerr << "wrote " << a.out << " (" << fis->inputs().size() << " design states of '"
-              << a.controller << "'); use it as\n  [[controllers]]\n  name = \"" << a.controller
-              << "-fis\"\n  kind = \"fuzzy\"\n  fis = \"" << a.out << "\"\n  states_from = \""
-              << a.controller << "\"\n  out_of_range = \"as-is\"\n";
+              << a.controller << "'); in the scenario, use it as\n  [[controllers]]\n  name = \""
+              << a.controller << "-fis\"\n  kind = \"fuzzy\"\n  fis = \"" << fis_key
+              << "\"\n  states_from = \"" << a.controller << "\"\n  out_of_range = \"as-is\"\n";
+  }
   return kExitOk;
 }
 

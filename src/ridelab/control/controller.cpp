@@ -172,7 +172,7 @@ InputReader::InputReader(const FuzzyMapping& map) : map_(map) {
 
 InputReader::~InputReader() = default;
 
-void InputReader::reset() noexcept {
+void InputReader::reset() {
   body_ = wheel_ = {};
   first_ = true;
   if (design_) design_->reset();
@@ -235,11 +235,12 @@ void validate_fuzzy_mapping(const fuzzy::Fis& fis, const FuzzyMapping& map) {
                            std::to_string(map.input_scale.size()));
   } else {
     if (map.inputs.size() != n)
-      throw FieldError("inputs", "the FIS has " + std::to_string(n) + " inputs but " +
-                                     std::to_string(map.inputs.size()) + " signals are mapped");
+      throw FieldError("inputs", "the FIS has " + count(n, "input", "inputs") + " but " +
+                                     count(map.inputs.size(), "signal is", "signals are") +
+                                     " mapped");
     if (map.input_scale.size() != n)
-      throw FieldError("input_scale", "needs " + std::to_string(n) +
-                                          " values (one per FIS input), got " +
+      throw FieldError("input_scale", "needs " + count(n, "value", "values") +
+                                          " (one per FIS input), got " +
                                           std::to_string(map.input_scale.size()));
   }
   for (double s : map.input_scale)

@@ -42,6 +42,8 @@ struct Diagnostics {
   /// The FIS it evaluated, for figures and the viewer; null for the kinds without one, and for
   /// the generated C code (its fixed point or table is not the engine's surface).
   std::shared_ptr<const fuzzy::Engine> engine;
+  /// Samples whose QP stopped at its iteration limit (an mpc controller; 0 for the others).
+  std::size_t unconverged_samples = 0;
 };
 
 class Controller {
@@ -170,7 +172,7 @@ class InputReader {
   ~InputReader();
   InputReader(const InputReader&) = delete;
   InputReader& operator=(const InputReader&) = delete;
-  void reset() noexcept;
+  void reset();
   /// Fills out[i] = input_scale[i] * signal i for this sample, then the design states (size
   /// map.input_count()).
   void read(const Measurement& m, double dt_s, std::span<double> out);

@@ -147,9 +147,10 @@ const Eigen::VectorXd& DesignStates::read(const Measurement& m, double dt) {
   const LqrLaw& law = *law_;
   const h2::DesignModel& d = law.design;
   if (m.signals.empty() || m.state.size() != d.plant_states)
-    throw std::logic_error("Lqr: the simulator did not pass the plant's state and signals");
+    throw std::logic_error(
+        "DesignStates: the simulator did not pass the plant's state and signals");
   if (std::fabs(dt - law.period_s) > 1e-9 * law.period_s)
-    throw std::logic_error("Lqr: designed for another controller period");
+    throw std::logic_error("DesignStates: designed for another controller period");
   // the forces applied over the period that just ended (held since the previous sample)
   Eigen::VectorXd u_prev(d.B.cols());
   for (std::size_t i = 0; i < law.force_signals.size(); ++i)

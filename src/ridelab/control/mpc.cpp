@@ -24,9 +24,6 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 void MpcSpec::validate() const {
   design.validate();
-  if (design.estimated && design.measure_wheel_acceleration) {
-    // allowed: the LQG's estimate either way
-  }
   if (horizon < 1 || horizon > 200)
     throw FieldError("horizon", "must be a whole number of periods from 1 to 200, got " +
                                     std::to_string(horizon));
@@ -140,6 +137,7 @@ void Mpc::reset() {
   y_ = VectorXd::Zero(law_->qp->constraints());
   u_prev_ = VectorXd::Zero(ix(law_->actuators));
   warm_ = false;
+  unconverged_ = 0;
 }
 
 double Mpc::force_N(const Measurement& m, double dt) {
@@ -177,7 +175,6 @@ double Mpc::force_N(const Measurement& m, double dt) {
                        f2 = -law.limits.damping_max_N_s_per_m * v;
           a = std::max(a, std::min(f1, f2));
           b = std::min(b, std::max(f1, f2));
-          if (a > b) a = b = std::fabs(a) < std::fabs(b) ? a : b;
         }
         const Index row = r + k * M + i;
         lo[row] = a / s - shift[k * M + i];
@@ -196,7 +193,14 @@ double Mpc::force_N(const Measurement& m, double dt) {
         hi[r + k * M + i] = offset + step;
       }
   }
-  AdmmQp::Result res = law.qp->solve(q, lo, hi, warm_ ? &v0 : nullptr, warm_ ? &y_ : nullptr);
+  // the multipliers one period on too, block by block (the force rows, then the rate rows)
+  VectorXd y0 = VectorXd::Zero(rows);
+  if (warm_)
+    for (Index b = 0; b + nv <= rows; b += nv) {
+      y0.segment(b, nv - M) = y_.segment(b + M, nv - M);
+      y0.segment(b + nv - M, M) = y_.segment(b + nv - M, M);
+    }
+  AdmmQp::Result res = law.qp->solve(q, lo, hi, warm_ ? &v0 : nullptr, warm_ ? &y0 : nullptr);
   if (!res.converged) ++unconverged_;
   v_ = res.x;
   y_ = res.y;

@@ -14,8 +14,10 @@
 // the LQG's Kalman estimate). The QP is condensed (the forces are the variables) and solved by
 // AdmmQp (qp.hpp), warm-started from the previous sample's solution shifted by one period. An
 // ideal actuator's lag is in the prediction (the force held over the period that ended is the
-// lag's state); a semi-active damper's lag is not. Without an active constraint or lag the first
-// move is the sampled LQR's to the horizon's truncation (Mpc.UnconstrainedIsTheLqr).
+// lag's state); a semi-active damper's lag is not. The stage cost is the LQR's integrand times the
+// period (the rectangle rule) and the horizon ends with the continuous LQR's cost-to-go, so
+// without an active constraint or lag the plan is close to the LQR, not its exact sampled twin
+// (Mpc.UnconstrainedIsTheLqr: within 2%; 0.4% lower a_w on the paper car).
 #include <cstddef>
 #include <limits>
 #include <memory>
@@ -47,7 +49,9 @@ struct MpcSpec {
   void validate() const;
 };
 
-/// What every actuator's instance shares: the LQR law it predicts with, the condensed QP.
+/// What every actuator's instance shares (designed once per run, BuildContext::mpc_cache): the
+/// LQR law it predicts with, the condensed QP. Each instance solves the QP over every actuator's
+/// forces and applies its own.
 struct MpcLaw {
   std::shared_ptr<const LqrLaw> lqr;
   MpcLimits limits;
@@ -74,8 +78,9 @@ class Mpc final : public Controller {
   void reset() override;
   double force_N(const Measurement& m, double dt_s) override;
   /// Samples whose QP did not converge within its iteration limit (its last iterate was used,
-  /// within the bounds).
+  /// within the bounds); the evaluation's mpc_unconverged_samples.
   std::size_t unconverged_samples() const noexcept { return unconverged_; }
+  Diagnostics diagnostics() const override { return {0, nullptr, unconverged_}; }
 
  private:
   std::shared_ptr<const MpcLaw> law_;

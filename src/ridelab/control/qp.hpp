@@ -6,7 +6,7 @@
 // Comp. 2020), dense on Eigen: P + sigma I + rho A'A is factored once, so that an iteration is
 // two matrix-vector products and one triangular solve pair. Debian 12 packages no QP solver a
 // C++ controller can call at 1 kHz (OSQP, qpOASES and HPIPM are not in it; Ipopt, an interior
-// point NLP solver, is the test's reference, tests/control/qp_test.cpp).
+// point NLP solver, is the test's reference, tests/control/qp_ipopt_test.cpp).
 #include <Eigen/Dense>
 
 namespace ridelab::control {

@@ -125,6 +125,9 @@ const std::map<std::string, Entry>& entries() {
       // diagnostics
       {"no_rule_fired_samples",
        {"count", "count", "diagnostics", "fuzzy: samples where no rule fired (0 otherwise)"}},
+      {"mpc_unconverged_samples",
+       {"count", "count", "diagnostics",
+        "mpc: samples whose QP stopped at its iteration limit (0 otherwise)"}},
   };
   return e;
 }
@@ -174,6 +177,7 @@ std::vector<Metric> catalog(const model::Plant& plant) {
   for (const auto& n : metrics::metric_names(plant))
     out.push_back(metric(n, prefixes));
   out.push_back(metric("no_rule_fired_samples", prefixes));
+  out.push_back(metric("mpc_unconverged_samples", prefixes));
   return out;
 }
 

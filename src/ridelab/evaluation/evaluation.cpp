@@ -50,6 +50,7 @@ void evaluate_into(Evaluation& r, const scenario::Scenario& s,
   for (const auto& c : run.controllers) {
     const control::Diagnostics d = c->diagnostics();
     r.diagnostics.unfired_samples += d.unfired_samples;
+    r.diagnostics.unconverged_samples += d.unconverged_samples;
     if (d.engine) r.diagnostics.engine = d.engine;
   }
   r.plant = std::move(run.plant);
@@ -73,6 +74,7 @@ std::vector<std::pair<std::string, double>> Evaluation::values() const {
   for (auto& nv : metrics::named_values(ride))
     v.push_back(std::move(nv));
   v.emplace_back("no_rule_fired_samples", static_cast<double>(diagnostics.unfired_samples));
+  v.emplace_back("mpc_unconverged_samples", static_cast<double>(diagnostics.unconverged_samples));
   return v;
 }
 

@@ -155,6 +155,8 @@ nlohmann::json metrics_json(const StudyResult& r, const std::vector<ComparisonRo
     }
     js["samples"] = s.trace.size();
     if (s.diagnostics.unfired_samples) js["no_rule_fired_samples"] = s.diagnostics.unfired_samples;
+    if (s.diagnostics.unconverged_samples)
+      js["mpc_unconverged_samples"] = s.diagnostics.unconverged_samples;
   }
   for (const Table3Row& row : table3(r))
     j["systems"][row.system][kSignals[row.signal]]["reduction_percent"] = row.reduction_percent;
@@ -373,6 +375,11 @@ std::string summary_text(const StudyResult& r, const std::vector<ComparisonRow>*
     if (s.diagnostics.unfired_samples)
       o << "\nnote: " << s.name << ": no rule fired on " << s.diagnostics.unfired_samples
         << " samples; the FIS answered the midpoint of its output range there\n";
+  for (const auto& s : r.systems)
+    if (s.diagnostics.unconverged_samples)
+      o << "\nnote: " << s.name << ": its QP stopped at its iteration limit on "
+        << s.diagnostics.unconverged_samples
+        << " samples; the force there is its last iterate, within the actuator's bounds\n";
   return wrap_lines(o.str());
 }
 

@@ -4,12 +4,12 @@
 
 #include <cmath>
 #include <iterator>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <variant>
 
 #include "ridelab/kind_names.hpp"
+#include "ridelab/road/detail/checks.hpp"
 
 namespace ridelab::road {
 
@@ -46,16 +46,7 @@ void evaluate_many(const Profile& p, std::span<const double> times_s, model::Roa
       p);
 }
 
-namespace {
-
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(9);
-  s << v;
-  return s.str();
-}
-
-}  // namespace
+using detail::num;
 
 void check_covers(const Profile& p, double duration_s) {
   if (!std::isfinite(duration_s) || duration_s < 0)

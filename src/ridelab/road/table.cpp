@@ -4,7 +4,6 @@
 #include <filesystem>
 #include <fstream>
 #include <istream>
-#include <sstream>
 #include <string_view>
 #include <system_error>
 
@@ -35,12 +34,7 @@ std::vector<std::string> split_fields(const std::string& line) {
   }
 }
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(9);
-  s << v;
-  return s.str();
-}
+using detail::num;
 
 }  // namespace
 

@@ -424,6 +424,11 @@ control::MpcLimits mpc_limits(const control::ActuatorSpec* a) {
   } else if (const auto* d = a->get_if<control::SemiActiveSpec>()) {
     l.damping_min_N_s_per_m = d->damping_min_N_s_per_m;
     l.damping_max_N_s_per_m = d->damping_max_N_s_per_m;
+  } else {
+    throw FieldError("kind",
+                     "an mpc controller plans with an ideal actuator's or a semi-active "
+                     "damper's limits; the scenario's [actuator] is a " +
+                         a->name() + ", whose limits it does not know");
   }
   return l;
 }
@@ -433,9 +438,13 @@ Built build_mpc(const ControllerParams& p, const BuildContext& ctx) {
   if (!plant)
     throw std::invalid_argument(
         "an mpc controller is designed for a plant: build it with its BuildContext");
-  const auto law =
-      control::design_mpc(*plant, std::get<MpcSpec>(p).design, mpc_limits(ctx.actuator_spec),
-                          ctx.controller_rate_hz, ctx.road_intensity_m2_s3);
+  // the law is the same for every actuator of a run: designed once per plant and spec
+  std::shared_ptr<const control::MpcLaw> law = ctx.mpc_cache ? ctx.mpc_cache->lock() : nullptr;
+  if (!law) {
+    law = control::design_mpc(*plant, std::get<MpcSpec>(p).design, mpc_limits(ctx.actuator_spec),
+                              ctx.controller_rate_hz, ctx.road_intensity_m2_s3);
+    if (ctx.mpc_cache) *ctx.mpc_cache = law;
+  }
   return std::make_unique<control::Mpc>(law, ctx.actuator);
 }
 

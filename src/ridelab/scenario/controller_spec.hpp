@@ -147,6 +147,8 @@ struct BuildContext {
   std::weak_ptr<const control::LqrLaw>* lqr_cache = nullptr;
   /// The run's actuator: an mpc controller's constraints (may be null: none).
   const control::ActuatorSpec* actuator_spec = nullptr;
+  /// Where the instances of one run share their MPC law (designed once); may be null.
+  std::weak_ptr<const control::MpcLaw>* mpc_cache = nullptr;
 };
 std::unique_ptr<control::Controller> make_controller(const ControllerSpec& spec,
                                                      const BuildContext& context = {});

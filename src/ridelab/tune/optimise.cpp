@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdint>
 #include <cstring>
+#include <exception>
 #include <limits>
 #include <memory>
 #include <mutex>
@@ -15,15 +16,16 @@
 #include <pagmo/algorithms/pso.hpp>
 #include <pagmo/algorithms/sga.hpp>
 #include <pagmo/archipelago.hpp>
-#include <pagmo/batch_evaluators/thread_bfe.hpp>
 #include <pagmo/bfe.hpp>
 #include <pagmo/islands/thread_island.hpp>
 #include <pagmo/population.hpp>
 #include <pagmo/problem.hpp>
 #include <pagmo/utils/multi_objective.hpp>
 #include <stdexcept>
+#include <string>
 #include <thread>
 #include <unordered_map>
+#include <vector>
 
 #include "ridelab/interrupt.hpp"
 #include "ridelab/limits.hpp"
@@ -50,14 +52,60 @@ struct Shared {
   std::size_t evaluations = 0, replayed = 0, repeated = 0;
 };
 
+// A batch fitness evaluator on std::threads, each with its own copy of the problem made before it
+// starts: what pagmo::thread_bfe does, but ordered in a way ThreadSanitizer sees (thread_bfe hands
+// the problem to TBB's workers through queues inside uninstrumented libraries, and TSan reported
+// the worker's first read of the problem's state as a race; tests/tsan.supp). The fitnesses are
+// filled by index, so the result does not depend on the threads.
+struct ThreadsBfe {
+  pagmo::vector_double operator()(const pagmo::problem& prob,
+                                  const pagmo::vector_double& dvs) const {
+    const std::size_t nx = prob.get_nx(), nf = prob.get_nf(), n = dvs.size() / nx;
+    pagmo::vector_double out(n * nf);
+    const std::size_t threads =
+        std::min<std::size_t>(n, std::max(1u, std::thread::hardware_concurrency()));
+    std::vector<pagmo::problem> copies(threads, prob);
+    std::atomic<std::size_t> next{0};
+    std::exception_ptr error;
+    std::mutex error_mutex;
+    std::vector<std::thread> pool;
+    for (std::size_t t = 0; t < threads; ++t)
+      pool.emplace_back([&, t] {
+        try {
+          for (std::size_t i; (i = next.fetch_add(1)) < n;) {
+            const pagmo::vector_double x(dvs.begin() + static_cast<std::ptrdiff_t>(i * nx),
+                                         dvs.begin() + static_cast<std::ptrdiff_t>((i + 1) * nx));
+            const pagmo::vector_double f = copies[t].fitness(x);
+            std::copy(f.begin(), f.end(), out.begin() + static_cast<std::ptrdiff_t>(i * nf));
+          }
+        } catch (...) {
+          const std::lock_guard<std::mutex> lock(error_mutex);
+          if (!error) error = std::current_exception();
+          next = n;  // the others stop at their next point
+        }
+      });
+    for (auto& th : pool)
+      th.join();
+    if (error) std::rethrow_exception(error);
+    return out;
+  }
+  std::string get_name() const { return "ridelab's std::thread evaluator"; }
+};
+
 // The pagmo user-defined problem around a Problem, answering logged points from the log.
 struct Udp {
   std::shared_ptr<Shared> s;
   pagmo::vector_double fitness(const pagmo::vector_double& x) const {
-    const std::size_t nobj = s->p->objectives;
     const std::string key = key_of(x);
+    const Problem* p = nullptr;
+    std::size_t nobj = 0;
     {
+      // the problem read under the mutex, which optimise() took once its setup was done: that
+      // setup is then ordered before this evaluation for ThreadSanitizer too, which cannot see
+      // into the TBB and pagmo queues that order it
       const std::lock_guard<std::mutex> lock(s->mutex);
+      p = s->p;
+      nobj = p->objectives;
       if (const auto it = s->index.find(key); it != s->index.end()) {
         ++(it->second < s->replay_rows ? s->replayed : s->repeated);
         const auto& f = s->state.evaluations[it->second].f;
@@ -65,10 +113,10 @@ struct Udp {
       }
     }
     throw_if_interrupted();  // no new work after Ctrl-C
-    std::vector<double> f = s->p->fitness(x);
-    if (f.size() != nobj + s->p->recorded)
+    std::vector<double> f = p->fitness(x);
+    if (f.size() != nobj + p->recorded)
       throw std::logic_error("the fitness gave " + std::to_string(f.size()) + " values, not " +
-                             std::to_string(nobj + s->p->recorded));
+                             std::to_string(nobj + p->recorded));
     // a value computed while an interrupt was pending is not trusted: it is not logged
     throw_if_interrupted();
     pagmo::vector_double out(f.begin(), f.begin() + static_cast<std::ptrdiff_t>(nobj));
@@ -478,11 +526,14 @@ Optimum optimise(const Problem& p, const Options& o, const Hooks& hooks) {
   };
   std::exception_ptr error;
   try {
+    {  // publish the setup to the threads that evaluate: each evaluation starts under this mutex
+      const std::lock_guard<std::mutex> lock(shared->mutex);
+    }
     const pagmo::problem prob(Udp{shared});
-    const pagmo::bfe bfe{pagmo::thread_bfe{}};
+    const pagmo::bfe bfe{ThreadsBfe{}};
     for (std::size_t i = first; i < first + local; ++i) {
       const auto s = static_cast<unsigned>(o.seed * 7919u + 104729u * static_cast<unsigned>(i));
-      // the first population is evaluated in parallel (thread_bfe fills it by index)
+      // the first population is evaluated in parallel (ThreadsBfe fills it by index)
       pagmo::population pop(prob, bfe, o.population, s);
       archi.push_back(pagmo::thread_island{}, make_algorithm(o.algorithm, s + 1), std::move(pop));
     }

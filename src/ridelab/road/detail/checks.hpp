@@ -1,11 +1,22 @@
 #pragma once
-// The field checks the road kinds' validate() functions share (internal to road/). Each throws
-// FieldError with the field as a scenario's [road] spells it; each message shows the value it got.
+// The field checks the road kinds' validate() functions share, and the number format of the
+// road's messages (internal to road/). Each check throws FieldError with the field as a
+// scenario's [road] spells it; each message shows the value it got.
 #include <cmath>
+#include <sstream>
+#include <string>
 
 #include "ridelab/field_error.hpp"
 
 namespace ridelab::road::detail {
+
+/// A number in the road's messages: 9 significant digits (the table reader's and check_covers').
+inline std::string num(double v) {
+  std::ostringstream s;
+  s.precision(9);
+  s << v;
+  return s.str();
+}
 
 inline void require_finite(const char* field, double v) {
   if (!std::isfinite(v)) throw FieldError(field, "must be a finite number, got " + shown_number(v));
